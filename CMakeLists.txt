@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(embodied_perceptron VERSION 0.1.0 DESCRIPTION "Embodied Perceptron co-design toolchain"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(EP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
+option(EP_BUILD_HOST "Build the host tools (needs MuJoCo)" ON)
+option(EP_BUILD_TESTS "Build the test suite" ON)
+option(EP_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ON)
+
+# Warning flags for this project's own targets (not for dependencies).
+add_library(ep_warnings INTERFACE)
+target_compile_options(ep_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
+                       -Wnull-dereference -Wdouble-promotion -Wformat=2)
+if(EP_WARNINGS_AS_ERRORS)
+  target_compile_options(ep_warnings INTERFACE -Werror)
+endif()
+
+include(toolchains/dependencies.cmake)
+
+add_subdirectory(shared)
+if(EP_BUILD_HOST)
+  add_subdirectory(host)
+endif()
+
+if(EP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages this project builds and tests with, and nothing else.
+# Idempotent: packages already present are skipped, and apt is not touched at all when
+# nothing is missing. Runs as root, or elevates itself with sudo.
+set -euo pipefail
+
+# One package list, grouped by what needs it. libqhull-dev and libgl-dev/libopengl-dev are
+# here only because Debian's mujocoConfig.cmake references them (see shared recipes NOTES.md).
+packages=(
+  # build
+  cmake ninja-build g++ pkg-config
+  # host simulation and maths
+  libmujoco-dev libqhull-dev libgl-dev libopengl-dev libeigen3-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q '^install ok installed$'; then
+    missing+=("$package")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-dependencies: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+run_as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+echo "install-dependencies: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+# A fresh machine has no package lists yet; refresh once, then install.
+run_as_root apt-get update -qq
+run_as_root apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-dependencies: done"
