@@ -1,1 +1,26 @@
-# placeholder until host sources exist
+# host/: trainer, experiments, exporter and the `ep` program. Uses shared/, MuJoCo, Eigen.
+ep_find_mujoco()
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(ep_host STATIC
+  common/atomic_file.cpp
+  config/settings.cpp
+  control/mlp_controller.cpp
+  design/design_file.cpp
+  sim/episode_runner.cpp
+  sim/mujoco_handles.cpp
+  sim/robot_model.cpp
+)
+add_library(ep::host ALIAS ep_host)
+target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
+                      PRIVATE ep_warnings)
+
+add_executable(ep
+  cli/command_line.cpp
+  cli/ep_main.cpp
+  cli/eval_command.cpp
+)
+target_link_libraries(ep PRIVATE ep::host ep_warnings)
+install(TARGETS ep RUNTIME DESTINATION bin)
+install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models)

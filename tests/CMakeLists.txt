@@ -19,9 +19,3 @@ ep_add_test(NAME shared_body_test
             LABELS unit
             LIBRARIES ep::shared)
 
-if(EP_BUILD_HOST)
-  add_subdirectory(host)
-endif()
-if(EP_BUILD_BENCHMARKS AND EP_BUILD_HOST)
-  add_subdirectory(benchmarks)
-endif()

@@ -1,0 +1,134 @@
+#include "host/cli/command_line.h"
+
+#include <algorithm>
+#include <charconv>
+
+#include "host/common/input_error.h"
+#include "host/config/settings.h"
+
+namespace ep::cli {
+namespace {
+
+bool is_setting(std::string_view name) {
+  const auto infos = setting_infos();
+  return std::any_of(infos.begin(), infos.end(),
+                     [name](const SettingInfo& info) { return info.key == name; });
+}
+
+void append_wrapped(std::string& out, std::string_view text, std::size_t indent) {
+  constexpr std::size_t kWidth = 96;
+  std::size_t column = indent;
+  out.append(indent, ' ');
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view word = text.substr(start, end - start);
+    if (column > indent && column + 1 + word.size() > kWidth) {
+      out += '\n';
+      out.append(indent, ' ');
+      column = indent;
+    } else if (column > indent) {
+      out += ' ';
+      ++column;
+    }
+    out += word;
+    column += word.size();
+    start = end + 1;
+  }
+  out += '\n';
+}
+
+}  // namespace
+
+bool ParsedCommandLine::has_flag(std::string_view name) const {
+  return std::find(flags.begin(), flags.end(), name) != flags.end();
+}
+
+const std::string* ParsedCommandLine::value(std::string_view name) const {
+  const auto found = values.find(name);
+  return found == values.end() ? nullptr : &found->second;
+}
+
+ParsedCommandLine parse_command_line(std::string_view command,
+                                     std::span<const std::string> arguments,
+                                     std::span<const OptionSpec> options,
+                                     bool accepts_settings) {
+  ParsedCommandLine parsed;
+  const std::string see_help = " (see 'ep " + std::string(command) + " --help')";
+  for (std::size_t index = 0; index < arguments.size(); ++index) {
+    const std::string& argument = arguments[index];
+    if (argument == "-h" || argument == "--help") {
+      parsed.help = true;
+      continue;
+    }
+    if (argument.size() < 3 || argument.compare(0, 2, "--") != 0) {
+      parsed.positional.push_back(argument);
+      continue;
+    }
+    std::string name = argument.substr(2);
+    std::string inline_value;
+    bool has_inline_value = false;
+    if (const std::size_t equals = name.find('='); equals != std::string::npos) {
+      inline_value = name.substr(equals + 1);
+      name.resize(equals);
+      has_inline_value = true;
+    }
+    auto take_value = [&]() -> std::string {
+      if (has_inline_value) return inline_value;
+      if (index + 1 >= arguments.size()) {
+        throw InputError("option '--" + name + "' needs a value" + see_help);
+      }
+      return arguments[++index];
+    };
+    const auto spec = std::find_if(options.begin(), options.end(),
+                                   [&](const OptionSpec& option) { return option.name == name; });
+    if (spec != options.end()) {
+      if (spec->value_name.empty()) {
+        if (has_inline_value) throw InputError("option '--" + name + "' takes no value");
+        parsed.flags.push_back(name);
+      } else {
+        parsed.values[name] = take_value();
+      }
+    } else if (accepts_settings && is_setting(name)) {
+      parsed.settings.emplace_back(name, take_value());
+    } else {
+      throw InputError("unknown option '--" + name + "'" + see_help);
+    }
+  }
+  return parsed;
+}
+
+std::string options_help(std::span<const OptionSpec> options, bool accepts_settings) {
+  std::string out = "Options:\n";
+  for (const OptionSpec& option : options) {
+    std::string head = "  --" + std::string(option.name);
+    if (!option.value_name.empty()) head += " " + std::string(option.value_name);
+    out += head + "\n";
+    append_wrapped(out, option.help, 6);
+  }
+  out += "  -h, --help\n      Show this help.\n";
+  if (!accepts_settings) return out;
+  out += "\nSettings (override the design's config; per-joint settings take one number or a\n"
+         "list of 6 in the order hip_l knee_l ankle_l hip_r knee_r ankle_r, e.g. "
+         "\"[1,2,3,4,5,6]\"):\n";
+  for (const SettingInfo& info : setting_infos()) {
+    out += "  --" + std::string(info.key) + " VALUE";
+    if (!info.unit.empty()) out += "  [" + std::string(info.unit) + "]";
+    out += "  default " + info.default_text + ", range " + info.range_text + "\n";
+    append_wrapped(out, info.description, 6);
+  }
+  return out;
+}
+
+unsigned long long parse_unsigned(std::string_view option, std::string_view text) {
+  unsigned long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw InputError("option '--" + std::string(option) + "' expects a non-negative integer, got '" +
+                     std::string(text) + "'");
+  }
+  return value;
+}
+
+}  // namespace ep::cli

@@ -1,0 +1,19 @@
+// The subcommands of `ep`. Each takes the arguments after its name, prints to stdout, returns
+// the process exit code (0 done, 2 bad input) and throws InputError for bad input.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace ep::cli {
+
+struct Command {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(std::span<const std::string> arguments);
+};
+
+int run_eval(std::span<const std::string> arguments);
+
+}  // namespace ep::cli

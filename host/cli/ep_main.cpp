@@ -1,0 +1,53 @@
+// `ep`: the project's one program. Subcommands are listed in kCommands.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "host/cli/commands.h"
+#include "host/common/input_error.h"
+
+namespace {
+
+constexpr ep::cli::Command kCommands[] = {
+    {"eval", "Evaluate a design file: one episode, q_T and every reward term.", ep::cli::run_eval},
+};
+
+void print_usage() {
+  std::printf(
+      "ep: the Embodied Perceptron co-design toolchain\n\n"
+      "Usage: ep COMMAND [ARGS...]\n       ep COMMAND --help\n\nCommands:\n");
+  for (const ep::cli::Command& command : kCommands) {
+    std::printf("  %-8s %s\n", std::string(command.name).c_str(),
+                std::string(command.summary).c_str());
+  }
+  std::printf("\nExit codes: 0 done, 2 bad input (the message names the problem), 1 internal "
+              "error.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> arguments(argv + 1, argv + argc);
+  if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h" ||
+      arguments[0] == "help") {
+    print_usage();
+    return arguments.empty() ? 2 : 0;
+  }
+  try {
+    for (const ep::cli::Command& command : kCommands) {
+      if (arguments[0] == command.name) {
+        return command.run(std::span(arguments).subspan(1));
+      }
+    }
+    throw ep::InputError("unknown command '" + arguments[0] + "' (see 'ep --help')");
+  } catch (const ep::InputError& error) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "ep: error: %s\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "ep: internal error: %s\n", error.what());
+    return 1;
+  }
+}

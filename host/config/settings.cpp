@@ -1,0 +1,372 @@
+#include "host/config/settings.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <variant>
+#include <vector>
+
+#include "host/common/input_error.h"
+
+namespace ep {
+namespace {
+
+struct RealField {
+  double& (*access)(RunConfig&);
+  double default_value;
+  double min;
+  double max;
+};
+struct IntegerField {
+  int& (*access)(RunConfig&);
+  int default_value;
+  int min;
+  int max;
+};
+struct JointRealField {
+  JointArray& (*access)(RunConfig&);
+  JointArray default_value;
+  double min;
+  double max;
+};
+struct ChoiceField {
+  int (*get)(const RunConfig&);
+  void (*set)(RunConfig&, int);
+  std::array<std::string_view, 2> choices;
+  int default_index;
+};
+
+struct SettingSpec {
+  std::string_view key;
+  std::string_view unit;
+  std::string_view description;
+  std::variant<RealField, IntegerField, JointRealField, ChoiceField> field;
+};
+
+constexpr JointArray all_joints(double value) {
+  return {value, value, value, value, value, value};
+}
+
+// The table. Defaults and their reasons live here and nowhere else.
+const std::array<SettingSpec, 17> kSettings = {{
+    {"episode.control_period_s", "s",
+     "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
+     RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
+               0.1}},
+    {"episode.physics_step_s", "s",
+     "MuJoCo time step; must divide the control period. At most 2.5 ms by default: coarser "
+     "steps let the optimizer exploit the integrator (DESIGN.md 3a).",
+     RealField{[](RunConfig& c) -> double& { return c.episode.physics_step_s; }, 0.0025, 1e-5,
+               0.01}},
+    {"episode.control_steps", "",
+     "Episode length T in control steps (paper: 5000, i.e. 25 s at 5 ms).",
+     IntegerField{[](RunConfig& c) -> int& { return c.episode.control_steps; }, 5000, 1,
+                  10'000'000}},
+    {"episode.initial_angle_min_rad", "rad",
+     "Lower end of the uniform range each joint's initial angle is drawn from (seeded).",
+     JointRealField{[](RunConfig& c) -> JointArray& { return c.episode.initial_angle_min_rad; },
+                    all_joints(-0.2), -3.2, 3.2}},
+    {"episode.initial_angle_max_rad", "rad",
+     "Upper end of the uniform range each joint's initial angle is drawn from (seeded).",
+     JointRealField{[](RunConfig& c) -> JointArray& { return c.episode.initial_angle_max_rad; },
+                    all_joints(0.2), -3.2, 3.2}},
+    {"episode.fall_torso_height_m", "m",
+     "The robot has fallen when the torso centre drops below this height (it stands at 0.38 m "
+     "and rests folded at about 0.27 m).",
+     RealField{[](RunConfig& c) -> double& { return c.episode.fall_torso_height_m; }, 0.15, 0.0,
+               1.0}},
+    {"episode.fall_tilt_rad", "rad",
+     "The robot has fallen when the torso's up axis tilts more than this from vertical.",
+     RealField{[](RunConfig& c) -> double& { return c.episode.fall_tilt_rad; }, 1.0, 0.05,
+               3.15}},
+    {"episode.muscles", "",
+     "physical: built springs act at every physics step, motors render R^T f_a; emulated: "
+     "motors render the whole body network once per control period.",
+     ChoiceField{[](const RunConfig& c) { return int(c.episode.muscles); },
+                 [](RunConfig& c, int index) { c.episode.muscles = MuscleRealization(index); },
+                 {"physical", "emulated"}, 0}},
+    {"observation.phase_clock_hz", "Hz",
+     "Frequency of an optional sin/cos phase clock appended to the observation; 0 leaves it "
+     "out (observation = 6 joint angles and 6 velocities, as the motor drivers report).",
+     RealField{[](RunConfig& c) -> double& { return c.observation.phase_clock_hz; }, 0.0, 0.0,
+               50.0}},
+    {"actuator.peak_torque_nm", "N m",
+     "Peak motor torque at rest (AK80-6 class: 12 N m).",
+     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.peak_torque_nm; },
+                    all_joints(12.0), 0.0, 1000.0}},
+    {"actuator.rated_torque_nm", "N m",
+     "Rated (continuous, thermal) motor torque, compared with each joint's RMS torque "
+     "(AK80-6 class: 6 N m).",
+     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.rated_torque_nm; },
+                    all_joints(6.0), 0.0, 1000.0}},
+    {"actuator.no_load_speed_rad_s", "rad/s",
+     "Joint speed at which the available motoring torque reaches zero (AK80-6 class at 24 V: "
+     "38 rad/s).",
+     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.no_load_speed_rad_s; },
+                    all_joints(38.0), 0.1, 10000.0}},
+    {"reward.alpha", "1/W",
+     "Energy penalty weight: P_E = alpha/T * sum_t sum_i |tau_i v_i| (paper Eq. 12). 0.01 as "
+     "in the prototype; 0.1 made standing still a trap (DESIGN.md 3a).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.alpha; }, 0.01, 0.0, 1000.0}},
+    {"reward.beta1", "1/m",
+     "Penalty per metre of negative moment-arm magnitude r_i < 0 (paper Eq. 13); 10 makes a "
+     "typical violation (r = -0.05 m) cost 0.5 m of reward.",
+     RealField{[](RunConfig& c) -> double& { return c.reward.beta1; }, 10.0, 0.0, 1e6}},
+    {"reward.beta2", "m/sqrt(N)",
+     "Penalty per unit of negative stiffness k_i < 0 (paper Eq. 13); 0.001 makes a typical "
+     "violation (k = -500) cost 0.5 m of reward.",
+     RealField{[](RunConfig& c) -> double& { return c.reward.beta2; }, 0.001, 0.0, 1e6}},
+    {"reward.gamma", "1/m",
+     "L1 weight on positive moment-arm magnitudes (paper Eq. 14): keeps pulleys small; 0.1 "
+     "costs about 0.07 m for a typical design.",
+     RealField{[](RunConfig& c) -> double& { return c.reward.gamma; }, 0.1, 0.0, 1e6}},
+    {"reward.success_distance_m", "m",
+     "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,
+               1e6}},
+}};
+
+std::string format_number(double value) {
+  std::ostringstream stream;
+  stream << value;
+  return stream.str();
+}
+
+std::string describe_json(const nlohmann::json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+const SettingSpec& find_setting(std::string_view key) {
+  for (const SettingSpec& spec : kSettings) {
+    if (spec.key == key) return spec;
+  }
+  std::string known;
+  for (const SettingSpec& spec : kSettings) {
+    known += known.empty() ? "" : ", ";
+    known += spec.key;
+  }
+  throw InputError("unknown setting '" + std::string(key) + "' (known settings: " + known + ")");
+}
+
+double read_real(const SettingSpec& spec, const nlohmann::json& value, double min, double max,
+                 std::string_view what) {
+  if (!value.is_number()) {
+    throw InputError("setting '" + std::string(spec.key) + "'" + std::string(what) +
+                     ": expected a number, got " + describe_json(value));
+  }
+  const double number = value.get<double>();
+  if (!std::isfinite(number) || number < min || number > max) {
+    throw InputError("setting '" + std::string(spec.key) + "'" + std::string(what) + " = " +
+                     format_number(number) + " is outside [" + format_number(min) + ", " +
+                     format_number(max) + "]" +
+                     (spec.unit.empty() ? "" : " " + std::string(spec.unit)));
+  }
+  return number;
+}
+
+struct ApplyVisitor {
+  RunConfig& config;
+  const SettingSpec& spec;
+  const nlohmann::json& value;
+
+  void operator()(const RealField& field) const {
+    field.access(config) = read_real(spec, value, field.min, field.max, "");
+  }
+  void operator()(const IntegerField& field) const {
+    if (!value.is_number_integer()) {
+      throw InputError("setting '" + std::string(spec.key) + "': expected an integer, got " +
+                       describe_json(value));
+    }
+    const long long number = value.get<long long>();
+    if (number < field.min || number > field.max) {
+      throw InputError("setting '" + std::string(spec.key) + "' = " + std::to_string(number) +
+                       " is outside [" + std::to_string(field.min) + ", " +
+                       std::to_string(field.max) + "]");
+    }
+    field.access(config) = int(number);
+  }
+  void operator()(const JointRealField& field) const {
+    JointArray& target = field.access(config);
+    if (value.is_number()) {
+      target = all_joints(read_real(spec, value, field.min, field.max, ""));
+      return;
+    }
+    if (!value.is_array() || value.size() != target.size()) {
+      throw InputError("setting '" + std::string(spec.key) +
+                       "': expected a number or an array of 6 numbers (hip_l knee_l ankle_l "
+                       "hip_r knee_r ankle_r), got " +
+                       describe_json(value));
+    }
+    JointArray parsed{};
+    for (std::size_t joint = 0; joint < parsed.size(); ++joint) {
+      parsed[joint] = read_real(spec, value[joint], field.min, field.max,
+                                "[" + std::string(robot::kActuatedJointNames[joint]) + "]");
+    }
+    target = parsed;
+  }
+  void operator()(const ChoiceField& field) const {
+    if (value.is_string()) {
+      const std::string text = value.get<std::string>();
+      for (std::size_t index = 0; index < field.choices.size(); ++index) {
+        if (field.choices[index] == text) {
+          field.set(config, int(index));
+          return;
+        }
+      }
+    }
+    throw InputError("setting '" + std::string(spec.key) + "': expected one of \"" +
+                     std::string(field.choices[0]) + "\", \"" + std::string(field.choices[1]) +
+                     "\", got " + describe_json(value));
+  }
+};
+
+// Reads through the fields' accessors, which take a mutable config: hence the private copy.
+struct ToJsonVisitor {
+  mutable RunConfig config;
+  nlohmann::json operator()(const RealField& field) const { return field.access(config); }
+  nlohmann::json operator()(const IntegerField& field) const { return field.access(config); }
+  nlohmann::json operator()(const JointRealField& field) const { return field.access(config); }
+  nlohmann::json operator()(const ChoiceField& field) const {
+    return std::string(field.choices[std::size_t(field.get(config))]);
+  }
+};
+
+struct InfoVisitor {
+  SettingInfo& info;
+  void operator()(const RealField& field) const {
+    info.type = SettingType::real;
+    info.default_text = format_number(field.default_value);
+    info.range_text = "[" + format_number(field.min) + ", " + format_number(field.max) + "]";
+  }
+  void operator()(const IntegerField& field) const {
+    info.type = SettingType::integer;
+    info.default_text = std::to_string(field.default_value);
+    info.range_text = "[" + std::to_string(field.min) + ", " + std::to_string(field.max) + "]";
+  }
+  void operator()(const JointRealField& field) const {
+    info.type = SettingType::per_joint_real;
+    const bool uniform = std::all_of(field.default_value.begin(), field.default_value.end(),
+                                     [&](double v) { return v == field.default_value[0]; });
+    info.default_text = uniform ? format_number(field.default_value[0])
+                                : nlohmann::json(field.default_value).dump();
+    info.range_text = "[" + format_number(field.min) + ", " + format_number(field.max) +
+                      "] per joint";
+  }
+  void operator()(const ChoiceField& field) const {
+    info.type = SettingType::choice;
+    info.default_text = std::string(field.choices[std::size_t(field.default_index)]);
+    info.range_text = std::string(field.choices[0]) + " | " + std::string(field.choices[1]);
+  }
+};
+
+void flatten_into(RunConfig& config, const nlohmann::json& object, const std::string& prefix,
+                  std::string_view where) {
+  for (const auto& [name, value] : object.items()) {
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (value.is_object()) {
+      flatten_into(config, value, key, where);
+    } else {
+      try {
+        apply_setting(config, key, value);
+      } catch (const InputError& error) {
+        throw InputError(std::string(where) + ": " + error.what());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::span<const SettingInfo> setting_infos() {
+  static const std::vector<SettingInfo> infos = [] {
+    std::vector<SettingInfo> result;
+    for (const SettingSpec& spec : kSettings) {
+      SettingInfo info{spec.key, SettingType::real, spec.unit, spec.description, "", ""};
+      std::visit(InfoVisitor{info}, spec.field);
+      result.push_back(std::move(info));
+    }
+    return result;
+  }();
+  return infos;
+}
+
+RunConfig default_run_config() {
+  RunConfig config{};
+  for (const SettingSpec& spec : kSettings) {
+    std::visit(
+        [&config](const auto& field) {
+          using Field = std::decay_t<decltype(field)>;
+          if constexpr (std::is_same_v<Field, ChoiceField>) {
+            field.set(config, field.default_index);
+          } else {
+            field.access(config) = field.default_value;
+          }
+        },
+        spec.field);
+  }
+  return config;
+}
+
+void apply_setting(RunConfig& config, std::string_view key, const nlohmann::json& value) {
+  const SettingSpec& spec = find_setting(key);
+  std::visit(ApplyVisitor{config, spec, value}, spec.field);
+}
+
+void apply_setting_text(RunConfig& config, std::string_view key, std::string_view text) {
+  const SettingSpec& spec = find_setting(key);
+  // Numbers and arrays are JSON already; anything else is taken as a choice name.
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = std::string(text);
+  std::visit(ApplyVisitor{config, spec, value}, spec.field);
+}
+
+void apply_config_json(RunConfig& config, const nlohmann::json& object, std::string_view where) {
+  if (!object.is_object()) {
+    throw InputError(std::string(where) + ": expected an object of settings, got " +
+                     describe_json(object));
+  }
+  flatten_into(config, object, "", where);
+}
+
+void validate_run_config(const RunConfig& config) {
+  const EpisodeConfig& episode = config.episode;
+  const double ratio = episode.control_period_s / episode.physics_step_s;
+  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio) {
+    throw InputError("episode.control_period_s = " + format_number(episode.control_period_s) +
+                     " s is not a whole number of physics steps of " +
+                     format_number(episode.physics_step_s) + " s");
+  }
+  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    if (episode.initial_angle_min_rad[joint] > episode.initial_angle_max_rad[joint]) {
+      throw InputError("episode.initial_angle_min_rad[" +
+                       std::string(robot::kActuatedJointNames[joint]) + "] = " +
+                       format_number(episode.initial_angle_min_rad[joint]) +
+                       " exceeds episode.initial_angle_max_rad = " +
+                       format_number(episode.initial_angle_max_rad[joint]));
+    }
+  }
+  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    if (config.actuator.rated_torque_nm[joint] > config.actuator.peak_torque_nm[joint]) {
+      throw InputError("actuator.rated_torque_nm[" +
+                       std::string(robot::kActuatedJointNames[joint]) +
+                       "] exceeds actuator.peak_torque_nm");
+    }
+  }
+}
+
+nlohmann::json run_config_to_json(const RunConfig& config) {
+  nlohmann::json result = nlohmann::json::object();
+  for (const SettingSpec& spec : kSettings) {
+    const std::string key(spec.key);
+    const std::size_t dot = key.find('.');
+    result[key.substr(0, dot)][key.substr(dot + 1)] = std::visit(ToJsonVisitor{config}, spec.field);
+  }
+  return result;
+}
+
+}  // namespace ep

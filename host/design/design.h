@@ -1,0 +1,34 @@
+// A design: a controller and, for the embodied kind, the body it drives (DESIGN.md section 3).
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "host/control/mlp_controller.h"
+#include "shared/body/body_network.h"
+#include "shared/robot/robot_layout.h"
+
+namespace ep {
+
+enum class ControllerKind {
+  // obs -> hidden -> f_a (20: muscles 0..9 of the left leg, then of the right) -> body -> tau.
+  embodied,
+  // obs -> [n1, n2] -> tau (6), no body network: the paper's baseline (Experiment C).
+  conventional,
+};
+
+std::string_view controller_kind_name(ControllerKind kind);
+
+// Size of the controller's output for a kind: 20 muscle forces or 6 joint torques.
+constexpr int controller_output_size(ControllerKind kind) {
+  return kind == ControllerKind::embodied ? robot::kLegCount * body::kMusclesPerLeg
+                                          : robot::kActuatedJointCount;
+}
+
+struct Design {
+  ControllerKind kind;
+  MlpController controller;
+  std::optional<body::BodyDesign<double>> body;  // present exactly for the embodied kind
+};
+
+}  // namespace ep

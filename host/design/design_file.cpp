@@ -1,0 +1,212 @@
+#include "host/design/design_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "host/common/input_error.h"
+#include "host/config/settings.h"
+
+namespace ep {
+
+std::string_view controller_kind_name(ControllerKind kind) {
+  return kind == ControllerKind::embodied ? "embodied" : "conventional";
+}
+
+namespace {
+
+using nlohmann::json;
+
+class Reader {
+ public:
+  explicit Reader(const std::filesystem::path& path) : path_(path) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& message) const {
+    throw InputError("design '" + path_.string() + "': " + where + ": " + message);
+  }
+
+  void require_keys(const json& object, const std::string& where,
+                    const std::set<std::string>& required,
+                    const std::set<std::string>& optional) const {
+    if (!object.is_object()) fail(where, "expected an object");
+    for (const std::string& key : required) {
+      if (!object.contains(key)) fail(where, "missing \"" + key + "\"");
+    }
+    for (const auto& [key, value] : object.items()) {
+      if (!required.count(key) && !optional.count(key)) fail(where, "unknown key \"" + key + "\"");
+    }
+  }
+
+  std::string string_at(const json& object, const std::string& key, const std::string& where) const {
+    const json& value = object.at(key);
+    if (!value.is_string()) fail(where + "." + key, "expected a string");
+    return value.get<std::string>();
+  }
+
+  double number(const json& value, const std::string& where) const {
+    if (!value.is_number()) fail(where, "expected a number, got " + value.dump());
+    const double result = value.get<double>();
+    if (!std::isfinite(result)) fail(where, "not a finite number");
+    return result;
+  }
+
+  std::vector<double> numbers(const json& value, const std::string& where,
+                              std::size_t expected_size) const {
+    if (!value.is_array()) fail(where, "expected an array of numbers");
+    if (expected_size != 0 && value.size() != expected_size) {
+      fail(where, "expected " + std::to_string(expected_size) + " values, found " +
+                      std::to_string(value.size()));
+    }
+    std::vector<double> result;
+    result.reserve(value.size());
+    for (std::size_t index = 0; index < value.size(); ++index) {
+      result.push_back(number(value[index], where + "[" + std::to_string(index) + "]"));
+    }
+    return result;
+  }
+
+  template <std::size_t N>
+  std::array<double, N> fixed_numbers(const json& value, const std::string& where) const {
+    const std::vector<double> values = numbers(value, where, N);
+    std::array<double, N> result{};
+    std::copy(values.begin(), values.end(), result.begin());
+    return result;
+  }
+
+  DenseLayer layer(const json& value, const std::string& where) const {
+    require_keys(value, where, {"activation", "weights", "bias"}, {});
+    DenseLayer result;
+    const std::string activation = string_at(value, "activation", where);
+    if (!parse_activation(activation, result.activation)) {
+      fail(where + ".activation", "expected \"tanh\" or \"identity\", got \"" + activation + "\"");
+    }
+    const json& weights = value.at("weights");
+    if (!weights.is_array() || weights.empty()) {
+      fail(where + ".weights", "expected a non-empty array of rows (outputs x inputs)");
+    }
+    result.outputs = int(weights.size());
+    for (std::size_t row = 0; row < weights.size(); ++row) {
+      const std::string row_where = where + ".weights[" + std::to_string(row) + "]";
+      const std::vector<double> values =
+          numbers(weights[row], row_where, row == 0 ? 0 : std::size_t(result.inputs));
+      if (row == 0) {
+        if (values.empty()) fail(row_where, "a row needs at least one weight");
+        result.inputs = int(values.size());
+      }
+      result.weights.insert(result.weights.end(), values.begin(), values.end());
+    }
+    result.bias = numbers(value.at("bias"), where + ".bias", std::size_t(result.outputs));
+    return result;
+  }
+
+  ControllerKind kind(const json& controller) const {
+    const std::string text = string_at(controller, "kind", "controller");
+    if (text == "embodied") return ControllerKind::embodied;
+    if (text == "conventional") return ControllerKind::conventional;
+    fail("controller.kind", "expected \"embodied\" or \"conventional\", got \"" + text + "\"");
+  }
+
+ private:
+  const std::filesystem::path& path_;
+};
+
+json parse_json_file(const std::filesystem::path& path) {
+  std::ifstream stream(path);
+  if (!stream) throw InputError("design '" + path.string() + "' cannot be opened");
+  json document = json::parse(stream, nullptr, /*allow_exceptions=*/false);
+  if (document.is_discarded()) {
+    // Parse again with exceptions on to get the position of the error.
+    stream.clear();
+    stream.seekg(0);
+    try {
+      document = json::parse(stream);
+    } catch (const json::parse_error& error) {
+      throw InputError("design '" + path.string() + "' is not valid JSON: " + error.what());
+    }
+  }
+  return document;
+}
+
+}  // namespace
+
+DesignFile load_design_file(const std::filesystem::path& path) {
+  const json document = parse_json_file(path);
+  const Reader reader(path);
+  reader.require_keys(document, "top level", {"format", "version", "model", "controller"},
+                      {"name", "description", "config", "body"});
+  if (reader.string_at(document, "format", "top level") != "ep-design") {
+    reader.fail("format", "expected \"ep-design\"");
+  }
+  if (!document.at("version").is_number_integer() ||
+      document.at("version").get<int>() != kDesignFormatVersion) {
+    reader.fail("version", "this program reads version " + std::to_string(kDesignFormatVersion) +
+                               ", the file has " + document.at("version").dump());
+  }
+
+  std::string name;
+  if (document.contains("name")) name = reader.string_at(document, "name", "top level");
+  std::string description;
+  if (document.contains("description")) {
+    description = reader.string_at(document, "description", "top level");
+  }
+  RunConfig config = default_run_config();
+  if (document.contains("config")) {
+    apply_config_json(config, document.at("config"), "design '" + path.string() + "': config");
+    try {
+      validate_run_config(config);
+    } catch (const InputError& error) {
+      reader.fail("config", error.what());
+    }
+  }
+
+  const json& controller = document.at("controller");
+  reader.require_keys(controller, "controller", {"kind", "layers"}, {});
+  const ControllerKind kind = reader.kind(controller);
+  const json& layers = controller.at("layers");
+  if (!layers.is_array() || layers.empty()) {
+    reader.fail("controller.layers", "expected a non-empty array of layers");
+  }
+  std::vector<DenseLayer> dense_layers;
+  for (std::size_t index = 0; index < layers.size(); ++index) {
+    dense_layers.push_back(
+        reader.layer(layers[index], "controller.layers[" + std::to_string(index) + "]"));
+  }
+  std::optional<MlpController> mlp;
+  try {
+    mlp.emplace(std::move(dense_layers));
+  } catch (const InputError& error) {
+    reader.fail("controller", error.what());
+  }
+  if (mlp->output_size() != controller_output_size(kind)) {
+    reader.fail("controller.layers",
+                "a " + std::string(controller_kind_name(kind)) + " controller ends in " +
+                    std::to_string(controller_output_size(kind)) + " outputs, this one in " +
+                    std::to_string(mlp->output_size()));
+  }
+
+  std::optional<body::BodyDesign<double>> body;
+  if (kind == ControllerKind::embodied) {
+    if (!document.contains("body")) reader.fail("top level", "an embodied design needs \"body\"");
+    const json& body_json = document.at("body");
+    reader.require_keys(body_json, "body", {"moment_arm_m", "stiffness", "bias_m"}, {});
+    body.emplace();
+    body->moment_arm_m =
+        reader.fixed_numbers<body::kMomentArmCount>(body_json.at("moment_arm_m"), "body.moment_arm_m");
+    body->stiffness =
+        reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("stiffness"), "body.stiffness");
+    body->bias_m = reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("bias_m"), "body.bias_m");
+  } else if (document.contains("body")) {
+    reader.fail("body", "a conventional design has no body");
+  }
+  return DesignFile{path,
+                    std::move(name),
+                    std::move(description),
+                    (path.parent_path() / reader.string_at(document, "model", "top level"))
+                        .lexically_normal(),
+                    config,
+                    Design{kind, std::move(*mlp), body}};
+}
+
+}  // namespace ep

@@ -1,0 +1,266 @@
+#include "host/sim/episode_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "host/common/input_error.h"
+#include "host/common/random.h"
+#include "host/config/settings.h"
+#include "host/control/observation.h"
+#include "host/sim/actuator_model.h"
+#include "host/sim/reward.h"
+
+namespace ep {
+namespace {
+
+constexpr double kLiftClearanceM = 1e-3;  // gap left under the lowest contact after reset
+
+using body::JointVector;
+using body::LegBody;
+using body::MuscleVector;
+
+JointVector<double> leg_slice(const JointArray& joints, int leg) {
+  const int first = robot::actuated_joint_index(leg, 0);
+  return {joints[std::size_t(first)], joints[std::size_t(first + 1)],
+          joints[std::size_t(first + 2)]};
+}
+
+void store_leg_slice(JointArray& joints, int leg, const JointVector<double>& values) {
+  const int first = robot::actuated_joint_index(leg, 0);
+  for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
+    joints[std::size_t(first + joint)] = values[std::size_t(joint)];
+  }
+}
+
+int divergence_warnings(const mjData& data) {
+  return data.warning[mjWARN_BADQPOS].number + data.warning[mjWARN_BADQVEL].number +
+         data.warning[mjWARN_BADQACC].number;
+}
+
+int all_warnings(const mjData& data) {
+  int total = 0;
+  for (int index = 0; index < mjNWARNING; ++index) total += data.warning[index].number;
+  return total;
+}
+
+}  // namespace
+
+EpisodeRunner::EpisodeRunner(const RobotModel& robot, const RunConfig& config)
+    : robot_(robot), config_(config) {
+  validate_run_config(config_);
+  check_initial_angle_ranges(robot_, config_.episode);
+  if (std::abs(robot_.physics_step_s() - config_.episode.physics_step_s) >
+      1e-12 * config_.episode.physics_step_s) {
+    throw InputError("model '" + robot_.path().string() + "' is set to a physics step of " +
+                     std::to_string(robot_.physics_step_s()) +
+                     " s but the config asks for " +
+                     std::to_string(config_.episode.physics_step_s) + " s");
+  }
+  substeps_ = int(std::lround(config_.episode.control_period_s / config_.episode.physics_step_s));
+  data_.reset(mj_makeData(&robot_.model()));
+  observation_.resize(std::size_t(observation_size(config_.observation)));
+}
+
+void EpisodeRunner::reset(std::uint64_t seed) {
+  const mjModel& model = robot_.model();
+  mjData& data = *data_;
+  mj_resetData(&model, &data);
+  Random random(seed);
+  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    data.qpos[robot_.joints()[std::size_t(joint)].qpos_address] =
+        random.uniform(config_.episode.initial_angle_min_rad[std::size_t(joint)],
+                       config_.episode.initial_angle_max_rad[std::size_t(joint)]);
+  }
+  // Bent legs can reach below the floor: lift the whole robot so it starts just above it.
+  mj_forward(&model, &data);
+  double deepest_m = 0.0;
+  for (int contact = 0; contact < data.ncon; ++contact) {
+    deepest_m = std::min(deepest_m, data.contact[contact].dist);
+  }
+  if (deepest_m < 0.0) {
+    data.qpos[robot_.root_qpos_address() + 2] += -deepest_m + kLiftClearanceM;
+    mj_forward(&model, &data);
+  }
+}
+
+EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
+                                 EpisodeRecording* recording) {
+  const bool embodied = design.kind == ControllerKind::embodied;
+  if (design.controller.input_size() != int(observation_.size())) {
+    throw InputError("controller takes " + std::to_string(design.controller.input_size()) +
+                     " inputs but the observation has " + std::to_string(observation_.size()) +
+                     " (observation.phase_clock_hz decides whether a clock is included)");
+  }
+  if (design.controller.output_size() != controller_output_size(design.kind)) {
+    throw InputError("a " + std::string(controller_kind_name(design.kind)) +
+                     " controller must have " +
+                     std::to_string(controller_output_size(design.kind)) + " outputs, not " +
+                     std::to_string(design.controller.output_size()));
+  }
+  if (embodied != design.body.has_value()) {
+    throw InputError(embodied ? "an embodied design needs a body"
+                              : "a conventional design has no body");
+  }
+  output_.resize(std::size_t(design.controller.output_size()));
+  scratch_.resize(std::size_t(design.controller.scratch_size()));
+
+  const mjModel& model = robot_.model();
+  mjData& data = *data_;
+  const EpisodeConfig& episode = config_.episode;
+  const bool physical_muscles = episode.muscles == MuscleRealization::physical;
+  const LegBody<double> leg_body =
+      embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
+  std::array<MotorLimits, robot::kActuatedJointCount> limits{};
+  for (std::size_t joint = 0; joint < limits.size(); ++joint) {
+    limits[joint] = {config_.actuator.peak_torque_nm[joint],
+                     config_.actuator.no_load_speed_rad_s[joint]};
+  }
+  const auto& joints = robot_.joints();
+  const int root = robot_.root_qpos_address();
+  const int torso = robot_.torso_body();
+  const double cos_fall_tilt = std::cos(episode.fall_tilt_rad);
+
+  reset(seed);
+  const int warnings_at_start = all_warnings(data);
+  const int divergence_at_start = divergence_warnings(data);
+  if (recording) {
+    recording->initial_qpos.assign(data.qpos, data.qpos + model.nq);
+    recording->steps.clear();
+    recording->steps.reserve(std::size_t(episode.control_steps));
+    recording->applied_torque_nm.clear();
+    recording->applied_torque_nm.reserve(std::size_t(episode.control_steps) *
+                                         std::size_t(substeps_));
+  }
+
+  const double start_x = data.qpos[root];
+  const double start_y = data.qpos[root + 1];
+  double last_x = start_x;
+  double last_y = start_y;
+  EpisodeResult result;
+  double joint_energy_j = 0.0;  // integral of sum_i |tau_i v_i| dt
+  double motor_energy_j = 0.0;
+  JointArray motor_torque_squared_sum{};
+  long physics_steps = 0;
+  const double physics_step_s = episode.physics_step_s;
+
+  JointArray angle{};
+  JointArray velocity{};
+  auto read_joints = [&] {
+    for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+      angle[joint] = data.qpos[joints[joint].qpos_address];
+      velocity[joint] = data.qvel[joints[joint].dof_address];
+    }
+  };
+
+  for (int step = 0; step < episode.control_steps; ++step) {
+    // Sense and decide, once per control period.
+    read_joints();
+    build_observation(config_.observation, angle, velocity, data.time, observation_);
+    design.controller.evaluate(observation_, output_, scratch_);
+    JointArray commanded{};
+    if (embodied) {
+      for (int leg = 0; leg < robot::kLegCount; ++leg) {
+        MuscleVector<double> active{};
+        std::copy_n(output_.begin() + leg * body::kMusclesPerLeg, body::kMusclesPerLeg,
+                    active.begin());
+        store_leg_slice(commanded, leg,
+                        physical_muscles
+                            ? body::joint_torque_from_muscle_force_nm(leg_body, active)
+                            : body::joint_torque_nm(leg_body, leg_slice(angle, leg), active));
+      }
+    } else {
+      std::copy(output_.begin(), output_.end(), commanded.begin());
+    }
+
+    // Act: hold the command over the period's physics steps.
+    for (int substep = 0; substep < substeps_; ++substep) {
+      if (substep > 0) read_joints();
+      JointArray passive{};
+      if (embodied && physical_muscles) {
+        for (int leg = 0; leg < robot::kLegCount; ++leg) {
+          store_leg_slice(passive, leg,
+                          body::passive_joint_torque_nm(leg_body, leg_slice(angle, leg)));
+        }
+      }
+      JointArray applied{};
+      JointArray motor{};
+      double joint_power_w = 0.0;
+      double motor_power_w = 0.0;
+      for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+        motor[joint] = deliverable_torque_nm(limits[joint], commanded[joint], velocity[joint]);
+        applied[joint] = motor[joint] + passive[joint];
+        data.qfrc_applied[joints[joint].dof_address] = applied[joint];
+        joint_power_w += std::abs(applied[joint] * velocity[joint]);
+        motor_power_w += std::abs(motor[joint] * velocity[joint]);
+        motor_torque_squared_sum[joint] += motor[joint] * motor[joint];
+      }
+      joint_energy_j += joint_power_w * physics_step_s;
+      motor_energy_j += motor_power_w * physics_step_s;
+      result.peak_motor_power_w = std::max(result.peak_motor_power_w, motor_power_w);
+      if (recording) {
+        recording->applied_torque_nm.push_back(applied);
+        if (substep == 0) {
+          StepRecord record{};
+          record.step = step;
+          record.time_s = data.time;
+          record.angle_rad = angle;
+          record.velocity_rad_s = velocity;
+          record.commanded_torque_nm = commanded;
+          record.motor_torque_nm = motor;
+          record.passive_torque_nm = passive;
+          if (embodied) std::copy(output_.begin(), output_.end(), record.active_force_n.begin());
+          std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
+          recording->steps.push_back(record);
+        }
+      }
+      mj_step(&model, &data);
+      ++physics_steps;
+    }
+
+    if (divergence_warnings(data) != divergence_at_start) {
+      // MuJoCo has reset the state; the last good position is where the episode ended.
+      result.diverged = true;
+      result.fell = true;
+      result.steps = step + 1;
+      break;
+    }
+    last_x = data.qpos[root];
+    last_y = data.qpos[root + 1];
+    result.steps = step + 1;
+    const double torso_height_m = data.xpos[3 * torso + 2];
+    const double torso_up_z = data.xmat[9 * torso + 8];  // world z of the torso's z axis
+    if (torso_height_m < episode.fall_torso_height_m || torso_up_z < cos_fall_tilt) {
+      result.fell = true;
+      break;
+    }
+  }
+
+  const double duration_s = double(physics_steps) * physics_step_s;
+  result.distance_m = last_x - start_x;
+  result.lateral_drift_m = last_y - start_y;
+  result.mean_joint_power_w = duration_s > 0 ? joint_energy_j / duration_s : 0.0;
+  result.mean_motor_power_w = duration_s > 0 ? motor_energy_j / duration_s : 0.0;
+  for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+    result.rms_motor_torque_nm[joint] =
+        physics_steps > 0 ? std::sqrt(motor_torque_squared_sum[joint] / double(physics_steps))
+                          : 0.0;
+  }
+  // Paper Eq. (12): alpha/T times the sum over control steps of the (period-mean) absolute
+  // power; T is the configured length, so an early fall does not raise the average.
+  const double control_period_s = episode.control_period_s;
+  result.energy_penalty =
+      config_.reward.alpha * (joint_energy_j / control_period_s) / double(episode.control_steps);
+  if (embodied) {
+    const BodyPenalties penalties = body_penalties(*design.body, config_.reward);
+    result.negative_penalty = penalties.negative_penalty;
+    result.l1_penalty = penalties.l1_penalty;
+  }
+  result.reward = result.distance_m -
+                  (result.energy_penalty + result.negative_penalty + result.l1_penalty);
+  result.success = !result.fell && result.distance_m > config_.reward.success_distance_m;
+  result.simulation_warnings = all_warnings(data) - warnings_at_start;
+  return result;
+}
+
+}  // namespace ep

@@ -1,0 +1,93 @@
+// One episode of the co-design problem (DESIGN.md section 3): a design walks for T control
+// steps from seeded initial joint angles, and every reward term comes back separately.
+//
+// Data flow per control step (period = substeps physics steps):
+//   qpos, qvel of the 6 leg joints (+ phase clock) -> observation -> controller
+//   embodied:     f_a (20) -> per leg R^T f_a (physical muscles) or the whole body network
+//                 R^T(-ReLU2(K(R theta + b)) + f_a) (emulated muscles) -> commanded torque (6)
+//   conventional: controller output -> commanded torque (6)
+// and per physics step:
+//   commanded torque -> torque-speed envelope at the current velocity -> motor torque
+//   physical muscles: + passive torque -R^T ReLU2(K(R theta + b)) at the current angles
+//   -> mjData.qfrc_applied of the leg dofs -> mj_step
+// After each control step the torso is checked for a fall (height, tilt) and the simulation
+// for divergence; either ends the episode early.
+//
+// Bit-reproducible: the same model, config, design and seed give the same result, in any
+// thread. One runner owns one mjData; runners on different threads may share the RobotModel.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "host/config/run_config.h"
+#include "host/design/design.h"
+#include "host/sim/mujoco_handles.h"
+#include "host/sim/robot_model.h"
+
+namespace ep {
+
+struct EpisodeResult {
+  double distance_m = 0;       // q_T: forward (x) displacement of the torso [m]
+  double lateral_drift_m = 0;  // sideways (y) displacement of the torso [m]
+  double reward = 0;           // q_T - (P_E + P_neg + P_L1)
+  double energy_penalty = 0;   // P_E
+  double negative_penalty = 0; // P_neg (0 for conventional designs)
+  double l1_penalty = 0;       // P_L1 (0 for conventional designs)
+  int steps = 0;               // control steps run (< T when it fell)
+  bool fell = false;           // torso too low or too tilted, or the simulation diverged
+  bool diverged = false;       // MuJoCo reported a bad qpos/qvel/qacc
+  bool success = false;        // not fallen and q_T > reward.success_distance_m
+  double mean_joint_power_w = 0;  // mean over time of sum_i |tau_i v_i|, all joint torques
+  double mean_motor_power_w = 0;  // the same for the motor torques alone
+  double peak_motor_power_w = 0;  // largest sum_i |tau_motor,i v_i| of any physics step
+  JointArray rms_motor_torque_nm{};  // per joint, to compare with actuator.rated_torque_nm
+  int simulation_warnings = 0;    // MuJoCo warnings raised (contact/constraint overflow, ...)
+};
+
+// One control step as it happened.
+struct StepRecord {
+  int step;
+  double time_s;
+  JointArray angle_rad;
+  JointArray velocity_rad_s;
+  JointArray commanded_torque_nm;  // what the controller (or emulated body) asked the motors for
+  JointArray motor_torque_nm;      // delivered at the first physics step of the period
+  JointArray passive_torque_nm;    // built springs at that step (physical muscles), else 0
+  std::array<double, 2 * body::kMusclesPerLeg> active_force_n;  // f_a (embodied), else 0
+  std::array<double, 3> torso_position_m;                       // world x y z
+};
+
+struct EpisodeRecording {
+  std::vector<double> initial_qpos;            // (nq) state the episode started from
+  std::vector<StepRecord> steps;               // one per control step run
+  std::vector<JointArray> applied_torque_nm;   // one per physics step: all leg torques applied
+};
+
+class EpisodeRunner {
+ public:
+  // Validates the config against the model (throws InputError) and allocates the mjData.
+  EpisodeRunner(const RobotModel& robot, const RunConfig& config);
+
+  // Runs one episode. Throws InputError if the design does not fit the config (observation or
+  // output size, body present for embodied designs only). `recording`, when given, is filled.
+  EpisodeResult run(const Design& design, std::uint64_t seed,
+                    EpisodeRecording* recording = nullptr);
+
+  const RunConfig& config() const { return config_; }
+  int physics_steps_per_control_step() const { return substeps_; }
+
+ private:
+  void reset(std::uint64_t seed);
+
+  const RobotModel& robot_;
+  RunConfig config_;
+  DataHandle data_;
+  int substeps_ = 1;
+  std::vector<double> observation_;
+  std::vector<double> output_;
+  std::vector<double> scratch_;
+};
+
+}  // namespace ep

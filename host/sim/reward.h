@@ -1,0 +1,38 @@
+// The reward of the paper's Eq. (12)-(15), term by term:
+//   r = q_T - (P_E + P_neg + P_L1)
+//   P_E   = alpha/T * sum_t sum_i |tau_t,i v_t,i|                 (accumulated by the episode)
+//   P_neg = beta1 * sum |r_i| over r_i < 0 + beta2 * sum |k_i| over k_i < 0
+//   P_L1  = gamma * sum r_i over r_i > 0
+// The paper writes P_neg and P_L1 over the elements of R; R's fixed sign pattern makes some of
+// them negative by construction, so the constraint they enforce is on the magnitudes r_i
+// (paper: "r_i > 0"), and that is what is penalized here.
+#pragma once
+
+#include <cmath>
+
+#include "host/config/run_config.h"
+#include "shared/body/body_network.h"
+
+namespace ep {
+
+struct BodyPenalties {
+  double negative_penalty;  // P_neg
+  double l1_penalty;        // P_L1
+};
+
+inline BodyPenalties body_penalties(const body::BodyDesign<double>& design,
+                                    const RewardConfig& reward) {
+  double negative_moment_arm_m = 0.0;
+  double positive_moment_arm_m = 0.0;
+  for (double magnitude : design.moment_arm_m) {
+    (magnitude < 0.0 ? negative_moment_arm_m : positive_moment_arm_m) += std::abs(magnitude);
+  }
+  double negative_stiffness = 0.0;
+  for (double stiffness : design.stiffness) {
+    if (stiffness < 0.0) negative_stiffness += -stiffness;
+  }
+  return {reward.beta1 * negative_moment_arm_m + reward.beta2 * negative_stiffness,
+          reward.gamma * positive_moment_arm_m};
+}
+
+}  // namespace ep

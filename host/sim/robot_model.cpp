@@ -1,0 +1,171 @@
+#include "host/sim/robot_model.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "host/common/input_error.h"
+
+namespace ep {
+namespace {
+
+// A moment arm below this is "does not span the joint"; above the sign must match.
+constexpr double kMinimumMomentArmM = 1e-3;
+constexpr double kNotSpannedMomentArmM = 1e-9;
+constexpr int kTendonUserValues = 4;  // row, sign_hip, sign_knee, sign_ankle
+
+std::string joint_name(int leg, int joint_in_leg) {
+  return std::string(robot::kLegJointNames[joint_in_leg]) + std::string(robot::kLegSuffixes[leg]);
+}
+
+std::string muscle_name(int leg, int muscle) {
+  return std::string(body::kMuscleNames[muscle]) + std::string(robot::kLegSuffixes[leg]);
+}
+
+std::string describe(double value) {
+  std::ostringstream stream;
+  stream.precision(4);
+  stream << value;
+  return stream.str();
+}
+
+class Binder {
+ public:
+  Binder(const mjModel& model, const std::filesystem::path& path) : model_(model), path_(path) {}
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError("model '" + path_.string() + "': " + message);
+  }
+
+  int require(mjtObj type, const std::string& name, const char* kind) const {
+    const int id = mj_name2id(&model_, type, name.c_str());
+    if (id < 0) fail("has no " + std::string(kind) + " '" + name + "'");
+    return id;
+  }
+
+  int require_hinge(const std::string& name) const {
+    const int id = require(mjOBJ_JOINT, name, "joint");
+    if (model_.jnt_type[id] != mjJNT_HINGE) fail("joint '" + name + "' must be a hinge");
+    return id;
+  }
+
+ private:
+  const mjModel& model_;
+  const std::filesystem::path& path_;
+};
+
+}  // namespace
+
+RobotModel RobotModel::load(const std::filesystem::path& path) {
+  install_mujoco_message_handlers();
+  std::error_code error_code;
+  if (!std::filesystem::is_regular_file(path, error_code)) {
+    throw InputError("model '" + path.string() + "' does not exist or is not a file");
+  }
+  char error[1024] = "";
+  ModelHandle model(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  if (!model) throw InputError("cannot load model '" + path.string() + "': " + error);
+
+  RobotModel robot;
+  robot.path_ = path;
+  const mjModel& m = *model;
+  const Binder binder(m, path);
+
+  robot.torso_body_ = binder.require(mjOBJ_BODY, "torso", "body");
+  const int root_joint = m.body_jntadr[robot.torso_body_];
+  if (root_joint < 0 || m.jnt_type[root_joint] != mjJNT_FREE) {
+    binder.fail("body 'torso' must have a free joint as its first joint");
+  }
+  robot.root_qpos_address_ = m.jnt_qposadr[root_joint];
+
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
+      const std::string name = joint_name(leg, joint);
+      const int id = binder.require_hinge(name);
+      if (!m.jnt_limited[id]) binder.fail("joint '" + name + "' has no range (limits)");
+      robot.joints_[robot::actuated_joint_index(leg, joint)] = {
+          m.jnt_qposadr[id], m.jnt_dofadr[id], m.jnt_range[2 * id], m.jnt_range[2 * id + 1]};
+    }
+  }
+  for (const char* wheel : {"wheel_l", "wheel_r"}) binder.require_hinge(wheel);
+
+  if (m.nuser_tendon < kTendonUserValues) {
+    binder.fail("tendons carry " + std::to_string(m.nuser_tendon) +
+                " user values; the muscle topology needs " + std::to_string(kTendonUserValues) +
+                " (<size nuser_tendon=\"4\"/>: row sign_hip sign_knee sign_ankle)");
+  }
+
+  // Geometry at the zero posture: tendon lengths l(0) and their Jacobian (the moment arms).
+  DataHandle data(mj_makeData(&m));
+  mj_fwdPosition(&m, data.get());
+
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+      const std::string name = muscle_name(leg, muscle);
+      const int tendon = binder.require(mjOBJ_TENDON, name, "muscle tendon");
+      const int first = m.tendon_adr[tendon];
+      const int count = m.tendon_num[tendon];
+      for (int wrap = first; wrap < first + count; ++wrap) {
+        if (m.wrap_type[wrap] != mjWRAP_SITE) {
+          binder.fail("muscle tendon '" + name + "' must be a spatial tendon through sites only");
+        }
+      }
+      const std::string origin = name + "_origin";
+      const std::string insertion = name + "_insertion";
+      binder.require(mjOBJ_SITE, origin, "site");
+      binder.require(mjOBJ_SITE, insertion, "site");
+      if (count < 2 || m.wrap_objid[first] != mj_name2id(&m, mjOBJ_SITE, origin.c_str()) ||
+          m.wrap_objid[first + count - 1] != mj_name2id(&m, mjOBJ_SITE, insertion.c_str())) {
+        binder.fail("muscle tendon '" + name + "' must run from site '" + origin + "' to site '" +
+                    insertion + "'");
+      }
+
+      const mjtNum* user = m.tendon_user + tendon * m.nuser_tendon;
+      if (int(user[0]) != muscle || user[0] != std::floor(user[0])) {
+        binder.fail("muscle tendon '" + name + "' says it is row " + describe(user[0]) +
+                    " of R; the topology has it as row " + std::to_string(muscle));
+      }
+      for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
+        const int expected = body::moment_arm_sign(muscle, joint);
+        if (user[1 + joint] != expected) {
+          binder.fail("muscle tendon '" + name + "' gives sign " + describe(user[1 + joint]) +
+                      " for " + joint_name(leg, joint) + "; the topology (DESIGN.md section 2) "
+                      "has " + std::to_string(expected));
+        }
+        const int dof = robot.joints_[robot::actuated_joint_index(leg, joint)].dof_address;
+        const double moment_arm = data->ten_J[tendon * m.nv + dof];
+        const bool spans = expected != 0;
+        if (spans && !(moment_arm * expected >= kMinimumMomentArmM)) {
+          binder.fail("muscle tendon '" + name + "' has moment arm " + describe(moment_arm) +
+                      " m about " + joint_name(leg, joint) + " at the zero posture; its sign " +
+                      "must be " + std::to_string(expected) + " and its size at least 1 mm");
+        }
+        if (!spans && std::abs(moment_arm) > kNotSpannedMomentArmM) {
+          binder.fail("muscle tendon '" + name + "' changes length with " +
+                      joint_name(leg, joint) + ", which it does not span");
+        }
+      }
+      robot.muscle_tendons_[leg][muscle] = tendon;
+      robot.route_length_m_[leg][muscle] = data->ten_length[tendon];
+    }
+  }
+  robot.model_ = std::move(model);
+  return robot;
+}
+
+void check_initial_angle_ranges(const RobotModel& robot, const EpisodeConfig& episode) {
+  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    const JointBinding& binding = robot.joints()[joint];
+    if (episode.initial_angle_min_rad[joint] < binding.range_min_rad ||
+        episode.initial_angle_max_rad[joint] > binding.range_max_rad) {
+      throw InputError("initial angle range [" + describe(episode.initial_angle_min_rad[joint]) +
+                       ", " + describe(episode.initial_angle_max_rad[joint]) + "] rad of " +
+                       std::string(robot::kActuatedJointNames[joint]) +
+                       " leaves its joint range [" + describe(binding.range_min_rad) + ", " +
+                       describe(binding.range_max_rad) + "] in model '" +
+                       robot.path().string() + "'");
+    }
+  }
+}
+
+}  // namespace ep

@@ -1,0 +1,70 @@
+// The robot model: an MJCF loaded into MuJoCo and bound to what the code needs by name.
+//
+// Loading checks the contract stated at the top of models/wheel_leg.xml and names what is
+// missing or wrong (a joint, a tendon, a site, a sign), so a bad model is an InputError at load
+// time, never a crash or a silent -1 index later. One RobotModel is shared read-only by every
+// episode runner (one mjData each).
+#pragma once
+
+#include <array>
+#include <filesystem>
+
+#include "host/config/run_config.h"
+#include "host/sim/mujoco_handles.h"
+#include "shared/body/leg_topology.h"
+
+namespace ep {
+
+struct JointBinding {
+  int qpos_address;
+  int dof_address;
+  double range_min_rad;
+  double range_max_rad;
+};
+
+using MuscleLengths = std::array<double, body::kMusclesPerLeg>;  // (10) [m], row order
+
+class RobotModel {
+ public:
+  // Loads and binds the MJCF at `path`; throws InputError naming the problem.
+  static RobotModel load(const std::filesystem::path& path);
+
+  RobotModel(RobotModel&&) = default;
+  RobotModel& operator=(RobotModel&&) = default;
+  RobotModel(const RobotModel&) = delete;
+  RobotModel& operator=(const RobotModel&) = delete;
+
+  const mjModel& model() const { return *model_; }
+  const std::filesystem::path& path() const { return path_; }
+
+  // Sets MuJoCo's time step [s]. Call before runners are made: they share the model.
+  void set_physics_step_s(double step_s) { model_->opt.timestep = step_s; }
+  double physics_step_s() const { return model_->opt.timestep; }
+
+  // The 6 actuated joints in actuated order (hip_l knee_l ankle_l hip_r knee_r ankle_r).
+  const std::array<JointBinding, robot::kActuatedJointCount>& joints() const { return joints_; }
+  int torso_body() const { return torso_body_; }
+  int root_qpos_address() const { return root_qpos_address_; }  // x y z, then quaternion w x y z
+
+  // l(0) [m]: each muscle's route length at the zero posture, per leg (0 left, 1 right).
+  const MuscleLengths& route_length_at_zero_m(int leg) const { return route_length_m_[leg]; }
+  // Tendon id of a muscle, for drawing and geometry.
+  int muscle_tendon(int leg, int muscle) const { return muscle_tendons_[leg][muscle]; }
+
+ private:
+  RobotModel() = default;
+
+  std::filesystem::path path_;
+  ModelHandle model_;
+  std::array<JointBinding, robot::kActuatedJointCount> joints_{};
+  int torso_body_ = -1;
+  int root_qpos_address_ = -1;
+  std::array<std::array<int, body::kMusclesPerLeg>, robot::kLegCount> muscle_tendons_{};
+  std::array<MuscleLengths, robot::kLegCount> route_length_m_{};
+};
+
+// A model's joint limits must contain the initial-angle ranges; throws InputError naming the
+// joint otherwise.
+void check_initial_angle_ranges(const RobotModel& robot, const EpisodeConfig& episode);
+
+}  // namespace ep
