@@ -8,6 +8,8 @@ function(ep_add_test)
   cmake_parse_arguments(TEST "" "NAME" "SOURCES;LABELS;LIBRARIES" ${ARGN})
   add_executable(${TEST_NAME} ${TEST_SOURCES})
   target_link_libraries(${TEST_NAME} PRIVATE ${TEST_LIBRARIES} GTest::gtest_main ep_warnings)
+  target_include_directories(${TEST_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${TEST_NAME} PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${TEST_NAME}
                        WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
                        PROPERTIES LABELS "${TEST_LABELS}"
@@ -19,3 +21,37 @@ ep_add_test(NAME shared_body_test
             LABELS unit
             LIBRARIES ep::shared)
 
+
+# The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
+add_test(NAME architecture.dependency_rule
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.dependency_rule PROPERTIES LABELS unit)
+
+if(EP_BUILD_HOST)
+  ep_add_test(NAME host_unit_test
+              SOURCES host/config/settings_test.cpp
+                      host/control/mlp_controller_test.cpp
+                      host/design/design_file_test.cpp
+                      host/sim/actuator_model_test.cpp
+                      host/sim/reward_test.cpp
+                      host/common/atomic_file_test.cpp
+              LABELS unit
+              LIBRARIES ep::host)
+  ep_add_test(NAME host_simulation_test
+              SOURCES host/sim/robot_model_test.cpp
+                      host/sim/model_stability_test.cpp
+                      host/sim/episode_runner_test.cpp
+              LABELS integration
+              LIBRARIES ep::host)
+  ep_add_test(NAME ep_cli_test
+              SOURCES host/cli/ep_cli_test.cpp
+              LABELS integration
+              LIBRARIES ep::host)
+  target_compile_definitions(ep_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
+  add_dependencies(ep_cli_test ep)
+endif()
+
+if(EP_BUILD_HOST AND EP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -79,7 +79,8 @@ const std::array<SettingSpec, 17> kSettings = {{
      RealField{[](RunConfig& c) -> double& { return c.episode.fall_torso_height_m; }, 0.15, 0.0,
                1.0}},
     {"episode.fall_tilt_rad", "rad",
-     "The robot has fallen when the torso's up axis tilts more than this from vertical.",
+     "The robot has fallen when the torso's up axis tilts more than this from vertical (pi or "
+     "more: never).",
      RealField{[](RunConfig& c) -> double& { return c.episode.fall_tilt_rad; }, 1.0, 0.05,
                3.15}},
     {"episode.muscles", "",

@@ -119,7 +119,6 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   const auto& joints = robot_.joints();
   const int root = robot_.root_qpos_address();
   const int torso = robot_.torso_body();
-  const double cos_fall_tilt = std::cos(episode.fall_tilt_rad);
 
   reset(seed);
   const int warnings_at_start = all_warnings(data);
@@ -230,7 +229,8 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     result.steps = step + 1;
     const double torso_height_m = data.xpos[3 * torso + 2];
     const double torso_up_z = data.xmat[9 * torso + 8];  // world z of the torso's z axis
-    if (torso_height_m < episode.fall_torso_height_m || torso_up_z < cos_fall_tilt) {
+    const double tilt_rad = std::acos(std::clamp(torso_up_z, -1.0, 1.0));  // 0 upright, pi on its back
+    if (torso_height_m < episode.fall_torso_height_m || tilt_rad > episode.fall_tilt_rad) {
       result.fell = true;
       break;
     }

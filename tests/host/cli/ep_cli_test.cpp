@@ -1,0 +1,123 @@
+// The `ep` program as users and scripts call it: output, JSON fields, exit codes, --help.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <sys/wait.h>
+
+#include "host/config/settings.h"
+#include "tests/support/paths.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep {
+namespace {
+
+struct ProgramRun {
+  int exit_code;
+  std::string out;
+  std::string error;
+};
+
+// Runs `ep ARGS` through the shell, capturing stdout and stderr separately.
+ProgramRun run_ep(const std::string& arguments) {
+  test::TemporaryDirectory directory;
+  const auto error_path = directory.path() / "stderr";
+  const std::string command = std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return {-1, "", "popen failed"};
+  std::string out;
+  char buffer[4096];
+  while (std::size_t count = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, count);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, test::read_file(error_path)};
+}
+
+std::string design_argument() { return test::hand_made_design_path().string(); }
+
+TEST(EpCli, EvalJsonHasEveryRewardTerm) {
+  const ProgramRun run = run_ep("eval " + design_argument() + " --json --episode.control_steps 400");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const nlohmann::json result = nlohmann::json::parse(run.out);
+  for (const char* key : {"distance_m", "reward", "energy_penalty", "negative_penalty",
+                          "l1_penalty", "steps", "fell", "success"}) {
+    EXPECT_TRUE(result.contains(key)) << key;
+  }
+  EXPECT_EQ(result["steps"], 400);
+  EXPECT_DOUBLE_EQ(result["reward"].get<double>(),
+                   result["distance_m"].get<double>() -
+                       (result["energy_penalty"].get<double>() +
+                        result["negative_penalty"].get<double>() +
+                        result["l1_penalty"].get<double>()));
+}
+
+TEST(EpCli, EvalReportPrintsDistanceAndEveryTerm) {
+  const ProgramRun run = run_ep("eval " + design_argument() + " --episode.control_steps 400");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  for (const char* text : {"q_T =", "P_E", "P_neg", "P_L1", "success", "RMS torque"}) {
+    EXPECT_NE(run.out.find(text), std::string::npos) << text << "\n" << run.out;
+  }
+}
+
+TEST(EpCli, SeedChangesTheEpisodeAndIsReproducible) {
+  const std::string base = "eval " + design_argument() + " --json --episode.control_steps 300";
+  const auto a = nlohmann::json::parse(run_ep(base + " --seed 1").out);
+  const auto b = nlohmann::json::parse(run_ep(base + " --seed 1").out);
+  const auto c = nlohmann::json::parse(run_ep(base + " --seed 2").out);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a["distance_m"], c["distance_m"]);
+}
+
+TEST(EpCli, RecordWritesOneCsvRowPerControlStep) {
+  test::TemporaryDirectory directory;
+  const auto csv = directory.path() / "steps.csv";
+  const ProgramRun run = run_ep("eval " + design_argument() +
+                                " --episode.control_steps 250 --record " + csv.string());
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::string content = test::read_file(csv);
+  EXPECT_EQ(std::count(content.begin(), content.end(), '\n'), 251);
+  EXPECT_EQ(content.rfind("step,time_s,angle_rad.hip_l", 0), 0u);
+}
+
+TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
+  struct Case {
+    std::string arguments;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"eval /nonexistent/design.json", "/nonexistent/design.json"},
+      {"eval", "exactly one design file"},
+      {"eval " + design_argument() + " --bogus 1", "unknown option '--bogus'"},
+      {"eval " + design_argument() + " --episode.control_steps -5", "episode.control_steps"},
+      {"eval " + design_argument() + " --episode.physics_step_s 0.003", "whole number"},
+      {"eval " + design_argument() + " --seed minus", "--seed"},
+      {"eval " + design_argument() + " --record /nonexistent/folder/x.csv --episode.control_steps 5",
+       "/nonexistent/folder/x.csv"},
+      {"frobnicate", "unknown command 'frobnicate'"},
+  };
+  for (const Case& item : cases) {
+    const ProgramRun run = run_ep(item.arguments);
+    EXPECT_EQ(run.exit_code, 2) << item.arguments;
+    EXPECT_NE(run.error.find(item.expected), std::string::npos)
+        << item.arguments << " printed: " << run.error;
+    EXPECT_EQ(run.error.rfind("ep: error: ", 0), 0u) << run.error;
+  }
+}
+
+TEST(EpCli, EvalHelpListsEverySetting) {
+  const ProgramRun run = run_ep("eval --help");
+  ASSERT_EQ(run.exit_code, 0);
+  for (const SettingInfo& info : setting_infos()) {
+    EXPECT_NE(run.out.find("--" + std::string(info.key)), std::string::npos) << info.key;
+  }
+  EXPECT_NE(run.out.find("--json"), std::string::npos);
+}
+
+TEST(EpCli, TopLevelHelpListsCommands) {
+  const ProgramRun run = run_ep("--help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.out.find("eval"), std::string::npos);
+  EXPECT_EQ(run_ep("").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace ep
