@@ -24,3 +24,4 @@ add_executable(ep
 target_link_libraries(ep PRIVATE ep::host ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/designs DESTINATION share/embodied-perceptron/models)

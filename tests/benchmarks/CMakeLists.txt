@@ -1,1 +1,12 @@
+# Benchmarks print figures; they never assert on time (the machines are shared and noisy).
+find_package(benchmark REQUIRED)
 
+add_executable(episode_overhead_benchmark episode_overhead_benchmark.cpp)
+target_link_libraries(episode_overhead_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
+target_include_directories(episode_overhead_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(episode_overhead_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A short smoke run keeps the benchmark building and running; its figure is printed, not judged.
+add_test(NAME benchmark.episode_overhead.smoke
+         COMMAND episode_overhead_benchmark --benchmark_min_time=0.05 --repetitions=1)
+set_tests_properties(benchmark.episode_overhead.smoke PROPERTIES LABELS benchmark)
