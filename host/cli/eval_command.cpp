@@ -1,7 +1,9 @@
 // `ep eval DESIGN.json`: one episode of a design on the model it names.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <sstream>
 
 #include "host/cli/command_line.h"
@@ -19,6 +21,9 @@ namespace {
 constexpr OptionSpec kOptions[] = {
     {"json", "", "Print one JSON object instead of the report."},
     {"seed", "N", "Seed of the initial joint angles (default 0)."},
+    {"seeds", "COUNT",
+     "Evaluate COUNT episodes, seeds N .. N+COUNT-1, and add their mean, minimum, success and "
+     "fall rates (DESIGN.md 3a: judge a design over at least 10 unseen seeds). Default 1."},
     {"record", "FILE.csv",
      "Also write every control step (time, angles, velocities, torques, f_a, torso position) as "
      "CSV."},
@@ -106,6 +111,44 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
   }
 }
 
+struct SeedSummary {
+  double mean_distance_m = 0;
+  double min_distance_m = 0;
+  double mean_reward = 0;
+  int successes = 0;
+  int falls = 0;
+};
+
+SeedSummary summarize(const std::vector<EpisodeResult>& results) {
+  SeedSummary summary;
+  summary.min_distance_m = results.front().distance_m;
+  for (const EpisodeResult& result : results) {
+    summary.mean_distance_m += result.distance_m / double(results.size());
+    summary.mean_reward += result.reward / double(results.size());
+    summary.min_distance_m = std::min(summary.min_distance_m, result.distance_m);
+    summary.successes += result.success;
+    summary.falls += result.fell;
+  }
+  return summary;
+}
+
+void print_seed_table(const std::vector<EpisodeResult>& results, unsigned long long first_seed) {
+  std::printf("\n%6s %9s %9s %6s %5s %9s %7s %9s\n", "seed", "q_T [m]", "drift [m]", "steps",
+              "fell", "reward", "P_E", "motor [W]");
+  for (std::size_t index = 0; index < results.size(); ++index) {
+    const EpisodeResult& result = results[index];
+    std::printf("%6llu %9.3f %9.3f %6d %5s %9.3f %7.3f %9.1f\n", first_seed + index,
+                result.distance_m, result.lateral_drift_m, result.steps,
+                result.fell ? "yes" : "no", result.reward, result.energy_penalty,
+                result.mean_motor_power_w);
+  }
+  const SeedSummary summary = summarize(results);
+  std::printf("over %zu seeds: q_T mean %.3f m, min %.3f m; reward mean %.3f; success %d/%zu; "
+              "fell %d/%zu\n",
+              results.size(), summary.mean_distance_m, summary.min_distance_m, summary.mean_reward,
+              summary.successes, results.size(), summary.falls, results.size());
+}
+
 std::string recording_csv(const EpisodeRecording& recording) {
   std::ostringstream out;
   out.precision(9);
@@ -141,11 +184,13 @@ int run_eval(std::span<const std::string> arguments) {
   const ParsedCommandLine parsed = parse_command_line("eval", arguments, kOptions, true);
   if (parsed.help) {
     std::printf(
-        "Usage: ep eval DESIGN.json [--json] [--seed N] [--record FILE.csv] [--SETTING VALUE...]\n\n"
+        "Usage: ep eval DESIGN.json [--json] [--seed N] [--seeds COUNT] [--record FILE.csv]\n"
+        "               [--SETTING VALUE...]\n\n"
         "Runs one episode of the design on the model it names (initial joint angles drawn from\n"
         "the seed) and prints q_T and every reward term: r = q_T - (P_E + P_neg + P_L1).\n"
         "With --json, one object with distance_m, reward, energy_penalty, negative_penalty,\n"
-        "l1_penalty, steps, fell, success and the power and torque figures.\n\n%s",
+        "l1_penalty, steps, fell, success and the power and torque figures; with --seeds,\n"
+        "an object with \"episodes\" (one such object per seed) and their summary.\n\n%s",
         options_help(kOptions, true).c_str());
     return 0;
   }
@@ -154,6 +199,15 @@ int run_eval(std::span<const std::string> arguments) {
   }
   const unsigned long long seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
+  const unsigned long long seed_count =
+      parsed.value("seeds") ? parse_unsigned("seeds", *parsed.value("seeds")) : 1;
+  if (seed_count < 1 || seed_count > 100000) {
+    throw InputError("option '--seeds' expects a count from 1 to 100000");
+  }
+  const std::string* record_path = parsed.value("record");
+  if (record_path && seed_count > 1) {
+    throw InputError("option '--record' records one episode; it cannot be combined with --seeds");
+  }
 
   DesignFile file = load_design_file(parsed.positional[0]);
   RunConfig config = file.config;
@@ -164,14 +218,34 @@ int run_eval(std::span<const std::string> arguments) {
   robot.set_physics_step_s(config.episode.physics_step_s);
   EpisodeRunner runner(robot, config);
   EpisodeRecording recording;
-  const std::string* record_path = parsed.value("record");
-  const EpisodeResult result = runner.run(file.design, seed, record_path ? &recording : nullptr);
+  std::vector<EpisodeResult> results;
+  for (unsigned long long index = 0; index < seed_count; ++index) {
+    results.push_back(runner.run(file.design, seed + index, record_path ? &recording : nullptr));
+  }
   if (record_path) write_file_atomically(*record_path, recording_csv(recording));
 
   if (parsed.has_flag("json")) {
-    std::printf("%s\n", result_json(file, result, seed).dump().c_str());
+    nlohmann::json output = result_json(file, results.front(), seed);
+    if (seed_count > 1) {
+      nlohmann::json episodes = nlohmann::json::array();
+      for (std::size_t index = 0; index < results.size(); ++index) {
+        episodes.push_back(result_json(file, results[index], seed + index));
+      }
+      const SeedSummary summary = summarize(results);
+      output = {{"design", file.path.string()},
+                {"model", file.model_path.string()},
+                {"episodes", episodes},
+                {"seed_count", seed_count},
+                {"mean_distance_m", summary.mean_distance_m},
+                {"min_distance_m", summary.min_distance_m},
+                {"mean_reward", summary.mean_reward},
+                {"success_rate", double(summary.successes) / double(seed_count)},
+                {"fall_rate", double(summary.falls) / double(seed_count)}};
+    }
+    std::printf("%s\n", output.dump().c_str());
   } else {
-    print_report(file, config, result, seed, runner.physics_steps_per_control_step());
+    print_report(file, config, results.front(), seed, runner.physics_steps_per_control_step());
+    if (seed_count > 1) print_seed_table(results, seed);
   }
   return 0;
 }

@@ -67,6 +67,25 @@ TEST(EpCli, SeedChangesTheEpisodeAndIsReproducible) {
   EXPECT_NE(a["distance_m"], c["distance_m"]);
 }
 
+TEST(EpCli, SeedsSummarizeOneEpisodePerSeed) {
+  const std::string base = "eval " + design_argument() + " --json --episode.control_steps 300";
+  const auto summary = nlohmann::json::parse(run_ep(base + " --seed 4 --seeds 3").out);
+  ASSERT_EQ(summary["episodes"].size(), 3u);
+  double mean = 0.0;
+  double minimum = 1e9;
+  for (int index = 0; index < 3; ++index) {
+    const auto single =
+        nlohmann::json::parse(run_ep(base + " --seed " + std::to_string(4 + index)).out);
+    EXPECT_EQ(summary["episodes"][std::size_t(index)], single);
+    mean += single["distance_m"].get<double>() / 3.0;
+    minimum = std::min(minimum, single["distance_m"].get<double>());
+  }
+  EXPECT_NEAR(summary["mean_distance_m"].get<double>(), mean, 1e-12);
+  EXPECT_EQ(summary["min_distance_m"].get<double>(), minimum);
+  EXPECT_TRUE(summary.contains("success_rate"));
+  EXPECT_TRUE(summary.contains("fall_rate"));
+}
+
 TEST(EpCli, RecordWritesOneCsvRowPerControlStep) {
   test::TemporaryDirectory directory;
   const auto csv = directory.path() / "steps.csv";
@@ -93,6 +112,8 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
       {"eval " + design_argument() + " --record /nonexistent/folder/x.csv --episode.control_steps 5",
        "/nonexistent/folder/x.csv"},
       {"frobnicate", "unknown command 'frobnicate'"},
+      {"eval " + design_argument() + " --seeds 0", "--seeds"},
+      {"eval " + design_argument() + " --seeds 2 --record /tmp/x.csv", "--record"},
   };
   for (const Case& item : cases) {
     const ProgramRun run = run_ep(item.arguments);
