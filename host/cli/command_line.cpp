@@ -52,8 +52,7 @@ const std::string* ParsedCommandLine::value(std::string_view name) const {
 
 ParsedCommandLine parse_command_line(std::string_view command,
                                      std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options,
-                                     bool accepts_settings) {
+                                     std::span<const OptionSpec> options, bool accepts_settings) {
   ParsedCommandLine parsed;
   const std::string see_help = " (see 'ep " + std::string(command) + " --help')";
   for (std::size_t index = 0; index < arguments.size(); ++index) {
@@ -109,9 +108,10 @@ std::string options_help(std::span<const OptionSpec> options, bool accepts_setti
   }
   out += "  -h, --help\n      Show this help.\n";
   if (!accepts_settings) return out;
-  out += "\nSettings (override the design's config; per-joint settings take one number or a\n"
-         "list of 6 in the order hip_l knee_l ankle_l hip_r knee_r ankle_r, e.g. "
-         "\"[1,2,3,4,5,6]\"):\n";
+  out +=
+      "\nSettings (override the design's config; per-joint settings take one number or a\n"
+      "list of 6 in the order hip_l knee_l ankle_l hip_r knee_r ankle_r, e.g. "
+      "\"[1,2,3,4,5,6]\"):\n";
   for (const SettingInfo& info : setting_infos()) {
     out += "  --" + std::string(info.key) + " VALUE";
     if (!info.unit.empty()) out += "  [" + std::string(info.unit) + "]";
@@ -125,8 +125,8 @@ unsigned long long parse_unsigned(std::string_view option, std::string_view text
   unsigned long long value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size()) {
-    throw InputError("option '--" + std::string(option) + "' expects a non-negative integer, got '" +
-                     std::string(text) + "'");
+    throw InputError("option '--" + std::string(option) +
+                     "' expects a non-negative integer, got '" + std::string(text) + "'");
   }
   return value;
 }

@@ -20,8 +20,8 @@ struct OptionSpec {
 
 struct ParsedCommandLine {
   std::vector<std::string> positional;
-  std::map<std::string, std::string, std::less<>> values;  // options with a value
-  std::vector<std::string> flags;                          // options without one
+  std::map<std::string, std::string, std::less<>> values;     // options with a value
+  std::vector<std::string> flags;                             // options without one
   std::vector<std::pair<std::string, std::string>> settings;  // in command-line order
   bool help = false;
 
@@ -33,8 +33,7 @@ struct ParsedCommandLine {
 // missing value, naming `command` so the message can point at its --help.
 ParsedCommandLine parse_command_line(std::string_view command,
                                      std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options,
-                                     bool accepts_settings);
+                                     std::span<const OptionSpec> options, bool accepts_settings);
 
 // Help text: the options, then (if accepted) every setting with unit, default and range.
 std::string options_help(std::span<const OptionSpec> options, bool accepts_settings);

@@ -21,8 +21,9 @@ void print_usage() {
     std::printf("  %-8s %s\n", std::string(command.name).c_str(),
                 std::string(command.summary).c_str());
   }
-  std::printf("\nExit codes: 0 done, 2 bad input (the message names the problem), 1 internal "
-              "error.\n");
+  std::printf(
+      "\nExit codes: 0 done, 2 bad input (the message names the problem), 1 internal "
+      "error.\n");
 }
 
 }  // namespace

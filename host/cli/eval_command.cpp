@@ -1,10 +1,10 @@
 // `ep eval DESIGN.json`: one episode of a design on the model it names.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdio>
-#include <vector>
 #include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "host/cli/command_line.h"
 #include "host/cli/commands.h"
@@ -37,7 +37,8 @@ std::string fixed(double value, int decimals) {
 
 std::string hidden_sizes_text(const MlpController& controller) {
   std::string text = "[";
-  for (int size : controller.hidden_sizes()) text += (text.size() > 1 ? "," : "") + std::to_string(size);
+  for (int size : controller.hidden_sizes())
+    text += (text.size() > 1 ? "," : "") + std::to_string(size);
   return text + "]";
 }
 
@@ -79,15 +80,18 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
               std::string(controller_kind_name(file.design.kind)).c_str(),
               hidden_sizes_text(file.design.controller).c_str());
   std::printf("model    %s\n", file.model_path.string().c_str());
-  std::printf("episode  %d control steps of %s ms (%d physics steps of %s ms each), seed %llu, "
-              "%s muscles\n",
-              episode.control_steps, fixed(episode.control_period_s * 1e3, 2).c_str(), substeps,
-              fixed(episode.physics_step_s * 1e3, 3).c_str(), seed,
-              episode.muscles == MuscleRealization::physical ? "physical" : "emulated");
+  std::printf(
+      "episode  %d control steps of %s ms (%d physics steps of %s ms each), seed %llu, "
+      "%s muscles\n",
+      episode.control_steps, fixed(episode.control_period_s * 1e3, 2).c_str(), substeps,
+      fixed(episode.physics_step_s * 1e3, 3).c_str(), seed,
+      episode.muscles == MuscleRealization::physical ? "physical" : "emulated");
   std::printf("walked   q_T = %s m forward, %s m sideways, in %d of %d steps%s\n",
               fixed(result.distance_m, 3).c_str(), fixed(result.lateral_drift_m, 3).c_str(),
               result.steps, episode.control_steps,
-              result.diverged ? " (simulation diverged)" : result.fell ? " (fell)" : "");
+              result.diverged ? " (simulation diverged)"
+              : result.fell   ? " (fell)"
+                              : "");
   std::printf("success  %s (needs %s m without falling)\n", result.success ? "yes" : "no",
               fixed(config.reward.success_distance_m, 1).c_str());
   std::printf("reward   r = q_T - (P_E + P_neg + P_L1) = %s - (%s + %s + %s) = %s\n",
@@ -138,15 +142,15 @@ void print_seed_table(const std::vector<EpisodeResult>& results, unsigned long l
   for (std::size_t index = 0; index < results.size(); ++index) {
     const EpisodeResult& result = results[index];
     std::printf("%6llu %9.3f %9.3f %6d %5s %9.3f %7.3f %9.1f\n", first_seed + index,
-                result.distance_m, result.lateral_drift_m, result.steps,
-                result.fell ? "yes" : "no", result.reward, result.energy_penalty,
-                result.mean_motor_power_w);
+                result.distance_m, result.lateral_drift_m, result.steps, result.fell ? "yes" : "no",
+                result.reward, result.energy_penalty, result.mean_motor_power_w);
   }
   const SeedSummary summary = summarize(results);
-  std::printf("over %zu seeds: q_T mean %.3f m, min %.3f m; reward mean %.3f; success %d/%zu; "
-              "fell %d/%zu\n",
-              results.size(), summary.mean_distance_m, summary.min_distance_m, summary.mean_reward,
-              summary.successes, results.size(), summary.falls, results.size());
+  std::printf(
+      "over %zu seeds: q_T mean %.3f m, min %.3f m; reward mean %.3f; success %d/%zu; "
+      "fell %d/%zu\n",
+      results.size(), summary.mean_distance_m, summary.min_distance_m, summary.mean_reward,
+      summary.successes, results.size(), summary.falls, results.size());
 }
 
 std::string recording_csv(const EpisodeRecording& recording) {

@@ -23,8 +23,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     const int saved = errno;
     ::close(descriptor);
     std::remove(temporary.c_str());
-    throw InputError("cannot write '" + path.string() + "' (" + what + "): " +
-                     std::strerror(saved));
+    throw InputError("cannot write '" + path.string() + "' (" + what +
+                     "): " + std::strerror(saved));
   };
   std::size_t written = 0;
   while (written < content.size()) {

@@ -1,13 +1,13 @@
 #include "host/config/settings.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
 #include <variant>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "host/common/input_error.h"
 
@@ -46,9 +46,7 @@ struct SettingSpec {
   std::variant<RealField, IntegerField, JointRealField, ChoiceField> field;
 };
 
-constexpr JointArray all_joints(double value) {
-  return {value, value, value, value, value, value};
-}
+constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
 const std::array<SettingSpec, 17> kSettings = {{
@@ -81,21 +79,20 @@ const std::array<SettingSpec, 17> kSettings = {{
     {"episode.fall_tilt_rad", "rad",
      "The robot has fallen when the torso's up axis tilts more than this from vertical (pi or "
      "more: never).",
-     RealField{[](RunConfig& c) -> double& { return c.episode.fall_tilt_rad; }, 1.0, 0.05,
-               3.15}},
+     RealField{[](RunConfig& c) -> double& { return c.episode.fall_tilt_rad; }, 1.0, 0.05, 3.15}},
     {"episode.muscles", "",
      "physical: built springs act at every physics step, motors render R^T f_a; emulated: "
      "motors render the whole body network once per control period.",
      ChoiceField{[](const RunConfig& c) { return int(c.episode.muscles); },
                  [](RunConfig& c, int index) { c.episode.muscles = MuscleRealization(index); },
-                 {"physical", "emulated"}, 0}},
+                 {"physical", "emulated"},
+                 0}},
     {"observation.phase_clock_hz", "Hz",
      "Frequency of an optional sin/cos phase clock appended to the observation; 0 leaves it "
      "out (observation = 6 joint angles and 6 velocities, as the motor drivers report).",
      RealField{[](RunConfig& c) -> double& { return c.observation.phase_clock_hz; }, 0.0, 0.0,
                50.0}},
-    {"actuator.peak_torque_nm", "N m",
-     "Peak motor torque at rest (AK80-6 class: 12 N m).",
+    {"actuator.peak_torque_nm", "N m", "Peak motor torque at rest (AK80-6 class: 12 N m).",
      JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.peak_torque_nm; },
                     all_joints(12.0), 0.0, 1000.0}},
     {"actuator.rated_torque_nm", "N m",
@@ -255,8 +252,8 @@ struct InfoVisitor {
                                      [&](double v) { return v == field.default_value[0]; });
     info.default_text = uniform ? format_number(field.default_value[0])
                                 : nlohmann::json(field.default_value).dump();
-    info.range_text = "[" + format_number(field.min) + ", " + format_number(field.max) +
-                      "] per joint";
+    info.range_text =
+        "[" + format_number(field.min) + ", " + format_number(field.max) + "] per joint";
   }
   void operator()(const ChoiceField& field) const {
     info.type = SettingType::choice;
@@ -345,8 +342,8 @@ void validate_run_config(const RunConfig& config) {
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
     if (episode.initial_angle_min_rad[joint] > episode.initial_angle_max_rad[joint]) {
       throw InputError("episode.initial_angle_min_rad[" +
-                       std::string(robot::kActuatedJointNames[joint]) + "] = " +
-                       format_number(episode.initial_angle_min_rad[joint]) +
+                       std::string(robot::kActuatedJointNames[joint]) +
+                       "] = " + format_number(episode.initial_angle_min_rad[joint]) +
                        " exceeds episode.initial_angle_max_rad = " +
                        format_number(episode.initial_angle_max_rad[joint]));
     }

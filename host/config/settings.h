@@ -6,11 +6,11 @@
 // joints or an array of six in actuated-joint order.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <span>
 #include <string>
 #include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "host/config/run_config.h"
 
@@ -21,10 +21,10 @@ enum class SettingType { real, integer, per_joint_real, choice };
 struct SettingInfo {
   std::string_view key;
   SettingType type;
-  std::string_view unit;         // "" when dimensionless
+  std::string_view unit;  // "" when dimensionless
   std::string_view description;
-  std::string default_text;      // the default, as it would be written in a config
-  std::string range_text;        // "[min, max]" or the allowed choices
+  std::string default_text;  // the default, as it would be written in a config
+  std::string range_text;    // "[min, max]" or the allowed choices
 };
 
 // Every setting, in declaration order.

@@ -34,9 +34,9 @@ MlpController::MlpController(std::vector<DenseLayer> layers) : layers_(std::move
       throw InputError(where + ": needs at least one input and one output");
     }
     if (layer.weights.size() != std::size_t(layer.inputs) * std::size_t(layer.outputs)) {
-      throw InputError(where + ": " + std::to_string(layer.weights.size()) +
-                       " weights for a " + std::to_string(layer.outputs) + " x " +
-                       std::to_string(layer.inputs) + " layer");
+      throw InputError(where + ": " + std::to_string(layer.weights.size()) + " weights for a " +
+                       std::to_string(layer.outputs) + " x " + std::to_string(layer.inputs) +
+                       " layer");
     }
     if (layer.bias.size() != std::size_t(layer.outputs)) {
       throw InputError(where + ": " + std::to_string(layer.bias.size()) + " biases for " +
@@ -75,8 +75,8 @@ void MlpController::evaluate(std::span<const double> input, std::span<double> ou
     const DenseLayer& layer = layers_[index];
     const bool last = index + 1 == layers_.size();
     const std::span<double> next =
-        last ? output : scratch.subspan(index % 2 == 0 ? 0 : std::size_t(half),
-                                        std::size_t(layer.outputs));
+        last ? output
+             : scratch.subspan(index % 2 == 0 ? 0 : std::size_t(half), std::size_t(layer.outputs));
     const double* weight = layer.weights.data();
     for (int row = 0; row < layer.outputs; ++row) {
       double sum = layer.bias[std::size_t(row)];

@@ -23,7 +23,8 @@ inline void build_observation(const ObservationConfig& config, const JointArray&
                               std::span<double> observation) {
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
     observation[std::size_t(joint)] = angle_rad[std::size_t(joint)];
-    observation[std::size_t(robot::kActuatedJointCount + joint)] = velocity_rad_s[std::size_t(joint)];
+    observation[std::size_t(robot::kActuatedJointCount + joint)] =
+        velocity_rad_s[std::size_t(joint)];
   }
   if (config.phase_clock_hz > 0.0) {
     const double phase = 2.0 * std::numbers::pi * config.phase_clock_hz * time_s;

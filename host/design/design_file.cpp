@@ -1,10 +1,10 @@
 #include "host/design/design_file.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
@@ -39,7 +39,8 @@ class Reader {
     }
   }
 
-  std::string string_at(const json& object, const std::string& key, const std::string& where) const {
+  std::string string_at(const json& object, const std::string& key,
+                        const std::string& where) const {
     const json& value = object.at(key);
     if (!value.is_string()) fail(where + "." + key, "expected a string");
     return value.get<std::string>();
@@ -192,21 +193,22 @@ DesignFile load_design_file(const std::filesystem::path& path) {
     const json& body_json = document.at("body");
     reader.require_keys(body_json, "body", {"moment_arm_m", "stiffness", "bias_m"}, {});
     body.emplace();
-    body->moment_arm_m =
-        reader.fixed_numbers<body::kMomentArmCount>(body_json.at("moment_arm_m"), "body.moment_arm_m");
+    body->moment_arm_m = reader.fixed_numbers<body::kMomentArmCount>(body_json.at("moment_arm_m"),
+                                                                     "body.moment_arm_m");
     body->stiffness =
         reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("stiffness"), "body.stiffness");
-    body->bias_m = reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("bias_m"), "body.bias_m");
+    body->bias_m =
+        reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("bias_m"), "body.bias_m");
   } else if (document.contains("body")) {
     reader.fail("body", "a conventional design has no body");
   }
-  return DesignFile{path,
-                    std::move(name),
-                    std::move(description),
-                    (path.parent_path() / reader.string_at(document, "model", "top level"))
-                        .lexically_normal(),
-                    config,
-                    Design{kind, std::move(*mlp), body}};
+  return DesignFile{
+      path,
+      std::move(name),
+      std::move(description),
+      (path.parent_path() / reader.string_at(document, "model", "top level")).lexically_normal(),
+      config,
+      Design{kind, std::move(*mlp), body}};
 }
 
 }  // namespace ep

@@ -53,8 +53,7 @@ EpisodeRunner::EpisodeRunner(const RobotModel& robot, const RunConfig& config)
   if (std::abs(robot_.physics_step_s() - config_.episode.physics_step_s) >
       1e-12 * config_.episode.physics_step_s) {
     throw InputError("model '" + robot_.path().string() + "' is set to a physics step of " +
-                     std::to_string(robot_.physics_step_s()) +
-                     " s but the config asks for " +
+                     std::to_string(robot_.physics_step_s()) + " s but the config asks for " +
                      std::to_string(config_.episode.physics_step_s) + " s");
   }
   substeps_ = int(std::lround(config_.episode.control_period_s / config_.episode.physics_step_s));
@@ -109,8 +108,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   mjData& data = *data_;
   const EpisodeConfig& episode = config_.episode;
   const bool physical_muscles = episode.muscles == MuscleRealization::physical;
-  const LegBody<double> leg_body =
-      embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
+  const LegBody<double> leg_body = embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
   std::array<MotorLimits, robot::kActuatedJointCount> limits{};
   for (std::size_t joint = 0; joint < limits.size(); ++joint) {
     limits[joint] = {config_.actuator.peak_torque_nm[joint],
@@ -229,7 +227,8 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     result.steps = step + 1;
     const double torso_height_m = data.xpos[3 * torso + 2];
     const double torso_up_z = data.xmat[9 * torso + 8];  // world z of the torso's z axis
-    const double tilt_rad = std::acos(std::clamp(torso_up_z, -1.0, 1.0));  // 0 upright, pi on its back
+    const double tilt_rad =
+        std::acos(std::clamp(torso_up_z, -1.0, 1.0));  // 0 upright, pi on its back
     if (torso_height_m < episode.fall_torso_height_m || tilt_rad > episode.fall_tilt_rad) {
       result.fell = true;
       break;
@@ -256,8 +255,8 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     result.negative_penalty = penalties.negative_penalty;
     result.l1_penalty = penalties.l1_penalty;
   }
-  result.reward = result.distance_m -
-                  (result.energy_penalty + result.negative_penalty + result.l1_penalty);
+  result.reward =
+      result.distance_m - (result.energy_penalty + result.negative_penalty + result.l1_penalty);
   result.success = !result.fell && result.distance_m > config_.reward.success_distance_m;
   result.simulation_warnings = all_warnings(data) - warnings_at_start;
   return result;

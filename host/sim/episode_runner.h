@@ -29,21 +29,21 @@
 namespace ep {
 
 struct EpisodeResult {
-  double distance_m = 0;       // q_T: forward (x) displacement of the torso [m]
-  double lateral_drift_m = 0;  // sideways (y) displacement of the torso [m]
-  double reward = 0;           // q_T - (P_E + P_neg + P_L1)
-  double energy_penalty = 0;   // P_E
-  double negative_penalty = 0; // P_neg (0 for conventional designs)
-  double l1_penalty = 0;       // P_L1 (0 for conventional designs)
-  int steps = 0;               // control steps run (< T when it fell)
-  bool fell = false;           // torso too low or too tilted, or the simulation diverged
-  bool diverged = false;       // MuJoCo reported a bad qpos/qvel/qacc
-  bool success = false;        // not fallen and q_T > reward.success_distance_m
-  double mean_joint_power_w = 0;  // mean over time of sum_i |tau_i v_i|, all joint torques
-  double mean_motor_power_w = 0;  // the same for the motor torques alone
-  double peak_motor_power_w = 0;  // largest sum_i |tau_motor,i v_i| of any physics step
+  double distance_m = 0;             // q_T: forward (x) displacement of the torso [m]
+  double lateral_drift_m = 0;        // sideways (y) displacement of the torso [m]
+  double reward = 0;                 // q_T - (P_E + P_neg + P_L1)
+  double energy_penalty = 0;         // P_E
+  double negative_penalty = 0;       // P_neg (0 for conventional designs)
+  double l1_penalty = 0;             // P_L1 (0 for conventional designs)
+  int steps = 0;                     // control steps run (< T when it fell)
+  bool fell = false;                 // torso too low or too tilted, or the simulation diverged
+  bool diverged = false;             // MuJoCo reported a bad qpos/qvel/qacc
+  bool success = false;              // not fallen and q_T > reward.success_distance_m
+  double mean_joint_power_w = 0;     // mean over time of sum_i |tau_i v_i|, all joint torques
+  double mean_motor_power_w = 0;     // the same for the motor torques alone
+  double peak_motor_power_w = 0;     // largest sum_i |tau_motor,i v_i| of any physics step
   JointArray rms_motor_torque_nm{};  // per joint, to compare with actuator.rated_torque_nm
-  int simulation_warnings = 0;    // MuJoCo warnings raised (contact/constraint overflow, ...)
+  int simulation_warnings = 0;       // MuJoCo warnings raised (contact/constraint overflow, ...)
 };
 
 // One control step as it happened.
@@ -60,9 +60,9 @@ struct StepRecord {
 };
 
 struct EpisodeRecording {
-  std::vector<double> initial_qpos;            // (nq) state the episode started from
-  std::vector<StepRecord> steps;               // one per control step run
-  std::vector<JointArray> applied_torque_nm;   // one per physics step: all leg torques applied
+  std::vector<double> initial_qpos;           // (nq) state the episode started from
+  std::vector<StepRecord> steps;              // one per control step run
+  std::vector<JointArray> applied_torque_nm;  // one per physics step: all leg torques applied
 };
 
 class EpisodeRunner {

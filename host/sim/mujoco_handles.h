@@ -1,9 +1,9 @@
 // Owning handles for MuJoCo's C objects (STYLE.md rule 8) and the process-wide MuJoCo setup.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <memory>
+
+#include <mujoco/mujoco.h>
 
 namespace ep {
 

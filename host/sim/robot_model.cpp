@@ -129,8 +129,10 @@ RobotModel RobotModel::load(const std::filesystem::path& path) {
         const int expected = body::moment_arm_sign(muscle, joint);
         if (user[1 + joint] != expected) {
           binder.fail("muscle tendon '" + name + "' gives sign " + describe(user[1 + joint]) +
-                      " for " + joint_name(leg, joint) + "; the topology (DESIGN.md section 2) "
-                      "has " + std::to_string(expected));
+                      " for " + joint_name(leg, joint) +
+                      "; the topology (DESIGN.md section 2) "
+                      "has " +
+                      std::to_string(expected));
         }
         const int dof = robot.joints_[robot::actuated_joint_index(leg, joint)].dof_address;
         const double moment_arm = data->ten_J[tendon * m.nv + dof];
@@ -141,8 +143,8 @@ RobotModel RobotModel::load(const std::filesystem::path& path) {
                       "must be " + std::to_string(expected) + " and its size at least 1 mm");
         }
         if (!spans && std::abs(moment_arm) > kNotSpannedMomentArmM) {
-          binder.fail("muscle tendon '" + name + "' changes length with " +
-                      joint_name(leg, joint) + ", which it does not span");
+          binder.fail("muscle tendon '" + name + "' changes length with " + joint_name(leg, joint) +
+                      ", which it does not span");
         }
       }
       robot.muscle_tendons_[leg][muscle] = tendon;
@@ -162,8 +164,8 @@ void check_initial_angle_ranges(const RobotModel& robot, const EpisodeConfig& ep
                        ", " + describe(episode.initial_angle_max_rad[joint]) + "] rad of " +
                        std::string(robot::kActuatedJointNames[joint]) +
                        " leaves its joint range [" + describe(binding.range_min_rad) + ", " +
-                       describe(binding.range_max_rad) + "] in model '" +
-                       robot.path().string() + "'");
+                       describe(binding.range_max_rad) + "] in model '" + robot.path().string() +
+                       "'");
     }
   }
 }

@@ -55,9 +55,9 @@ inline constexpr std::array<MomentArmEntry, kMomentArmCount> kMomentArmPattern =
 // Muscle names in row order; the model names its tendons "<name>_l" / "<name>_r".
 // "extensor"/"flexor" follow the paper's sign convention described above.
 inline constexpr std::array<std::string_view, kMusclesPerLeg> kMuscleNames = {
-    "hip_extensor",        "knee_extensor",       "ankle_extensor", "hip_knee_extensor",
-    "hip_knee_flexor",     "knee_ankle_extensor", "knee_ankle_flexor", "hip_flexor",
-    "knee_flexor",         "ankle_flexor"};
+    "hip_extensor",    "knee_extensor",       "ankle_extensor",    "hip_knee_extensor",
+    "hip_knee_flexor", "knee_ankle_extensor", "knee_ankle_flexor", "hip_flexor",
+    "knee_flexor",     "ankle_flexor"};
 
 // Sign of R[muscle][joint]: +1, -1, or 0 where the muscle does not span the joint.
 constexpr int moment_arm_sign(int muscle, int joint) {

@@ -16,7 +16,7 @@ inline constexpr int kActuatedJointCount = kLegCount * kJointsPerLeg;
 
 inline constexpr std::array<std::string_view, kLegCount> kLegSuffixes = {"_l", "_r"};
 inline constexpr std::array<std::string_view, kJointsPerLeg> kLegJointNames = {"hip", "knee",
-                                                                              "ankle"};
+                                                                               "ankle"};
 inline constexpr std::array<std::string_view, kActuatedJointCount> kActuatedJointNames = {
     "hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"};
 

@@ -9,14 +9,14 @@
 // Prints, after Google Benchmark's table, the ratio of the two median times per episode.
 // Flags: Google Benchmark's own, plus --repetitions=N (default 15). Repetitions of the two
 // benchmarks are randomly interleaved.
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
@@ -42,7 +42,8 @@ struct Fixture {
   // True when the bare replay ends where the episode did, to the bit.
   bool replay_matches_episode() const {
     ep::DataHandle data(mj_makeData(&robot.model()));
-    const double distance_m = replay(*data) - recording.initial_qpos[std::size_t(robot.root_qpos_address())];
+    const double distance_m =
+        replay(*data) - recording.initial_qpos[std::size_t(robot.root_qpos_address())];
     return std::memcmp(&distance_m, &result.distance_m, sizeof(double)) == 0;
   }
 
@@ -139,19 +140,21 @@ int main(int argc, char** argv) {
   const double bare = reporter.median(kBare);
   const double episode = reporter.median(kEpisode);
 
-  std::printf("\nepisode: hand-made single-neuron design, seed 0, %d control steps, %zu physics "
-              "steps of %.4f s, walked %.3f m\n",
-              f.result.steps, f.recording.applied_torque_nm.size(),
-              f.config.episode.physics_step_s, f.result.distance_m);
+  std::printf(
+      "\nepisode: hand-made single-neuron design, seed 0, %d control steps, %zu physics "
+      "steps of %.4f s, walked %.3f m\n",
+      f.result.steps, f.recording.applied_torque_nm.size(), f.config.episode.physics_step_s,
+      f.result.distance_m);
   std::printf("bare replay ends bit-identical to the episode: %s\n",
               f.replay_matches_episode() ? "yes" : "NO");
   if (bare > 0.0 && episode > 0.0) {
     std::printf("median per episode: bare mj_step loop %.2f ms, episode %.2f ms\n", bare, episode);
     std::printf("fastest per episode: bare mj_step loop %.2f ms, episode %.2f ms\n",
                 reporter.minimum(kBare), reporter.minimum(kEpisode));
-    std::printf("overhead ratio (episode / bare mj_step loop) = %.4f by medians, %.4f by "
-                "fastest runs (target <= 1.05)\n",
-                episode / bare, reporter.minimum(kEpisode) / reporter.minimum(kBare));
+    std::printf(
+        "overhead ratio (episode / bare mj_step loop) = %.4f by medians, %.4f by "
+        "fastest runs (target <= 1.05)\n",
+        episode / bare, reporter.minimum(kEpisode) / reporter.minimum(kBare));
   }
   benchmark::Shutdown();
   return 0;

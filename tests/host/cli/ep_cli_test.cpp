@@ -1,9 +1,9 @@
 // The `ep` program as users and scripts call it: output, JSON fields, exit codes, --help.
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "host/config/settings.h"
 #include "tests/support/paths.h"
@@ -22,7 +22,8 @@ struct ProgramRun {
 ProgramRun run_ep(const std::string& arguments) {
   test::TemporaryDirectory directory;
   const auto error_path = directory.path() / "stderr";
-  const std::string command = std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
+  const std::string command =
+      std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return {-1, "", "popen failed"};
   std::string out;
@@ -35,7 +36,8 @@ ProgramRun run_ep(const std::string& arguments) {
 std::string design_argument() { return test::hand_made_design_path().string(); }
 
 TEST(EpCli, EvalJsonHasEveryRewardTerm) {
-  const ProgramRun run = run_ep("eval " + design_argument() + " --json --episode.control_steps 400");
+  const ProgramRun run =
+      run_ep("eval " + design_argument() + " --json --episode.control_steps 400");
   ASSERT_EQ(run.exit_code, 0) << run.error;
   const nlohmann::json result = nlohmann::json::parse(run.out);
   for (const char* key : {"distance_m", "reward", "energy_penalty", "negative_penalty",
@@ -44,10 +46,9 @@ TEST(EpCli, EvalJsonHasEveryRewardTerm) {
   }
   EXPECT_EQ(result["steps"], 400);
   EXPECT_DOUBLE_EQ(result["reward"].get<double>(),
-                   result["distance_m"].get<double>() -
-                       (result["energy_penalty"].get<double>() +
-                        result["negative_penalty"].get<double>() +
-                        result["l1_penalty"].get<double>()));
+                   result["distance_m"].get<double>() - (result["energy_penalty"].get<double>() +
+                                                         result["negative_penalty"].get<double>() +
+                                                         result["l1_penalty"].get<double>()));
 }
 
 TEST(EpCli, EvalReportPrintsDistanceAndEveryTerm) {
@@ -89,8 +90,8 @@ TEST(EpCli, SeedsSummarizeOneEpisodePerSeed) {
 TEST(EpCli, RecordWritesOneCsvRowPerControlStep) {
   test::TemporaryDirectory directory;
   const auto csv = directory.path() / "steps.csv";
-  const ProgramRun run = run_ep("eval " + design_argument() +
-                                " --episode.control_steps 250 --record " + csv.string());
+  const ProgramRun run =
+      run_ep("eval " + design_argument() + " --episode.control_steps 250 --record " + csv.string());
   ASSERT_EQ(run.exit_code, 0) << run.error;
   const std::string content = test::read_file(csv);
   EXPECT_EQ(std::count(content.begin(), content.end(), '\n'), 251);
@@ -109,7 +110,8 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
       {"eval " + design_argument() + " --episode.control_steps -5", "episode.control_steps"},
       {"eval " + design_argument() + " --episode.physics_step_s 0.003", "whole number"},
       {"eval " + design_argument() + " --seed minus", "--seed"},
-      {"eval " + design_argument() + " --record /nonexistent/folder/x.csv --episode.control_steps 5",
+      {"eval " + design_argument() +
+           " --record /nonexistent/folder/x.csv --episode.control_steps 5",
        "/nonexistent/folder/x.csv"},
       {"frobnicate", "unknown command 'frobnicate'"},
       {"eval " + design_argument() + " --seeds 0", "--seeds"},

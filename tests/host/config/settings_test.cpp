@@ -1,10 +1,10 @@
 // The settings table (host/config/settings.h): defaults, parsing, range checks, round trips.
 #include "host/config/settings.h"
 
+#include <set>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include <set>
 
 #include "host/common/input_error.h"
 

@@ -1,10 +1,10 @@
 // The float controller (host/control/mlp_controller.h): arithmetic and shape checks.
 #include "host/control/mlp_controller.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
 

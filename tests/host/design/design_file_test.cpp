@@ -2,10 +2,10 @@
 // file gives an InputError that names the problem.
 #include "host/design/design_file.h"
 
+#include <functional>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include <functional>
 
 #include "host/common/input_error.h"
 #include "tests/support/paths.h"
@@ -93,8 +93,8 @@ TEST(DesignFile, WrongFormatOrVersionIsRejected) {
 }
 
 TEST(DesignFile, WrongBodySizeNamesTheField) {
-  const std::string message =
-      error_for([](json& d) { d["body"]["moment_arm_m"].erase(d["body"]["moment_arm_m"].begin()); });
+  const std::string message = error_for(
+      [](json& d) { d["body"]["moment_arm_m"].erase(d["body"]["moment_arm_m"].begin()); });
   EXPECT_NE(message.find("body.moment_arm_m"), std::string::npos) << message;
   EXPECT_NE(message.find("expected 14 values, found 13"), std::string::npos) << message;
 }
@@ -106,8 +106,9 @@ TEST(DesignFile, NonNumericWeightNamesItsPosition) {
 }
 
 TEST(DesignFile, RaggedWeightRowsAreRejected) {
-  const std::string message =
-      error_for([](json& d) { d["controller"]["layers"][1]["weights"][4] = {1, 2}; });
+  const std::string message = error_for([](json& d) {
+    d["controller"]["layers"][1]["weights"][4] = {1, 2};
+  });
   EXPECT_NE(message.find("controller.layers[1].weights[4]"), std::string::npos) << message;
 }
 
@@ -121,8 +122,9 @@ TEST(DesignFile, EmbodiedControllerMustEndInTwentyOutputs) {
 }
 
 TEST(DesignFile, LayersThatDoNotChainAreRejected) {
-  const std::string message =
-      error_for([](json& d) { d["controller"]["layers"][1]["weights"] = json(20, json{1, 1}); });
+  const std::string message = error_for([](json& d) {
+    d["controller"]["layers"][1]["weights"] = json(20, json{1, 1});
+  });
   EXPECT_NE(message.find("inputs"), std::string::npos) << message;
 }
 
@@ -138,8 +140,9 @@ TEST(DesignFile, EmbodiedDesignNeedsABodyAndConventionalHasNone) {
 }
 
 TEST(DesignFile, BadConfigValueNamesTheFileAndKey) {
-  const std::string message =
-      error_for([](json& d) { d["config"] = {{"reward", {{"alpha", -1}}}}; });
+  const std::string message = error_for([](json& d) {
+    d["config"] = {{"reward", {{"alpha", -1}}}};
+  });
   EXPECT_NE(message.find("reward.alpha"), std::string::npos) << message;
   EXPECT_NE(message.find("design.json"), std::string::npos) << message;
 }

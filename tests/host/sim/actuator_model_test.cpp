@@ -1,9 +1,9 @@
 // The torque-speed envelope (host/sim/actuator_model.h).
 #include "host/sim/actuator_model.h"
 
-#include <gtest/gtest.h>
-
 #include <random>
+
+#include <gtest/gtest.h>
 
 namespace ep {
 namespace {

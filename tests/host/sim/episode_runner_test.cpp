@@ -2,11 +2,11 @@
 // the actuator envelope, the two muscle realizations, falls, and bad designs.
 #include "host/sim/episode_runner.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
@@ -114,8 +114,10 @@ TEST(EpisodeRunner, SeedsDrawInitialAnglesInsideTheConfiguredRanges) {
     for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
       start[std::size_t(joint)] =
           recording.initial_qpos[std::size_t(robot.joints()[std::size_t(joint)].qpos_address)];
-      EXPECT_GE(start[std::size_t(joint)], config.episode.initial_angle_min_rad[std::size_t(joint)]);
-      EXPECT_LE(start[std::size_t(joint)], config.episode.initial_angle_max_rad[std::size_t(joint)]);
+      EXPECT_GE(start[std::size_t(joint)],
+                config.episode.initial_angle_min_rad[std::size_t(joint)]);
+      EXPECT_LE(start[std::size_t(joint)],
+                config.episode.initial_angle_max_rad[std::size_t(joint)]);
     }
     for (const JointArray& earlier : starts) EXPECT_NE(earlier, start) << "seed " << seed;
     starts.push_back(start);
@@ -146,13 +148,14 @@ TEST(EpisodeRunner, RewardIsDistanceMinusItsPenalties) {
   EpisodeRunner runner(robot, config);
   const EpisodeResult result = runner.run(test::hand_made_design(), 0);
   ASSERT_FALSE(result.fell);
-  EXPECT_DOUBLE_EQ(result.reward, result.distance_m - (result.energy_penalty +
-                                                       result.negative_penalty + result.l1_penalty));
+  EXPECT_DOUBLE_EQ(
+      result.reward,
+      result.distance_m - (result.energy_penalty + result.negative_penalty + result.l1_penalty));
   // Without a fall, P_E = alpha/T * sum_t power_t is alpha times the mean power.
   EXPECT_NEAR(result.energy_penalty, config.reward.alpha * result.mean_joint_power_w,
               1e-9 * result.energy_penalty);
   EXPECT_GT(result.energy_penalty, 0.0);
-  EXPECT_EQ(result.negative_penalty, 0.0);  // all magnitudes positive in the shipped design
+  EXPECT_EQ(result.negative_penalty, 0.0);          // all magnitudes positive in the shipped design
   EXPECT_DOUBLE_EQ(result.l1_penalty, 0.1 * 0.37);  // gamma * sum r_i
 }
 
@@ -183,9 +186,9 @@ TEST(EpisodeRunner, MotorTorqueStaysInsideTheTorqueSpeedEnvelope) {
       const std::size_t j = std::size_t(joint);
       const MotorLimits limits{config.actuator.peak_torque_nm[j],
                                config.actuator.no_load_speed_rad_s[j]};
-      EXPECT_EQ(record.motor_torque_nm[j],
-                deliverable_torque_nm(limits, record.commanded_torque_nm[j],
-                                      record.velocity_rad_s[j]));
+      EXPECT_EQ(
+          record.motor_torque_nm[j],
+          deliverable_torque_nm(limits, record.commanded_torque_nm[j], record.velocity_rad_s[j]));
       EXPECT_LE(std::abs(record.motor_torque_nm[j]), limits.peak_torque_nm);
       limited += record.motor_torque_nm[j] != record.commanded_torque_nm[j];
     }
@@ -254,8 +257,8 @@ TEST(EpisodeRunner, SlackBodyWithNoActiveForceDoesNoWork) {
   const RunConfig config = short_config(800);
   const RobotModel robot = load_robot(config);
   EpisodeRunner runner(robot, config);
-  const EpisodeResult result = runner.run(
-      test::constant_force_design(test::slack_body(), std::vector<double>(20, 0.0)), 0);
+  const EpisodeResult result =
+      runner.run(test::constant_force_design(test::slack_body(), std::vector<double>(20, 0.0)), 0);
   EXPECT_EQ(result.mean_joint_power_w, 0.0);
   EXPECT_EQ(result.energy_penalty, 0.0);
   EXPECT_EQ(result.peak_motor_power_w, 0.0);
@@ -279,8 +282,8 @@ TEST(EpisodeRunner, TiltingPastTheLimitIsAFall) {
   const RobotModel robot = load_robot(config);
   EpisodeRunner runner(robot, config);
   // Unpowered with no springs the legs fold and the torso pitches back by more than 0.05 rad.
-  const EpisodeResult result = runner.run(
-      test::constant_force_design(test::slack_body(), std::vector<double>(20, 0.0)), 0);
+  const EpisodeResult result =
+      runner.run(test::constant_force_design(test::slack_body(), std::vector<double>(20, 0.0)), 0);
   EXPECT_TRUE(result.fell);
   EXPECT_LT(result.steps, 1000);
   EXPECT_GT(result.steps, 1);

@@ -1,9 +1,9 @@
 // The robot model is stable at its physics step (models/wheel_leg.xml, DESIGN.md section 3a):
 // passive settling is clean, agrees with a 5x finer step, and random bounded torques never
 // make the simulation diverge or overflow its fixed-size buffers.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "host/config/settings.h"
 #include "host/sim/episode_runner.h"
@@ -18,7 +18,7 @@ struct SettledState {
   double torso_height_m;
   double torso_pitch_z;  // world z of the torso's x axis: sin of the nose-down pitch
   JointArray angle_rad;
-  double speed;          // largest |qvel| at the end
+  double speed;  // largest |qvel| at the end
   int warnings;
   int most_contacts;
   int most_constraints;
@@ -36,9 +36,11 @@ SettledState settle(double physics_step_s, double duration_s) {
   state.torso_height_m = data->xpos[3 * robot.torso_body() + 2];
   state.torso_pitch_z = data->xmat[9 * robot.torso_body() + 6];
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
-    state.angle_rad[std::size_t(joint)] = data->qpos[robot.joints()[std::size_t(joint)].qpos_address];
+    state.angle_rad[std::size_t(joint)] =
+        data->qpos[robot.joints()[std::size_t(joint)].qpos_address];
   }
-  for (int dof = 0; dof < model.nv; ++dof) state.speed = std::max(state.speed, std::abs(data->qvel[dof]));
+  for (int dof = 0; dof < model.nv; ++dof)
+    state.speed = std::max(state.speed, std::abs(data->qvel[dof]));
   for (int index = 0; index < mjNWARNING; ++index) state.warnings += data->warning[index].number;
   state.most_contacts = data->maxuse_con;
   state.most_constraints = data->maxuse_efc;
@@ -75,8 +77,7 @@ TEST(ModelStability, RandomBoundedTorquesNeverDivergeOrOverflow) {
   robot.set_physics_step_s(config.episode.physics_step_s);
   EpisodeRunner runner(robot, config);
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
-    const EpisodeResult result =
-        runner.run(test::random_conventional_design(seed, 8, 12.0), seed);
+    const EpisodeResult result = runner.run(test::random_conventional_design(seed, 8, 12.0), seed);
     EXPECT_FALSE(result.diverged) << "seed " << seed;
     EXPECT_EQ(result.simulation_warnings, 0) << "seed " << seed;
     EXPECT_EQ(result.steps, config.episode.control_steps) << "seed " << seed;

@@ -23,7 +23,8 @@ TEST(BodyPenalties, AreZeroForAnAllPositiveDesignWithoutL1) {
   body::BodyDesign<double> design{};
   design.moment_arm_m.fill(0.05);
   design.stiffness.fill(300.0);
-  const BodyPenalties penalties = body_penalties(design, RewardConfig{0.01, 10.0, 0.001, 0.0, 15.0});
+  const BodyPenalties penalties =
+      body_penalties(design, RewardConfig{0.01, 10.0, 0.001, 0.0, 15.0});
   EXPECT_EQ(penalties.negative_penalty, 0.0);
   EXPECT_EQ(penalties.l1_penalty, 0.0);
 }

@@ -2,10 +2,10 @@
 // contract, and a model missing or contradicting any part of it is an InputError naming it.
 #include "host/sim/robot_model.h"
 
-#include <gtest/gtest.h>
-
 #include <functional>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
 #include "tests/support/paths.h"
@@ -97,15 +97,17 @@ TEST(RobotModel, MissingFreeJointIsNamed) {
 }
 
 TEST(RobotModel, MissingMuscleTendonIsNamed) {
-  const std::string message = load_error(
-      replace_once(shipped_model_xml(), "<spatial name=\"ankle_flexor_r\"", "<spatial name=\"ankle_r\""));
+  const std::string message = load_error(replace_once(
+      shipped_model_xml(), "<spatial name=\"ankle_flexor_r\"", "<spatial name=\"ankle_r\""));
   EXPECT_NE(message.find("muscle tendon 'ankle_flexor_r'"), std::string::npos) << message;
 }
 
 TEST(RobotModel, MissingOriginSiteIsNamed) {
   std::string xml = shipped_model_xml();
-  xml = replace_once(xml, "<site name=\"knee_extensor_l_origin\"", "<site name=\"knee_extensor_l_start\"");
-  xml = replace_once(xml, "<site site=\"knee_extensor_l_origin\"/>", "<site site=\"knee_extensor_l_start\"/>");
+  xml = replace_once(xml, "<site name=\"knee_extensor_l_origin\"",
+                     "<site name=\"knee_extensor_l_start\"");
+  xml = replace_once(xml, "<site site=\"knee_extensor_l_origin\"/>",
+                     "<site site=\"knee_extensor_l_start\"/>");
   const std::string message = load_error(xml);
   EXPECT_NE(message.find("site 'knee_extensor_l_origin'"), std::string::npos) << message;
 }
@@ -121,9 +123,9 @@ TEST(RobotModel, TopologySignThatContradictsTheDesignIsNamed) {
 TEST(RobotModel, RoutingOnTheWrongSideOfAJointIsNamed) {
   // Move the hip extensor's origin from in front of the hip to behind it: its route then
   // shortens with hip extension, contradicting the +1 of row 0.
-  const std::string message = load_error(
-      replace_once(shipped_model_xml(), "<site name=\"hip_extensor_l_origin\" pos=\"-0.15 0.135 -0.03\"/>",
-                   "<site name=\"hip_extensor_l_origin\" pos=\"-0.25 0.135 -0.03\"/>"));
+  const std::string message = load_error(replace_once(
+      shipped_model_xml(), "<site name=\"hip_extensor_l_origin\" pos=\"-0.15 0.135 -0.03\"/>",
+      "<site name=\"hip_extensor_l_origin\" pos=\"-0.25 0.135 -0.03\"/>"));
   EXPECT_NE(message.find("hip_extensor_l"), std::string::npos) << message;
   EXPECT_NE(message.find("moment arm"), std::string::npos) << message;
   EXPECT_NE(message.find("hip_l"), std::string::npos) << message;

@@ -2,11 +2,11 @@
 // random designs and postures drawn from a fixed seed.
 #include "shared/body/body_network.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "tests/shared/body/random_body.h"
 
@@ -75,7 +75,8 @@ TEST(BodyNetwork, AllSlackBodyPassesTheActiveForcesStraightThrough) {
     const LegBody<double> body = make_leg_body(design);
     const JointVector<double> angle = test::random_joint_angles(generator);
     const MuscleVector<double> active = test::random_active_force(generator);
-    EXPECT_EQ(joint_torque_nm(body, angle, active), joint_torque_from_muscle_force_nm(body, active));
+    EXPECT_EQ(joint_torque_nm(body, angle, active),
+              joint_torque_from_muscle_force_nm(body, active));
     EXPECT_EQ(passive_joint_torque_nm(body, angle), (JointVector<double>{}));
   }
 }
@@ -176,8 +177,8 @@ TEST(BodyNetwork, FloatInstantiationAgreesWithDouble) {
     BodyDesign<float> design_float{};
     std::transform(design.moment_arm_m.begin(), design.moment_arm_m.end(),
                    design_float.moment_arm_m.begin(), [](double v) { return float(v); });
-    std::transform(design.stiffness.begin(), design.stiffness.end(),
-                   design_float.stiffness.begin(), [](double v) { return float(v); });
+    std::transform(design.stiffness.begin(), design.stiffness.end(), design_float.stiffness.begin(),
+                   [](double v) { return float(v); });
     std::transform(design.bias_m.begin(), design.bias_m.end(), design_float.bias_m.begin(),
                    [](double v) { return float(v); });
     JointVector<float> angle_float{};

@@ -3,11 +3,11 @@
 // printed f_a' = a^(-3/2) f_a.
 #include "shared/body/equivalence_transform.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "tests/shared/body/random_body.h"
 
