@@ -18,6 +18,7 @@ endfunction()
 
 ep_add_test(NAME shared_body_test
             SOURCES shared/body/body_network_test.cpp shared/body/equivalence_transform_test.cpp
+                    shared/body/two_legs_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 

@@ -10,28 +10,15 @@
 #include "host/control/observation.h"
 #include "host/sim/actuator_model.h"
 #include "host/sim/reward.h"
+#include "shared/body/two_legs.h"
 
 namespace ep {
 namespace {
 
 constexpr double kLiftClearanceM = 1e-3;  // gap left under the lowest contact after reset
 
-using body::JointVector;
 using body::LegBody;
 using body::MuscleVector;
-
-JointVector<double> leg_slice(const JointArray& joints, int leg) {
-  const int first = robot::actuated_joint_index(leg, 0);
-  return {joints[std::size_t(first)], joints[std::size_t(first + 1)],
-          joints[std::size_t(first + 2)]};
-}
-
-void store_leg_slice(JointArray& joints, int leg, const JointVector<double>& values) {
-  const int first = robot::actuated_joint_index(leg, 0);
-  for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
-    joints[std::size_t(first + joint)] = values[std::size_t(joint)];
-  }
-}
 
 int divergence_warnings(const mjData& data) {
   return data.warning[mjWARN_BADQPOS].number + data.warning[mjWARN_BADQVEL].number +
@@ -156,15 +143,16 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     build_observation(config_.observation, angle, velocity, data.time, observation_);
     design.controller.evaluate(observation_, output_, scratch_);
     JointArray commanded{};
+    body::RobotMuscleVector<double> active_force{};  // f_a (20), embodied designs only
     if (embodied) {
+      std::copy(output_.begin(), output_.end(), active_force.begin());
       for (int leg = 0; leg < robot::kLegCount; ++leg) {
-        MuscleVector<double> active{};
-        std::copy_n(output_.begin() + leg * body::kMusclesPerLeg, body::kMusclesPerLeg,
-                    active.begin());
-        store_leg_slice(commanded, leg,
-                        physical_muscles
-                            ? body::joint_torque_from_muscle_force_nm(leg_body, active)
-                            : body::joint_torque_nm(leg_body, leg_slice(angle, leg), active));
+        const MuscleVector<double> active = body::leg_muscles(active_force, leg);
+        body::set_leg_joints(
+            commanded, leg,
+            physical_muscles
+                ? body::joint_torque_from_muscle_force_nm(leg_body, active)
+                : body::joint_torque_nm(leg_body, body::leg_joints(angle, leg), active));
       }
     } else {
       std::copy(output_.begin(), output_.end(), commanded.begin());
@@ -176,8 +164,8 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
       JointArray passive{};
       if (embodied && physical_muscles) {
         for (int leg = 0; leg < robot::kLegCount; ++leg) {
-          store_leg_slice(passive, leg,
-                          body::passive_joint_torque_nm(leg_body, leg_slice(angle, leg)));
+          body::set_leg_joints(
+              passive, leg, body::passive_joint_torque_nm(leg_body, body::leg_joints(angle, leg)));
         }
       }
       JointArray applied{};
@@ -206,7 +194,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
           record.commanded_torque_nm = commanded;
           record.motor_torque_nm = motor;
           record.passive_torque_nm = passive;
-          if (embodied) std::copy(output_.begin(), output_.end(), record.active_force_n.begin());
+          record.active_force_n = active_force;
           std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
           recording->steps.push_back(record);
         }

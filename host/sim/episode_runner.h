@@ -25,6 +25,7 @@
 #include "host/design/design.h"
 #include "host/sim/mujoco_handles.h"
 #include "host/sim/robot_model.h"
+#include "shared/body/two_legs.h"
 
 namespace ep {
 
@@ -55,8 +56,8 @@ struct StepRecord {
   JointArray commanded_torque_nm;  // what the controller (or emulated body) asked the motors for
   JointArray motor_torque_nm;      // delivered at the first physics step of the period
   JointArray passive_torque_nm;    // built springs at that step (physical muscles), else 0
-  std::array<double, 2 * body::kMusclesPerLeg> active_force_n;  // f_a (embodied), else 0
-  std::array<double, 3> torso_position_m;                       // world x y z
+  body::RobotMuscleVector<double> active_force_n;  // f_a (embodied), else 0
+  std::array<double, 3> torso_position_m;          // world x y z
 };
 
 struct EpisodeRecording {

@@ -207,21 +207,19 @@ TEST(EpisodeRunner, PhysicalMusclesAddTheSpringTorqueOutsideTheMotors) {
   ASSERT_EQ(recording.applied_torque_nm.size(), recording.steps.size() * 2);
   for (const StepRecord& record : recording.steps) {
     const JointArray& applied = recording.applied_torque_nm[std::size_t(record.step) * 2];
+    JointArray passive{};
+    JointArray driven{};
     for (int side = 0; side < robot::kLegCount; ++side) {
-      const int first = robot::actuated_joint_index(side, 0);
-      const body::JointVector<double> angle = {record.angle_rad[std::size_t(first)],
-                                               record.angle_rad[std::size_t(first + 1)],
-                                               record.angle_rad[std::size_t(first + 2)]};
-      body::MuscleVector<double> active{};
-      std::copy_n(record.active_force_n.begin() + side * 10, 10, active.begin());
-      const auto passive = body::passive_joint_torque_nm(leg, angle);
-      const auto driven = body::joint_torque_from_muscle_force_nm(leg, active);
-      for (int joint = 0; joint < 3; ++joint) {
-        const std::size_t j = std::size_t(first + joint);
-        EXPECT_EQ(record.passive_torque_nm[j], passive[std::size_t(joint)]);
-        EXPECT_EQ(record.commanded_torque_nm[j], driven[std::size_t(joint)]);
-        EXPECT_EQ(applied[j], record.motor_torque_nm[j] + record.passive_torque_nm[j]);
-      }
+      const auto active = body::leg_muscles(record.active_force_n, side);
+      body::set_leg_joints(
+          passive, side,
+          body::passive_joint_torque_nm(leg, body::leg_joints(record.angle_rad, side)));
+      body::set_leg_joints(driven, side, body::joint_torque_from_muscle_force_nm(leg, active));
+    }
+    EXPECT_EQ(record.passive_torque_nm, passive);
+    EXPECT_EQ(record.commanded_torque_nm, driven);
+    for (std::size_t joint = 0; joint < applied.size(); ++joint) {
+      EXPECT_EQ(applied[joint], record.motor_torque_nm[joint] + record.passive_torque_nm[joint]);
     }
   }
 }
@@ -236,20 +234,14 @@ TEST(EpisodeRunner, EmulatedMusclesSendTheWholeBodyNetworkThroughTheMotors) {
   runner.run(design, 1, &recording);
   const body::LegBody<double> leg = body::make_leg_body(*design.body);
   for (const StepRecord& record : recording.steps) {
+    JointArray whole{};
     for (int side = 0; side < robot::kLegCount; ++side) {
-      const int first = robot::actuated_joint_index(side, 0);
-      const body::JointVector<double> angle = {record.angle_rad[std::size_t(first)],
-                                               record.angle_rad[std::size_t(first + 1)],
-                                               record.angle_rad[std::size_t(first + 2)]};
-      body::MuscleVector<double> active{};
-      std::copy_n(record.active_force_n.begin() + side * 10, 10, active.begin());
-      const auto whole = body::joint_torque_nm(leg, angle, active);
-      for (int joint = 0; joint < 3; ++joint) {
-        const std::size_t j = std::size_t(first + joint);
-        EXPECT_EQ(record.commanded_torque_nm[j], whole[std::size_t(joint)]);
-        EXPECT_EQ(record.passive_torque_nm[j], 0.0);
-      }
+      body::set_leg_joints(whole, side,
+                           body::joint_torque_nm(leg, body::leg_joints(record.angle_rad, side),
+                                                 body::leg_muscles(record.active_force_n, side)));
     }
+    EXPECT_EQ(record.commanded_torque_nm, whole);
+    EXPECT_EQ(record.passive_torque_nm, JointArray{});
   }
 }
 
