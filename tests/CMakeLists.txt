@@ -39,6 +39,10 @@ if(EP_BUILD_HOST)
                       host/common/atomic_file_test.cpp
               LABELS unit
               LIBRARIES ep::host)
+  ep_add_test(NAME host_optimize_test
+              SOURCES host/optimize/cma_es_test.cpp
+              LABELS unit
+              LIBRARIES ep::host)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp

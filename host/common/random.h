@@ -27,6 +27,10 @@ class Random {
   // Uniform in [low, high).
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
 
+  // The whole state, for checkpoints: from_state(state()) continues the same sequence.
+  std::uint64_t state() const { return state_; }
+  static Random from_state(std::uint64_t state) { return Random(state); }
+
  private:
   std::uint64_t state_;
 };
