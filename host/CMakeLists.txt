@@ -2,29 +2,42 @@
 ep_find_mujoco()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
 
 add_library(ep_host STATIC
   common/atomic_file.cpp
+  common/file_hash.cpp
   config/settings.cpp
+  config/toml_config.cpp
   control/mlp_controller.cpp
   design/design_file.cpp
   optimize/cma_es.cpp
   optimize/ipop_cma_es.cpp
+  sim/episode_result_json.cpp
   sim/episode_runner.cpp
+  sim/episode_summary.cpp
   sim/mujoco_handles.cpp
   sim/robot_model.cpp
+  train/checkpoint_file.cpp
+  train/parameter_layout.cpp
+  train/population_evaluator.cpp
+  train/trainer.cpp
 )
 add_library(ep::host ALIAS ep_host)
 target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
-                      Eigen3::Eigen
+                      Eigen3::Eigen tomlplusplus::tomlplusplus
                       PRIVATE ep_warnings)
 
 add_executable(ep
   cli/command_line.cpp
+  cli/default_model.cpp
   cli/ep_main.cpp
   cli/eval_command.cpp
+  cli/progress.cpp
+  cli/train_command.cpp
 )
+target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(ep PRIVATE ep::host ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models)

@@ -16,9 +16,9 @@ function(ep_add_test)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-ep_add_test(NAME shared_body_test
+ep_add_test(NAME shared_test
             SOURCES shared/body/body_network_test.cpp shared/body/equivalence_transform_test.cpp
-                    shared/body/two_legs_test.cpp
+                    shared/body/two_legs_test.cpp shared/util/sha256_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 

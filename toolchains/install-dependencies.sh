@@ -11,6 +11,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   # host simulation and maths
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libeigen3-dev nlohmann-json3-dev
+  libtomlplusplus-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -15,5 +15,6 @@ struct Command {
 };
 
 int run_eval(std::span<const std::string> arguments);
+int run_train(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

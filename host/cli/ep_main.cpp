@@ -10,7 +10,10 @@
 namespace {
 
 constexpr ep::cli::Command kCommands[] = {
-    {"eval", "Evaluate a design file: one episode, q_T and every reward term.", ep::cli::run_eval},
+    {"train", "Co-design a controller and its body with CMA-ES; write the best design.",
+     ep::cli::run_train},
+    {"eval", "Evaluate a design file: q_T and every reward term, over one or more seeds.",
+     ep::cli::run_eval},
 };
 
 void print_usage() {

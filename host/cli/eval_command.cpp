@@ -9,24 +9,33 @@
 #include "host/cli/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_hash.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
+#include "host/sim/episode_result_json.h"
 #include "host/sim/episode_runner.h"
+#include "host/sim/episode_summary.h"
 #include "host/sim/robot_model.h"
+#include "host/train/population_evaluator.h"
 
 namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
     {"json", "", "Print one JSON object instead of the report."},
-    {"seed", "N", "Seed of the initial joint angles (default 0)."},
-    {"seeds", "COUNT",
-     "Evaluate COUNT episodes, seeds N .. N+COUNT-1, and add their mean, minimum, success and "
-     "fall rates (DESIGN.md 3a: judge a design over at least 10 unseen seeds). Default 1."},
+    {"seed", "N", "Seed of the (first) episode's initial joint angles (default 0)."},
+    {"episodes", "N",
+     "Evaluate N episodes, seeds S .. S+N-1, and summarize them: mean and minimum distance, "
+     "success and fall rates, drift, power, RMS torques (DESIGN.md 3a: judge a design on at "
+     "least 10 unseen seeds). Default 1."},
+    {"physics-step", "DT",
+     "MuJoCo time step [s] (the setting episode.physics_step_s); re-evaluate at a 5x finer "
+     "step to catch designs that exploit the integrator."},
+    {"threads", "N", "Worker threads for several episodes; 0 (default) uses every core."},
     {"record", "FILE.csv",
      "Also write every control step (time, angles, velocities, torques, f_a, torso position) as "
-     "CSV."},
+     "CSV; one episode only."},
 };
 
 std::string fixed(double value, int decimals) {
@@ -40,35 +49,6 @@ std::string hidden_sizes_text(const MlpController& controller) {
   for (int size : controller.hidden_sizes())
     text += (text.size() > 1 ? "," : "") + std::to_string(size);
   return text + "]";
-}
-
-nlohmann::json result_json(const DesignFile& file, const EpisodeResult& result,
-                           unsigned long long seed) {
-  nlohmann::json rms = nlohmann::json::object();
-  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
-    rms[std::string(robot::kActuatedJointNames[std::size_t(joint)])] =
-        result.rms_motor_torque_nm[std::size_t(joint)];
-  }
-  return {{"design", file.path.string()},
-          {"model", file.model_path.string()},
-          {"controller", controller_kind_name(file.design.kind)},
-          {"hidden_sizes", file.design.controller.hidden_sizes()},
-          {"seed", seed},
-          {"distance_m", result.distance_m},
-          {"lateral_drift_m", result.lateral_drift_m},
-          {"reward", result.reward},
-          {"energy_penalty", result.energy_penalty},
-          {"negative_penalty", result.negative_penalty},
-          {"l1_penalty", result.l1_penalty},
-          {"steps", result.steps},
-          {"fell", result.fell},
-          {"diverged", result.diverged},
-          {"success", result.success},
-          {"mean_joint_power_w", result.mean_joint_power_w},
-          {"mean_motor_power_w", result.mean_motor_power_w},
-          {"peak_motor_power_w", result.peak_motor_power_w},
-          {"rms_motor_torque_nm", rms},
-          {"simulation_warnings", result.simulation_warnings}};
 }
 
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
@@ -115,28 +95,8 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
   }
 }
 
-struct SeedSummary {
-  double mean_distance_m = 0;
-  double min_distance_m = 0;
-  double mean_reward = 0;
-  int successes = 0;
-  int falls = 0;
-};
-
-SeedSummary summarize(const std::vector<EpisodeResult>& results) {
-  SeedSummary summary;
-  summary.min_distance_m = results.front().distance_m;
-  for (const EpisodeResult& result : results) {
-    summary.mean_distance_m += result.distance_m / double(results.size());
-    summary.mean_reward += result.reward / double(results.size());
-    summary.min_distance_m = std::min(summary.min_distance_m, result.distance_m);
-    summary.successes += result.success;
-    summary.falls += result.fell;
-  }
-  return summary;
-}
-
-void print_seed_table(const std::vector<EpisodeResult>& results, unsigned long long first_seed) {
+void print_episode_table(std::span<const EpisodeResult> results, unsigned long long first_seed,
+                         const EpisodeSummary& summary, const RunConfig& config) {
   std::printf("\n%6s %9s %9s %6s %5s %9s %7s %9s\n", "seed", "q_T [m]", "drift [m]", "steps",
               "fell", "reward", "P_E", "motor [W]");
   for (std::size_t index = 0; index < results.size(); ++index) {
@@ -145,12 +105,19 @@ void print_seed_table(const std::vector<EpisodeResult>& results, unsigned long l
                 result.distance_m, result.lateral_drift_m, result.steps, result.fell ? "yes" : "no",
                 result.reward, result.energy_penalty, result.mean_motor_power_w);
   }
-  const SeedSummary summary = summarize(results);
   std::printf(
-      "over %zu seeds: q_T mean %.3f m, min %.3f m; reward mean %.3f; success %d/%zu; "
-      "fell %d/%zu\n",
-      results.size(), summary.mean_distance_m, summary.min_distance_m, summary.mean_reward,
-      summary.successes, results.size(), summary.falls, results.size());
+      "over %d episodes: q_T mean %.3f m, min %.3f m; success %.0f%%, fell %.0f%%; "
+      "|drift| mean %.3f m, max %.3f m\n",
+      summary.episodes, summary.mean_distance_m, summary.min_distance_m,
+      100.0 * summary.success_rate, 100.0 * summary.fall_rate, summary.mean_lateral_drift_m,
+      summary.max_lateral_drift_m);
+  std::printf("motors: mean power %.1f W, peak %.1f W; RMS torque [N m] (rated):",
+              summary.mean_power_w, summary.peak_power_w);
+  for (std::size_t joint = 0; joint < summary.rms_torque_nm.size(); ++joint) {
+    std::printf(" %s %.2f (%.1f)", std::string(robot::kActuatedJointNames[joint]).c_str(),
+                summary.rms_torque_nm[joint], config.actuator.rated_torque_nm[joint]);
+  }
+  std::printf("%s\n", summary.within_rated_torque ? "" : "  ABOVE RATED");
 }
 
 std::string recording_csv(const EpisodeRecording& recording) {
@@ -188,13 +155,17 @@ int run_eval(std::span<const std::string> arguments) {
   const ParsedCommandLine parsed = parse_command_line("eval", arguments, kOptions, true);
   if (parsed.help) {
     std::printf(
-        "Usage: ep eval DESIGN.json [--json] [--seed N] [--seeds COUNT] [--record FILE.csv]\n"
-        "               [--SETTING VALUE...]\n\n"
-        "Runs one episode of the design on the model it names (initial joint angles drawn from\n"
-        "the seed) and prints q_T and every reward term: r = q_T - (P_E + P_neg + P_L1).\n"
-        "With --json, one object with distance_m, reward, energy_penalty, negative_penalty,\n"
-        "l1_penalty, steps, fell, success and the power and torque figures; with --seeds,\n"
-        "an object with \"episodes\" (one such object per seed) and their summary.\n\n%s",
+        "Usage: ep eval DESIGN.json [--json] [--seed S] [--episodes N] [--physics-step DT]\n"
+        "               [--threads N] [--record FILE.csv] [--SETTING VALUE...]\n\n"
+        "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
+        "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
+        "with several episodes their summary. With --json, one object: distance_m, reward,\n"
+        "energy_penalty, negative_penalty, l1_penalty, steps, fell, success (over several\n"
+        "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
+        "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
+        "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
+        "episode's own figures. A design that names the hash of its model is refused on any\n"
+        "other model.\n\n%s",
         options_help(kOptions, true).c_str());
     return 0;
   }
@@ -203,53 +174,92 @@ int run_eval(std::span<const std::string> arguments) {
   }
   const unsigned long long seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
-  const unsigned long long seed_count =
-      parsed.value("seeds") ? parse_unsigned("seeds", *parsed.value("seeds")) : 1;
-  if (seed_count < 1 || seed_count > 100000) {
-    throw InputError("option '--seeds' expects a count from 1 to 100000");
+  const unsigned long long episode_count =
+      parsed.value("episodes") ? parse_unsigned("episodes", *parsed.value("episodes")) : 1;
+  if (episode_count < 1 || episode_count > 100000) {
+    throw InputError("option '--episodes' expects a count from 1 to 100000");
   }
+  const int threads =
+      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
   const std::string* record_path = parsed.value("record");
-  if (record_path && seed_count > 1) {
-    throw InputError("option '--record' records one episode; it cannot be combined with --seeds");
+  if (record_path && episode_count > 1) {
+    throw InputError("option '--record' records one episode; drop --episodes");
   }
 
   DesignFile file = load_design_file(parsed.positional[0]);
   RunConfig config = file.config;
+  if (const std::string* step = parsed.value("physics-step")) {
+    apply_setting_text(config, "episode.physics_step_s", *step);
+  }
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
 
   RobotModel robot = RobotModel::load(file.model_path);
+  check_model_hash(file, sha256_file_hex(file.model_path));
   robot.set_physics_step_s(config.episode.physics_step_s);
-  EpisodeRunner runner(robot, config);
-  EpisodeRecording recording;
   std::vector<EpisodeResult> results;
-  for (unsigned long long index = 0; index < seed_count; ++index) {
-    results.push_back(runner.run(file.design, seed + index, record_path ? &recording : nullptr));
+  EpisodeRecording recording;
+  int substeps = 0;
+  {
+    EpisodeRunner runner(robot, config);
+    substeps = runner.physics_steps_per_control_step();
+    if (episode_count == 1)
+      results.push_back(runner.run(file.design, seed, record_path ? &recording : nullptr));
+  }
+  if (episode_count > 1) {
+    std::vector<std::uint64_t> seeds;
+    for (unsigned long long index = 0; index < episode_count; ++index)
+      seeds.push_back(seed + index);
+    train::PopulationEvaluator evaluator(
+        robot, config, std::min<int>(threads > 0 ? threads : 64, int(episode_count)));
+    results = evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
   }
   if (record_path) write_file_atomically(*record_path, recording_csv(recording));
+  const EpisodeSummary summary = summarize_episodes(results, config.actuator);
 
   if (parsed.has_flag("json")) {
-    nlohmann::json output = result_json(file, results.front(), seed);
-    if (seed_count > 1) {
-      nlohmann::json episodes = nlohmann::json::array();
-      for (std::size_t index = 0; index < results.size(); ++index) {
-        episodes.push_back(result_json(file, results[index], seed + index));
+    nlohmann::json output = {{"design", file.path.string()},
+                             {"model", file.model_path.string()},
+                             {"controller", controller_kind_name(file.design.kind)},
+                             {"hidden_sizes", file.design.controller.hidden_sizes()},
+                             {"seed", seed},
+                             {"episode_count", episode_count},
+                             {"physics_step_s", config.episode.physics_step_s}};
+    if (results.size() == 1) {
+      output.update(episode_result_json(results.front()));
+    } else {
+      double energy = 0, steps = 0;
+      bool fell = false, success = true;
+      for (const EpisodeResult& result : results) {
+        energy += result.energy_penalty / double(results.size());
+        steps += double(result.steps) / double(results.size());
+        fell = fell || result.fell;
+        success = success && result.success;
       }
-      const SeedSummary summary = summarize(results);
-      output = {{"design", file.path.string()},
-                {"model", file.model_path.string()},
-                {"episodes", episodes},
-                {"seed_count", seed_count},
-                {"mean_distance_m", summary.mean_distance_m},
-                {"min_distance_m", summary.min_distance_m},
-                {"mean_reward", summary.mean_reward},
-                {"success_rate", double(summary.successes) / double(seed_count)},
-                {"fall_rate", double(summary.falls) / double(seed_count)}};
+      output.update({{"distance_m", summary.mean_distance_m},
+                     {"reward", summary.mean_reward},
+                     {"energy_penalty", energy},
+                     {"negative_penalty", results.front().negative_penalty},
+                     {"l1_penalty", results.front().l1_penalty},
+                     {"steps", steps},
+                     {"fell", fell},
+                     {"success", success}});
     }
+    output.update(episode_summary_json(summary));
+    nlohmann::json distances = nlohmann::json::array();
+    nlohmann::json episodes = nlohmann::json::array();
+    for (std::size_t index = 0; index < results.size(); ++index) {
+      distances.push_back(results[index].distance_m);
+      nlohmann::json episode = {{"seed", seed + index}};
+      episode.update(episode_result_json(results[index]));
+      episodes.push_back(episode);
+    }
+    output["distances_m"] = distances;
+    output["episodes"] = episodes;
     std::printf("%s\n", output.dump().c_str());
   } else {
-    print_report(file, config, results.front(), seed, runner.physics_steps_per_control_step());
-    if (seed_count > 1) print_seed_table(results, seed);
+    print_report(file, config, results.front(), seed, substeps);
+    if (results.size() > 1) print_episode_table(results, seed, summary, config);
   }
   return 0;
 }

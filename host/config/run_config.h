@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "shared/robot/robot_layout.h"
 
@@ -52,11 +53,59 @@ struct RewardConfig {
   double success_distance_m;
 };
 
+enum class ControllerKind {
+  // obs -> hidden -> f_a (20: muscles 0..9 of the left leg, then of the right) -> body -> tau.
+  embodied,
+  // obs -> [n1, n2] -> tau (6), no body network: the paper's baseline (Experiment C).
+  conventional,
+};
+
+// The shape of the controller a training run builds.
+struct ControllerConfig {
+  ControllerKind kind;
+  std::vector<int> hidden_sizes;  // tanh hidden layer widths, e.g. {1} or {16, 16}
+};
+
+// How the body's sign constraints r_i > 0, k_i > 0 are kept during training.
+enum class ConstraintMode {
+  soft,  // paper: any sign is searchable, negative values cost P_neg
+  hard,  // r_i and k_i are exp() of the search coordinates: always positive, P_neg = 0
+};
+
+enum class CovarianceKind { full, diagonal };
+
+struct TrainConfig {
+  int iterations;
+  int population_size;  // 0: CMA-ES default 4 + floor(3 ln n)
+  double initial_sigma;
+  CovarianceKind covariance;
+  int restarts;  // IPOP restarts; 0: plain CMA-ES
+  ConstraintMode constraints;
+  int episodes_per_candidate;
+  int checkpoint_every;
+};
+
+// Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the
+// scaling that worked in the prototype). x0 is 1 for moment arms in soft mode and 0 otherwise.
+struct SearchScaleConfig {
+  double hidden_weight;             // hidden-layer weights and biases = scale * x
+  double active_force_weight_n;     // f_a output weights [N] = scale * x
+  double active_force_bias_n;       // f_a output biases [N] = scale * x
+  double torque_weight_nm;          // conventional torque output weights [N m] = scale * x
+  double torque_bias_nm;            // conventional torque output biases [N m] = scale * x
+  double moment_arm_m;              // r [m] = scale * x (soft) or scale * exp(x) (hard)
+  double stiffness;                 // k [sqrt(N)/m] = scale * x (soft) or scale * exp(x) (hard)
+  double bias_m;                    // b [m] = scale * x
+};
+
 struct RunConfig {
   EpisodeConfig episode;
   ObservationConfig observation;
   ActuatorConfig actuator;
   RewardConfig reward;
+  ControllerConfig controller;
+  TrainConfig train;
+  SearchScaleConfig search;
 };
 
 }  // namespace ep

@@ -35,21 +35,34 @@ struct JointRealField {
 struct ChoiceField {
   int (*get)(const RunConfig&);
   void (*set)(RunConfig&, int);
-  std::array<std::string_view, 2> choices;
+  std::span<const std::string_view> choices;
   int default_index;
 };
+struct IntegerListField {
+  std::vector<int>& (*access)(RunConfig&);
+  std::array<int, 2> default_value;  // the first default_count entries
+  int default_count;
+  int min;
+  int max;
+  int max_count;
+};
+
+constexpr std::array<std::string_view, 2> kMuscleChoices = {"physical", "emulated"};
+constexpr std::array<std::string_view, 2> kControllerChoices = {"embodied", "conventional"};
+constexpr std::array<std::string_view, 2> kCovarianceChoices = {"full", "diagonal"};
+constexpr std::array<std::string_view, 2> kConstraintChoices = {"soft", "hard"};
 
 struct SettingSpec {
   std::string_view key;
   std::string_view unit;
   std::string_view description;
-  std::variant<RealField, IntegerField, JointRealField, ChoiceField> field;
+  std::variant<RealField, IntegerField, JointRealField, ChoiceField, IntegerListField> field;
 };
 
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
-const std::array<SettingSpec, 17> kSettings = {{
+const std::array<SettingSpec, 35> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -85,8 +98,7 @@ const std::array<SettingSpec, 17> kSettings = {{
      "motors render the whole body network once per control period.",
      ChoiceField{[](const RunConfig& c) { return int(c.episode.muscles); },
                  [](RunConfig& c, int index) { c.episode.muscles = MuscleRealization(index); },
-                 {"physical", "emulated"},
-                 0}},
+                 kMuscleChoices, 0}},
     {"observation.phase_clock_hz", "Hz",
      "Frequency of an optional sin/cos phase clock appended to the observation; 0 leaves it "
      "out (observation = 6 joint angles and 6 velocities, as the motor drivers report).",
@@ -125,12 +137,91 @@ const std::array<SettingSpec, 17> kSettings = {{
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
      RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,
                1e6}},
+    {"controller.kind", "",
+     "embodied: obs -> hidden -> f_a (20) -> body network -> tau; conventional: obs -> hidden "
+     "-> tau (6), no body (the paper's baseline).",
+     ChoiceField{[](const RunConfig& c) { return int(c.controller.kind); },
+                 [](RunConfig& c, int index) { c.controller.kind = ControllerKind(index); },
+                 kControllerChoices, 0}},
+    {"controller.hidden", "",
+     "Widths of the tanh hidden layers, e.g. [1] (the single neuron) or [16, 16].",
+     IntegerListField{[](RunConfig& c) -> std::vector<int>& { return c.controller.hidden_sizes; },
+                      {1, 0}, 1, 1, 1024, 8}},
+    {"train.iterations", "", "CMA-ES generations to run.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.iterations; }, 100, 1, 1'000'000}},
+    {"train.population", "",
+     "CMA-ES population lambda; 0 takes the default 4 + floor(3 ln n) (17 for the single "
+     "neuron's 87 parameters).",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.population_size; }, 0, 0, 100000}},
+    {"train.initial_sigma", "",
+     "CMA-ES initial step size in search coordinates (0.4 in the prototype).",
+     RealField{[](RunConfig& c) -> double& { return c.train.initial_sigma; }, 0.4, 1e-6, 100.0}},
+    {"train.covariance", "",
+     "full: CMA-ES with a full covariance matrix; diagonal: sep-CMA-ES, O(n) per sample, for "
+     "controllers with hundreds of parameters.",
+     ChoiceField{[](const RunConfig& c) { return int(c.train.covariance); },
+                 [](RunConfig& c, int index) { c.train.covariance = CovarianceKind(index); },
+                 kCovarianceChoices, 0}},
+    {"train.restarts", "",
+     "IPOP restarts with doubled population when CMA-ES converges before train.iterations.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.restarts; }, 0, 0, 20}},
+    {"train.constraints", "",
+     "soft: moment arms and stiffnesses may go negative and pay P_neg (the paper); hard: they "
+     "are exp() of the search coordinates, always positive.",
+     ChoiceField{[](const RunConfig& c) { return int(c.train.constraints); },
+                 [](RunConfig& c, int index) { c.train.constraints = ConstraintMode(index); },
+                 kConstraintChoices, 0}},
+    {"train.episodes_per_candidate", "",
+     "Episodes per candidate and generation, from initial-angle seeds that change every "
+     "generation and are shared by all candidates; the fitness is their mean reward.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.episodes_per_candidate; }, 1, 1,
+                  1000}},
+    {"train.checkpoint_every", "",
+     "Write a checkpoint (and the best design so far) every this many generations.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1,
+                  1'000'000}},
+    {"search.hidden_weight", "",
+     "Hidden-layer weights and biases = this * x.",
+     RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
+    {"search.active_force_weight_n", "N",
+     "f_a output weights = this * x (prototype: 200 N).",
+     RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 200.0,
+               1e-9, 1e9}},
+    {"search.active_force_bias_n", "N",
+     "f_a output biases = this * x (prototype: 50 N).",
+     RealField{[](RunConfig& c) -> double& { return c.search.active_force_bias_n; }, 50.0, 1e-9,
+               1e9}},
+    {"search.torque_weight_nm", "N m",
+     "Conventional controllers' torque output weights = this * x (half the peak torque).",
+     RealField{[](RunConfig& c) -> double& { return c.search.torque_weight_nm; }, 6.0, 1e-9,
+               1e9}},
+    {"search.torque_bias_nm", "N m",
+     "Conventional controllers' torque output biases = this * x.",
+     RealField{[](RunConfig& c) -> double& { return c.search.torque_bias_nm; }, 2.0, 1e-9, 1e9}},
+    {"search.moment_arm_m", "m",
+     "Moment arms r = this * x in soft mode (x0 = 1), this * exp(x) in hard mode (x0 = 0).",
+     RealField{[](RunConfig& c) -> double& { return c.search.moment_arm_m; }, 0.05, 1e-9, 10.0}},
+    {"search.stiffness", "sqrt(N)/m",
+     "Stiffnesses k = this * x in soft mode (x0 = 1), this * exp(x) in hard mode (x0 = 0).",
+     RealField{[](RunConfig& c) -> double& { return c.search.stiffness; }, 300.0, 1e-9, 1e9}},
+    {"search.bias_m", "m", "Muscle biases b = this * x (x0 = 0).",
+     RealField{[](RunConfig& c) -> double& { return c.search.bias_m; }, 0.02, 1e-9, 10.0}},
 }};
 
 std::string format_number(double value) {
   std::ostringstream stream;
   stream << value;
   return stream.str();
+}
+
+std::string choices_text(std::span<const std::string_view> choices, std::string_view quote,
+                         std::string_view separator) {
+  std::string text;
+  for (std::string_view choice : choices) {
+    if (!text.empty()) text += separator;
+    text += std::string(quote) + std::string(choice) + std::string(quote);
+  }
+  return text;
 }
 
 std::string describe_json(const nlohmann::json& value) {
@@ -217,9 +308,26 @@ struct ApplyVisitor {
         }
       }
     }
-    throw InputError("setting '" + std::string(spec.key) + "': expected one of \"" +
-                     std::string(field.choices[0]) + "\", \"" + std::string(field.choices[1]) +
-                     "\", got " + describe_json(value));
+    throw InputError("setting '" + std::string(spec.key) + "': expected one of " +
+                     choices_text(field.choices, "\"", ", ") + ", got " + describe_json(value));
+  }
+  void operator()(const IntegerListField& field) const {
+    if (!value.is_array() || value.empty() || int(value.size()) > field.max_count) {
+      throw InputError("setting '" + std::string(spec.key) + "': expected an array of 1 to " +
+                       std::to_string(field.max_count) + " integers, got " +
+                       describe_json(value));
+    }
+    std::vector<int> parsed;
+    for (const nlohmann::json& item : value) {
+      if (!item.is_number_integer() || item.get<long long>() < field.min ||
+          item.get<long long>() > field.max) {
+        throw InputError("setting '" + std::string(spec.key) + "': every entry must be an integer in [" +
+                         std::to_string(field.min) + ", " + std::to_string(field.max) + "], got " +
+                         describe_json(value));
+      }
+      parsed.push_back(item.get<int>());
+    }
+    field.access(config) = std::move(parsed);
   }
 };
 
@@ -232,6 +340,7 @@ struct ToJsonVisitor {
   nlohmann::json operator()(const ChoiceField& field) const {
     return std::string(field.choices[std::size_t(field.get(config))]);
   }
+  nlohmann::json operator()(const IntegerListField& field) const { return field.access(config); }
 };
 
 struct InfoVisitor {
@@ -258,7 +367,16 @@ struct InfoVisitor {
   void operator()(const ChoiceField& field) const {
     info.type = SettingType::choice;
     info.default_text = std::string(field.choices[std::size_t(field.default_index)]);
-    info.range_text = std::string(field.choices[0]) + " | " + std::string(field.choices[1]);
+    info.range_text = choices_text(field.choices, "", " | ");
+  }
+  void operator()(const IntegerListField& field) const {
+    info.type = SettingType::integer_list;
+    info.default_text = nlohmann::json(std::vector<int>(
+                                           field.default_value.begin(),
+                                           field.default_value.begin() + field.default_count))
+                            .dump();
+    info.range_text = "1 to " + std::to_string(field.max_count) + " integers in [" +
+                      std::to_string(field.min) + ", " + std::to_string(field.max) + "]";
   }
 };
 
@@ -301,6 +419,9 @@ RunConfig default_run_config() {
           using Field = std::decay_t<decltype(field)>;
           if constexpr (std::is_same_v<Field, ChoiceField>) {
             field.set(config, field.default_index);
+          } else if constexpr (std::is_same_v<Field, IntegerListField>) {
+            field.access(config).assign(field.default_value.begin(),
+                                        field.default_value.begin() + field.default_count);
           } else {
             field.access(config) = field.default_value;
           }

@@ -4,18 +4,12 @@
 #include <optional>
 #include <string_view>
 
+#include "host/config/run_config.h"
 #include "host/control/mlp_controller.h"
 #include "shared/body/body_network.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep {
-
-enum class ControllerKind {
-  // obs -> hidden -> f_a (20: muscles 0..9 of the left leg, then of the right) -> body -> tau.
-  embodied,
-  // obs -> [n1, n2] -> tau (6), no body network: the paper's baseline (Experiment C).
-  conventional,
-};
 
 std::string_view controller_kind_name(ControllerKind kind);
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 
@@ -136,7 +137,7 @@ DesignFile load_design_file(const std::filesystem::path& path) {
   const json document = parse_json_file(path);
   const Reader reader(path);
   reader.require_keys(document, "top level", {"format", "version", "model", "controller"},
-                      {"name", "description", "config", "body"});
+                      {"name", "description", "config", "body", "model_sha256", "training"});
   if (reader.string_at(document, "format", "top level") != "ep-design") {
     reader.fail("format", "expected \"ep-design\"");
   }
@@ -152,6 +153,14 @@ DesignFile load_design_file(const std::filesystem::path& path) {
   if (document.contains("description")) {
     description = reader.string_at(document, "description", "top level");
   }
+  std::string model_sha256;
+  if (document.contains("model_sha256")) {
+    model_sha256 = reader.string_at(document, "model_sha256", "top level");
+    const bool hex = model_sha256.size() == 64 &&
+                     model_sha256.find_first_not_of("0123456789abcdef") == std::string::npos;
+    if (!hex) reader.fail("model_sha256", "expected 64 lower-case hex digits");
+  }
+  const json training = document.contains("training") ? document.at("training") : json();
   RunConfig config = default_run_config();
   if (document.contains("config")) {
     apply_config_json(config, document.at("config"), "design '" + path.string() + "': config");
@@ -207,8 +216,67 @@ DesignFile load_design_file(const std::filesystem::path& path) {
       std::move(name),
       std::move(description),
       (path.parent_path() / reader.string_at(document, "model", "top level")).lexically_normal(),
+      model_sha256,
       config,
-      Design{kind, std::move(*mlp), body}};
+      Design{kind, std::move(*mlp), body},
+      training};
+}
+
+void check_model_hash(const DesignFile& file, std::string_view actual_sha256) {
+  if (!file.model_sha256.empty() && file.model_sha256 != actual_sha256) {
+    throw InputError("design '" + file.path.string() + "' was made for a model with SHA-256 " +
+                     file.model_sha256 + ", but '" + file.model_path.string() + "' has " +
+                     std::string(actual_sha256) + " (another or an edited model)");
+  }
+}
+
+json design_file_json(const Design& design, const RunConfig& config,
+                      const std::string& model_reference, const std::string& model_sha256,
+                      const std::string& name, const std::string& description,
+                      const json& training) {
+  json layers = json::array();
+  for (const DenseLayer& layer : design.controller.layers()) {
+    json rows = json::array();
+    for (int row = 0; row < layer.outputs; ++row) {
+      rows.push_back(std::vector<double>(layer.weights.begin() + row * layer.inputs,
+                                         layer.weights.begin() + (row + 1) * layer.inputs));
+    }
+    layers.push_back({{"activation", activation_name(layer.activation)},
+                      {"weights", rows},
+                      {"bias", layer.bias}});
+  }
+  json document = {{"format", "ep-design"},
+                   {"version", kDesignFormatVersion},
+                   {"name", name},
+                   {"description", description},
+                   {"model", model_reference},
+                   {"model_sha256", model_sha256},
+                   {"config", run_config_to_json(config)},
+                   {"controller",
+                    {{"kind", controller_kind_name(design.kind)}, {"layers", layers}}}};
+  if (!training.is_null()) document["training"] = training;
+  if (design.body) {
+    document["body"] = {{"moment_arm_m", design.body->moment_arm_m},
+                        {"stiffness", design.body->stiffness},
+                        {"bias_m", design.body->bias_m}};
+  }
+  return document;
+}
+
+void write_design_file(const std::filesystem::path& path, const Design& design,
+                       const RunConfig& config, const std::filesystem::path& model_path,
+                       const std::string& model_sha256, const std::string& name,
+                       const std::string& description, const json& training) {
+  const std::filesystem::path folder =
+      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  std::error_code error;
+  std::filesystem::path reference = std::filesystem::relative(
+      std::filesystem::absolute(model_path), std::filesystem::absolute(folder), error);
+  if (error || reference.empty()) reference = std::filesystem::absolute(model_path);
+  const json document =
+      design_file_json(design, config, reference.string(), model_sha256, name, description,
+                       training);
+  write_file_atomically(path, document.dump(2) + "\n");
 }
 
 }  // namespace ep

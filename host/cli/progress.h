@@ -1,0 +1,36 @@
+// Training progress on the console: one redrawn line with a bar on a terminal, plain lines
+// (one per generation) when the output goes to a file or pipe.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+namespace ep::cli {
+
+struct ProgressLine {
+  int iteration;
+  int iterations;
+  double best_distance_m;
+  double mean_distance_m;
+  double best_ever_reward;
+  double sigma;
+  double evaluations_per_s;  // candidate episodes per second, this generation
+  double eta_s;
+};
+
+class Progress {
+ public:
+  explicit Progress(std::FILE* stream);
+  void update(const ProgressLine& line);
+  // Ends a redrawn line so later output starts on a fresh one.
+  void finish();
+
+ private:
+  std::FILE* stream_;
+  bool terminal_;
+  bool drawn_ = false;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace ep::cli

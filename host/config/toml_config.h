@@ -1,0 +1,21 @@
+// Config files in TOML: the same nested settings as a design file's "config" object,
+//
+//   [episode]
+//   control_steps = 5000
+//   [controller]
+//   kind = "embodied"
+//   hidden = [1]
+//
+// read into JSON so that one code path (apply_config_json) checks keys, types and ranges.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace ep {
+
+// Parses the TOML file; throws InputError with the file, line and column of a syntax error.
+nlohmann::json read_toml_config(const std::filesystem::path& path);
+
+}  // namespace ep

@@ -1,0 +1,60 @@
+#include "host/sim/episode_summary.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ep {
+
+EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
+                                  const ActuatorConfig& actuator) {
+  EpisodeSummary summary;
+  summary.episodes = int(results.size());
+  if (results.empty()) return summary;
+  const double count = double(results.size());
+  summary.min_distance_m = results.front().distance_m;
+  JointArray squared_sum{};
+  double step_sum = 0;
+  for (const EpisodeResult& result : results) {
+    summary.mean_distance_m += result.distance_m / count;
+    summary.min_distance_m = std::min(summary.min_distance_m, result.distance_m);
+    summary.mean_reward += result.reward / count;
+    summary.success_rate += (result.success ? 1.0 : 0.0) / count;
+    summary.fall_rate += (result.fell ? 1.0 : 0.0) / count;
+    summary.mean_lateral_drift_m += std::abs(result.lateral_drift_m) / count;
+    summary.max_lateral_drift_m =
+        std::max(summary.max_lateral_drift_m, std::abs(result.lateral_drift_m));
+    summary.mean_power_w += result.mean_motor_power_w / count;
+    summary.peak_power_w = std::max(summary.peak_power_w, result.peak_motor_power_w);
+    for (std::size_t joint = 0; joint < squared_sum.size(); ++joint) {
+      squared_sum[joint] +=
+          result.rms_motor_torque_nm[joint] * result.rms_motor_torque_nm[joint] * result.steps;
+    }
+    step_sum += result.steps;
+  }
+  for (std::size_t joint = 0; joint < squared_sum.size(); ++joint) {
+    summary.rms_torque_nm[joint] = step_sum > 0 ? std::sqrt(squared_sum[joint] / step_sum) : 0.0;
+    summary.within_rated_torque = summary.within_rated_torque &&
+                                  summary.rms_torque_nm[joint] <= actuator.rated_torque_nm[joint];
+  }
+  return summary;
+}
+
+nlohmann::json episode_summary_json(const EpisodeSummary& summary) {
+  nlohmann::json rms = nlohmann::json::object();
+  for (std::size_t joint = 0; joint < summary.rms_torque_nm.size(); ++joint) {
+    rms[std::string(robot::kActuatedJointNames[joint])] = summary.rms_torque_nm[joint];
+  }
+  return {{"mean_distance_m", summary.mean_distance_m},
+          {"min_distance_m", summary.min_distance_m},
+          {"mean_reward", summary.mean_reward},
+          {"success_rate", summary.success_rate},
+          {"fall_rate", summary.fall_rate},
+          {"lateral_drift_m", summary.mean_lateral_drift_m},
+          {"max_lateral_drift_m", summary.max_lateral_drift_m},
+          {"mean_power_w", summary.mean_power_w},
+          {"peak_power_w", summary.peak_power_w},
+          {"rms_torque_nm", rms},
+          {"within_rated_torque", summary.within_rated_torque}};
+}
+
+}  // namespace ep

@@ -1,0 +1,56 @@
+// The one layout of the CMA-ES search vector x for a controller shape (DESIGN.md section 3):
+// named blocks, each a physical tensor times a scale, so that logs, checkpoints and design files
+// say which number is which.
+//
+//   embodied, hidden [n]:   layer0.weights (n x obs), layer0.bias (n),
+//                           layer1.weights (20 x n) [N], layer1.bias (20) [N],
+//                           body.moment_arm_m (14) r_0..r_13, body.stiffness (10) k,
+//                           body.bias_m (10) b
+//   conventional, [n1, n2]: layer0..layer2 weights and biases, the last giving 6 torques [N m]
+//
+// Mapping (settings search.*): value = scale * x, except in hard-constraint mode, where moment
+// arms and stiffnesses are scale * exp(x) and so always positive.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "host/config/run_config.h"
+#include "host/design/design.h"
+
+namespace ep::train {
+
+struct ParameterBlock {
+  std::string name;
+  int offset;  // first index in x
+  int size;
+  double scale;
+  bool exponential;  // value = scale * exp(x) rather than scale * x
+  double initial_x;  // the block's entries in the initial mean
+};
+
+class ParameterLayout {
+ public:
+  // Throws InputError if the controller shape is impossible (no hidden layer, zero width).
+  explicit ParameterLayout(const RunConfig& config);
+
+  int size() const { return size_; }
+  const std::vector<ParameterBlock>& blocks() const { return blocks_; }
+  ControllerKind kind() const { return kind_; }
+
+  // The initial CMA-ES mean: every block at its initial_x.
+  Eigen::VectorXd initial_mean() const;
+  // The design a search vector stands for.
+  Design decode(std::span<const double> x) const;
+
+ private:
+  ControllerKind kind_;
+  std::vector<int> layer_widths_;  // observation, hidden..., output
+  std::vector<ParameterBlock> blocks_;
+  int size_ = 0;
+};
+
+}  // namespace ep::train

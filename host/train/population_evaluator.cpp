@@ -1,0 +1,45 @@
+#include "host/train/population_evaluator.h"
+
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace ep::train {
+
+PopulationEvaluator::PopulationEvaluator(const RobotModel& robot, const RunConfig& config,
+                                         int threads) {
+  if (threads < 1) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  runners_.reserve(std::size_t(threads));
+  for (int index = 0; index < threads; ++index) runners_.emplace_back(robot, config);
+}
+
+std::vector<EpisodeResult> PopulationEvaluator::evaluate(std::span<const Design> designs,
+                                                         std::span<const std::uint64_t> seeds) {
+  const std::size_t jobs = designs.size() * seeds.size();
+  std::vector<EpisodeResult> results(jobs);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&](EpisodeRunner& runner) {
+    for (std::size_t job = next++; job < jobs; job = next++) {
+      try {
+        results[job] = runner.run(designs[job / seeds.size()], seeds[job % seeds.size()]);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const std::size_t workers = std::min(runners_.size(), jobs);
+  std::vector<std::thread> threads;
+  for (std::size_t index = 1; index < workers; ++index) {
+    threads.emplace_back(work, std::ref(runners_[index]));
+  }
+  if (workers > 0) work(runners_[0]);  // the calling thread is worker 0
+  for (std::thread& thread : threads) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+}  // namespace ep::train

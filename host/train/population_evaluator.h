@@ -1,0 +1,42 @@
+// Evaluates a generation's candidate designs in parallel: one worker thread per EpisodeRunner
+// (one mjData each) on one shared, read-only RobotModel. Work is handed out by an atomic
+// counter, and each (candidate, episode) result lands in its own slot, so the results do not
+// depend on the thread count or on scheduling: bit-identical for 1 or N threads.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "host/config/run_config.h"
+#include "host/design/design.h"
+#include "host/sim/episode_runner.h"
+#include "host/sim/robot_model.h"
+
+namespace ep::train {
+
+// Runs (candidate, episode) pairs; results[candidate * seeds.size() + episode]. Implementations
+// must give results that depend only on the designs and seeds (threads, MPI ranks).
+class CandidateEvaluator {
+ public:
+  virtual ~CandidateEvaluator() = default;
+  virtual std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
+                                              std::span<const std::uint64_t> seeds) = 0;
+};
+
+class PopulationEvaluator final : public CandidateEvaluator {
+ public:
+  // threads < 1 means one per hardware thread.
+  PopulationEvaluator(const RobotModel& robot, const RunConfig& config, int threads);
+
+  int thread_count() const { return int(runners_.size()); }
+
+  // results[candidate * seeds.size() + episode] = episode of designs[candidate] from seeds[episode].
+  std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
+                                      std::span<const std::uint64_t> seeds) override;
+
+ private:
+  std::vector<EpisodeRunner> runners_;
+};
+
+}  // namespace ep::train

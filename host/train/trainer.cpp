@@ -1,0 +1,153 @@
+#include "host/train/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "host/common/random.h"
+
+namespace ep::train {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+optimize::CmaEsOptions options_from(const RunConfig& config) {
+  optimize::CmaEsOptions options;
+  options.population_size = config.train.population_size;
+  options.covariance = config.train.covariance == CovarianceKind::diagonal
+                           ? optimize::CovarianceModel::diagonal
+                           : optimize::CovarianceModel::full;
+  options.max_generations = config.train.iterations;
+  return options;
+}
+
+}  // namespace
+
+std::uint64_t generation_episode_seed(std::uint64_t run_seed, int generation, int episode) {
+  Random mixer(run_seed ^ (0xD1B54A32D192ED03ull * std::uint64_t(generation + 1)) ^
+               (0x8CB92BA72F3D8DD7ull * std::uint64_t(episode + 1)));
+  return mixer.next_u64();
+}
+
+Trainer::Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator)
+    : config_(config),
+      seed_(seed),
+      layout_(config),
+      evaluator_(evaluator),
+      optimizer_(layout_.initial_mean(), config.train.initial_sigma, options_from(config),
+                 config.train.restarts, seed),
+      best_reward_(-std::numeric_limits<double>::infinity()) {
+  const Eigen::VectorXd mean = layout_.initial_mean();
+  best_x_.assign(mean.data(), mean.data() + mean.size());
+}
+
+Trainer::Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
+                 CandidateEvaluator& evaluator)
+    : config_(config),
+      seed_(checkpoint.seed),
+      layout_(config),
+      evaluator_(evaluator),
+      optimizer_(checkpoint.optimizer, layout_.initial_mean(), config.train.initial_sigma,
+                 options_from(config), config.train.restarts, checkpoint.seed),
+      iteration_(checkpoint.iteration),
+      episodes_(checkpoint.episodes),
+      best_x_(checkpoint.best_x),
+      best_reward_(checkpoint.best_reward),
+      best_iteration_(checkpoint.best_iteration),
+      best_results_(checkpoint.best_results) {}
+
+bool Trainer::finished() const {
+  if (iteration_ >= config_.train.iterations) return true;
+  const optimize::Termination termination = optimizer_.termination();
+  return termination != optimize::Termination::running &&
+         !(optimize::is_restartable(termination) && optimizer_.restarts() < config_.train.restarts);
+}
+
+GenerationSummary Trainer::step() {
+  const Clock::time_point ask_start = Clock::now();
+  const Eigen::MatrixXd candidates = optimizer_.ask();
+  const int population = int(candidates.cols());
+  std::vector<Design> designs;
+  designs.reserve(std::size_t(population));
+  for (int k = 0; k < population; ++k) {
+    designs.push_back(layout_.decode(
+        std::span<const double>(candidates.col(k).data(), std::size_t(candidates.rows()))));
+  }
+  double optimizer_seconds = seconds_since(ask_start);
+
+  const int episodes = config_.train.episodes_per_candidate;
+  std::vector<std::uint64_t> seeds;
+  for (int episode = 0; episode < episodes; ++episode) {
+    seeds.push_back(generation_episode_seed(seed_, iteration_, episode));
+  }
+  const Clock::time_point evaluation_start = Clock::now();
+  const std::vector<EpisodeResult> results = evaluator_.evaluate(designs, seeds);
+  const double evaluation_seconds = seconds_since(evaluation_start);
+
+  std::vector<double> reward(std::size_t(population), 0.0);
+  std::vector<double> distance(std::size_t(population), 0.0);
+  std::vector<double> fitness(static_cast<std::size_t>(population));
+  for (int k = 0; k < population; ++k) {
+    for (int episode = 0; episode < episodes; ++episode) {
+      const EpisodeResult& result = results[std::size_t(k * episodes + episode)];
+      reward[std::size_t(k)] += result.reward / episodes;
+      distance[std::size_t(k)] += result.distance_m / episodes;
+    }
+    fitness[std::size_t(k)] = -reward[std::size_t(k)];
+  }
+
+  const Clock::time_point tell_start = Clock::now();
+  optimizer_.tell(fitness);
+  optimizer_seconds += seconds_since(tell_start);
+
+  ++iteration_;
+  episodes_ += long(population) * episodes;
+  const int best = int(std::max_element(reward.begin(), reward.end()) - reward.begin());
+  if (reward[std::size_t(best)] > best_reward_) {
+    best_reward_ = reward[std::size_t(best)];
+    best_iteration_ = iteration_;
+    best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());
+    best_results_.assign(results.begin() + best * episodes,
+                         results.begin() + (best + 1) * episodes);
+  }
+
+  GenerationSummary summary;
+  summary.iteration = iteration_;
+  summary.best_distance_m = distance[std::size_t(best)];
+  summary.best_reward = reward[std::size_t(best)];
+  std::vector<double> sorted = distance;
+  std::sort(sorted.begin(), sorted.end());
+  summary.median_distance_m = sorted[sorted.size() / 2];
+  for (int k = 0; k < population; ++k) {
+    summary.mean_distance_m += distance[std::size_t(k)] / population;
+    summary.mean_reward += reward[std::size_t(k)] / population;
+  }
+  for (int episode = 0; episode < episodes; ++episode) {
+    const EpisodeResult& result = results[std::size_t(best * episodes + episode)];
+    summary.best_energy_penalty += result.energy_penalty / episodes;
+    summary.best_negative_penalty += result.negative_penalty / episodes;
+    summary.best_l1_penalty += result.l1_penalty / episodes;
+    summary.best_mean_motor_power_w += result.mean_motor_power_w / episodes;
+    summary.best_success_rate += (result.success ? 1.0 : 0.0) / episodes;
+  }
+  summary.sigma = optimizer_.current().sigma();
+  summary.evaluations = optimizer_.evaluations();
+  summary.episodes = episodes_;
+  summary.restarts = optimizer_.restarts();
+  summary.best_ever_reward = best_reward_;
+  summary.best_ever_iteration = best_iteration_;
+  summary.optimizer_seconds = optimizer_seconds;
+  summary.evaluation_seconds = evaluation_seconds;
+  return summary;
+}
+
+TrainerCheckpoint Trainer::checkpoint() const {
+  return {seed_,   iteration_,   episodes_,       optimizer_.state(),
+          best_x_, best_reward_, best_iteration_, best_results_};
+}
+
+}  // namespace ep::train

@@ -1,0 +1,99 @@
+// The co-design training loop: CMA-ES (with optional IPOP restarts) over the parameter layout's
+// search vector, each candidate scored by the mean reward of its episodes (DESIGN.md section 3).
+//
+// Per generation: ask lambda candidates -> decode each into a design -> evaluate them all on the
+// generation's initial-angle seeds (shared by all candidates, new every generation) -> fitness
+// = -mean reward -> tell. The best candidate ever seen is kept as the run's result.
+//
+// Deterministic: the run is a function of the config and the seed, whatever evaluates the
+// candidates (threads, processes). checkpoint() / the checkpoint constructor continue it
+// bit-identically.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "host/config/run_config.h"
+#include "host/optimize/ipop_cma_es.h"
+#include "host/train/parameter_layout.h"
+#include "host/train/population_evaluator.h"
+
+namespace ep::train {
+
+// What a generation did, for the progress line and the JSONL log.
+struct GenerationSummary {
+  int iteration = 0;  // generations done, 1-based
+  double best_distance_m = 0;    // q_T of this generation's best candidate (mean over episodes)
+  double mean_distance_m = 0;    // mean over candidates
+  double median_distance_m = 0;  // median over candidates
+  double best_reward = 0;
+  double mean_reward = 0;
+  double best_energy_penalty = 0;    // reward terms of this generation's best candidate
+  double best_negative_penalty = 0;
+  double best_l1_penalty = 0;
+  double best_mean_motor_power_w = 0;
+  double best_success_rate = 0;  // of its episodes
+  double sigma = 0;
+  long evaluations = 0;  // candidates evaluated so far (each on episodes_per_candidate seeds)
+  long episodes = 0;     // episodes run so far
+  int restarts = 0;
+  double best_ever_reward = 0;
+  int best_ever_iteration = 0;
+  double optimizer_seconds = 0;   // CMA-ES's own time this generation (ask + tell)
+  double evaluation_seconds = 0;  // episodes' wall time this generation
+};
+
+struct TrainerCheckpoint {
+  std::uint64_t seed = 0;
+  int iteration = 0;
+  long episodes = 0;
+  optimize::IpopState optimizer;
+  std::vector<double> best_x;
+  double best_reward = 0;
+  int best_iteration = 0;
+  std::vector<EpisodeResult> best_results;
+};
+
+// Initial-angle seed of episode `episode` in generation `generation` (0-based) of a run.
+std::uint64_t generation_episode_seed(std::uint64_t run_seed, int generation, int episode);
+
+class Trainer {
+ public:
+  Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator);
+  Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
+          CandidateEvaluator& evaluator);
+
+  // Runs one generation.
+  GenerationSummary step();
+  // True once train.iterations generations ran or CMA-ES stopped for good.
+  bool finished() const;
+
+  int iteration() const { return iteration_; }
+  const ParameterLayout& layout() const { return layout_; }
+  const optimize::IpopCmaEs& optimizer() const { return optimizer_; }
+  // The best candidate so far, its reward and per-episode results, and when it was found.
+  Design best_design() const { return layout_.decode(best_x_); }
+  const std::vector<double>& best_x() const { return best_x_; }
+  double best_reward() const { return best_reward_; }
+  int best_iteration() const { return best_iteration_; }
+  const std::vector<EpisodeResult>& best_results() const { return best_results_; }
+  TrainerCheckpoint checkpoint() const;
+
+ private:
+  optimize::CmaEsOptions optimizer_options() const;
+
+  RunConfig config_;
+  std::uint64_t seed_;
+  ParameterLayout layout_;
+  CandidateEvaluator& evaluator_;
+  optimize::IpopCmaEs optimizer_;
+  int iteration_ = 0;
+  long episodes_ = 0;
+  std::vector<double> best_x_;
+  double best_reward_;
+  int best_iteration_ = 0;
+  std::vector<EpisodeResult> best_results_;
+};
+
+}  // namespace ep::train
