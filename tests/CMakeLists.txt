@@ -41,7 +41,13 @@ if(EP_BUILD_HOST)
               LIBRARIES ep::host)
   ep_add_test(NAME host_optimize_test
               SOURCES host/optimize/cma_es_test.cpp
+                      host/train/parameter_layout_test.cpp
+                      host/train/checkpoint_file_test.cpp
               LABELS unit
+              LIBRARIES ep::host)
+  ep_add_test(NAME host_train_test
+              SOURCES host/train/trainer_test.cpp
+              LABELS integration
               LIBRARIES ep::host)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
@@ -55,6 +61,12 @@ if(EP_BUILD_HOST)
               LIBRARIES ep::host)
   target_compile_definitions(ep_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
   add_dependencies(ep_cli_test ep)
+  ep_add_test(NAME ep_train_cli_test
+              SOURCES host/cli/ep_train_cli_test.cpp
+              LABELS integration
+              LIBRARIES ep::host)
+  target_compile_definitions(ep_train_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
+  add_dependencies(ep_train_cli_test ep)
 endif()
 
 if(EP_BUILD_HOST AND EP_BUILD_BENCHMARKS)

@@ -74,10 +74,17 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
                               : "");
   std::printf("success  %s (needs %s m without falling)\n", result.success ? "yes" : "no",
               fixed(config.reward.success_distance_m, 1).c_str());
-  std::printf("reward   r = q_T - (P_E + P_neg + P_L1) = %s - (%s + %s + %s) = %s\n",
-              fixed(result.distance_m, 3).c_str(), fixed(result.energy_penalty, 3).c_str(),
-              fixed(result.negative_penalty, 3).c_str(), fixed(result.l1_penalty, 3).c_str(),
-              fixed(result.reward, 3).c_str());
+  if (config.reward.torque_weight > 0) {
+    std::printf("reward   r = q_T - (P_E + P_neg + P_L1 + P_T) = %s - (%s + %s + %s + %s) = %s\n",
+                fixed(result.distance_m, 3).c_str(), fixed(result.energy_penalty, 3).c_str(),
+                fixed(result.negative_penalty, 3).c_str(), fixed(result.l1_penalty, 3).c_str(),
+                fixed(result.torque_penalty, 3).c_str(), fixed(result.reward, 3).c_str());
+  } else {
+    std::printf("reward   r = q_T - (P_E + P_neg + P_L1) = %s - (%s + %s + %s) = %s\n",
+                fixed(result.distance_m, 3).c_str(), fixed(result.energy_penalty, 3).c_str(),
+                fixed(result.negative_penalty, 3).c_str(), fixed(result.l1_penalty, 3).c_str(),
+                fixed(result.reward, 3).c_str());
+  }
   std::printf("power    joints mean %s W; motors mean %s W, peak %s W\n",
               fixed(result.mean_joint_power_w, 1).c_str(),
               fixed(result.mean_motor_power_w, 1).c_str(),

@@ -46,10 +46,11 @@ struct ActuatorConfig {
 };
 
 struct RewardConfig {
-  double alpha;  // energy penalty weight [1/W]: P_E = alpha * mean absolute power
-  double beta1;  // weight of negative moment-arm magnitudes [1/m]
-  double beta2;  // weight of negative stiffnesses [m/sqrt(N)]
-  double gamma;  // L1 weight of positive moment-arm magnitudes [1/m]
+  double alpha;          // energy penalty weight [1/W]: P_E = alpha * mean absolute power
+  double beta1;          // weight of negative moment-arm magnitudes [1/m]
+  double beta2;          // weight of negative stiffnesses [m/sqrt(N)]
+  double gamma;          // L1 weight of positive moment-arm magnitudes [1/m]
+  double torque_weight;  // thermal penalty weight [1/(N m)]; 0: off (the paper's reward)
   double success_distance_m;
 };
 
@@ -88,14 +89,14 @@ struct TrainConfig {
 // Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the
 // scaling that worked in the prototype). x0 is 1 for moment arms in soft mode and 0 otherwise.
 struct SearchScaleConfig {
-  double hidden_weight;             // hidden-layer weights and biases = scale * x
-  double active_force_weight_n;     // f_a output weights [N] = scale * x
-  double active_force_bias_n;       // f_a output biases [N] = scale * x
-  double torque_weight_nm;          // conventional torque output weights [N m] = scale * x
-  double torque_bias_nm;            // conventional torque output biases [N m] = scale * x
-  double moment_arm_m;              // r [m] = scale * x (soft) or scale * exp(x) (hard)
-  double stiffness;                 // k [sqrt(N)/m] = scale * x (soft) or scale * exp(x) (hard)
-  double bias_m;                    // b [m] = scale * x
+  double hidden_weight;          // hidden-layer weights and biases = scale * x
+  double active_force_weight_n;  // f_a output weights [N] = scale * x
+  double active_force_bias_n;    // f_a output biases [N] = scale * x
+  double torque_weight_nm;       // conventional torque output weights [N m] = scale * x
+  double torque_bias_nm;         // conventional torque output biases [N m] = scale * x
+  double moment_arm_m;           // r [m] = scale * x (soft) or scale * exp(x) (hard)
+  double stiffness;              // k [sqrt(N)/m] = scale * x (soft) or scale * exp(x) (hard)
+  double bias_m;                 // b [m] = scale * x
 };
 
 struct RunConfig {

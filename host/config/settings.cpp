@@ -62,7 +62,7 @@ struct SettingSpec {
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
-const std::array<SettingSpec, 35> kSettings = {{
+const std::array<SettingSpec, 36> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -133,6 +133,11 @@ const std::array<SettingSpec, 35> kSettings = {{
      "L1 weight on positive moment-arm magnitudes (paper Eq. 14): keeps pulleys small; 0.1 "
      "costs about 0.07 m for a typical design.",
      RealField{[](RunConfig& c) -> double& { return c.reward.gamma; }, 0.1, 0.0, 1e6}},
+    {"reward.torque_weight", "1/(N m)",
+     "Not in the paper, off by default: P_T = this * sum_i max(0, RMS torque_i - rated "
+     "torque_i), added to the penalties so that training respects the motors' thermal limit "
+     "(DESIGN.md 3a).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 0.0, 0.0, 1e6}},
     {"reward.success_distance_m", "m",
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
      RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,
@@ -146,7 +151,11 @@ const std::array<SettingSpec, 35> kSettings = {{
     {"controller.hidden", "",
      "Widths of the tanh hidden layers, e.g. [1] (the single neuron) or [16, 16].",
      IntegerListField{[](RunConfig& c) -> std::vector<int>& { return c.controller.hidden_sizes; },
-                      {1, 0}, 1, 1, 1024, 8}},
+                      {1, 0},
+                      1,
+                      1,
+                      1024,
+                      8}},
     {"train.iterations", "", "CMA-ES generations to run.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.iterations; }, 100, 1, 1'000'000}},
     {"train.population", "",
@@ -174,29 +183,22 @@ const std::array<SettingSpec, 35> kSettings = {{
     {"train.episodes_per_candidate", "",
      "Episodes per candidate and generation, from initial-angle seeds that change every "
      "generation and are shared by all candidates; the fitness is their mean reward.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.episodes_per_candidate; }, 1, 1,
-                  1000}},
+     IntegerField{[](RunConfig& c) -> int& { return c.train.episodes_per_candidate; }, 1, 1, 1000}},
     {"train.checkpoint_every", "",
      "Write a checkpoint (and the best design so far) every this many generations.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1,
-                  1'000'000}},
-    {"search.hidden_weight", "",
-     "Hidden-layer weights and biases = this * x.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1, 1'000'000}},
+    {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
-    {"search.active_force_weight_n", "N",
-     "f_a output weights = this * x (prototype: 200 N).",
-     RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 200.0,
-               1e-9, 1e9}},
-    {"search.active_force_bias_n", "N",
-     "f_a output biases = this * x (prototype: 50 N).",
+    {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",
+     RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 200.0, 1e-9,
+               1e9}},
+    {"search.active_force_bias_n", "N", "f_a output biases = this * x (prototype: 50 N).",
      RealField{[](RunConfig& c) -> double& { return c.search.active_force_bias_n; }, 50.0, 1e-9,
                1e9}},
     {"search.torque_weight_nm", "N m",
      "Conventional controllers' torque output weights = this * x (half the peak torque).",
-     RealField{[](RunConfig& c) -> double& { return c.search.torque_weight_nm; }, 6.0, 1e-9,
-               1e9}},
-    {"search.torque_bias_nm", "N m",
-     "Conventional controllers' torque output biases = this * x.",
+     RealField{[](RunConfig& c) -> double& { return c.search.torque_weight_nm; }, 6.0, 1e-9, 1e9}},
+    {"search.torque_bias_nm", "N m", "Conventional controllers' torque output biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.torque_bias_nm; }, 2.0, 1e-9, 1e9}},
     {"search.moment_arm_m", "m",
      "Moment arms r = this * x in soft mode (x0 = 1), this * exp(x) in hard mode (x0 = 0).",
@@ -314,16 +316,15 @@ struct ApplyVisitor {
   void operator()(const IntegerListField& field) const {
     if (!value.is_array() || value.empty() || int(value.size()) > field.max_count) {
       throw InputError("setting '" + std::string(spec.key) + "': expected an array of 1 to " +
-                       std::to_string(field.max_count) + " integers, got " +
-                       describe_json(value));
+                       std::to_string(field.max_count) + " integers, got " + describe_json(value));
     }
     std::vector<int> parsed;
     for (const nlohmann::json& item : value) {
       if (!item.is_number_integer() || item.get<long long>() < field.min ||
           item.get<long long>() > field.max) {
-        throw InputError("setting '" + std::string(spec.key) + "': every entry must be an integer in [" +
-                         std::to_string(field.min) + ", " + std::to_string(field.max) + "], got " +
-                         describe_json(value));
+        throw InputError("setting '" + std::string(spec.key) +
+                         "': every entry must be an integer in [" + std::to_string(field.min) +
+                         ", " + std::to_string(field.max) + "], got " + describe_json(value));
       }
       parsed.push_back(item.get<int>());
     }
@@ -371,10 +372,10 @@ struct InfoVisitor {
   }
   void operator()(const IntegerListField& field) const {
     info.type = SettingType::integer_list;
-    info.default_text = nlohmann::json(std::vector<int>(
-                                           field.default_value.begin(),
-                                           field.default_value.begin() + field.default_count))
-                            .dump();
+    info.default_text =
+        nlohmann::json(std::vector<int>(field.default_value.begin(),
+                                        field.default_value.begin() + field.default_count))
+            .dump();
     info.range_text = "1 to " + std::to_string(field.max_count) + " integers in [" +
                       std::to_string(field.min) + ", " + std::to_string(field.max) + "]";
   }

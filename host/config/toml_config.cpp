@@ -1,8 +1,7 @@
 #include "host/config/toml_config.h"
 
-#include <toml++/toml.h>
-
 #include <sstream>
+#include <toml++/toml.h>
 
 #include "host/common/input_error.h"
 

@@ -9,9 +9,9 @@
 // read into JSON so that one code path (apply_config_json) checks keys, types and ranges.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+
+#include <nlohmann/json.hpp>
 
 namespace ep {
 

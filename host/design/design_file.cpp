@@ -245,15 +245,15 @@ json design_file_json(const Design& design, const RunConfig& config,
                       {"weights", rows},
                       {"bias", layer.bias}});
   }
-  json document = {{"format", "ep-design"},
-                   {"version", kDesignFormatVersion},
-                   {"name", name},
-                   {"description", description},
-                   {"model", model_reference},
-                   {"model_sha256", model_sha256},
-                   {"config", run_config_to_json(config)},
-                   {"controller",
-                    {{"kind", controller_kind_name(design.kind)}, {"layers", layers}}}};
+  json document = {
+      {"format", "ep-design"},
+      {"version", kDesignFormatVersion},
+      {"name", name},
+      {"description", description},
+      {"model", model_reference},
+      {"model_sha256", model_sha256},
+      {"config", run_config_to_json(config)},
+      {"controller", {{"kind", controller_kind_name(design.kind)}, {"layers", layers}}}};
   if (!training.is_null()) document["training"] = training;
   if (design.body) {
     document["body"] = {{"moment_arm_m", design.body->moment_arm_m},
@@ -273,9 +273,8 @@ void write_design_file(const std::filesystem::path& path, const Design& design,
   std::filesystem::path reference = std::filesystem::relative(
       std::filesystem::absolute(model_path), std::filesystem::absolute(folder), error);
   if (error || reference.empty()) reference = std::filesystem::absolute(model_path);
-  const json document =
-      design_file_json(design, config, reference.string(), model_sha256, name, description,
-                       training);
+  const json document = design_file_json(design, config, reference.string(), model_sha256, name,
+                                         description, training);
   write_file_atomically(path, document.dump(2) + "\n");
 }
 

@@ -27,11 +27,11 @@
 // the JSON path of the problem.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <string>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "host/config/run_config.h"
 #include "host/design/design.h"
@@ -48,7 +48,7 @@ struct DesignFile {
   std::string model_sha256;          // lower-case hex, or empty when the file names none
   RunConfig config;                  // defaults with the file's "config" applied
   Design design;
-  nlohmann::json training;           // null when absent
+  nlohmann::json training;  // null when absent
 };
 
 DesignFile load_design_file(const std::filesystem::path& path);
@@ -59,9 +59,9 @@ void check_model_hash(const DesignFile& file, std::string_view actual_sha256);
 // The JSON of a design file for `design` and `config`; the model is named by `model_reference`
 // as written (relative to where the file will live) and its hash.
 nlohmann::json design_file_json(const Design& design, const RunConfig& config,
-                                const std::string& model_reference,
-                                const std::string& model_sha256, const std::string& name,
-                                const std::string& description, const nlohmann::json& training);
+                                const std::string& model_reference, const std::string& model_sha256,
+                                const std::string& name, const std::string& description,
+                                const nlohmann::json& training);
 
 // Writes a design file atomically, naming the model relative to the file's folder.
 void write_design_file(const std::filesystem::path& path, const Design& design,

@@ -1,46 +1,54 @@
 #include "host/optimize/cma_es.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 namespace ep::optimize {
 
 std::string_view termination_name(Termination termination) {
   switch (termination) {
-    case Termination::running: return "running";
-    case Termination::target_fitness: return "target_fitness";
-    case Termination::max_evaluations: return "max_evaluations";
-    case Termination::max_generations: return "max_generations";
-    case Termination::tolerance_fitness: return "tolerance_fitness";
-    case Termination::tolerance_x: return "tolerance_x";
-    case Termination::condition: return "condition";
-    case Termination::no_effect_axis: return "no_effect_axis";
-    case Termination::no_effect_coordinate: return "no_effect_coordinate";
+    case Termination::running:
+      return "running";
+    case Termination::target_fitness:
+      return "target_fitness";
+    case Termination::max_evaluations:
+      return "max_evaluations";
+    case Termination::max_generations:
+      return "max_generations";
+    case Termination::tolerance_fitness:
+      return "tolerance_fitness";
+    case Termination::tolerance_x:
+      return "tolerance_x";
+    case Termination::condition:
+      return "condition";
+    case Termination::no_effect_axis:
+      return "no_effect_axis";
+    case Termination::no_effect_coordinate:
+      return "no_effect_coordinate";
   }
   return "unknown";
 }
 
 bool is_restartable(Termination termination) {
-  return termination == Termination::tolerance_fitness ||
-         termination == Termination::tolerance_x || termination == Termination::condition ||
-         termination == Termination::no_effect_axis ||
+  return termination == Termination::tolerance_fitness || termination == Termination::tolerance_x ||
+         termination == Termination::condition || termination == Termination::no_effect_axis ||
          termination == Termination::no_effect_coordinate;
 }
 
-CmaEs::CmaEs(const Eigen::VectorXd& initial_mean, double initial_sigma,
-             const CmaEsOptions& options, std::uint64_t seed)
+CmaEs::CmaEs(const Eigen::VectorXd& initial_mean, double initial_sigma, const CmaEsOptions& options,
+             std::uint64_t seed)
     : options_(options), random_(seed) {
   const int n = int(initial_mean.size());
   if (n < 1) throw std::invalid_argument("CMA-ES needs at least one dimension");
   if (!(initial_sigma > 0.0)) throw std::invalid_argument("CMA-ES needs sigma > 0");
   state_.dimension = n;
-  state_.population_size =
-      options.population_size > 0 ? options.population_size : 4 + int(std::floor(3.0 * std::log(n)));
+  state_.population_size = options.population_size > 0 ? options.population_size
+                                                       : 4 + int(std::floor(3.0 * std::log(n)));
   if (state_.population_size < 2) throw std::invalid_argument("CMA-ES needs lambda >= 2");
   state_.covariance = options.covariance;
   state_.mean = initial_mean;
@@ -92,9 +100,9 @@ void CmaEs::prepare_constants() {
              c_sigma_;
   c_c_ = (4.0 + mu_effective_ / dimension) / (dimension + 4.0 + 2.0 * mu_effective_ / dimension);
   c_1_ = alpha_cov / ((dimension + 1.3) * (dimension + 1.3) + mu_effective_);
-  c_mu_ = std::min(1.0 - c_1_, alpha_cov * (mu_effective_ - 2.0 + 1.0 / mu_effective_) /
-                                   ((dimension + 2.0) * (dimension + 2.0) +
-                                    alpha_cov * mu_effective_ / 2.0));
+  c_mu_ = std::min(1.0 - c_1_,
+                   alpha_cov * (mu_effective_ - 2.0 + 1.0 / mu_effective_) /
+                       ((dimension + 2.0) * (dimension + 2.0) + alpha_cov * mu_effective_ / 2.0));
   if (state_.covariance == CovarianceModel::diagonal) {
     // sep-CMA-ES: the diagonal learns faster (Ros and Hansen 2008).
     const double factor = (dimension + 2.0) / 3.0;
@@ -115,8 +123,7 @@ void CmaEs::prepare_constants() {
 
   expected_norm_ =
       std::sqrt(dimension) * (1.0 - 1.0 / (4.0 * dimension) + 1.0 / (21.0 * dimension * dimension));
-  eigen_interval_ =
-      std::max(1, int(std::floor(1.0 / (10.0 * dimension * (c_1_ + c_mu_)))));
+  eigen_interval_ = std::max(1, int(std::floor(1.0 / (10.0 * dimension * (c_1_ + c_mu_)))));
   history_length_ = 10 + int(std::ceil(30.0 * dimension / lambda));
   normal_samples_.resize(n, lambda);
   steps_.resize(n, lambda);
@@ -211,15 +218,13 @@ void CmaEs::tell(std::span<const double> fitness) {
       std::sqrt(c_sigma_ * (2.0 - c_sigma_) * mu_effective_) * inverse_sqrt(mean_step);
   const double path_norm = state_.evolution_path_sigma.norm();
   state_.generation += 1;
-  const double correction =
-      std::sqrt(1.0 - std::pow(1.0 - c_sigma_, 2.0 * state_.generation));
-  const bool h_sigma =
-      path_norm / correction < (1.4 + 2.0 / (n + 1.0)) * expected_norm_;
+  const double correction = std::sqrt(1.0 - std::pow(1.0 - c_sigma_, 2.0 * state_.generation));
+  const bool h_sigma = path_norm / correction < (1.4 + 2.0 / (n + 1.0)) * expected_norm_;
 
   // Covariance path and rank-one + rank-mu update with active (negative) weights (eq. 45-47).
-  state_.evolution_path_c = (1.0 - c_c_) * state_.evolution_path_c +
-                            (h_sigma ? std::sqrt(c_c_ * (2.0 - c_c_) * mu_effective_) : 0.0) *
-                                mean_step;
+  state_.evolution_path_c =
+      (1.0 - c_c_) * state_.evolution_path_c +
+      (h_sigma ? std::sqrt(c_c_ * (2.0 - c_c_) * mu_effective_) : 0.0) * mean_step;
   const double delta_h = (h_sigma ? 0.0 : 1.0) * c_c_ * (2.0 - c_c_);
   double weight_sum = 0.0;
   Eigen::VectorXd adjusted(lambda);

@@ -14,13 +14,13 @@
 // bit. state() / restore() capture the whole state for checkpoints.
 #pragma once
 
-#include <Eigen/Core>
-
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "host/common/normal_random.h"
 
@@ -35,9 +35,9 @@ struct CmaEsOptions {
   long max_evaluations = 0;
   int max_generations = 0;
   double target_fitness = -std::numeric_limits<double>::infinity();
-  double tolerance_fitness = 1e-12;   // TolFun: range of recent and current fitness values
-  double tolerance_x = 1e-11;         // TolX: sigma * max(p_c, sqrt(diag C)) in every coordinate
-  double maximum_condition = 1e14;    // ConditionCov: condition number of C
+  double tolerance_fitness = 1e-12;  // TolFun: range of recent and current fitness values
+  double tolerance_x = 1e-11;        // TolX: sigma * max(p_c, sqrt(diag C)) in every coordinate
+  double maximum_condition = 1e14;   // ConditionCov: condition number of C
 };
 
 enum class Termination {
@@ -64,10 +64,10 @@ struct CmaEsState {
   CovarianceModel covariance = CovarianceModel::full;
   Eigen::VectorXd mean;
   double sigma = 0;
-  Eigen::MatrixXd covariance_matrix;  // (n x n); for diagonal, only the diagonal is used
-  Eigen::MatrixXd eigenvectors;       // B (n x n)
-  Eigen::VectorXd axis_lengths;       // D (n): sqrt of the eigenvalues of C
-  Eigen::VectorXd evolution_path_c;   // p_c (n)
+  Eigen::MatrixXd covariance_matrix;     // (n x n); for diagonal, only the diagonal is used
+  Eigen::MatrixXd eigenvectors;          // B (n x n)
+  Eigen::VectorXd axis_lengths;          // D (n): sqrt of the eigenvalues of C
+  Eigen::VectorXd evolution_path_c;      // p_c (n)
   Eigen::VectorXd evolution_path_sigma;  // p_sigma (n)
   int generation = 0;
   int eigen_generation = 0;  // generation of the last eigendecomposition

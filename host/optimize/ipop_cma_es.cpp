@@ -70,8 +70,8 @@ void IpopCmaEs::tell(std::span<const double> fitness) {
 Termination IpopCmaEs::termination() const { return current_->termination(); }
 
 IpopState IpopCmaEs::state() const {
-  return {restarts_, evaluations_before_, generations_before_, best_x_, best_fitness_,
-          current_->state()};
+  return {restarts_, evaluations_before_, generations_before_,
+          best_x_,   best_fitness_,       current_->state()};
 }
 
 }  // namespace ep::optimize

@@ -7,11 +7,11 @@
 // seed + r * 0x9E3779B97F4A7C15 so that runs never share a random stream.
 #pragma once
 
-#include <Eigen/Core>
-
 #include <cstdint>
 #include <optional>
 #include <span>
+
+#include <Eigen/Core>
 
 #include "host/optimize/cma_es.h"
 
@@ -19,17 +19,17 @@ namespace ep::optimize {
 
 struct IpopState {
   int restarts = 0;
-  long evaluations_before = 0;   // evaluations of the finished runs
-  int generations_before = 0;    // generations of the finished runs
-  Eigen::VectorXd best_x;        // best over all runs
+  long evaluations_before = 0;  // evaluations of the finished runs
+  int generations_before = 0;   // generations of the finished runs
+  Eigen::VectorXd best_x;       // best over all runs
   double best_fitness = std::numeric_limits<double>::infinity();
   CmaEsState current;
 };
 
 class IpopCmaEs {
  public:
-  IpopCmaEs(const Eigen::VectorXd& initial_mean, double initial_sigma,
-            const CmaEsOptions& options, int max_restarts, std::uint64_t seed);
+  IpopCmaEs(const Eigen::VectorXd& initial_mean, double initial_sigma, const CmaEsOptions& options,
+            int max_restarts, std::uint64_t seed);
   // Continues from a checkpoint; the other arguments must be those the run started with.
   IpopCmaEs(const IpopState& state, const Eigen::VectorXd& initial_mean, double initial_sigma,
             const CmaEsOptions& options, int max_restarts, std::uint64_t seed);

@@ -15,6 +15,7 @@ nlohmann::json episode_result_json(const EpisodeResult& result) {
           {"energy_penalty", result.energy_penalty},
           {"negative_penalty", result.negative_penalty},
           {"l1_penalty", result.l1_penalty},
+          {"torque_penalty", result.torque_penalty},
           {"steps", result.steps},
           {"fell", result.fell},
           {"diverged", result.diverged},
@@ -35,6 +36,7 @@ EpisodeResult episode_result_from_json(const nlohmann::json& json, const std::st
     result.energy_penalty = json.at("energy_penalty").get<double>();
     result.negative_penalty = json.at("negative_penalty").get<double>();
     result.l1_penalty = json.at("l1_penalty").get<double>();
+    result.torque_penalty = json.at("torque_penalty").get<double>();
     result.steps = json.at("steps").get<int>();
     result.fell = json.at("fell").get<bool>();
     result.diverged = json.at("diverged").get<bool>();

@@ -243,8 +243,14 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     result.negative_penalty = penalties.negative_penalty;
     result.l1_penalty = penalties.l1_penalty;
   }
-  result.reward =
-      result.distance_m - (result.energy_penalty + result.negative_penalty + result.l1_penalty);
+  // Optional thermal term (not in the paper): RMS motor torque above the rated torque.
+  for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+    result.torque_penalty +=
+        config_.reward.torque_weight *
+        std::max(0.0, result.rms_motor_torque_nm[joint] - config_.actuator.rated_torque_nm[joint]);
+  }
+  result.reward = result.distance_m - (result.energy_penalty + result.negative_penalty +
+                                       result.l1_penalty + result.torque_penalty);
   result.success = !result.fell && result.distance_m > config_.reward.success_distance_m;
   result.simulation_warnings = all_warnings(data) - warnings_at_start;
   return result;

@@ -32,10 +32,11 @@ namespace ep {
 struct EpisodeResult {
   double distance_m = 0;             // q_T: forward (x) displacement of the torso [m]
   double lateral_drift_m = 0;        // sideways (y) displacement of the torso [m]
-  double reward = 0;                 // q_T - (P_E + P_neg + P_L1)
+  double reward = 0;                 // q_T - (P_E + P_neg + P_L1 + P_T)
   double energy_penalty = 0;         // P_E
   double negative_penalty = 0;       // P_neg (0 for conventional designs)
   double l1_penalty = 0;             // P_L1 (0 for conventional designs)
+  double torque_penalty = 0;         // P_T = reward.torque_weight * sum_i max(0, RMS_i - rated_i)
   int steps = 0;                     // control steps run (< T when it fell)
   bool fell = false;                 // torso too low or too tilted, or the simulation diverged
   bool diverged = false;             // MuJoCo reported a bad qpos/qvel/qacc

@@ -2,9 +2,9 @@
 // minimum over at least 10 unseen initial-angle seeds, with its power and thermal load).
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <span>
+
+#include <nlohmann/json.hpp>
 
 #include "host/config/run_config.h"
 #include "host/sim/episode_runner.h"

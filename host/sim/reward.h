@@ -1,5 +1,5 @@
 // The reward of the paper's Eq. (12)-(15), term by term:
-//   r = q_T - (P_E + P_neg + P_L1)
+//   r = q_T - (P_E + P_neg + P_L1)   [- P_T, an optional thermal term: reward.torque_weight]
 //   P_E   = alpha/T * sum_t sum_i |tau_t,i v_t,i|                 (accumulated by the episode)
 //   P_neg = beta1 * sum |r_i| over r_i < 0 + beta2 * sum |k_i| over k_i < 0
 //   P_L1  = gamma * sum r_i over r_i > 0

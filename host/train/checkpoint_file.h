@@ -3,10 +3,10 @@
 // leaves either the previous checkpoint or the new one, never a torn file.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "host/config/run_config.h"
 #include "host/train/trainer.h"
@@ -18,8 +18,8 @@ struct CheckpointFile {
   std::filesystem::path model_path;
   std::string model_sha256;
   TrainerCheckpoint trainer;
-  long log_bytes = 0;    // length of log.jsonl that belongs to this state
-  double wall_s = 0;     // wall time spent on the run so far
+  long log_bytes = 0;  // length of log.jsonl that belongs to this state
+  double wall_s = 0;   // wall time spent on the run so far
 };
 
 nlohmann::json checkpoint_json(const CheckpointFile& checkpoint);

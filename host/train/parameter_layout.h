@@ -12,11 +12,11 @@
 // arms and stiffnesses are scale * exp(x) and so always positive.
 #pragma once
 
-#include <Eigen/Core>
-
 #include <span>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "host/config/run_config.h"
 #include "host/design/design.h"

@@ -31,7 +31,8 @@ class PopulationEvaluator final : public CandidateEvaluator {
 
   int thread_count() const { return int(runners_.size()); }
 
-  // results[candidate * seeds.size() + episode] = episode of designs[candidate] from seeds[episode].
+  // results[candidate * seeds.size() + episode] = episode of designs[candidate] from
+  // seeds[episode].
   std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
                                       std::span<const std::uint64_t> seeds) override;
 

@@ -23,13 +23,13 @@ namespace ep::train {
 
 // What a generation did, for the progress line and the JSONL log.
 struct GenerationSummary {
-  int iteration = 0;  // generations done, 1-based
+  int iteration = 0;             // generations done, 1-based
   double best_distance_m = 0;    // q_T of this generation's best candidate (mean over episodes)
   double mean_distance_m = 0;    // mean over candidates
   double median_distance_m = 0;  // median over candidates
   double best_reward = 0;
   double mean_reward = 0;
-  double best_energy_penalty = 0;    // reward terms of this generation's best candidate
+  double best_energy_penalty = 0;  // reward terms of this generation's best candidate
   double best_negative_penalty = 0;
   double best_l1_penalty = 0;
   double best_mean_motor_power_w = 0;

@@ -68,23 +68,38 @@ TEST(EpCli, SeedChangesTheEpisodeAndIsReproducible) {
   EXPECT_NE(a["distance_m"], c["distance_m"]);
 }
 
-TEST(EpCli, SeedsSummarizeOneEpisodePerSeed) {
+TEST(EpCli, EpisodesSummarizeOneEpisodePerSeed) {
   const std::string base = "eval " + design_argument() + " --json --episode.control_steps 300";
-  const auto summary = nlohmann::json::parse(run_ep(base + " --seed 4 --seeds 3").out);
+  const auto summary = nlohmann::json::parse(run_ep(base + " --seed 4 --episodes 3").out);
   ASSERT_EQ(summary["episodes"].size(), 3u);
+  ASSERT_EQ(summary["distances_m"].size(), 3u);
   double mean = 0.0;
   double minimum = 1e9;
   for (int index = 0; index < 3; ++index) {
     const auto single =
         nlohmann::json::parse(run_ep(base + " --seed " + std::to_string(4 + index)).out);
-    EXPECT_EQ(summary["episodes"][std::size_t(index)], single);
+    EXPECT_EQ(summary["episodes"][std::size_t(index)]["distance_m"], single["distance_m"]);
+    EXPECT_EQ(summary["distances_m"][std::size_t(index)], single["distance_m"]);
+    EXPECT_EQ(summary["episodes"][std::size_t(index)]["seed"], 4 + index);
     mean += single["distance_m"].get<double>() / 3.0;
     minimum = std::min(minimum, single["distance_m"].get<double>());
   }
   EXPECT_NEAR(summary["mean_distance_m"].get<double>(), mean, 1e-12);
   EXPECT_EQ(summary["min_distance_m"].get<double>(), minimum);
-  EXPECT_TRUE(summary.contains("success_rate"));
-  EXPECT_TRUE(summary.contains("fall_rate"));
+  for (const char* key : {"success_rate", "lateral_drift_m", "mean_power_w", "peak_power_w",
+                          "distance_m", "reward", "energy_penalty", "steps", "fell", "success"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["rms_torque_nm"].size(), 6u);
+}
+
+TEST(EpCli, PhysicsStepOptionChangesTheIntegrationStep) {
+  const std::string base = "eval " + design_argument() + " --json --episode.control_steps 200";
+  const auto fine = nlohmann::json::parse(run_ep(base + " --physics-step 0.0005").out);
+  const auto coarse = nlohmann::json::parse(run_ep(base).out);
+  EXPECT_EQ(fine["physics_step_s"], 0.0005);
+  EXPECT_EQ(coarse["physics_step_s"], 0.0025);
+  EXPECT_NE(fine["distance_m"], coarse["distance_m"]);
 }
 
 TEST(EpCli, RecordWritesOneCsvRowPerControlStep) {
@@ -114,8 +129,9 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
            " --record /nonexistent/folder/x.csv --episode.control_steps 5",
        "/nonexistent/folder/x.csv"},
       {"frobnicate", "unknown command 'frobnicate'"},
-      {"eval " + design_argument() + " --seeds 0", "--seeds"},
-      {"eval " + design_argument() + " --seeds 2 --record /tmp/x.csv", "--record"},
+      {"eval " + design_argument() + " --episodes 0", "--episodes"},
+      {"eval " + design_argument() + " --episodes 2 --record /tmp/x.csv", "--record"},
+      {"eval " + design_argument() + " --physics-step 0.003", "whole number"},
   };
   for (const Case& item : cases) {
     const ProgramRun run = run_ep(item.arguments);

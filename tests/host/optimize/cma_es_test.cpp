@@ -7,12 +7,12 @@
 // within +-25% of those figures.
 #include "host/optimize/cma_es.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "host/optimize/ipop_cma_es.h"
 
@@ -52,7 +52,8 @@ RunResult minimize(Optimizer& optimizer, const Function& function) {
   while (optimizer.termination() == Termination::running) {
     const Eigen::MatrixXd& candidates = optimizer.ask();
     fitness.resize(std::size_t(candidates.cols()));
-    for (int k = 0; k < candidates.cols(); ++k) fitness[std::size_t(k)] = function(candidates.col(k));
+    for (int k = 0; k < candidates.cols(); ++k)
+      fitness[std::size_t(k)] = function(candidates.col(k));
     optimizer.tell(fitness);
   }
   return {optimizer.evaluations(), optimizer.best_fitness(), optimizer.termination(), 0.0};
@@ -74,7 +75,8 @@ long median_evaluations(const Function& function, int dimension, int seeds,
                         CovarianceModel covariance = CovarianceModel::full) {
   std::vector<long> evaluations;
   for (int seed = 0; seed < seeds; ++seed) {
-    const RunResult result = run_to_target(function, dimension, 3.0, 2.0, std::uint64_t(seed), covariance);
+    const RunResult result =
+        run_to_target(function, dimension, 3.0, 2.0, std::uint64_t(seed), covariance);
     EXPECT_EQ(result.termination, Termination::target_fitness) << "seed " << seed;
     evaluations.push_back(result.evaluations);
   }

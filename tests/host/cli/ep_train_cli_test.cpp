@@ -1,0 +1,205 @@
+// `ep train` as users run it: outputs, the log, resume after a kill, refusals of bad input.
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/paths.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep {
+namespace {
+
+// A quick problem: 0.6 s episodes, 9 generations, checkpoints every 2.
+const std::string kSmallRun =
+    " --episode.control_steps 120 --iterations 9 --train.checkpoint_every 2 --threads 2";
+
+struct ProgramRun {
+  int exit_code;
+  std::string out;
+  std::string error;
+};
+
+ProgramRun run_ep(const std::string& arguments) {
+  test::TemporaryDirectory directory;
+  const auto error_path = directory.path() / "stderr";
+  const std::string command =
+      std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t count = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, count);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, test::read_file(error_path)};
+}
+
+std::vector<nlohmann::json> read_log(const std::filesystem::path& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream stream(path);
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+// The log without its timing fields, which are the only ones allowed to differ between runs.
+std::vector<nlohmann::json> log_without_timing(const std::filesystem::path& path) {
+  std::vector<nlohmann::json> lines = read_log(path);
+  for (nlohmann::json& line : lines) {
+    for (const char* key : {"wall_s", "optimizer_s", "evaluation_s"}) line.erase(key);
+  }
+  return lines;
+}
+
+TEST(EpTrainCli, WritesBestDesignLogAndCheckpoint) {
+  test::TemporaryDirectory directory;
+  const auto out = directory.path() / "run";
+  const ProgramRun run = run_ep("train --seed 3 --out " + out.string() + kSmallRun);
+  ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
+  EXPECT_NE(run.out.find("best design:"), std::string::npos) << run.out;
+  const std::vector<nlohmann::json> log = read_log(out / "log.jsonl");
+  ASSERT_EQ(log.size(), 9u);
+  for (std::size_t index = 0; index < log.size(); ++index) {
+    EXPECT_EQ(log[index]["iteration"], index + 1);
+    for (const char* key :
+         {"best_distance_m", "mean_distance_m", "median_distance_m", "sigma", "evaluations",
+          "wall_s", "best_energy_penalty", "best_negative_penalty", "best_l1_penalty"}) {
+      EXPECT_TRUE(log[index].contains(key)) << key;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "checkpoint.json"));
+  EXPECT_TRUE(std::filesystem::exists(out / "run.json"));
+  const ProgramRun eval = run_ep("eval " + (out / "best_design.json").string() + " --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.error;
+  const nlohmann::json result = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(result["steps"], 120);
+  const nlohmann::json design = nlohmann::json::parse(test::read_file(out / "best_design.json"));
+  EXPECT_EQ(design["model_sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(design["training"]["seed"], 3);
+}
+
+TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
+  test::TemporaryDirectory directory;
+  const auto whole = directory.path() / "whole";
+  ASSERT_EQ(run_ep("train --seed 5 --out " + whole.string() + kSmallRun).exit_code, 0);
+
+  const auto killed = directory.path() / "killed";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string out = killed.string();
+    execl(EP_PROGRAM, EP_PROGRAM, "train", "--seed", "5", "--out", out.c_str(),
+          "--episode.control_steps", "120", "--iterations", "9", "--train.checkpoint_every", "2",
+          "--threads", "2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it hard somewhere after its first checkpoint and before it finishes.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(killed / "log.jsonl") && read_log(killed / "log.jsonl").size() >= 3)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  ASSERT_TRUE(std::filesystem::exists(killed / "checkpoint.json"));
+
+  const ProgramRun resumed = run_ep("train --resume " + killed.string() + " --threads 1");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.error;
+  EXPECT_EQ(test::read_file(killed / "best_design.json"),
+            test::read_file(whole / "best_design.json"));
+  EXPECT_EQ(log_without_timing(killed / "log.jsonl"), log_without_timing(whole / "log.jsonl"));
+  nlohmann::json whole_checkpoint =
+      nlohmann::json::parse(test::read_file(whole / "checkpoint.json"));
+  nlohmann::json killed_checkpoint =
+      nlohmann::json::parse(test::read_file(killed / "checkpoint.json"));
+  EXPECT_EQ(killed_checkpoint["optimizer"], whole_checkpoint["optimizer"]);
+  EXPECT_EQ(killed_checkpoint["best"], whole_checkpoint["best"]);
+}
+
+TEST(EpTrainCli, TomlConfigSetsTheRunAndFlagsOverrideIt) {
+  test::TemporaryDirectory directory;
+  const auto config = directory.write("run.toml",
+                                      "[episode]\ncontrol_steps = 100\n"
+                                      "[controller]\nkind = \"conventional\"\nhidden = [2, 2]\n"
+                                      "[train]\niterations = 3\n");
+  const auto out = directory.path() / "run";
+  const ProgramRun run =
+      run_ep("train --config " + config.string() + " --iterations 2 --out " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const nlohmann::json design = nlohmann::json::parse(test::read_file(out / "best_design.json"));
+  EXPECT_EQ(design["controller"]["kind"], "conventional");
+  EXPECT_EQ(design["config"]["controller"]["hidden"], nlohmann::json({2, 2}));
+  EXPECT_EQ(design["config"]["episode"]["control_steps"], 100);
+  EXPECT_EQ(read_log(out / "log.jsonl").size(), 2u);
+  EXPECT_FALSE(design.contains("body"));
+}
+
+TEST(EpTrainCli, BadInputIsRefusedWithExitCodeTwoAndNothingWritten) {
+  test::TemporaryDirectory directory;
+  const auto bad_toml = directory.write("bad.toml", "[episode\ncontrol_steps = 1\n");
+  const auto unknown_key = directory.write("unknown.toml", "[episode]\nsteps = 100\n");
+  const auto out = directory.path() / "out";
+  struct Case {
+    std::string arguments;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"train --config " + bad_toml.string() + " --out " + out.string(), "line 1"},
+      {"train --config " + unknown_key.string() + " --out " + out.string(), "episode.steps"},
+      {"train --config /nonexistent.toml --out " + out.string(), "/nonexistent.toml"},
+      {"train --hidden 0 --out " + out.string(), "controller.hidden"},
+      {"train --controller wheels --out " + out.string(), "controller.kind"},
+      {"train --model /nonexistent/robot.xml --out " + out.string(), "/nonexistent/robot.xml"},
+      {"train --iterations 3", "--out"},
+      {"train --resume " + (directory.path() / "nothing").string(), "checkpoint"},
+  };
+  for (const Case& item : cases) {
+    const ProgramRun run = run_ep(item.arguments);
+    EXPECT_EQ(run.exit_code, 2) << item.arguments;
+    EXPECT_NE(run.error.find(item.expected), std::string::npos)
+        << item.arguments << " printed: " << run.error;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.json"));
+  EXPECT_FALSE(std::filesystem::exists(out / "best_design.json"));
+}
+
+TEST(EpTrainCli, RefusesToOverwriteARunAndResumeRefusesNewSettings) {
+  test::TemporaryDirectory directory;
+  const auto out = directory.path() / "run";
+  ASSERT_EQ(run_ep("train --out " + out.string() + " --episode.control_steps 60 --iterations 2")
+                .exit_code,
+            0);
+  const std::string before = test::read_file(out / "best_design.json");
+  const ProgramRun again = run_ep("train --out " + out.string() + " --iterations 2");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.error.find("--resume"), std::string::npos) << again.error;
+  const ProgramRun changed = run_ep("train --resume " + out.string() + " --reward.alpha 1");
+  EXPECT_EQ(changed.exit_code, 2);
+  EXPECT_EQ(test::read_file(out / "best_design.json"), before);
+}
+
+TEST(EpTrainCli, EvalRefusesADesignForAnotherModel) {
+  test::TemporaryDirectory directory;
+  const auto out = directory.path() / "run";
+  ASSERT_EQ(run_ep("train --out " + out.string() + " --episode.control_steps 60 --iterations 1")
+                .exit_code,
+            0);
+  EXPECT_EQ(run_ep("eval " + (out / "best_design.json").string()).exit_code, 0);
+  // The same design claiming to be trained on a model with another hash.
+  nlohmann::json design = nlohmann::json::parse(test::read_file(out / "best_design.json"));
+  design["model_sha256"] = std::string(64, '0');
+  design["model"] = test::model_path().string();
+  const ProgramRun run = run_ep("eval " + directory.write("foreign.json", design.dump()).string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("SHA-256"), std::string::npos) << run.error;
+}
+
+}  // namespace
+}  // namespace ep

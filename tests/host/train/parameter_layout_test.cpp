@@ -1,0 +1,89 @@
+// The search-vector layout (host/train/parameter_layout.h): sizes, names, scaling, constraints.
+#include "host/train/parameter_layout.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "host/config/settings.h"
+
+namespace ep::train {
+namespace {
+
+TEST(ParameterLayout, SingleNeuronEmbodiedHasEightySevenNamedParameters) {
+  const RunConfig config = default_run_config();
+  const ParameterLayout layout(config);
+  // 12 obs -> 1 -> 20, plus r (14), k (10), b (10).
+  EXPECT_EQ(layout.size(), 12 + 1 + 20 + 20 + 14 + 10 + 10);
+  std::vector<std::string> names;
+  int offset = 0;
+  for (const ParameterBlock& block : layout.blocks()) {
+    names.push_back(block.name);
+    EXPECT_EQ(block.offset, offset);
+    offset += block.size;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"layer0.weights", "layer0.bias", "layer1.weights",
+                                             "layer1.bias", "body.moment_arm_m", "body.stiffness",
+                                             "body.bias_m"}));
+}
+
+TEST(ParameterLayout, ConventionalControllerHasNoBody) {
+  RunConfig config = default_run_config();
+  config.controller.kind = ControllerKind::conventional;
+  config.controller.hidden_sizes = {16, 16};
+  const ParameterLayout layout(config);
+  EXPECT_EQ(layout.size(), (12 * 16 + 16) + (16 * 16 + 16) + (16 * 6 + 6));
+  const Design design = layout.decode(std::vector<double>(std::size_t(layout.size()), 0.1));
+  EXPECT_FALSE(design.body.has_value());
+  EXPECT_EQ(design.controller.output_size(), 6);
+  EXPECT_EQ(design.controller.hidden_sizes(), (std::vector<int>{16, 16}));
+  // Output layer in N m: 0.1 * torque_weight_nm.
+  EXPECT_DOUBLE_EQ(design.controller.layers().back().weights[0],
+                   0.1 * config.search.torque_weight_nm);
+}
+
+TEST(ParameterLayout, InitialMeanDecodesToThePrototypesStartingBody) {
+  const RunConfig config = default_run_config();
+  const ParameterLayout layout(config);
+  const Eigen::VectorXd mean = layout.initial_mean();
+  const Design design =
+      layout.decode(std::span<const double>(mean.data(), std::size_t(mean.size())));
+  ASSERT_TRUE(design.body.has_value());
+  for (double r : design.body->moment_arm_m) EXPECT_DOUBLE_EQ(r, 0.05);
+  for (double k : design.body->stiffness) EXPECT_DOUBLE_EQ(k, 300.0);
+  for (double b : design.body->bias_m) EXPECT_EQ(b, 0.0);
+}
+
+TEST(ParameterLayout, SoftConstraintsLetMagnitudesGoNegative) {
+  const RunConfig config = default_run_config();
+  const ParameterLayout layout(config);
+  std::vector<double> x(std::size_t(layout.size()), -0.5);
+  const Design design = layout.decode(x);
+  EXPECT_DOUBLE_EQ(design.body->moment_arm_m[3], -0.025);
+  EXPECT_DOUBLE_EQ(design.body->stiffness[2], -150.0);
+}
+
+TEST(ParameterLayout, HardConstraintsKeepMagnitudesPositive) {
+  RunConfig config = default_run_config();
+  config.train.constraints = ConstraintMode::hard;
+  const ParameterLayout layout(config);
+  std::vector<double> x(std::size_t(layout.size()), -3.0);
+  const Design design = layout.decode(x);
+  for (double r : design.body->moment_arm_m) EXPECT_DOUBLE_EQ(r, 0.05 * std::exp(-3.0));
+  for (double k : design.body->stiffness) EXPECT_DOUBLE_EQ(k, 300.0 * std::exp(-3.0));
+  EXPECT_DOUBLE_EQ(design.body->bias_m[0], -0.06);  // biases stay linear
+  const Eigen::VectorXd mean = layout.initial_mean();
+  const Design start =
+      layout.decode(std::span<const double>(mean.data(), std::size_t(mean.size())));
+  EXPECT_DOUBLE_EQ(start.body->moment_arm_m[0], 0.05);
+}
+
+TEST(ParameterLayout, PhaseClockAddsTwoInputs) {
+  RunConfig config = default_run_config();
+  config.observation.phase_clock_hz = 1.5;
+  const ParameterLayout layout(config);
+  EXPECT_EQ(layout.blocks()[0].size, 14);
+}
+
+}  // namespace
+}  // namespace ep::train
