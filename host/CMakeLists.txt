@@ -19,11 +19,28 @@ add_library(ep_host STATIC
   sim/mujoco_handles.cpp
   sim/robot_model.cpp
   train/checkpoint_file.cpp
+  train/mpi_session.cpp
   train/parameter_layout.cpp
   train/population_evaluator.cpp
   train/trainer.cpp
 )
 add_library(ep::host ALIAS ep_host)
+
+# MPI is optional: with Debian's libopenmpi-dev, `mpirun -n N ep train` spreads each
+# generation over N ranks; without it everything else builds and runs the same.
+option(EP_WITH_MPI "Build MPI scale-out of training when MPI is found" ON)
+if(EP_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  target_sources(ep_host PRIVATE train/mpi_evaluator.cpp)
+  target_compile_definitions(ep_host PUBLIC EP_HAVE_MPI)
+  target_link_libraries(ep_host PUBLIC MPI::MPI_CXX)
+  set_property(GLOBAL PROPERTY EP_HAVE_MPI ON)
+  message(STATUS "ep: MPI scale-out enabled (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "ep: MPI not found; building without MPI scale-out")
+endif()
 target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
                       Eigen3::Eigen tomlplusplus::tomlplusplus

@@ -61,6 +61,14 @@ if(EP_BUILD_HOST)
               LIBRARIES ep::host)
   target_compile_definitions(ep_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
   add_dependencies(ep_cli_test ep)
+  # With MPI: a 2-rank run on localhost equals the threaded run.
+  find_program(EP_MPIRUN mpirun)
+  get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)
+  if(ep_have_mpi AND EP_MPIRUN)
+    add_test(NAME train.mpi_two_ranks_match_threads
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/train/mpi_train_test.sh $<TARGET_FILE:ep>)
+    set_tests_properties(train.mpi_two_ranks_match_threads PROPERTIES LABELS integration)
+  endif()
   ep_add_test(NAME ep_train_cli_test
               SOURCES host/cli/ep_train_cli_test.cpp
               LABELS integration

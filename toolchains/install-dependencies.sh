@@ -12,6 +12,8 @@ packages=(
   # host simulation and maths
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libeigen3-dev nlohmann-json3-dev
   libtomlplusplus-dev
+  # scale-out of training over processes (optional for the build, used by CI)
+  libopenmpi-dev openmpi-bin
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

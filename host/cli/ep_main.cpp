@@ -6,6 +6,7 @@
 
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
+#include "host/train/mpi_session.h"
 
 namespace {
 
@@ -32,6 +33,8 @@ void print_usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun, MPI lives for the whole program (ep train spreads generations over ranks).
+  ep::train::MpiSession mpi(&argc, &argv);
   const std::vector<std::string> arguments(argv + 1, argv + argc);
   if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h" ||
       arguments[0] == "help") {

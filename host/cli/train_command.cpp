@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,10 @@
 #include "host/design/design_file.h"
 #include "host/sim/episode_result_json.h"
 #include "host/train/checkpoint_file.h"
+#include "host/train/mpi_session.h"
+#ifdef EP_HAVE_MPI
+#include "host/train/mpi_evaluator.h"
+#endif
 #include "host/train/trainer.h"
 
 namespace ep::cli {
@@ -48,6 +53,7 @@ extern "C" void request_stop(int) { stop_requested = true; }
 using Clock = std::chrono::steady_clock;
 
 struct Run {
+  bool primary = true;  // writes files and prints; false on MPI ranks other than 0
   std::filesystem::path folder;
   RunConfig config;
   std::filesystem::path model_path;
@@ -77,32 +83,47 @@ nlohmann::json training_metadata(const Run& run, const train::Trainer& trainer) 
           {"parameters", trainer.layout().size()}};
 }
 
+// Writes the best design (also kept as history/best_design_iteration_NNNN.json, so that how a
+// run progressed can be judged afterwards) and then the checkpoint.
 void save(const Run& run, const train::Trainer& trainer, double wall_s) {
+  if (!run.primary) return;
   const std::filesystem::path log = run.folder / kLogName;
   const long log_bytes = std::filesystem::exists(log) ? long(std::filesystem::file_size(log)) : 0;
-  // The design first: a checkpoint never refers to a best design that is not on disk.
-  write_design_file(run.folder / kBestDesignName, trainer.best_design(), run.config, run.model_path,
-                    run.model_sha256,
-                    std::string(controller_kind_name(run.config.controller.kind)) + " " +
-                        hidden_text(run.config.controller.hidden_sizes) + ", trained",
-                    "Best candidate of `ep train` (seed " + std::to_string(run.seed) + ").",
-                    training_metadata(run, trainer));
-  train::write_checkpoint(
-      run.folder / kCheckpointName,
-      {run.config, run.model_path, run.model_sha256, trainer.checkpoint(), log_bytes, wall_s});
+  const std::string name = std::string(controller_kind_name(run.config.controller.kind)) + " " +
+                           hidden_text(run.config.controller.hidden_sizes) + ", trained";
+  const std::string description =
+      "Best candidate of `ep train` (seed " + std::to_string(run.seed) + ") after " +
+      std::to_string(trainer.iteration()) + " iterations.";
+  std::filesystem::create_directories(run.folder / "history");
+  char history_name[64];
+  std::snprintf(history_name, sizeof history_name, "best_design_iteration_%04d.json",
+                trainer.iteration());
+  // The designs first: a checkpoint never refers to a best design that is not on disk.
+  for (const std::filesystem::path& path :
+       {run.folder / "history" / history_name, run.folder / kBestDesignName}) {
+    write_design_file(path, trainer.best_design(), run.config, run.model_path, run.model_sha256,
+                      name, description, training_metadata(run, trainer));
+  }
+  train::write_checkpoint(run.folder / kCheckpointName,
+                          {run.config, run.model_path, run.model_sha256, trainer.checkpoint(),
+                           log_bytes, wall_s});
 }
 
-int train_loop(const Run& run, train::Trainer& trainer, train::PopulationEvaluator& evaluator,
-               double wall_before_s) {
-  std::ofstream log(run.folder / kLogName, std::ios::app);
-  if (!log) throw InputError("cannot write '" + (run.folder / kLogName).string() + "'");
+int train_loop(const Run& run, train::Trainer& trainer, train::CandidateEvaluator& evaluator,
+               int thread_count, int process_count, double wall_before_s) {
+  std::ofstream log;
+  if (run.primary) {
+    log.open(run.folder / kLogName, std::ios::app);
+    if (!log) throw InputError("cannot write '" + (run.folder / kLogName).string() + "'");
+  }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   Progress progress(stdout);
   const Clock::time_point start = Clock::now();
   const int iterations = run.config.train.iterations;
   const int first_iteration = trainer.iteration();
-  while (!trainer.finished() && !stop_requested) {
+  bool stop = false;
+  while (!trainer.finished() && !stop) {
     const train::GenerationSummary summary = trainer.step();
     const double session_s = std::chrono::duration<double>(Clock::now() - start).count();
     const double wall_s = wall_before_s + session_s;
@@ -126,6 +147,8 @@ int train_loop(const Run& run, train::Trainer& trainer, train::PopulationEvaluat
                                  {"optimizer_s", summary.optimizer_seconds},
                                  {"evaluation_s", summary.evaluation_seconds},
                                  {"wall_s", wall_s}};
+    stop = evaluator.agree_to_stop(stop_requested);
+    if (!run.primary) continue;
     log << line.dump() << '\n';
     log.flush();
     const int done = summary.iteration - first_iteration;
@@ -142,13 +165,15 @@ int train_loop(const Run& run, train::Trainer& trainer, train::PopulationEvaluat
   const double wall_s = wall_before_s + std::chrono::duration<double>(Clock::now() - start).count();
   save(run, trainer, wall_s);
   const std::string best = (run.folder / kBestDesignName).string();
-  if (stop_requested) {
+  if (!run.primary) return stop ? 130 : 0;
+  if (stop) {
     std::printf("stopped after iteration %d; continue with: ep train --resume %s\n",
                 trainer.iteration(), run.folder.string().c_str());
     return 130;
   }
-  std::printf("done: %d iterations (%d threads) in %s; best reward %.3f found at iteration %d\n",
-              trainer.iteration(), evaluator.thread_count(), format_duration(wall_s).c_str(),
+  std::printf("done: %d iterations (%d processes x %d threads) in %s; best reward %.3f found at "
+              "iteration %d\n",
+              trainer.iteration(), process_count, thread_count, format_duration(wall_s).c_str(),
               trainer.best_reward(), trainer.best_iteration());
   std::printf("best design: %s\n", best.c_str());
   std::printf(
@@ -156,6 +181,41 @@ int train_loop(const Run& run, train::Trainer& trainer, train::PopulationEvaluat
       "--physics-step %g\n",
       best.c_str(), run.config.episode.physics_step_s / 5.0);
   return 0;
+}
+
+// The evaluator for this process: its threads, and under mpirun the other ranks too.
+struct Evaluators {
+  train::PopulationEvaluator local;
+#ifdef EP_HAVE_MPI
+  std::optional<train::MpiEvaluator> distributed;
+#endif
+  int processes = 1;
+
+  Evaluators(const RobotModel& robot, const RunConfig& config, int threads)
+      : local(robot, config, threads) {
+#ifdef EP_HAVE_MPI
+    const train::MpiSession* session = train::current_mpi_session();
+    if (session && session->active() && session->size() > 1) {
+      distributed.emplace(local, session->rank(), session->size());
+      processes = session->size();
+    }
+#endif
+  }
+  train::CandidateEvaluator& get() {
+#ifdef EP_HAVE_MPI
+    if (distributed) return *distributed;
+#endif
+    return local;
+  }
+};
+
+bool is_primary_process() {
+  if (train::launched_by_mpi_launcher() && !train::mpi_available()) {
+    throw InputError("ep was started by an MPI launcher but built without MPI; install "
+                     "libopenmpi-dev and rebuild, or run ep train without mpirun");
+  }
+  const train::MpiSession* session = train::current_mpi_session();
+  return !session || !session->active() || session->rank() == 0;
 }
 
 void print_usage() {
@@ -197,19 +257,23 @@ int resume(const ParsedCommandLine& parsed, int threads) {
                      "(SHA-256 " +
                      actual + ", was " + run.model_sha256 + ")");
   }
+  run.primary = is_primary_process();
   // Generations after the checkpoint are redone: drop their log lines.
   const std::filesystem::path log = run.folder / kLogName;
-  if (std::filesystem::exists(log) &&
+  if (run.primary && std::filesystem::exists(log) &&
       long(std::filesystem::file_size(log)) > checkpoint.log_bytes) {
     std::filesystem::resize_file(log, std::uintmax_t(checkpoint.log_bytes));
   }
   RobotModel robot = RobotModel::load(run.model_path);
   robot.set_physics_step_s(run.config.episode.physics_step_s);
-  train::PopulationEvaluator evaluator(robot, run.config, threads);
-  train::Trainer trainer(run.config, checkpoint.trainer, evaluator);
-  std::printf("resuming %s at iteration %d of %d\n", run.folder.string().c_str(),
-              trainer.iteration(), run.config.train.iterations);
-  return train_loop(run, trainer, evaluator, checkpoint.wall_s);
+  Evaluators evaluators(robot, run.config, threads);
+  train::Trainer trainer(run.config, checkpoint.trainer, evaluators.get());
+  if (run.primary) {
+    std::printf("resuming %s at iteration %d of %d\n", run.folder.string().c_str(),
+                trainer.iteration(), run.config.train.iterations);
+  }
+  return train_loop(run, trainer, evaluators.get(), evaluators.local.thread_count(),
+                    evaluators.processes, checkpoint.wall_s);
 }
 
 }  // namespace
@@ -229,6 +293,7 @@ int run_train(std::span<const std::string> arguments) {
   if (parsed.value("resume")) return resume(parsed, threads);
 
   Run run;
+  run.primary = is_primary_process();
   run.config = default_run_config();
   if (const std::string* config_path = parsed.value("config")) {
     apply_config_json(run.config, read_toml_config(*config_path), "config '" + *config_path + "'");
@@ -255,7 +320,7 @@ int run_train(std::span<const std::string> arguments) {
                      "with --resume " + run.folder.string() + " or choose another --out");
   }
   std::error_code error;
-  std::filesystem::create_directories(run.folder, error);
+  if (run.primary) std::filesystem::create_directories(run.folder, error);
   if (error) {
     throw InputError("cannot create '" + run.folder.string() + "': " + error.message());
   }
@@ -266,8 +331,12 @@ int run_train(std::span<const std::string> arguments) {
   run.model_sha256 = sha256_file_hex(run.model_path);
   robot.set_physics_step_s(run.config.episode.physics_step_s);
 
-  train::PopulationEvaluator evaluator(robot, run.config, threads);
-  train::Trainer trainer(run.config, run.seed, evaluator);
+  Evaluators evaluators(robot, run.config, threads);
+  train::Trainer trainer(run.config, run.seed, evaluators.get());
+  if (!run.primary) {
+    return train_loop(run, trainer, evaluators.get(), evaluators.local.thread_count(),
+                      evaluators.processes, 0.0);
+  }
   std::filesystem::remove(run.folder / kLogName, error);
   write_file_atomically(
       run.folder / "run.json",
@@ -276,18 +345,20 @@ int run_train(std::span<const std::string> arguments) {
                      {"model_sha256", run.model_sha256},
                      {"parameters", trainer.layout().size()},
                      {"population", trainer.optimizer().current().population_size()},
+                     {"processes", evaluators.processes},
                      {"config", run_config_to_json(run.config)}}
               .dump(2) +
           "\n");
   std::printf(
-      "training %s controller %s: %d parameters, population %d, %d iterations, %d "
-      "threads, seed %llu -> %s\n",
+      "training %s controller %s: %d parameters, population %d, %d iterations, %d processes x "
+      "%d threads, seed %llu -> %s\n",
       std::string(controller_kind_name(run.config.controller.kind)).c_str(),
       hidden_text(run.config.controller.hidden_sizes).c_str(), trainer.layout().size(),
       trainer.optimizer().current().population_size(), run.config.train.iterations,
-      evaluator.thread_count(), static_cast<unsigned long long>(run.seed),
-      run.folder.string().c_str());
-  return train_loop(run, trainer, evaluator, 0.0);
+      evaluators.processes, evaluators.local.thread_count(),
+      static_cast<unsigned long long>(run.seed), run.folder.string().c_str());
+  return train_loop(run, trainer, evaluators.get(), evaluators.local.thread_count(),
+                    evaluators.processes, 0.0);
 }
 
 }  // namespace ep::cli

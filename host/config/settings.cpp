@@ -134,10 +134,11 @@ const std::array<SettingSpec, 36> kSettings = {{
      "costs about 0.07 m for a typical design.",
      RealField{[](RunConfig& c) -> double& { return c.reward.gamma; }, 0.1, 0.0, 1e6}},
     {"reward.torque_weight", "1/(N m)",
-     "Not in the paper, off by default: P_T = this * sum_i max(0, RMS torque_i - rated "
-     "torque_i), added to the penalties so that training respects the motors' thermal limit "
-     "(DESIGN.md 3a).",
-     RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 0.0, 0.0, 1e6}},
+     "Thermal penalty, not in the paper: P_T = this * sum_i max(0, RMS torque_i - rated "
+     "torque_i) is added to the penalties so that trained gaits respect the motors' thermal "
+     "limit (DESIGN.md 3a; without it designs run the motors at about 10 N m RMS). 0 gives the "
+     "paper's reward exactly (models/configs/paper_reward.toml).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 5.0, 0.0, 1e6}},
     {"reward.success_distance_m", "m",
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
      RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,
@@ -182,21 +183,22 @@ const std::array<SettingSpec, 36> kSettings = {{
                  kConstraintChoices, 0}},
     {"train.episodes_per_candidate", "",
      "Episodes per candidate and generation, from initial-angle seeds that change every "
-     "generation and are shared by all candidates; the fitness is their mean reward.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.episodes_per_candidate; }, 1, 1, 1000}},
+     "generation and are shared by all candidates; the fitness is their mean reward (2: "
+     "robust to the initial posture at twice the cost; the paper used 1).",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.episodes_per_candidate; }, 2, 1, 1000}},
     {"train.checkpoint_every", "",
      "Write a checkpoint (and the best design so far) every this many generations.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1, 1'000'000}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",
-     RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 200.0, 1e-9,
+     RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 50.0, 1e-9,
                1e9}},
     {"search.active_force_bias_n", "N", "f_a output biases = this * x (prototype: 50 N).",
-     RealField{[](RunConfig& c) -> double& { return c.search.active_force_bias_n; }, 50.0, 1e-9,
+     RealField{[](RunConfig& c) -> double& { return c.search.active_force_bias_n; }, 15.0, 1e-9,
                1e9}},
     {"search.torque_weight_nm", "N m",
-     "Conventional controllers' torque output weights = this * x (half the peak torque).",
+     "Conventional controllers' torque output weights = this / sqrt(hidden width) * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.torque_weight_nm; }, 6.0, 1e-9, 1e9}},
     {"search.torque_bias_nm", "N m", "Conventional controllers' torque output biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.torque_bias_nm; }, 2.0, 1e-9, 1e9}},

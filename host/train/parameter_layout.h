@@ -9,7 +9,8 @@
 //   conventional, [n1, n2]: layer0..layer2 weights and biases, the last giving 6 torques [N m]
 //
 // Mapping (settings search.*): value = scale * x, except in hard-constraint mode, where moment
-// arms and stiffnesses are scale * exp(x) and so always positive.
+// arms and stiffnesses are scale * exp(x) and so always positive. Output-layer weight scales are
+// divided by sqrt(fan-in) so that every network size starts with the same output spread.
 #pragma once
 
 #include <span>

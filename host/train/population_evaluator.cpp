@@ -16,22 +16,30 @@ PopulationEvaluator::PopulationEvaluator(const RobotModel& robot, const RunConfi
 
 std::vector<EpisodeResult> PopulationEvaluator::evaluate(std::span<const Design> designs,
                                                          std::span<const std::uint64_t> seeds) {
-  const std::size_t jobs = designs.size() * seeds.size();
-  std::vector<EpisodeResult> results(jobs);
+  std::vector<std::size_t> jobs(designs.size() * seeds.size());
+  for (std::size_t job = 0; job < jobs.size(); ++job) jobs[job] = job;
+  return evaluate_jobs(designs, seeds, jobs);
+}
+
+std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(
+    std::span<const Design> designs, std::span<const std::uint64_t> seeds,
+    std::span<const std::size_t> jobs) {
+  std::vector<EpisodeResult> results(jobs.size());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto work = [&](EpisodeRunner& runner) {
-    for (std::size_t job = next++; job < jobs; job = next++) {
+    for (std::size_t slot = next++; slot < jobs.size(); slot = next++) {
+      const std::size_t job = jobs[slot];
       try {
-        results[job] = runner.run(designs[job / seeds.size()], seeds[job % seeds.size()]);
+        results[slot] = runner.run(designs[job / seeds.size()], seeds[job % seeds.size()]);
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
     }
   };
-  const std::size_t workers = std::min(runners_.size(), jobs);
+  const std::size_t workers = std::min(runners_.size(), jobs.size());
   std::vector<std::thread> threads;
   for (std::size_t index = 1; index < workers; ++index) {
     threads.emplace_back(work, std::ref(runners_[index]));

@@ -22,6 +22,9 @@ class CandidateEvaluator {
   virtual ~CandidateEvaluator() = default;
   virtual std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
                                               std::span<const std::uint64_t> seeds) = 0;
+  // Whether the run should stop, agreed by every process taking part (a stop request may
+  // reach MPI ranks in different generations). The local answer for a single process.
+  virtual bool agree_to_stop(bool requested_here) { return requested_here; }
 };
 
 class PopulationEvaluator final : public CandidateEvaluator {
@@ -35,6 +38,11 @@ class PopulationEvaluator final : public CandidateEvaluator {
   // seeds[episode].
   std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
                                       std::span<const std::uint64_t> seeds) override;
+
+  // Only the listed jobs (indices into designs x seeds, as above), results in list order.
+  std::vector<EpisodeResult> evaluate_jobs(std::span<const Design> designs,
+                                           std::span<const std::uint64_t> seeds,
+                                           std::span<const std::size_t> jobs);
 
  private:
   std::vector<EpisodeRunner> runners_;

@@ -37,9 +37,9 @@ TEST(ParameterLayout, ConventionalControllerHasNoBody) {
   EXPECT_FALSE(design.body.has_value());
   EXPECT_EQ(design.controller.output_size(), 6);
   EXPECT_EQ(design.controller.hidden_sizes(), (std::vector<int>{16, 16}));
-  // Output layer in N m: 0.1 * torque_weight_nm.
+  // Output layer in N m: 0.1 * torque_weight_nm / sqrt(16 inputs).
   EXPECT_DOUBLE_EQ(design.controller.layers().back().weights[0],
-                   0.1 * config.search.torque_weight_nm);
+                   0.1 * config.search.torque_weight_nm / 4.0);
 }
 
 TEST(ParameterLayout, InitialMeanDecodesToThePrototypesStartingBody) {
