@@ -32,6 +32,7 @@ set_tests_properties(architecture.dependency_rule PROPERTIES LABELS unit)
 if(EP_BUILD_HOST)
   ep_add_test(NAME host_unit_test
               SOURCES host/config/settings_test.cpp
+                      host/config/toml_config_test.cpp
                       host/control/mlp_controller_test.cpp
                       host/design/design_file_test.cpp
                       host/sim/actuator_model_test.cpp

@@ -14,8 +14,8 @@ packages=(
   libtomlplusplus-dev
   # scale-out of training over processes (optional for the build, used by CI)
   libopenmpi-dev openmpi-bin
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (jq: the training judge script and the MPI test read JSON)
+  libgtest-dev libgmock-dev libbenchmark-dev jq
 )
 
 missing=()

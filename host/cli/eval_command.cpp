@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -218,7 +219,10 @@ int run_eval(std::span<const std::string> arguments) {
     for (unsigned long long index = 0; index < episode_count; ++index)
       seeds.push_back(seed + index);
     train::PopulationEvaluator evaluator(
-        robot, config, std::min<int>(threads > 0 ? threads : 64, int(episode_count)));
+        robot, config,
+        std::min<int>(
+            threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency())),
+            int(episode_count)));
     results = evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
   }
   if (record_path) write_file_atomically(*record_path, recording_csv(recording));

@@ -10,3 +10,11 @@ target_compile_definitions(episode_overhead_benchmark PRIVATE EP_SOURCE_DIR="${P
 add_test(NAME benchmark.episode_overhead.smoke
          COMMAND episode_overhead_benchmark --benchmark_min_time=0.05 --repetitions=1)
 set_tests_properties(benchmark.episode_overhead.smoke PROPERTIES LABELS benchmark)
+
+add_executable(training_throughput_benchmark training_throughput_benchmark.cpp)
+target_link_libraries(training_throughput_benchmark PRIVATE ep::host ep_warnings)
+target_include_directories(training_throughput_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(training_throughput_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME benchmark.training_throughput.smoke
+         COMMAND training_throughput_benchmark --generations=1)
+set_tests_properties(benchmark.training_throughput.smoke PROPERTIES LABELS benchmark)

@@ -1,0 +1,121 @@
+// Training throughput (issue 3 targets), measured in one run and printed as ratios:
+//   1. evaluation throughput of the thread pool, in physics steps per second, against the bare
+//      mj_step rate of one core times the worker count (target >= 0.9);
+//   2. CMA-ES's own time per generation (ask + tell for the single neuron's 87 parameters,
+//      lambda 17) against the wall time of that generation's episodes (target < 2%).
+// Flags: --threads=N (default: every core), --generations=G (default 3).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "host/config/settings.h"
+#include "host/optimize/cma_es.h"
+#include "host/sim/robot_model.h"
+#include "host/train/parameter_layout.h"
+#include "host/train/population_evaluator.h"
+#include "host/train/trainer.h"
+#include "tests/support/paths.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  int generations = 3;
+  for (int index = 1; index < argc; ++index) {
+    if (std::strncmp(argv[index], "--threads=", 10) == 0) threads = std::atoi(argv[index] + 10);
+    if (std::strncmp(argv[index], "--generations=", 14) == 0)
+      generations = std::atoi(argv[index] + 14);
+  }
+  ep::RunConfig config = ep::default_run_config();
+  config.train.episodes_per_candidate = 1;
+  ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path());
+  robot.set_physics_step_s(config.episode.physics_step_s);
+  const ep::train::ParameterLayout layout(config);
+
+  // Candidates: the first generations CMA-ES would sample, fixed so both measurements run the
+  // same episodes.
+  ep::optimize::CmaEs optimizer(layout.initial_mean(), config.train.initial_sigma, {}, 1);
+  const Eigen::MatrixXd candidates = optimizer.ask();
+  std::vector<ep::Design> designs;
+  for (int k = 0; k < candidates.cols(); ++k) {
+    designs.push_back(layout.decode(
+        std::span<const double>(candidates.col(k).data(), std::size_t(candidates.rows()))));
+  }
+  const std::vector<std::uint64_t> seeds = {ep::train::generation_episode_seed(1, 0, 0)};
+
+  // Each candidate's applied torques, to replay as a bare mj_step loop on one core.
+  std::vector<ep::EpisodeRecording> recordings(designs.size());
+  {
+    ep::EpisodeRunner runner(robot, config);
+    for (std::size_t k = 0; k < designs.size(); ++k)
+      runner.run(designs[k], seeds[0], &recordings[k]);
+  }
+  long physics_steps = 0;
+  for (const ep::EpisodeRecording& recording : recordings) {
+    physics_steps += long(recording.applied_torque_nm.size());
+  }
+  ep::DataHandle data(mj_makeData(&robot.model()));
+  double bare_seconds = 1e300;
+  for (int repetition = 0; repetition < generations; ++repetition) {
+    const Clock::time_point start = Clock::now();
+    for (const ep::EpisodeRecording& recording : recordings) {
+      mj_resetData(&robot.model(), data.get());
+      std::copy(recording.initial_qpos.begin(), recording.initial_qpos.end(), data->qpos);
+      mj_forward(&robot.model(), data.get());
+      for (const ep::JointArray& torque : recording.applied_torque_nm) {
+        for (std::size_t joint = 0; joint < torque.size(); ++joint) {
+          data->qfrc_applied[robot.joints()[joint].dof_address] = torque[joint];
+        }
+        mj_step(&robot.model(), data.get());
+      }
+    }
+    bare_seconds = std::min(bare_seconds, seconds_since(start));
+  }
+  const double bare_rate = double(physics_steps) / bare_seconds;
+
+  ep::train::PopulationEvaluator evaluator(robot, config, threads);
+  double evaluation_seconds = 1e300;
+  for (int repetition = 0; repetition < generations; ++repetition) {
+    const Clock::time_point start = Clock::now();
+    evaluator.evaluate(designs, seeds);
+    evaluation_seconds = std::min(evaluation_seconds, seconds_since(start));
+  }
+  const double evaluation_rate = double(physics_steps) / evaluation_seconds;
+
+  // CMA-ES alone: ask + tell on the same problem size, averaged over many generations.
+  ep::optimize::CmaEs timing(layout.initial_mean(), config.train.initial_sigma, {}, 2);
+  std::vector<double> fitness(std::size_t(timing.population_size()));
+  const int optimizer_generations = 200;
+  const Clock::time_point optimizer_start = Clock::now();
+  for (int generation = 0; generation < optimizer_generations; ++generation) {
+    const Eigen::MatrixXd& sampled = timing.ask();
+    for (int k = 0; k < sampled.cols(); ++k) fitness[std::size_t(k)] = sampled.col(k).squaredNorm();
+    timing.tell(fitness);
+  }
+  const double optimizer_seconds = seconds_since(optimizer_start) / optimizer_generations;
+
+  std::printf(
+      "single-neuron problem: %d parameters, lambda %zu, %ld physics steps per generation\n",
+      layout.size(), designs.size(), physics_steps);
+  std::printf("bare mj_step on one core: %.0f steps/s (best of %d)\n", bare_rate, generations);
+  std::printf("thread pool with %d workers: %.0f steps/s (best of %d)\n", threads, evaluation_rate,
+              generations);
+  std::printf("evaluation throughput ratio (pool / (bare x %d)) = %.3f (target >= 0.9)\n", threads,
+              evaluation_rate / (bare_rate * threads));
+  std::printf(
+      "CMA-ES ask+tell: %.3f ms per generation, %.3f%% of the generation's %.2f s of "
+      "episodes (target < 2%%)\n",
+      optimizer_seconds * 1e3, 100.0 * optimizer_seconds / evaluation_seconds, evaluation_seconds);
+  return 0;
+}
