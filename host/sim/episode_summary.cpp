@@ -14,12 +14,14 @@ EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
   summary.min_distance_m = results.front().distance_m;
   JointArray squared_sum{};
   double step_sum = 0;
+  int successes = 0;
+  int falls = 0;
   for (const EpisodeResult& result : results) {
     summary.mean_distance_m += result.distance_m / count;
     summary.min_distance_m = std::min(summary.min_distance_m, result.distance_m);
     summary.mean_reward += result.reward / count;
-    summary.success_rate += (result.success ? 1.0 : 0.0) / count;
-    summary.fall_rate += (result.fell ? 1.0 : 0.0) / count;
+    successes += result.success;
+    falls += result.fell;
     summary.mean_lateral_drift_m += std::abs(result.lateral_drift_m) / count;
     summary.max_lateral_drift_m =
         std::max(summary.max_lateral_drift_m, std::abs(result.lateral_drift_m));
@@ -31,6 +33,9 @@ EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
     }
     step_sum += result.steps;
   }
+  // Rates from counts, so that "all ten succeeded" is exactly 1.
+  summary.success_rate = double(successes) / count;
+  summary.fall_rate = double(falls) / count;
   for (std::size_t joint = 0; joint < squared_sum.size(); ++joint) {
     summary.rms_torque_nm[joint] = step_sum > 0 ? std::sqrt(squared_sum[joint] / step_sum) : 0.0;
     summary.within_rated_torque = summary.within_rated_torque &&

@@ -132,8 +132,9 @@ GenerationSummary Trainer::step() {
     summary.best_negative_penalty += result.negative_penalty / episodes;
     summary.best_l1_penalty += result.l1_penalty / episodes;
     summary.best_mean_motor_power_w += result.mean_motor_power_w / episodes;
-    summary.best_success_rate += (result.success ? 1.0 : 0.0) / episodes;
+    summary.best_success_rate += result.success ? 1.0 : 0.0;
   }
+  summary.best_success_rate /= episodes;  // from the count, so "all" is exactly 1
   summary.sigma = optimizer_.current().sigma();
   summary.evaluations = optimizer_.evaluations();
   summary.episodes = episodes_;
