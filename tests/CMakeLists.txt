@@ -46,6 +46,10 @@ if(EP_BUILD_HOST)
                       host/train/checkpoint_file_test.cpp
               LABELS unit
               LIBRARIES ep::host)
+  ep_add_test(NAME shipped_designs_test
+              SOURCES models/shipped_designs_test.cpp
+              LABELS integration
+              LIBRARIES ep::host)
   ep_add_test(NAME host_train_test
               SOURCES host/train/trainer_test.cpp
               LABELS integration
@@ -56,12 +60,14 @@ if(EP_BUILD_HOST)
                       host/sim/episode_runner_test.cpp
               LABELS integration
               LIBRARIES ep::host)
-  ep_add_test(NAME ep_cli_test
-              SOURCES host/cli/ep_cli_test.cpp
-              LABELS integration
-              LIBRARIES ep::host)
-  target_compile_definitions(ep_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
-  add_dependencies(ep_cli_test ep)
+  # Tests that run the built `ep` program (tests/support/run_ep.h).
+  function(ep_add_cli_test name source)
+    ep_add_test(NAME ${name} SOURCES ${source} LABELS integration LIBRARIES ep::host)
+    target_compile_definitions(${name} PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
+    add_dependencies(${name} ep)
+  endfunction()
+  ep_add_cli_test(ep_cli_test host/cli/ep_cli_test.cpp)
+  ep_add_cli_test(ep_train_cli_test host/cli/ep_train_cli_test.cpp)
   # With MPI: a 2-rank run on localhost equals the threaded run.
   find_program(EP_MPIRUN mpirun)
   get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)
@@ -70,12 +76,7 @@ if(EP_BUILD_HOST)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/train/mpi_train_test.sh $<TARGET_FILE:ep>)
     set_tests_properties(train.mpi_two_ranks_match_threads PROPERTIES LABELS integration)
   endif()
-  ep_add_test(NAME ep_train_cli_test
-              SOURCES host/cli/ep_train_cli_test.cpp
-              LABELS integration
-              LIBRARIES ep::host)
-  target_compile_definitions(ep_train_cli_test PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
-  add_dependencies(ep_train_cli_test ep)
+
 endif()
 
 if(EP_BUILD_HOST AND EP_BUILD_BENCHMARKS)

@@ -91,9 +91,8 @@ void save(const Run& run, const train::Trainer& trainer, double wall_s) {
   const long log_bytes = std::filesystem::exists(log) ? long(std::filesystem::file_size(log)) : 0;
   const std::string name = std::string(controller_kind_name(run.config.controller.kind)) + " " +
                            hidden_text(run.config.controller.hidden_sizes) + ", trained";
-  const std::string description =
-      "Best candidate of `ep train` (seed " + std::to_string(run.seed) + ") after " +
-      std::to_string(trainer.iteration()) + " iterations.";
+  const std::string description = "Best candidate of `ep train` (seed " + std::to_string(run.seed) +
+                                  ") after " + std::to_string(trainer.iteration()) + " iterations.";
   std::filesystem::create_directories(run.folder / "history");
   char history_name[64];
   std::snprintf(history_name, sizeof history_name, "best_design_iteration_%04d.json",
@@ -104,9 +103,9 @@ void save(const Run& run, const train::Trainer& trainer, double wall_s) {
     write_design_file(path, trainer.best_design(), run.config, run.model_path, run.model_sha256,
                       name, description, training_metadata(run, trainer));
   }
-  train::write_checkpoint(run.folder / kCheckpointName,
-                          {run.config, run.model_path, run.model_sha256, trainer.checkpoint(),
-                           log_bytes, wall_s});
+  train::write_checkpoint(
+      run.folder / kCheckpointName,
+      {run.config, run.model_path, run.model_sha256, trainer.checkpoint(), log_bytes, wall_s});
 }
 
 int train_loop(const Run& run, train::Trainer& trainer, train::CandidateEvaluator& evaluator,
@@ -171,10 +170,11 @@ int train_loop(const Run& run, train::Trainer& trainer, train::CandidateEvaluato
                 trainer.iteration(), run.folder.string().c_str());
     return 130;
   }
-  std::printf("done: %d iterations (%d processes x %d threads) in %s; best reward %.3f found at "
-              "iteration %d\n",
-              trainer.iteration(), process_count, thread_count, format_duration(wall_s).c_str(),
-              trainer.best_reward(), trainer.best_iteration());
+  std::printf(
+      "done: %d iterations (%d processes x %d threads) in %s; best reward %.3f found at "
+      "iteration %d\n",
+      trainer.iteration(), process_count, thread_count, format_duration(wall_s).c_str(),
+      trainer.best_reward(), trainer.best_iteration());
   std::printf("best design: %s\n", best.c_str());
   std::printf(
       "judge it on unseen seeds at a 5x finer step: ep eval %s --episodes 10 --seed 1000 "
@@ -211,8 +211,9 @@ struct Evaluators {
 
 bool is_primary_process() {
   if (train::launched_by_mpi_launcher() && !train::mpi_available()) {
-    throw InputError("ep was started by an MPI launcher but built without MPI; install "
-                     "libopenmpi-dev and rebuild, or run ep train without mpirun");
+    throw InputError(
+        "ep was started by an MPI launcher but built without MPI; install "
+        "libopenmpi-dev and rebuild, or run ep train without mpirun");
   }
   const train::MpiSession* session = train::current_mpi_session();
   return !session || !session->active() || session->rank() == 0;

@@ -4,11 +4,15 @@
 
 namespace ep {
 
-nlohmann::json episode_result_json(const EpisodeResult& result) {
-  nlohmann::json rms = nlohmann::json::object();
-  for (std::size_t joint = 0; joint < result.rms_motor_torque_nm.size(); ++joint) {
-    rms[std::string(robot::kActuatedJointNames[joint])] = result.rms_motor_torque_nm[joint];
+nlohmann::json joint_values_json(const JointArray& values) {
+  nlohmann::json object = nlohmann::json::object();
+  for (std::size_t joint = 0; joint < values.size(); ++joint) {
+    object[std::string(robot::kActuatedJointNames[joint])] = values[joint];
   }
+  return object;
+}
+
+nlohmann::json episode_result_json(const EpisodeResult& result) {
   return {{"distance_m", result.distance_m},
           {"lateral_drift_m", result.lateral_drift_m},
           {"reward", result.reward},
@@ -23,7 +27,7 @@ nlohmann::json episode_result_json(const EpisodeResult& result) {
           {"mean_joint_power_w", result.mean_joint_power_w},
           {"mean_motor_power_w", result.mean_motor_power_w},
           {"peak_motor_power_w", result.peak_motor_power_w},
-          {"rms_motor_torque_nm", rms},
+          {"rms_motor_torque_nm", joint_values_json(result.rms_motor_torque_nm)},
           {"simulation_warnings", result.simulation_warnings}};
 }
 

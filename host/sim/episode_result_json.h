@@ -14,6 +14,9 @@ namespace ep {
 //  "simulation_warnings"}
 nlohmann::json episode_result_json(const EpisodeResult& result);
 
+// A per-joint array as {"hip_l": ..., "knee_l": ..., ..., "ankle_r": ...}.
+nlohmann::json joint_values_json(const JointArray& values);
+
 // The inverse; throws InputError naming `where` for a missing or mistyped field.
 EpisodeResult episode_result_from_json(const nlohmann::json& json, const std::string& where);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "host/sim/episode_result_json.h"
+
 namespace ep {
 
 EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
@@ -45,10 +47,6 @@ EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
 }
 
 nlohmann::json episode_summary_json(const EpisodeSummary& summary) {
-  nlohmann::json rms = nlohmann::json::object();
-  for (std::size_t joint = 0; joint < summary.rms_torque_nm.size(); ++joint) {
-    rms[std::string(robot::kActuatedJointNames[joint])] = summary.rms_torque_nm[joint];
-  }
   return {{"mean_distance_m", summary.mean_distance_m},
           {"min_distance_m", summary.min_distance_m},
           {"mean_reward", summary.mean_reward},
@@ -58,7 +56,7 @@ nlohmann::json episode_summary_json(const EpisodeSummary& summary) {
           {"max_lateral_drift_m", summary.max_lateral_drift_m},
           {"mean_power_w", summary.mean_power_w},
           {"peak_power_w", summary.peak_power_w},
-          {"rms_torque_nm", rms},
+          {"rms_torque_nm", joint_values_json(summary.rms_torque_nm)},
           {"within_rated_torque", summary.within_rated_torque}};
 }
 

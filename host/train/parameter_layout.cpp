@@ -32,9 +32,10 @@ ParameterLayout::ParameterLayout(const RunConfig& config) : kind_(config.control
     // Output weights are divided by sqrt(fan-in), so that the initial output spread (and with
     // it the starting torques) does not grow with the hidden width: networks of different
     // sizes start from the same place.
-    const double weight_scale = !output    ? search.hidden_weight
-                                : embodied ? search.active_force_weight_n / std::sqrt(double(inputs))
-                                           : search.torque_weight_nm / std::sqrt(double(inputs));
+    const double weight_scale = !output ? search.hidden_weight
+                                : embodied
+                                    ? search.active_force_weight_n / std::sqrt(double(inputs))
+                                    : search.torque_weight_nm / std::sqrt(double(inputs));
     const double bias_scale = !output    ? search.hidden_weight
                               : embodied ? search.active_force_bias_n
                                          : search.torque_bias_nm;

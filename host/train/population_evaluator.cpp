@@ -21,9 +21,9 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate(std::span<const Design>
   return evaluate_jobs(designs, seeds, jobs);
 }
 
-std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(
-    std::span<const Design> designs, std::span<const std::uint64_t> seeds,
-    std::span<const std::size_t> jobs) {
+std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(std::span<const Design> designs,
+                                                              std::span<const std::uint64_t> seeds,
+                                                              std::span<const std::size_t> jobs) {
   std::vector<EpisodeResult> results(jobs.size());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;

@@ -1,37 +1,18 @@
 // The `ep` program as users and scripts call it: output, JSON fields, exit codes, --help.
-#include <cstdio>
-#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "host/config/settings.h"
 #include "tests/support/paths.h"
+#include "tests/support/run_ep.h"
 #include "tests/support/temporary_directory.h"
 
 namespace ep {
 namespace {
 
-struct ProgramRun {
-  int exit_code;
-  std::string out;
-  std::string error;
-};
-
-// Runs `ep ARGS` through the shell, capturing stdout and stderr separately.
-ProgramRun run_ep(const std::string& arguments) {
-  test::TemporaryDirectory directory;
-  const auto error_path = directory.path() / "stderr";
-  const std::string command =
-      std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "", "popen failed"};
-  std::string out;
-  char buffer[4096];
-  while (std::size_t count = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, count);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, test::read_file(error_path)};
-}
+using test::ProgramRun;
+using test::run_ep;
 
 std::string design_argument() { return test::hand_made_design_path().string(); }
 

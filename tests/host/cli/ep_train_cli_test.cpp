@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/paths.h"
+#include "tests/support/run_ep.h"
 #include "tests/support/temporary_directory.h"
 
 namespace ep {
@@ -20,24 +21,8 @@ namespace {
 const std::string kSmallRun =
     " --episode.control_steps 120 --iterations 9 --train.checkpoint_every 2 --threads 2";
 
-struct ProgramRun {
-  int exit_code;
-  std::string out;
-  std::string error;
-};
-
-ProgramRun run_ep(const std::string& arguments) {
-  test::TemporaryDirectory directory;
-  const auto error_path = directory.path() / "stderr";
-  const std::string command =
-      std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t count = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, count);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, test::read_file(error_path)};
-}
+using test::ProgramRun;
+using test::run_ep;
 
 std::vector<nlohmann::json> read_log(const std::filesystem::path& path) {
   std::vector<nlohmann::json> lines;

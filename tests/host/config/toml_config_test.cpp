@@ -15,9 +15,9 @@ namespace {
 TEST(TomlConfig, ShippedPaperConfigRestoresThePapersReward) {
   RunConfig config = default_run_config();
   EXPECT_GT(config.reward.torque_weight, 0.0);  // the default adds the thermal term
-  apply_config_json(config,
-                    read_toml_config(test::source_dir() / "models" / "configs" / "paper_reward.toml"),
-                    "paper_reward.toml");
+  apply_config_json(
+      config, read_toml_config(test::source_dir() / "models" / "configs" / "paper_reward.toml"),
+      "paper_reward.toml");
   EXPECT_EQ(config.reward.torque_weight, 0.0);
   EXPECT_EQ(config.search.active_force_weight_n, 200.0);
   EXPECT_EQ(config.search.active_force_bias_n, 50.0);

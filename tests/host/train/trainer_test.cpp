@@ -98,12 +98,12 @@ TEST(Trainer, GenerationSeedsDifferAcrossGenerationsAndEpisodes) {
   EXPECT_EQ(generation_episode_seed(5, 3, 1), generation_episode_seed(5, 3, 1));
 }
 
-// The initial mean has no active force (the robot stands on its springs); within ten
-// generations of 5 s episodes the search finds candidates that walk.
+// The initial mean has no active force (the robot stands on its springs); within eight
+// generations of 12.5 s episodes the search finds candidates that walk.
 TEST(Trainer, SingleNeuronImprovesOnItsStartingDesign) {
   RunConfig config = small_config();
-  config.episode.control_steps = 1000;
-  config.train.iterations = 10;
+  config.episode.control_steps = 2500;
+  config.train.iterations = 8;
   config.train.episodes_per_candidate = 1;
   const RobotModel robot = load_robot(config);
   const RunOutcome outcome = run(config, robot, 2);

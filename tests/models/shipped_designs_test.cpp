@@ -1,0 +1,45 @@
+// The designs shipped in models/designs: they load, match the shipped model, and the trained
+// single-neuron design still meets issue 3's walking target (more than 15 m on each of 10
+// unseen seeds at a 5x finer physics step, every joint within its rated RMS torque). A change
+// to the model or the simulation that breaks this needs the design retrained
+// (`ep train --seed 1 --iterations 100`).
+#include <gtest/gtest.h>
+
+#include "host/common/file_hash.h"
+#include "host/design/design_file.h"
+#include "host/sim/episode_summary.h"
+#include "host/sim/robot_model.h"
+#include "host/train/population_evaluator.h"
+#include "tests/support/paths.h"
+
+namespace ep {
+namespace {
+
+TEST(ShippedDesigns, TrainedSingleNeuronNamesTheShippedModelsHash) {
+  const DesignFile file =
+      load_design_file(test::source_dir() / "models" / "designs" / "trained_single_neuron.json");
+  EXPECT_NO_THROW(check_model_hash(file, sha256_file_hex(file.model_path)));
+  EXPECT_EQ(file.design.controller.hidden_sizes(), std::vector<int>{1});
+  EXPECT_TRUE(file.design.body.has_value());
+}
+
+TEST(ShippedDesigns, TrainedSingleNeuronWalksOnUnseenSeedsAtAFinerStepWithinRatedTorque) {
+  const DesignFile file =
+      load_design_file(test::source_dir() / "models" / "designs" / "trained_single_neuron.json");
+  RunConfig config = file.config;
+  config.episode.physics_step_s /= 5.0;
+  RobotModel robot = RobotModel::load(file.model_path);
+  robot.set_physics_step_s(config.episode.physics_step_s);
+  train::PopulationEvaluator evaluator(robot, config, 0);
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t seed = 1000; seed < 1010; ++seed) seeds.push_back(seed);
+  const std::vector<EpisodeResult> results =
+      evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
+  const EpisodeSummary summary = summarize_episodes(results, config.actuator);
+  EXPECT_GT(summary.min_distance_m, 15.0);
+  EXPECT_EQ(summary.success_rate, 1.0);
+  EXPECT_TRUE(summary.within_rated_torque);
+}
+
+}  // namespace
+}  // namespace ep
