@@ -239,10 +239,11 @@ int run_eval(std::span<const std::string> arguments) {
     if (results.size() == 1) {
       output.update(episode_result_json(results.front()));
     } else {
-      double energy = 0, steps = 0;
+      double energy = 0, torque = 0, steps = 0;
       bool fell = false, success = true;
       for (const EpisodeResult& result : results) {
         energy += result.energy_penalty / double(results.size());
+        torque += result.torque_penalty / double(results.size());
         steps += double(result.steps) / double(results.size());
         fell = fell || result.fell;
         success = success && result.success;
@@ -252,6 +253,7 @@ int run_eval(std::span<const std::string> arguments) {
                      {"energy_penalty", energy},
                      {"negative_penalty", results.front().negative_penalty},
                      {"l1_penalty", results.front().l1_penalty},
+                     {"torque_penalty", torque},
                      {"steps", steps},
                      {"fell", fell},
                      {"success", success}});
