@@ -13,7 +13,9 @@ TEST(BodyPenalties, PenalizeNegativeMagnitudesAndStiffnessesAndTheL1OfPositiveOn
   design.moment_arm_m[9] = -0.03;
   design.stiffness.fill(100.0);
   design.stiffness[4] = -50.0;
-  const RewardConfig reward{0.0, 10.0, 0.001, 0.1, 15.0};
+  const RewardConfig reward{
+      .alpha = 0.0, .beta1 = 10.0, .beta2 = 0.001, .gamma = 0.1, .torque_weight = 0.0,
+      .success_distance_m = 15.0};
   const BodyPenalties penalties = body_penalties(design, reward);
   EXPECT_DOUBLE_EQ(penalties.negative_penalty, 10.0 * 0.05 + 0.001 * 50.0);
   EXPECT_DOUBLE_EQ(penalties.l1_penalty, 0.1 * 12 * 0.01);
@@ -24,7 +26,9 @@ TEST(BodyPenalties, AreZeroForAnAllPositiveDesignWithoutL1) {
   design.moment_arm_m.fill(0.05);
   design.stiffness.fill(300.0);
   const BodyPenalties penalties =
-      body_penalties(design, RewardConfig{0.01, 10.0, 0.001, 0.0, 15.0});
+      body_penalties(design, RewardConfig{.alpha = 0.01, .beta1 = 10.0, .beta2 = 0.001,
+                                          .gamma = 0.0, .torque_weight = 0.0,
+                                          .success_distance_m = 15.0});
   EXPECT_EQ(penalties.negative_penalty, 0.0);
   EXPECT_EQ(penalties.l1_penalty, 0.0);
 }
