@@ -45,13 +45,6 @@ std::string fixed(double value, int decimals) {
   return buffer;
 }
 
-std::string hidden_sizes_text(const MlpController& controller) {
-  std::string text = "[";
-  for (int size : controller.hidden_sizes())
-    text += (text.size() > 1 ? "," : "") + std::to_string(size);
-  return text + "]";
-}
-
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
                   unsigned long long seed, int substeps) {
   const EpisodeConfig& episode = config.episode;
@@ -59,7 +52,7 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
               file.name.c_str());
   std::printf("         %s controller, hidden %s\n",
               std::string(controller_kind_name(file.design.kind)).c_str(),
-              hidden_sizes_text(file.design.controller).c_str());
+              hidden_sizes_text(file.design.controller.hidden_sizes()).c_str());
   std::printf("model    %s\n", file.model_path.string().c_str());
   std::printf(
       "episode  %d control steps of %s ms (%d physics steps of %s ms each), seed %llu, "
@@ -239,24 +232,15 @@ int run_eval(std::span<const std::string> arguments) {
     if (results.size() == 1) {
       output.update(episode_result_json(results.front()));
     } else {
-      double energy = 0, torque = 0, steps = 0;
-      bool fell = false, success = true;
-      for (const EpisodeResult& result : results) {
-        energy += result.energy_penalty / double(results.size());
-        torque += result.torque_penalty / double(results.size());
-        steps += double(result.steps) / double(results.size());
-        fell = fell || result.fell;
-        success = success && result.success;
-      }
       output.update({{"distance_m", summary.mean_distance_m},
                      {"reward", summary.mean_reward},
-                     {"energy_penalty", energy},
+                     {"energy_penalty", summary.mean_energy_penalty},
                      {"negative_penalty", results.front().negative_penalty},
                      {"l1_penalty", results.front().l1_penalty},
-                     {"torque_penalty", torque},
-                     {"steps", steps},
-                     {"fell", fell},
-                     {"success", success}});
+                     {"torque_penalty", summary.mean_torque_penalty},
+                     {"steps", summary.mean_steps},
+                     {"fell", summary.any_fell},
+                     {"success", summary.all_succeeded}});
     }
     output.update(episode_summary_json(summary));
     nlohmann::json distances = nlohmann::json::array();

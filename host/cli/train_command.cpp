@@ -61,14 +61,6 @@ struct Run {
   std::uint64_t seed = 0;
 };
 
-std::string hidden_text(const std::vector<int>& sizes) {
-  std::string text = "[";
-  for (std::size_t index = 0; index < sizes.size(); ++index) {
-    text += (index ? "," : "") + std::to_string(sizes[index]);
-  }
-  return text + "]";
-}
-
 nlohmann::json training_metadata(const Run& run, const train::Trainer& trainer) {
   double distance = 0;
   for (const EpisodeResult& result : trainer.best_results()) {
@@ -90,7 +82,7 @@ void save(const Run& run, const train::Trainer& trainer, double wall_s) {
   const std::filesystem::path log = run.folder / kLogName;
   const long log_bytes = std::filesystem::exists(log) ? long(std::filesystem::file_size(log)) : 0;
   const std::string name = std::string(controller_kind_name(run.config.controller.kind)) + " " +
-                           hidden_text(run.config.controller.hidden_sizes) + ", trained";
+                           hidden_sizes_text(run.config.controller.hidden_sizes) + ", trained";
   const std::string description = "Best candidate of `ep train` (seed " + std::to_string(run.seed) +
                                   ") after " + std::to_string(trainer.iteration()) + " iterations.";
   std::filesystem::create_directories(run.folder / "history");
@@ -354,7 +346,7 @@ int run_train(std::span<const std::string> arguments) {
       "training %s controller %s: %d parameters, population %d, %d iterations, %d processes x "
       "%d threads, seed %llu -> %s\n",
       std::string(controller_kind_name(run.config.controller.kind)).c_str(),
-      hidden_text(run.config.controller.hidden_sizes).c_str(), trainer.layout().size(),
+      hidden_sizes_text(run.config.controller.hidden_sizes).c_str(), trainer.layout().size(),
       trainer.optimizer().current().population_size(), run.config.train.iterations,
       evaluators.processes, evaluators.local.thread_count(),
       static_cast<unsigned long long>(run.seed), run.folder.string().c_str());

@@ -483,10 +483,11 @@ void validate_run_config(const RunConfig& config) {
 
 nlohmann::json run_config_to_json(const RunConfig& config) {
   nlohmann::json result = nlohmann::json::object();
+  const ToJsonVisitor visitor{config};
   for (const SettingSpec& spec : kSettings) {
     const std::string key(spec.key);
     const std::size_t dot = key.find('.');
-    result[key.substr(0, dot)][key.substr(dot + 1)] = std::visit(ToJsonVisitor{config}, spec.field);
+    result[key.substr(0, dot)][key.substr(dot + 1)] = std::visit(visitor, spec.field);
   }
   return result;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "host/config/run_config.h"
@@ -11,7 +12,18 @@
 
 namespace ep {
 
-std::string_view controller_kind_name(ControllerKind kind);
+constexpr std::string_view controller_kind_name(ControllerKind kind) {
+  return kind == ControllerKind::embodied ? "embodied" : "conventional";
+}
+
+// Hidden layer widths as written in logs and reports, e.g. "[16,16]".
+inline std::string hidden_sizes_text(const std::vector<int>& sizes) {
+  std::string text = "[";
+  for (std::size_t index = 0; index < sizes.size(); ++index) {
+    text += (index ? "," : "") + std::to_string(sizes[index]);
+  }
+  return text + "]";
+}
 
 // Size of the controller's output for a kind: 20 muscle forces or 6 joint torques.
 constexpr int controller_output_size(ControllerKind kind) {

@@ -12,10 +12,6 @@
 
 namespace ep {
 
-std::string_view controller_kind_name(ControllerKind kind) {
-  return kind == ControllerKind::embodied ? "embodied" : "conventional";
-}
-
 namespace {
 
 using nlohmann::json;

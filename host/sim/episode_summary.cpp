@@ -22,6 +22,11 @@ EpisodeSummary summarize_episodes(std::span<const EpisodeResult> results,
     summary.mean_distance_m += result.distance_m / count;
     summary.min_distance_m = std::min(summary.min_distance_m, result.distance_m);
     summary.mean_reward += result.reward / count;
+    summary.mean_energy_penalty += result.energy_penalty / count;
+    summary.mean_torque_penalty += result.torque_penalty / count;
+    summary.mean_steps += double(result.steps) / count;
+    summary.any_fell = summary.any_fell || result.fell;
+    summary.all_succeeded = summary.all_succeeded && result.success;
     successes += result.success;
     falls += result.fell;
     summary.mean_lateral_drift_m += std::abs(result.lateral_drift_m) / count;

@@ -16,6 +16,11 @@ struct EpisodeSummary {
   double mean_distance_m = 0;
   double min_distance_m = 0;
   double mean_reward = 0;
+  double mean_energy_penalty = 0;
+  double mean_torque_penalty = 0;
+  double mean_steps = 0;
+  bool any_fell = false;
+  bool all_succeeded = true;
   double success_rate = 0;
   double fall_rate = 0;
   double mean_lateral_drift_m = 0;  // mean of |lateral drift|
