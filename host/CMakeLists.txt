@@ -3,26 +3,47 @@ ep_find_mujoco()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
+# ep render: a headless OpenGL context through EGL (Mesa's surfaceless platform).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 add_library(ep_host STATIC
   common/atomic_file.cpp
   common/file_hash.cpp
+  common/number_text.cpp
   config/settings.cpp
   config/toml_config.cpp
   control/mlp_controller.cpp
   design/design_file.cpp
+  experiment/sweep_plan.cpp
+  experiment/sweep_results.cpp
+  experiment/sweep_runner.cpp
   optimize/cma_es.cpp
   optimize/ipop_cma_es.cpp
+  render/episode_video.cpp
+  render/headless_gl_context.cpp
+  render/scene_renderer.cpp
+  render/video_writer.cpp
+  report/base64.cpp
+  report/body_matrices.cpp
+  report/chart_axes.cpp
+  report/html_report.cpp
+  report/leg_drawing.cpp
+  report/muscle_color.cpp
+  report/svg_document.cpp
+  report/sweep_figures.cpp
   sim/episode_result_json.cpp
   sim/episode_runner.cpp
   sim/episode_summary.cpp
+  sim/leg_geometry.cpp
   sim/mujoco_handles.cpp
   sim/robot_model.cpp
   train/checkpoint_file.cpp
   train/mpi_session.cpp
   train/parameter_layout.cpp
   train/population_evaluator.cpp
+  train/process_evaluator.cpp
   train/trainer.cpp
+  train/training_run.cpp
 )
 add_library(ep::host ALIAS ep_host)
 
@@ -43,15 +64,21 @@ else()
 endif()
 target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
-                      Eigen3::Eigen tomlplusplus::tomlplusplus
+                      Eigen3::Eigen tomlplusplus::tomlplusplus OpenGL::EGL
                       PRIVATE ep_warnings)
 
 add_executable(ep
+  cli/body_command.cpp
   cli/command_line.cpp
+  cli/config_options.cpp
   cli/default_model.cpp
   cli/ep_main.cpp
   cli/eval_command.cpp
   cli/progress.cpp
+  cli/render_command.cpp
+  cli/report_command.cpp
+  cli/stop_signal.cpp
+  cli/sweep_command.cpp
   cli/train_command.cpp
 )
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")

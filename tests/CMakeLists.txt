@@ -38,6 +38,7 @@ if(EP_BUILD_HOST)
                       host/sim/actuator_model_test.cpp
                       host/sim/reward_test.cpp
                       host/common/atomic_file_test.cpp
+                      host/report/figures_test.cpp
               LABELS unit
               LIBRARIES ep::host)
   ep_add_test(NAME host_optimize_test
@@ -52,12 +53,14 @@ if(EP_BUILD_HOST)
               LIBRARIES ep::host)
   ep_add_test(NAME host_train_test
               SOURCES host/train/trainer_test.cpp
+                      host/experiment/sweep_test.cpp
               LABELS integration
               LIBRARIES ep::host)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp
                       host/sim/episode_runner_test.cpp
+                      host/sim/leg_geometry_test.cpp
               LABELS integration
               LIBRARIES ep::host)
   # Tests that run the built `ep` program (tests/support/run_ep.h).
@@ -68,6 +71,7 @@ if(EP_BUILD_HOST)
   endfunction()
   ep_add_cli_test(ep_cli_test host/cli/ep_cli_test.cpp)
   ep_add_cli_test(ep_train_cli_test host/cli/ep_train_cli_test.cpp)
+  ep_add_cli_test(ep_report_cli_test host/cli/ep_report_cli_test.cpp)
   # With MPI: a 2-rank run on localhost equals the threaded run.
   find_program(EP_MPIRUN mpirun)
   get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)

@@ -12,10 +12,14 @@ packages=(
   # host simulation and maths
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libeigen3-dev nlohmann-json3-dev
   libtomlplusplus-dev
+  # offscreen rendering (ep render: EGL on Mesa's llvmpipe, no display) and video encoding
+  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   # scale-out of training over processes (optional for the build, used by CI)
   libopenmpi-dev openmpi-bin
   # tests and benchmarks (jq: the training judge script and the MPI test read JSON)
   libgtest-dev libgmock-dev libbenchmark-dev jq
+  # the report tests validate the SVG and HTML they generate
+  libxml2-utils
 )
 
 missing=()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
@@ -127,6 +128,16 @@ unsigned long long parse_unsigned(std::string_view option, std::string_view text
   if (error != std::errc() || end != text.data() + text.size()) {
     throw InputError("option '--" + std::string(option) +
                      "' expects a non-negative integer, got '" + std::string(text) + "'");
+  }
+  return value;
+}
+
+double parse_real(std::string_view option, std::string_view text) {
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    throw InputError("option '--" + std::string(option) + "' expects a number, got '" +
+                     std::string(text) + "'");
   }
   return value;
 }

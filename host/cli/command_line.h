@@ -41,4 +41,7 @@ std::string options_help(std::span<const OptionSpec> options, bool accepts_setti
 // Parses a non-negative integer option value; throws InputError naming the option.
 unsigned long long parse_unsigned(std::string_view option, std::string_view text);
 
+// Parses a finite decimal number option value; throws InputError naming the option.
+double parse_real(std::string_view option, std::string_view text);
+
 }  // namespace ep::cli

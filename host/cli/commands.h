@@ -16,5 +16,9 @@ struct Command {
 
 int run_eval(std::span<const std::string> arguments);
 int run_train(std::span<const std::string> arguments);
+int run_sweep(std::span<const std::string> arguments);
+int run_report(std::span<const std::string> arguments);
+int run_render(std::span<const std::string> arguments);
+int run_body(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

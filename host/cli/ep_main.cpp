@@ -15,6 +15,12 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_train},
     {"eval", "Evaluate a design file: q_T and every reward term, over one or more seeds.",
      ep::cli::run_eval},
+    {"sweep", "Run the paper's experiment A or C: a resumable grid of training runs.",
+     ep::cli::run_sweep},
+    {"report", "Write a sweep's plots, tables, leg drawing and gait GIF as one HTML page.",
+     ep::cli::run_report},
+    {"render", "Draw a design's episode offscreen to MP4, GIF or PNG.", ep::cli::run_render},
+    {"body", "Print a design's R and K (paper Eq. 21); draw its leg (Fig. 6).", ep::cli::run_body},
 };
 
 void print_usage() {

@@ -12,6 +12,7 @@
 #include "host/common/atomic_file.h"
 #include "host/common/file_hash.h"
 #include "host/common/input_error.h"
+#include "host/common/number_text.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
 #include "host/sim/episode_result_json.h"
@@ -39,12 +40,6 @@ constexpr OptionSpec kOptions[] = {
      "CSV; one episode only."},
 };
 
-std::string fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
-}
-
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
                   unsigned long long seed, int substeps) {
   const EpisodeConfig& episode = config.episode;
@@ -57,37 +52,39 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
   std::printf(
       "episode  %d control steps of %s ms (%d physics steps of %s ms each), seed %llu, "
       "%s muscles\n",
-      episode.control_steps, fixed(episode.control_period_s * 1e3, 2).c_str(), substeps,
-      fixed(episode.physics_step_s * 1e3, 3).c_str(), seed,
+      episode.control_steps, fixed_text(episode.control_period_s * 1e3, 2).c_str(), substeps,
+      fixed_text(episode.physics_step_s * 1e3, 3).c_str(), seed,
       episode.muscles == MuscleRealization::physical ? "physical" : "emulated");
   std::printf("walked   q_T = %s m forward, %s m sideways, in %d of %d steps%s\n",
-              fixed(result.distance_m, 3).c_str(), fixed(result.lateral_drift_m, 3).c_str(),
-              result.steps, episode.control_steps,
+              fixed_text(result.distance_m, 3).c_str(),
+              fixed_text(result.lateral_drift_m, 3).c_str(), result.steps, episode.control_steps,
               result.diverged ? " (simulation diverged)"
               : result.fell   ? " (fell)"
                               : "");
   std::printf("success  %s (needs %s m without falling)\n", result.success ? "yes" : "no",
-              fixed(config.reward.success_distance_m, 1).c_str());
+              fixed_text(config.reward.success_distance_m, 1).c_str());
   if (config.reward.torque_weight > 0) {
-    std::printf("reward   r = q_T - (P_E + P_neg + P_L1 + P_T) = %s - (%s + %s + %s + %s) = %s\n",
-                fixed(result.distance_m, 3).c_str(), fixed(result.energy_penalty, 3).c_str(),
-                fixed(result.negative_penalty, 3).c_str(), fixed(result.l1_penalty, 3).c_str(),
-                fixed(result.torque_penalty, 3).c_str(), fixed(result.reward, 3).c_str());
+    std::printf(
+        "reward   r = q_T - (P_E + P_neg + P_L1 + P_T) = %s - (%s + %s + %s + %s) = %s\n",
+        fixed_text(result.distance_m, 3).c_str(), fixed_text(result.energy_penalty, 3).c_str(),
+        fixed_text(result.negative_penalty, 3).c_str(), fixed_text(result.l1_penalty, 3).c_str(),
+        fixed_text(result.torque_penalty, 3).c_str(), fixed_text(result.reward, 3).c_str());
   } else {
     std::printf("reward   r = q_T - (P_E + P_neg + P_L1) = %s - (%s + %s + %s) = %s\n",
-                fixed(result.distance_m, 3).c_str(), fixed(result.energy_penalty, 3).c_str(),
-                fixed(result.negative_penalty, 3).c_str(), fixed(result.l1_penalty, 3).c_str(),
-                fixed(result.reward, 3).c_str());
+                fixed_text(result.distance_m, 3).c_str(),
+                fixed_text(result.energy_penalty, 3).c_str(),
+                fixed_text(result.negative_penalty, 3).c_str(),
+                fixed_text(result.l1_penalty, 3).c_str(), fixed_text(result.reward, 3).c_str());
   }
   std::printf("power    joints mean %s W; motors mean %s W, peak %s W\n",
-              fixed(result.mean_joint_power_w, 1).c_str(),
-              fixed(result.mean_motor_power_w, 1).c_str(),
-              fixed(result.peak_motor_power_w, 1).c_str());
+              fixed_text(result.mean_joint_power_w, 1).c_str(),
+              fixed_text(result.mean_motor_power_w, 1).c_str(),
+              fixed_text(result.peak_motor_power_w, 1).c_str());
   std::printf("motors   RMS torque [N m] (rated):");
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
     std::printf(" %s %s (%s)", std::string(robot::kActuatedJointNames[std::size_t(joint)]).c_str(),
-                fixed(result.rms_motor_torque_nm[std::size_t(joint)], 2).c_str(),
-                fixed(config.actuator.rated_torque_nm[std::size_t(joint)], 1).c_str());
+                fixed_text(result.rms_motor_torque_nm[std::size_t(joint)], 2).c_str(),
+                fixed_text(config.actuator.rated_torque_nm[std::size_t(joint)], 1).c_str());
   }
   std::printf("\n");
   if (result.simulation_warnings > 0) {

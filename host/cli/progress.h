@@ -24,6 +24,8 @@ class Progress {
   void update(const ProgressLine& line);
   // Ends a redrawn line so later output starts on a fresh one.
   void finish();
+  // Whether the stream is a terminal (lines are redrawn in place).
+  bool terminal() const { return terminal_; }
 
  private:
   std::FILE* stream_;

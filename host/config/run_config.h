@@ -84,6 +84,12 @@ struct TrainConfig {
   ConstraintMode constraints;
   int episodes_per_candidate;
   int checkpoint_every;
+  // Selection of the run's best design: each generation's best candidate is re-run on this many
+  // fixed held-out initial-angle seeds at physics_step_s / validation_step_divisor, and the
+  // best design is the one with the best validation reward (0 episodes: the best training
+  // reward, which rewards candidates that exploit the coarse step or a lucky seed).
+  int validation_episodes;
+  int validation_step_divisor;
 };
 
 // Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the

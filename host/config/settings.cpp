@@ -62,7 +62,7 @@ struct SettingSpec {
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
-const std::array<SettingSpec, 36> kSettings = {{
+const std::array<SettingSpec, 38> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -136,9 +136,10 @@ const std::array<SettingSpec, 36> kSettings = {{
     {"reward.torque_weight", "1/(N m)",
      "Thermal penalty, not in the paper: P_T = this * sum_i max(0, RMS torque_i - rated "
      "torque_i) is added to the penalties so that trained gaits respect the motors' thermal "
-     "limit (DESIGN.md 3a; without it designs run the motors at about 10 N m RMS). 0 gives the "
-     "paper's reward exactly (models/configs/paper_reward.toml).",
-     RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 5.0, 0.0, 1e6}},
+     "limit (DESIGN.md 3a; without it designs run the motors at about 10 N m RMS; with 5, 3 of "
+     "5 seeds still ended above rated). 0 gives the paper's reward exactly "
+     "(models/configs/paper_reward.toml).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 20.0, 0.0, 1e6}},
     {"reward.success_distance_m", "m",
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
      RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,
@@ -176,11 +177,12 @@ const std::array<SettingSpec, 36> kSettings = {{
      "IPOP restarts with doubled population when CMA-ES converges before train.iterations.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.restarts; }, 0, 0, 20}},
     {"train.constraints", "",
-     "soft: moment arms and stiffnesses may go negative and pay P_neg (the paper); hard: they "
-     "are exp() of the search coordinates, always positive.",
+     "hard: moment arms and stiffnesses are exp() of the search coordinates, always positive, "
+     "so every trained body can be built; soft: they may go negative and pay P_neg (the "
+     "paper, which notes that this can yield infeasible bodies).",
      ChoiceField{[](const RunConfig& c) { return int(c.train.constraints); },
                  [](RunConfig& c, int index) { c.train.constraints = ConstraintMode(index); },
-                 kConstraintChoices, 0}},
+                 kConstraintChoices, 1}},
     {"train.episodes_per_candidate", "",
      "Episodes per candidate and generation, from initial-angle seeds that change every "
      "generation and are shared by all candidates; the fitness is their mean reward (2: "
@@ -189,6 +191,17 @@ const std::array<SettingSpec, 36> kSettings = {{
     {"train.checkpoint_every", "",
      "Write a checkpoint (and the best design so far) every this many generations.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1, 1'000'000}},
+    {"train.validation_episodes", "",
+     "Episodes on fixed held-out seeds, at a finer physics step, that each generation's best "
+     "candidate is re-run on; the run's best design is the best of these validations. 0 keeps "
+     "the best training reward instead, which a candidate can win by exploiting the coarse "
+     "step or a lucky initial posture.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.validation_episodes; }, 2, 0, 1000}},
+    {"train.validation_step_divisor", "",
+     "Validation episodes run at episode.physics_step_s divided by this (5: the finer step "
+     "designs are judged at).",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.validation_step_divisor; }, 5, 1,
+                  100}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",

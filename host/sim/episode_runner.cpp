@@ -196,6 +196,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
           record.passive_torque_nm = passive;
           record.active_force_n = active_force;
           std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
+          record.qpos.assign(data.qpos, data.qpos + model.nq);
           recording->steps.push_back(record);
         }
       }

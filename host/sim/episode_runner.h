@@ -59,6 +59,10 @@ struct StepRecord {
   JointArray passive_torque_nm;    // built springs at that step (physical muscles), else 0
   body::RobotMuscleVector<double> active_force_n;  // f_a (embodied), else 0
   std::array<double, 3> torso_position_m;          // world x y z
+  std::vector<double> qpos;                        // (nq) all positions at time_s, to redraw it
+
+  // Exact equality of every field: recordings of the same episode are bit-identical.
+  bool operator==(const StepRecord&) const = default;
 };
 
 struct EpisodeRecording {

@@ -33,11 +33,20 @@ std::uint64_t generation_episode_seed(std::uint64_t run_seed, int generation, in
   return mixer.next_u64();
 }
 
-Trainer::Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator)
+std::uint64_t validation_episode_seed(std::uint64_t run_seed, int episode) {
+  // A mixing of its own: a validation seed equals a training seed with probability ~2^-64.
+  Random mixer(run_seed ^ 0x9E3779B97F4A7C15ull ^
+               (0xC2B2AE3D27D4EB4Full * std::uint64_t(episode + 1)));
+  return mixer.next_u64();
+}
+
+Trainer::Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator,
+                 CandidateEvaluator* validator)
     : config_(config),
       seed_(seed),
       layout_(config),
       evaluator_(evaluator),
+      validator_(validator),
       optimizer_(layout_.initial_mean(), config.train.initial_sigma, options_from(config),
                  config.train.restarts, seed),
       best_reward_(-std::numeric_limits<double>::infinity()) {
@@ -46,11 +55,12 @@ Trainer::Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator
 }
 
 Trainer::Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
-                 CandidateEvaluator& evaluator)
+                 CandidateEvaluator& evaluator, CandidateEvaluator* validator)
     : config_(config),
       seed_(checkpoint.seed),
       layout_(config),
       evaluator_(evaluator),
+      validator_(validator),
       optimizer_(checkpoint.optimizer, layout_.initial_mean(), config.train.initial_sigma,
                  options_from(config), config.train.restarts, checkpoint.seed),
       iteration_(checkpoint.iteration),
@@ -107,7 +117,28 @@ GenerationSummary Trainer::step() {
   ++iteration_;
   episodes_ += long(population) * episodes;
   const int best = int(std::max_element(reward.begin(), reward.end()) - reward.begin());
-  if (reward[std::size_t(best)] > best_reward_) {
+  GenerationSummary summary;
+  const int validation_episodes = validator_ ? config_.train.validation_episodes : 0;
+  if (validation_episodes > 0) {
+    std::vector<std::uint64_t> validation_seeds;
+    for (int episode = 0; episode < validation_episodes; ++episode) {
+      validation_seeds.push_back(validation_episode_seed(seed_, episode));
+    }
+    const Clock::time_point validation_start = Clock::now();
+    const std::vector<EpisodeResult> validation = validator_->evaluate(
+        std::span<const Design>(&designs[std::size_t(best)], 1), validation_seeds);
+    summary.validation_seconds = seconds_since(validation_start);
+    for (const EpisodeResult& result : validation) {
+      summary.validation_reward += result.reward / validation_episodes;
+      summary.validation_distance_m += result.distance_m / validation_episodes;
+    }
+    if (summary.validation_reward > best_reward_) {
+      best_reward_ = summary.validation_reward;
+      best_iteration_ = iteration_;
+      best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());
+      best_results_ = validation;
+    }
+  } else if (reward[std::size_t(best)] > best_reward_) {
     best_reward_ = reward[std::size_t(best)];
     best_iteration_ = iteration_;
     best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());
@@ -115,7 +146,6 @@ GenerationSummary Trainer::step() {
                          results.begin() + (best + 1) * episodes);
   }
 
-  GenerationSummary summary;
   summary.iteration = iteration_;
   summary.best_distance_m = distance[std::size_t(best)];
   summary.best_reward = reward[std::size_t(best)];

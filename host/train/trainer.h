@@ -34,6 +34,10 @@ struct GenerationSummary {
   double best_l1_penalty = 0;
   double best_mean_motor_power_w = 0;
   double best_success_rate = 0;  // of its episodes
+  // Its validation (train.validation_episodes > 0 and a validator): mean reward and distance
+  // on the held-out seeds at the finer step; 0 without validation.
+  double validation_reward = 0;
+  double validation_distance_m = 0;
   double sigma = 0;
   long evaluations = 0;  // candidates evaluated so far (each on episodes_per_candidate seeds)
   long episodes = 0;     // episodes run so far
@@ -42,6 +46,7 @@ struct GenerationSummary {
   int best_ever_iteration = 0;
   double optimizer_seconds = 0;   // CMA-ES's own time this generation (ask + tell)
   double evaluation_seconds = 0;  // episodes' wall time this generation
+  double validation_seconds = 0;  // validation episodes' wall time this generation
 };
 
 struct TrainerCheckpoint {
@@ -57,12 +62,19 @@ struct TrainerCheckpoint {
 
 // Initial-angle seed of episode `episode` in generation `generation` (0-based) of a run.
 std::uint64_t generation_episode_seed(std::uint64_t run_seed, int generation, int episode);
+// Initial-angle seed of validation episode `episode` of a run: the same for every generation,
+// and never a training seed of the run.
+std::uint64_t validation_episode_seed(std::uint64_t run_seed, int episode);
 
 class Trainer {
  public:
-  Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator);
+  // `validator` runs validation episodes (an evaluator on the model at the finer step, see
+  // TrainConfig::validation_episodes); without one the best design is the best training
+  // candidate.
+  Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator,
+          CandidateEvaluator* validator = nullptr);
   Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
-          CandidateEvaluator& evaluator);
+          CandidateEvaluator& evaluator, CandidateEvaluator* validator = nullptr);
 
   // Runs one generation.
   GenerationSummary step();
@@ -72,7 +84,8 @@ class Trainer {
   int iteration() const { return iteration_; }
   const ParameterLayout& layout() const { return layout_; }
   const optimize::IpopCmaEs& optimizer() const { return optimizer_; }
-  // The best candidate so far, its reward and per-episode results, and when it was found.
+  // The best candidate so far, its reward and per-episode results (of its validation when
+  // validating, else of its training episodes), and when it was found.
   Design best_design() const { return layout_.decode(best_x_); }
   const std::vector<double>& best_x() const { return best_x_; }
   double best_reward() const { return best_reward_; }
@@ -87,6 +100,7 @@ class Trainer {
   std::uint64_t seed_;
   ParameterLayout layout_;
   CandidateEvaluator& evaluator_;
+  CandidateEvaluator* validator_;
   optimize::IpopCmaEs optimizer_;
   int iteration_ = 0;
   long episodes_ = 0;

@@ -157,4 +157,18 @@ constexpr JointMatrix<Scalar> joint_torque_jacobian(const LegBody<Scalar>& body,
   return jacobian;
 }
 
+// Whether muscle `muscle` (row) can be built: its stiffness and every moment arm it spans are
+// positive. Soft constraints (the paper's penalties) can leave trained values below zero.
+template <typename Scalar>
+constexpr bool muscle_buildable(const BodyDesign<Scalar>& design, int muscle) {
+  if (!(design.stiffness[std::size_t(muscle)] > Scalar(0))) return false;
+  for (const MomentArmEntry& entry : kMomentArmPattern) {
+    if (entry.muscle == muscle &&
+        !(design.moment_arm_m[std::size_t(entry.magnitude)] > Scalar(0))) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace ep::body

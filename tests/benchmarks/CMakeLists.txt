@@ -18,3 +18,10 @@ target_compile_definitions(training_throughput_benchmark PRIVATE EP_SOURCE_DIR="
 add_test(NAME benchmark.training_throughput.smoke
          COMMAND training_throughput_benchmark --generations=1)
 set_tests_properties(benchmark.training_throughput.smoke PROPERTIES LABELS benchmark)
+
+add_executable(render_benchmark render_benchmark.cpp)
+target_link_libraries(render_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
+target_include_directories(render_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(render_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME benchmark.render.smoke COMMAND render_benchmark --benchmark_min_time=0.05)
+set_tests_properties(benchmark.render.smoke PROPERTIES LABELS benchmark)

@@ -35,7 +35,7 @@ std::vector<nlohmann::json> read_log(const std::filesystem::path& path) {
 std::vector<nlohmann::json> log_without_timing(const std::filesystem::path& path) {
   std::vector<nlohmann::json> lines = read_log(path);
   for (nlohmann::json& line : lines) {
-    for (const char* key : {"wall_s", "optimizer_s", "evaluation_s"}) line.erase(key);
+    for (const char* key : {"wall_s", "optimizer_s", "evaluation_s", "validation_s"}) line.erase(key);
   }
   return lines;
 }

@@ -61,9 +61,7 @@ TEST(EpisodeRunner, SameSeedGivesBitIdenticalResultsAndRecordings) {
   EXPECT_TRUE(same_results(a, b));
   EXPECT_TRUE(same_results(a, c));
   ASSERT_EQ(recording_a.steps.size(), recording_b.steps.size());
-  EXPECT_EQ(std::memcmp(recording_a.steps.data(), recording_b.steps.data(),
-                        recording_a.steps.size() * sizeof(StepRecord)),
-            0);
+  EXPECT_TRUE(recording_a.steps == recording_b.steps);
   EXPECT_EQ(recording_a.applied_torque_nm, recording_b.applied_torque_nm);
 }
 

@@ -14,11 +14,11 @@ OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
 
 grep -q "2 processes x 1 threads" "$work/mpi.txt" || { echo "mpirun did not give 2 processes:"; cat "$work/mpi.txt"; exit 1; }
 cmp "$work/threads/best_design.json" "$work/mpi/best_design.json"
-strip='del(.wall_s, .optimizer_s, .evaluation_s)'
+strip='del(.wall_s, .optimizer_s, .evaluation_s, .validation_s)'
 if command -v jq > /dev/null; then
   diff <(jq -c "$strip" "$work/threads/log.jsonl") <(jq -c "$strip" "$work/mpi/log.jsonl")
 else
-  diff <(sed -E 's/"(wall_s|optimizer_s|evaluation_s)":[^,}]*,?//g' "$work/threads/log.jsonl") \
-       <(sed -E 's/"(wall_s|optimizer_s|evaluation_s)":[^,}]*,?//g' "$work/mpi/log.jsonl")
+  diff <(sed -E 's/"(wall_s|optimizer_s|evaluation_s|validation_s)":[^,}]*,?//g' "$work/threads/log.jsonl") \
+       <(sed -E 's/"(wall_s|optimizer_s|evaluation_s|validation_s)":[^,}]*,?//g' "$work/mpi/log.jsonl")
 fi
 echo "mpirun -n 2 and 2 threads trained identical designs"

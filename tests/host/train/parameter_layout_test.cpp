@@ -55,7 +55,8 @@ TEST(ParameterLayout, InitialMeanDecodesToThePrototypesStartingBody) {
 }
 
 TEST(ParameterLayout, SoftConstraintsLetMagnitudesGoNegative) {
-  const RunConfig config = default_run_config();
+  RunConfig config = default_run_config();
+  config.train.constraints = ConstraintMode::soft;
   const ParameterLayout layout(config);
   std::vector<double> x(std::size_t(layout.size()), -0.5);
   const Design design = layout.decode(x);

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "host/config/settings.h"
 #include "host/train/checkpoint_file.h"
+#include "host/train/process_evaluator.h"
 #include "tests/support/paths.h"
 #include "tests/support/temporary_directory.h"
 
@@ -96,6 +98,57 @@ TEST(Trainer, GenerationSeedsDifferAcrossGenerationsAndEpisodes) {
   EXPECT_NE(generation_episode_seed(1, 0, 0), generation_episode_seed(1, 0, 1));
   EXPECT_NE(generation_episode_seed(1, 0, 0), generation_episode_seed(2, 0, 0));
   EXPECT_EQ(generation_episode_seed(5, 3, 1), generation_episode_seed(5, 3, 1));
+}
+
+TEST(Trainer, ValidationSeedsAreNeverTrainingSeeds) {
+  std::set<std::uint64_t> training;
+  for (int generation = 0; generation < 2000; ++generation) {
+    for (int episode = 0; episode < 4; ++episode) {
+      training.insert(generation_episode_seed(3, generation, episode));
+    }
+  }
+  std::set<std::uint64_t> validation;
+  for (int episode = 0; episode < 100; ++episode) {
+    validation.insert(validation_episode_seed(3, episode));
+    EXPECT_EQ(training.count(validation_episode_seed(3, episode)), 0u) << episode;
+  }
+  EXPECT_EQ(validation.size(), 100u);
+}
+
+// With a validator the run's best design is chosen by its episodes on the held-out seeds at
+// the finer step, and its recorded results are exactly those episodes.
+TEST(Trainer, ValidatedBestDesignCarriesItsValidationEpisodes) {
+  RunConfig config = small_config();
+  config.train.iterations = 4;
+  config.train.validation_episodes = 3;
+  config.train.validation_step_divisor = 5;
+  const RobotModel robot = load_robot(config);
+  const RunConfig fine = validation_config(config);
+  EXPECT_DOUBLE_EQ(fine.episode.physics_step_s, config.episode.physics_step_s / 5);
+  RobotModel fine_robot = RobotModel::load(test::model_path());
+  fine_robot.set_physics_step_s(fine.episode.physics_step_s);
+  PopulationEvaluator evaluator(robot, config, 2);
+  PopulationEvaluator validator(fine_robot, fine, 2);
+  Trainer trainer(config, 17, evaluator, &validator);
+  double best_validation = -1e300;
+  while (!trainer.finished()) {
+    best_validation = std::max(best_validation, trainer.step().validation_reward);
+  }
+  ASSERT_EQ(trainer.best_results().size(), 3u);
+  EXPECT_EQ(trainer.best_reward(), best_validation);
+  const Design best = trainer.best_design();
+  const std::vector<std::uint64_t> seeds = {validation_episode_seed(17, 0),
+                                            validation_episode_seed(17, 1),
+                                            validation_episode_seed(17, 2)};
+  const std::vector<EpisodeResult> again =
+      validator.evaluate(std::span<const Design>(&best, 1), seeds);
+  double mean_reward = 0;
+  for (std::size_t episode = 0; episode < 3; ++episode) {
+    EXPECT_EQ(again[episode].distance_m, trainer.best_results()[episode].distance_m);
+    EXPECT_EQ(again[episode].steps, trainer.best_results()[episode].steps);
+    mean_reward += again[episode].reward / 3;
+  }
+  EXPECT_NEAR(mean_reward, trainer.best_reward(), 1e-12);
 }
 
 // The initial mean has no active force (the robot stands on its springs); within eight

@@ -1,0 +1,23 @@
+// The run configuration a command line describes: the defaults, then --config FILE.toml, then
+// options that are short names for settings (--hidden for controller.hidden), then every
+// --SETTING VALUE flag in command-line order; validated as a whole.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+#include "host/cli/command_line.h"
+#include "host/config/run_config.h"
+
+namespace ep::cli {
+
+struct SettingAlias {
+  std::string_view option;   // e.g. "hidden"
+  std::string_view setting;  // e.g. "controller.hidden"
+};
+
+// Throws InputError for an unreadable config file or a bad value, naming where it came from.
+RunConfig run_config_from_options(const ParsedCommandLine& parsed,
+                                  std::span<const SettingAlias> aliases);
+
+}  // namespace ep::cli

@@ -1,0 +1,91 @@
+// `ep render DESIGN.json --out FILE.{gif,mp4,png}`: the design walking, drawn offscreen by
+// MuJoCo (host/render/), with no display needed.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/common/file_hash.h"
+#include "host/common/input_error.h"
+#include "host/config/settings.h"
+#include "host/design/design_file.h"
+#include "host/render/episode_video.h"
+#include "host/render/video_writer.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"out", "FILE", "Output: .mp4 (H.264), .gif, or .png (one frame at --start)."},
+    {"seed", "N", "Seed of the episode's initial joint angles (default 1000, unseen in training)."},
+    {"width", "PIXELS", "Frame width (default 640)."},
+    {"height", "PIXELS", "Frame height (default 480)."},
+    {"fps", "N", "Frames per second of episode time (default 30)."},
+    {"start", "SECONDS",
+     "Episode time of the first frame (default 0; for .png, default the middle)."},
+    {"duration", "SECONDS", "Length of the clip (default: to the end of the episode)."},
+    {"shadows", "", "Draw shadows and reflections (slower on a software renderer)."},
+};
+
+}  // namespace
+
+int run_render(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("render", arguments, kOptions, true);
+  if (parsed.help) {
+    std::printf(
+        "Usage: ep render DESIGN.json --out FILE.{gif,mp4,png} [--seed N] [--width W] "
+        "[--height H]\n"
+        "                 [--fps N] [--start S] [--duration S] [--shadows] [--SETTING VALUE...]\n\n"
+        "Simulates one episode of the design and draws it with MuJoCo's renderer offscreen (EGL\n"
+        "on Mesa, no display), following the robot from the side; muscles are drawn between\n"
+        "their sites, orange by stiffness (darker = stiffer). Prints the rendering rate.\n\n%s",
+        options_help(kOptions, true).c_str());
+    return 0;
+  }
+  if (parsed.positional.size() != 1) {
+    throw InputError("ep render takes exactly one design file (see 'ep render --help')");
+  }
+  const std::string* out = parsed.value("out");
+  if (!out) throw InputError("ep render needs --out FILE.gif, FILE.mp4 or FILE.png");
+  const bool snapshot = render::video_format_for(*out) == render::VideoFormat::png;
+
+  DesignFile file = load_design_file(parsed.positional[0]);
+  RunConfig config = file.config;
+  for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
+  validate_run_config(config);
+  render::ClipOptions options;
+  if (const std::string* text = parsed.value("width")) {
+    options.render.width = int(parse_unsigned("width", *text));
+  }
+  if (const std::string* text = parsed.value("height")) {
+    options.render.height = int(parse_unsigned("height", *text));
+  }
+  if (const std::string* text = parsed.value("fps"))
+    options.frames_per_s = parse_real("fps", *text);
+  const double episode_s = config.episode.control_steps * config.episode.control_period_s;
+  options.start_s = snapshot ? episode_s / 2 : 0;
+  if (const std::string* text = parsed.value("start")) options.start_s = parse_real("start", *text);
+  if (const std::string* text = parsed.value("duration")) {
+    options.duration_s = parse_real("duration", *text);
+  }
+  options.render.shadows = options.render.reflections = parsed.has_flag("shadows");
+  const std::uint64_t seed =
+      parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 1000;
+
+  RobotModel robot = RobotModel::load(file.model_path);
+  check_model_hash(file, sha256_file_hex(file.model_path));
+  robot.set_physics_step_s(config.episode.physics_step_s);
+  const render::ClipStatistics statistics =
+      render::render_episode_clip(robot, config, file.design, seed, *out, options);
+  std::printf("wrote %s: %d frame%s of %dx%d; episode seed %llu walked %.2f m%s\n", out->c_str(),
+              statistics.frames, statistics.frames == 1 ? "" : "s", options.render.width,
+              options.render.height, static_cast<unsigned long long>(seed), statistics.distance_m,
+              statistics.fell ? " (fell)" : "");
+  std::printf("rendering: %.1f frames/s (%.1f ms per frame, drawing and reading back)\n",
+              statistics.frames / std::max(1e-9, statistics.render_s),
+              1e3 * statistics.render_s / std::max(1, statistics.frames));
+  return 0;
+}
+
+}  // namespace ep::cli

@@ -1,0 +1,166 @@
+// `ep report DIR`: DIR/report.html and DIR/figures/ from one sweep folder, or from a folder
+// whose subfolders are sweeps (e.g. the A and C sweeps of one protocol), side by side.
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/common/atomic_file.h"
+#include "host/common/input_error.h"
+#include "host/design/design_file.h"
+#include "host/render/episode_video.h"
+#include "host/report/body_matrices.h"
+#include "host/report/html_report.h"
+#include "host/report/leg_drawing.h"
+#include "host/report/sweep_figures.h"
+#include "host/sim/leg_geometry.h"
+#include "host/train/training_run.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"no-gif", "", "Do not render the GIF of the best single-neuron design walking."},
+};
+
+std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& folder) {
+  if (!std::filesystem::is_directory(folder)) {
+    throw InputError("'" + folder.string() + "' is not a folder");
+  }
+  if (std::filesystem::exists(folder / experiment::kSweepFileName)) return {folder};
+  std::vector<std::filesystem::path> sweeps;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.is_directory() &&
+        std::filesystem::exists(entry.path() / experiment::kSweepFileName)) {
+      sweeps.push_back(entry.path());
+    }
+  }
+  if (sweeps.empty()) {
+    throw InputError("'" + folder.string() +
+                     "' holds no sweep (no sweep.json in it or in its subfolders)");
+  }
+  std::sort(sweeps.begin(), sweeps.end());
+  return sweeps;
+}
+
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << stream.rdbuf();
+  return bytes.str();
+}
+
+// The single-neuron embodied run with the best distance on unseen seeds, if any was evaluated.
+const experiment::RunResult* best_single_neuron(
+    const std::vector<report::ExperimentSection>& sections, std::filesystem::path& folder) {
+  const experiment::RunResult* best = nullptr;
+  for (const report::ExperimentSection& section : sections) {
+    const experiment::SweepPlan& plan = section.results.setup.plan;
+    for (const experiment::RunResult& run : section.results.runs) {
+      const experiment::SweepGroup& group = plan.groups[std::size_t(run.planned.group)];
+      if (group.kind != ControllerKind::embodied || group.hidden_sizes != std::vector<int>{1} ||
+          !run.evaluation) {
+        continue;
+      }
+      if (!best || run.evaluation->mean_distance_m > best->evaluation->mean_distance_m) {
+        best = &run;
+        folder = section.results.folder / "runs" / run.planned.name;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+int run_report(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("report", arguments, kOptions, false);
+  if (parsed.help) {
+    std::printf(
+        "Usage: ep report DIR [--no-gif]\n\n"
+        "Writes DIR/report.html, one self-contained page, and its figures as SVG in\n"
+        "DIR/figures/: training curves per network size (the paper's Fig. 3 and 5), the size\n"
+        "summary, the best single-neuron design's R and K (Eq. 21), its leg drawing (Fig. 6)\n"
+        "and a GIF of it walking. DIR is a sweep folder (ep sweep --out) or a folder of "
+        "sweeps.\n\n%s",
+        options_help(kOptions, false).c_str());
+    return 0;
+  }
+  if (parsed.positional.size() != 1) {
+    throw InputError("ep report takes exactly one folder (see 'ep report --help')");
+  }
+  const std::filesystem::path folder = parsed.positional[0];
+  report::ReportInput input;
+  input.title = "Embodied Perceptron: experiments A, B and C";
+  input.command = "ep report " + folder.string();
+  for (const std::filesystem::path& sweep : find_sweeps(folder)) {
+    report::ExperimentSection section;
+    section.results = experiment::load_sweep_results(sweep);
+    section.groups = experiment::group_statistics(section.results);
+    const bool embodied =
+        section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
+    section.heading = embodied ? "Experiment A: embodied controllers, one hidden layer"
+                               : "Experiment C: conventional controllers, two hidden layers";
+    input.success_distance_m = section.results.setup.base_config.reward.success_distance_m;
+    section.curves_svg = report::training_curves_svg(
+        section.groups,
+        (embodied ? "A: embodied, N = hidden neurons" : "C: conventional, N = [n1, n2]"),
+        input.success_distance_m);
+    input.experiments.push_back(std::move(section));
+  }
+  std::vector<report::NamedStatistics> named;
+  for (const report::ExperimentSection& section : input.experiments) {
+    named.push_back({section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes
+                         ? "A: embodied"
+                         : "C: conventional",
+                     section.groups});
+  }
+  input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
+
+  const std::filesystem::path figures = folder / "figures";
+  std::filesystem::create_directories(figures);
+  for (const report::ExperimentSection& section : input.experiments) {
+    const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
+    write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
+  }
+  write_file_atomically(figures / "size_summary.svg", input.summary_svg);
+
+  std::filesystem::path best_folder;
+  if (const experiment::RunResult* best = best_single_neuron(input.experiments, best_folder)) {
+    const DesignFile design = load_design_file(best_folder / train::kBestDesignFileName);
+    if (design.design.body) {
+      report::BodySection body;
+      body.design_label = best_folder.lexically_relative(folder).string();
+      body.mean_distance_m = best->evaluation->mean_distance_m;
+      body.success_rate = best->evaluation->success_rate;
+      body.matrices_text = report::body_matrices_text(*design.design.body);
+      RobotModel robot = RobotModel::load(design.model_path);
+      body.leg_svg = report::leg_drawing_svg(leg_geometry(robot, 0), *design.design.body,
+                                             "Single-neuron co-design: " + body.design_label);
+      write_file_atomically(figures / "leg_single_neuron.svg", body.leg_svg);
+      if (!parsed.has_flag("no-gif")) {
+        render::ClipOptions clip;
+        clip.render.width = 320;
+        clip.render.height = 240;
+        clip.frames_per_s = 12.5;
+        clip.duration_s = 10;
+        robot.set_physics_step_s(design.config.episode.physics_step_s);
+        const std::filesystem::path gif = figures / "single_neuron_walking.gif";
+        render::render_episode_clip(robot, design.config, design.design,
+                                    experiment::kFirstEvaluationSeed, gif, clip);
+        body.gif = read_bytes(gif);
+      }
+      input.body = std::move(body);
+    }
+  }
+  const std::filesystem::path page = folder / "report.html";
+  write_file_atomically(page, report::report_html(input));
+  std::printf("wrote %s (%zu sweep%s; figures in %s)\n", page.string().c_str(),
+              input.experiments.size(), input.experiments.size() == 1 ? "" : "s",
+              figures.string().c_str());
+  return 0;
+}
+
+}  // namespace ep::cli

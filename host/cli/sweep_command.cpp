@@ -1,0 +1,150 @@
+// `ep sweep`: the paper's experiments A and C as a resumable grid of training runs
+// (host/experiment/sweep_plan.h, sweep_runner.h).
+#include <atomic>
+#include <cstdio>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/cli/config_options.h"
+#include "host/cli/default_model.h"
+#include "host/cli/progress.h"
+#include "host/cli/stop_signal.h"
+#include "host/common/input_error.h"
+#include "host/experiment/sweep_runner.h"
+#include "host/train/process_evaluator.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"experiment", "A|C",
+     "A: embodied controllers with one hidden layer of 1..32 neurons; C: conventional "
+     "controllers [n,n], n = 1..32."},
+    {"protocol", "reduced|full",
+     "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 40 iterations."},
+    {"seeds", "S", "Seeds per network size (overrides the protocol's)."},
+    {"iterations", "I", "CMA-ES generations per run (overrides the protocol's)."},
+    {"config", "FILE.toml", "Base settings of every run (the controller is set per run)."},
+    {"threads", "N", "Worker threads for the episodes; 0 (default) uses every core."},
+    {"model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."},
+    {"out", "DIR", "Sweep folder; run the same command again to continue a stopped sweep."},
+};
+
+void print_usage() {
+  std::printf(
+      "Usage: ep sweep --experiment A|C --protocol reduced|full [--seeds S] [--iterations I]\n"
+      "                [--config FILE.toml] [--threads N] [--model FILE.xml]\n"
+      "                [--SETTING VALUE...] --out DIR\n\n"
+      "Trains every network size of the experiment from seeds 1..S, one run after another,\n"
+      "each spread over the threads (and, under mpirun, the ranks). Each run's best design is\n"
+      "then judged on %d unseen initial-angle seeds (%llu..%llu) at the training physics step.\n"
+      "DIR gets sweep.json and runs/NAME/ per run (log.jsonl, checkpoints, best_design.json,\n"
+      "evaluation.json). Ctrl-C stops after the current generation; the same command\n"
+      "continues where it stopped. 'ep report DIR' turns a sweep into plots and a page.\n\n%s",
+      experiment::kEvaluationEpisodes,
+      static_cast<unsigned long long>(experiment::kFirstEvaluationSeed),
+      static_cast<unsigned long long>(experiment::kFirstEvaluationSeed +
+                                      experiment::kEvaluationEpisodes - 1),
+      options_help(kOptions, true).c_str());
+}
+
+}  // namespace
+
+int run_sweep(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("sweep", arguments, kOptions, true);
+  if (parsed.help) {
+    print_usage();
+    return 0;
+  }
+  if (!parsed.positional.empty()) {
+    throw InputError("ep sweep takes no positional arguments, got '" + parsed.positional[0] +
+                     "' (see 'ep sweep --help')");
+  }
+  for (std::string_view required : {"experiment", "protocol", "out"}) {
+    if (!parsed.value(required)) {
+      throw InputError("ep sweep needs --" + std::string(required) + " (see 'ep sweep --help')");
+    }
+  }
+  const experiment::Experiment kind = experiment::parse_experiment(*parsed.value("experiment"));
+  const experiment::Protocol protocol = experiment::parse_protocol(*parsed.value("protocol"));
+  auto count = [&](std::string_view option, unsigned long long limit) {
+    const std::string* text = parsed.value(option);
+    if (!text) return 0;
+    const unsigned long long value = parse_unsigned(option, *text);
+    if (value < 1 || value > limit) {
+      throw InputError("option '--" + std::string(option) + "' expects 1 to " +
+                       std::to_string(limit));
+    }
+    return int(value);
+  };
+  const int seeds = count("seeds", 1000);
+  const int iterations = count("iterations", 1'000'000);
+  const int threads =
+      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
+  const RunConfig base = run_config_from_options(parsed, {});
+  const std::filesystem::path model =
+      parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
+  const std::filesystem::path folder = *parsed.value("out");
+  const bool primary = train::is_primary_process();
+
+  const experiment::SweepSetup setup = experiment::open_sweep(
+      folder, experiment::make_sweep_plan(kind, protocol, seeds, iterations), base, model, primary);
+  const experiment::SweepPlan& plan = setup.plan;
+  if (primary) {
+    std::printf("sweep: experiment %s, %s protocol, %zu sizes x %d seeds x %d iterations -> %s\n",
+                std::string(experiment::experiment_letter(plan.experiment)).c_str(),
+                std::string(experiment::protocol_name(plan.protocol)).c_str(), plan.groups.size(),
+                plan.seeds, plan.iterations, folder.string().c_str());
+  }
+  const std::atomic<bool>& stop_requested = install_stop_handlers();
+  Progress progress(stdout);
+  std::size_t current = 0;
+  experiment::SweepObserver observer;
+  observer.run_started = [&](std::size_t index, bool resumed) {
+    current = index;
+    std::printf("run %zu/%zu %s%s\n", index + 1, plan.runs.size(), plan.runs[index].name.c_str(),
+                resumed ? " (resumed)" : "");
+    std::fflush(stdout);
+  };
+  if (progress.terminal()) {
+    // Rates from consecutive generations of the run in progress.
+    long last_episodes = -1;
+    double last_wall_s = 0;
+    observer.generation = [&, last_episodes, last_wall_s](const train::GenerationSummary& summary,
+                                                          double wall_s) mutable {
+      const double elapsed_s = wall_s - last_wall_s;
+      const bool known = last_episodes >= 0 && summary.episodes > last_episodes && elapsed_s > 0;
+      const double rate = known ? double(summary.episodes - last_episodes) / elapsed_s : 0.0;
+      progress.update({summary.iteration, plan.iterations, summary.best_distance_m,
+                       summary.mean_distance_m, summary.best_ever_reward, summary.sigma, rate,
+                       known ? elapsed_s * (plan.iterations - summary.iteration) : -1.0});
+      last_episodes = summary.episodes;
+      last_wall_s = wall_s;
+    };
+  }
+  observer.run_finished = [&](std::size_t index, const nlohmann::json& evaluation) {
+    progress.finish();
+    std::printf("  done in %s: unseen seeds mean %.2f m, min %.2f m, success %.0f%%, fell %.0f%%\n",
+                format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
+                evaluation.at("mean_distance_m").get<double>(),
+                evaluation.at("min_distance_m").get<double>(),
+                100.0 * evaluation.at("success_rate").get<double>(),
+                100.0 * evaluation.at("fall_rate").get<double>());
+    std::fflush(stdout);
+    (void)index;
+  };
+  const experiment::SweepProgress result =
+      experiment::run_sweep(folder, setup, threads, primary, stop_requested, observer);
+  progress.finish();
+  if (!primary) return result.finished ? 0 : 130;
+  if (!result.finished) {
+    std::printf("stopped during run %zu (%s); run the same command to continue\n", current + 1,
+                plan.runs[current].name.c_str());
+    return 130;
+  }
+  std::printf("sweep done: %zu runs (%d done before); make the report with: ep report %s\n",
+              plan.runs.size(), result.runs_skipped, folder.string().c_str());
+  return 0;
+}
+
+}  // namespace ep::cli

@@ -1,0 +1,119 @@
+#include "host/experiment/sweep_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "host/common/input_error.h"
+#include "host/train/training_run.h"
+
+namespace ep::experiment {
+namespace {
+
+RunCurve read_curve(const std::filesystem::path& path) {
+  RunCurve curve;
+  std::ifstream stream(path);
+  if (!stream) return curve;
+  std::string line;
+  int number = 0;
+  while (std::getline(stream, line)) {
+    ++number;
+    if (line.empty()) continue;
+    try {
+      const nlohmann::json json = nlohmann::json::parse(line);
+      curve.iteration.push_back(json.at("iteration").get<int>());
+      curve.best_distance_m.push_back(json.at("best_distance_m").get<double>());
+      curve.mean_distance_m.push_back(json.at("mean_distance_m").get<double>());
+      curve.wall_s.push_back(json.at("wall_s").get<double>());
+    } catch (const nlohmann::json::exception& error) {
+      throw InputError("'" + path.string() + "' line " + std::to_string(number) +
+                       " is not a training log line (" + error.what() + ")");
+    }
+  }
+  return curve;
+}
+
+std::optional<RunEvaluation> read_evaluation(const std::filesystem::path& path) {
+  std::ifstream stream(path);
+  if (!stream) return std::nullopt;
+  try {
+    const nlohmann::json json = nlohmann::json::parse(stream);
+    return RunEvaluation{
+        json.at("mean_distance_m").get<double>(), json.at("min_distance_m").get<double>(),
+        json.at("success_rate").get<double>(),    json.at("fall_rate").get<double>(),
+        json.at("mean_power_w").get<double>(),    json.at("training_wall_s").get<double>(),
+        json.at("iterations_run").get<int>(),     json.at("parameters").get<int>()};
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError("'" + path.string() + "' is not a run evaluation (" + error.what() + ")");
+  }
+}
+
+struct MeanStd {
+  double mean = 0;
+  double std = 0;
+};
+
+// Sample standard deviation (n - 1), 0 for a single value.
+MeanStd mean_std(const std::vector<double>& values) {
+  MeanStd result;
+  if (values.empty()) return result;
+  for (double value : values) result.mean += value / double(values.size());
+  if (values.size() < 2) return result;
+  double squares = 0;
+  for (double value : values) squares += (value - result.mean) * (value - result.mean);
+  result.std = std::sqrt(squares / double(values.size() - 1));
+  return result;
+}
+
+}  // namespace
+
+SweepResults load_sweep_results(const std::filesystem::path& folder) {
+  SweepResults results{folder, read_sweep(folder), {}};
+  for (const PlannedRun& planned : results.setup.plan.runs) {
+    const std::filesystem::path run = folder / "runs" / planned.name;
+    results.runs.push_back({planned, read_curve(run / train::kLogFileName),
+                            read_evaluation(run / kEvaluationFileName)});
+  }
+  return results;
+}
+
+std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
+  std::vector<GroupStatistics> groups;
+  for (std::size_t group = 0; group < results.setup.plan.groups.size(); ++group) {
+    GroupStatistics statistics;
+    statistics.label = results.setup.plan.groups[group].label;
+    std::vector<const RunResult*> members;
+    for (const RunResult& run : results.runs) {
+      if (run.planned.group == int(group)) members.push_back(&run);
+    }
+    statistics.runs = int(members.size());
+    std::size_t common = members.empty() ? 0 : members.front()->curve.iteration.size();
+    for (const RunResult* run : members) common = std::min(common, run->curve.iteration.size());
+    for (std::size_t index = 0; index < common; ++index) {
+      std::vector<double> values;
+      for (const RunResult* run : members) values.push_back(run->curve.best_distance_m[index]);
+      const MeanStd figure = mean_std(values);
+      statistics.iteration.push_back(members.front()->curve.iteration[index]);
+      statistics.best_distance_mean_m.push_back(figure.mean);
+      statistics.best_distance_std_m.push_back(figure.std);
+    }
+    std::vector<double> finals;
+    for (const RunResult* run : members) {
+      if (!run->evaluation) continue;
+      finals.push_back(run->evaluation->mean_distance_m);
+      statistics.success_rate += run->evaluation->success_rate;
+      statistics.training_wall_s += run->evaluation->training_wall_s;
+      statistics.parameters = run->evaluation->parameters;
+    }
+    statistics.runs_evaluated = int(finals.size());
+    if (!finals.empty()) statistics.success_rate /= double(finals.size());
+    const MeanStd final_figure = mean_std(finals);
+    statistics.final_distance_mean_m = final_figure.mean;
+    statistics.final_distance_std_m = final_figure.std;
+    groups.push_back(std::move(statistics));
+  }
+  return groups;
+}
+
+}  // namespace ep::experiment

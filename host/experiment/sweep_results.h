@@ -1,0 +1,69 @@
+// What a sweep folder holds, read back for reports: each run's training curve (log.jsonl) and
+// its evaluation on unseen seeds, and per network size the statistics over seeds that the
+// paper's figures show. Reads a sweep in progress too: runs not started have empty curves and
+// no evaluation.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "host/experiment/sweep_runner.h"
+
+namespace ep::experiment {
+
+struct RunCurve {
+  std::vector<int> iteration;
+  std::vector<double> best_distance_m;  // this generation's best candidate
+  std::vector<double> mean_distance_m;  // mean over the generation's candidates
+  std::vector<double> wall_s;
+};
+
+struct RunEvaluation {
+  double mean_distance_m = 0;
+  double min_distance_m = 0;
+  double success_rate = 0;
+  double fall_rate = 0;
+  double mean_power_w = 0;
+  double training_wall_s = 0;
+  int iterations_run = 0;
+  int parameters = 0;
+};
+
+struct RunResult {
+  PlannedRun planned;
+  RunCurve curve;
+  std::optional<RunEvaluation> evaluation;
+};
+
+// Over the seeds of one network size.
+struct GroupStatistics {
+  std::string label;
+  int runs = 0;            // planned
+  int runs_evaluated = 0;  // with evaluation.json
+  int parameters = 0;      // of one run (0 if none evaluated)
+  // Per iteration 1..n where every seed's log reached it: mean and standard deviation over
+  // seeds of the generation's best distance.
+  std::vector<int> iteration;
+  std::vector<double> best_distance_mean_m;
+  std::vector<double> best_distance_std_m;
+  // Evaluation on unseen seeds, over the evaluated runs: mean and standard deviation of each
+  // run's mean distance, and the mean success rate.
+  double final_distance_mean_m = 0;
+  double final_distance_std_m = 0;
+  double success_rate = 0;
+  double training_wall_s = 0;  // summed over runs
+};
+
+struct SweepResults {
+  std::filesystem::path folder;
+  SweepSetup setup;
+  std::vector<RunResult> runs;  // in plan order
+};
+
+// Throws InputError for a folder without a readable sweep.json, or a malformed log/evaluation.
+SweepResults load_sweep_results(const std::filesystem::path& folder);
+
+std::vector<GroupStatistics> group_statistics(const SweepResults& results);
+
+}  // namespace ep::experiment

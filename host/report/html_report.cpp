@@ -1,0 +1,140 @@
+#include "host/report/html_report.h"
+
+#include <cstdio>
+
+#include "host/common/number_text.h"
+#include "host/report/base64.h"
+#include "host/report/svg_document.h"
+
+namespace ep::report {
+namespace {
+
+// An inlined SVG document without its XML declaration.
+std::string inline_svg(const std::string& svg) {
+  const std::size_t start = svg.find("<svg");
+  return start == std::string::npos ? std::string() : svg.substr(start);
+}
+
+std::string group_table(const std::vector<experiment::GroupStatistics>& groups) {
+  std::string html =
+      "<table><tr><th>N</th><th>parameters</th><th>runs done</th><th>distance [m], mean &#177; "
+      "sd over seeds</th><th>success</th><th>training time</th></tr>\n";
+  for (const experiment::GroupStatistics& group : groups) {
+    html += "<tr><td>" + xml_escape(group.label) + "</td><td>" +
+            (group.runs_evaluated ? std::to_string(group.parameters) : "&#8211;") + "</td><td>" +
+            std::to_string(group.runs_evaluated) + " / " + std::to_string(group.runs) + "</td>";
+    if (group.runs_evaluated) {
+      html += "<td>" + fixed_text(group.final_distance_mean_m, 2) + " &#177; " +
+              fixed_text(group.final_distance_std_m, 2) + "</td><td>" +
+              (fixed_text(100 * group.success_rate, 0) + "%") + "</td><td>" +
+              (fixed_text(group.training_wall_s, 0) + " s") + "</td></tr>\n";
+    } else {
+      html += "<td>&#8211;</td><td>&#8211;</td><td>&#8211;</td></tr>\n";
+    }
+  }
+  return html + "</table>\n";
+}
+
+const experiment::GroupStatistics* find_group(const std::vector<ExperimentSection>& experiments,
+                                              experiment::Experiment kind,
+                                              const std::string& label) {
+  for (const ExperimentSection& section : experiments) {
+    if (section.results.setup.plan.experiment != kind) continue;
+    for (const experiment::GroupStatistics& group : section.groups) {
+      if (group.label == label && group.runs_evaluated > 0) return &group;
+    }
+  }
+  return nullptr;
+}
+
+std::string measured(const experiment::GroupStatistics* group) {
+  if (!group) return "not measured";
+  return xml_escape(group->label) + ": " + (fixed_text(group->final_distance_mean_m, 1) + " m") +
+         ", " + (fixed_text(100 * group->success_rate, 0) + "% success");
+}
+
+std::string claims_table(const ReportInput& input) {
+  using experiment::Experiment;
+  std::string conventional;
+  for (const ExperimentSection& section : input.experiments) {
+    if (section.results.setup.plan.experiment != Experiment::conventional_sizes) continue;
+    for (const experiment::GroupStatistics& group : section.groups) {
+      if (!group.runs_evaluated) continue;
+      conventional += (conventional.empty() ? "" : "; ") + measured(&group);
+    }
+  }
+  std::string embodied_large;
+  for (const char* label : {"[8]", "[16]", "[32]"}) {
+    const experiment::GroupStatistics* group =
+        find_group(input.experiments, Experiment::embodied_sizes, label);
+    if (group) embodied_large += (embodied_large.empty() ? "" : "; ") + measured(group);
+  }
+  std::string html =
+      "<table><tr><th>the paper says</th><th>this report measured (last iteration, unseen "
+      "seeds)</th></tr>\n";
+  html += "<tr><td>A single neuron with a co-designed body learns to walk (Fig. 3)</td><td>" +
+          measured(find_group(input.experiments, Experiment::embodied_sizes, "[1]")) +
+          "</td></tr>\n";
+  html +=
+      "<tr><td>Conventional two-layer networks need about 16 or more neurons (Fig. 5)</td><td>" +
+      (conventional.empty() ? std::string("not measured") : conventional) + "</td></tr>\n";
+  html += "<tr><td>Embodied networks past 16 neurons learn slightly less efficiently</td><td>" +
+          (embodied_large.empty() ? std::string("not measured") : embodied_large) + "</td></tr>\n";
+  return html + "</table>\n";
+}
+
+}  // namespace
+
+std::string report_html(const ReportInput& input) {
+  std::string html =
+      "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>" +
+      xml_escape(input.title) +
+      "</title>\n<style>\n"
+      "body { font-family: 'DejaVu Sans', Helvetica, Arial, sans-serif; max-width: 1100px; "
+      "margin: 2em auto; padding: 0 1em; color: #222; }\n"
+      "table { border-collapse: collapse; margin: 1em 0; }\n"
+      "th, td { border: 1px solid #ccc; padding: 0.3em 0.7em; text-align: left; }\n"
+      "th { background: #f3f3f3; }\n"
+      "pre { background: #f8f8f8; padding: 0.8em; overflow-x: auto; }\n"
+      "svg { max-width: 100%; height: auto; }\n"
+      "figure { margin: 1em 0; }\n"
+      "</style>\n</head>\n<body>\n<h1>" +
+      xml_escape(input.title) + "</h1>\n<p>Regenerate with <code>" + xml_escape(input.command) +
+      "</code>. Distances are q<sub>T</sub> over 5000 control steps; success means walking past " +
+      fixed_text(input.success_distance_m, 0) + " m without falling.</p>\n";
+  html += "<h2>The paper's claims and this report</h2>\n" + claims_table(input);
+  if (!input.summary_svg.empty()) {
+    html +=
+        "<h2>Network size summary</h2>\n<figure>" + inline_svg(input.summary_svg) + "</figure>\n";
+  }
+  for (const ExperimentSection& section : input.experiments) {
+    const experiment::SweepPlan& plan = section.results.setup.plan;
+    html += "<h2>" + xml_escape(section.heading) + "</h2>\n<p>" +
+            std::string(experiment::protocol_name(plan.protocol)) +
+            " protocol: " + std::to_string(plan.seeds) + " seeds &#215; " +
+            std::to_string(plan.iterations) + " iterations per network size; folder <code>" +
+            xml_escape(section.results.folder.string()) + "</code>.</p>\n";
+    html += "<figure>" + inline_svg(section.curves_svg) + "</figure>\n";
+    html += group_table(section.groups);
+  }
+  if (input.body) {
+    const BodySection& body = *input.body;
+    html +=
+        "<h2>Experiment B: the co-designed body of the single neuron</h2>\n<p>Best "
+        "single-neuron run by distance on unseen seeds: <code>" +
+        xml_escape(body.design_label) + "</code> (" + (fixed_text(body.mean_distance_m, 2) + " m") +
+        ", " + (fixed_text(100 * body.success_rate, 0) + "% success") +
+        "). R [m] and K as in the paper's Eq. (21):</p>\n<pre>" + xml_escape(body.matrices_text) +
+        "</pre>\n";
+    html += "<figure>" + inline_svg(body.leg_svg) + "</figure>\n";
+    if (!body.gif.empty()) {
+      html += "<figure><img alt=\"the design walking\" src=\"data:image/gif;base64," +
+              base64_encode(body.gif) +
+              "\"/><figcaption>The design walking (ep render), seed 1000, unseen in "
+              "training.</figcaption></figure>\n";
+    }
+  }
+  return html + "</body>\n</html>\n";
+}
+
+}  // namespace ep::report

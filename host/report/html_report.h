@@ -1,0 +1,43 @@
+// One self-contained HTML page for sweeps (`ep report`): the training curves per experiment,
+// the size summary, tables, the paper's claims beside what was measured, the trained body
+// (matrices and leg drawing) and a GIF of it walking. SVG is inlined and the GIF embedded as
+// base64, so the page reads offline as one file. The page is polyglot HTML5: also well-formed
+// XML, so that it can be checked with an XML parser.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/experiment/sweep_results.h"
+
+namespace ep::report {
+
+struct ExperimentSection {
+  std::string heading;  // "Experiment A: embodied controllers"
+  experiment::SweepResults results;
+  std::vector<experiment::GroupStatistics> groups;
+  std::string curves_svg;  // training_curves_svg
+};
+
+struct BodySection {
+  std::string design_label;  // where the design came from, e.g. "runs/embodied_1_seed2"
+  double mean_distance_m = 0;
+  double success_rate = 0;
+  std::string matrices_text;  // body_matrices_text
+  std::string leg_svg;        // leg_drawing_svg
+  std::string gif;            // the GIF file's bytes; empty when not rendered
+};
+
+struct ReportInput {
+  std::string title;
+  std::vector<ExperimentSection> experiments;
+  std::string summary_svg;  // size_summary_svg
+  std::optional<BodySection> body;
+  std::string command;  // how to regenerate the page
+  double success_distance_m = 15;
+};
+
+std::string report_html(const ReportInput& input);
+
+}  // namespace ep::report

@@ -1,0 +1,196 @@
+// `ep sweep`, `ep report`, `ep render` and `ep body` as users call them: what they write, that
+// it parses, and their errors for bad input.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "host/common/file_hash.h"
+#include "host/config/settings.h"
+#include "host/design/design_file.h"
+#include "host/experiment/sweep_runner.h"
+#include "tests/support/designs.h"
+#include "tests/support/paths.h"
+#include "tests/support/run_ep.h"
+#include "tests/support/temporary_directory.h"
+#include "tests/support/xml_check.h"
+
+namespace ep {
+namespace {
+
+using test::ProgramRun;
+using test::run_ep;
+
+std::string design_argument() { return test::hand_made_design_path().string(); }
+
+// A sweep folder as `ep sweep` leaves it, with made-up logs and evaluations: 2 seeds of
+// experiment A, 4 iterations; only the first two sizes have finished, and the [1] runs have a
+// best design (the hand-made one).
+void write_synthetic_sweep(const std::filesystem::path& folder) {
+  const RunConfig config = default_run_config();
+  const experiment::SweepPlan plan = experiment::make_sweep_plan(
+      experiment::Experiment::embodied_sizes, experiment::Protocol::reduced, 2, 4);
+  experiment::open_sweep(folder, plan, config, test::model_path(), true);
+  for (const experiment::PlannedRun& run : plan.runs) {
+    const std::filesystem::path run_folder = folder / "runs" / run.name;
+    if (run.group > 1) continue;
+    std::filesystem::create_directories(run_folder);
+    std::ofstream log(run_folder / "log.jsonl");
+    for (int iteration = 1; iteration <= 4; ++iteration) {
+      log << nlohmann::json{{"iteration", iteration},
+                            {"best_distance_m", 2.0 * iteration + double(run.seed)},
+                            {"mean_distance_m", 1.0 * iteration},
+                            {"wall_s", 10.0 * iteration}}
+                 .dump()
+          << "\n";
+    }
+    std::ofstream(run_folder / experiment::kEvaluationFileName) << nlohmann::json{
+        {"mean_distance_m", 16.0 + double(run.seed)},
+        {"min_distance_m", 15.5},
+        {"success_rate", 1.0},
+        {"fall_rate", 0.0},
+        {"mean_power_w", 40.0},
+        {"training_wall_s", 40.0},
+        {"iterations_run", 4},
+        {"parameters", 87}}.dump();
+    if (run.group == 0) {
+      write_design_file(run_folder / "best_design.json", test::hand_made_design(), config,
+                        test::model_path(), sha256_file_hex(test::model_path()), "synthetic", "",
+                        nullptr);
+    }
+  }
+}
+
+TEST(EpReport, WritesAPageAndFiguresThatParseFromASyntheticSweep) {
+  test::TemporaryDirectory directory;
+  write_synthetic_sweep(directory.path());
+  const ProgramRun run = run_ep("report " + directory.path().string() + " --no-gif");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::string page = test::read_file(directory.path() / "report.html");
+  const test::XmlCheck check = test::check_well_formed(page);
+  EXPECT_TRUE(check.valid) << check.messages;
+  for (const char* text : {"Experiment A", "N = [1] (2 seeds)", "Experiment B", "hip_knee_flexor",
+                           "The paper's claims", "17.50 &#177; 0.71", "2 / 2", "0 / 2"}) {
+    EXPECT_NE(page.find(text), std::string::npos) << text;
+  }
+  EXPECT_EQ(page.find("data:image/gif"), std::string::npos);
+  for (const char* figure :
+       {"training_curves_A.svg", "size_summary.svg", "leg_single_neuron.svg"}) {
+    const std::string svg = test::read_file(directory.path() / "figures" / figure);
+    const test::XmlCheck figure_check = test::check_well_formed(svg);
+    EXPECT_TRUE(figure_check.valid) << figure << ": " << figure_check.messages;
+  }
+}
+
+TEST(EpReport, EmbedsAGifOfTheBestSingleNeuronDesign) {
+  test::TemporaryDirectory directory;
+  write_synthetic_sweep(directory.path());
+  const ProgramRun run = run_ep("report " + directory.path().string());
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::string page = test::read_file(directory.path() / "report.html");
+  // "GIF89a" in base64.
+  EXPECT_NE(page.find("data:image/gif;base64,R0lGODlh"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(directory.path() / "figures" / "single_neuron_walking.gif"));
+}
+
+TEST(EpReport, RefusesAFolderWithoutASweep) {
+  test::TemporaryDirectory directory;
+  const ProgramRun run = run_ep("report " + directory.path().string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("holds no sweep"), std::string::npos) << run.error;
+  EXPECT_FALSE(std::filesystem::exists(directory.path() / "report.html"));
+}
+
+std::string file_start(const std::filesystem::path& path, std::size_t bytes) {
+  return test::read_file(path).substr(0, bytes);
+}
+
+TEST(EpRender, WritesPngGifAndMp4) {
+  test::TemporaryDirectory directory;
+  const std::filesystem::path png = directory.path() / "frame.png";
+  ProgramRun run = run_ep("render " + design_argument() + " --out " + png.string() +
+                          " --width 320 --height 240");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("frames/s"), std::string::npos);
+  EXPECT_EQ(file_start(png, 8), "\x89PNG\r\n\x1a\n");
+  const std::filesystem::path gif = directory.path() / "clip.gif";
+  run = run_ep("render " + design_argument() + " --out " + gif.string() +
+               " --width 160 --height 120 --duration 0.5 --fps 10 --episode.control_steps 200");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("5 frames of 160x120"), std::string::npos) << run.out;
+  EXPECT_EQ(file_start(gif, 6), "GIF89a");
+  const std::filesystem::path mp4 = directory.path() / "clip.mp4";
+  run = run_ep("render " + design_argument() + " --out " + mp4.string() +
+               " --width 160 --height 120 --duration 0.5 --episode.control_steps 200");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_EQ(file_start(mp4, 8).substr(4), "ftyp");
+  // Nothing but the outputs: no temporary files left beside them.
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(directory.path())) {
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
+}
+
+TEST(EpRender, RejectsBadOutputsWithoutWritingAnything) {
+  test::TemporaryDirectory directory;
+  ProgramRun run =
+      run_ep("render " + design_argument() + " --out " + (directory.path() / "clip.avi").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find(".mp4, .gif or .png"), std::string::npos) << run.error;
+  run = run_ep("render " + design_argument() + " --out " +
+               (directory.path() / "missing" / "clip.gif").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("does not exist"), std::string::npos) << run.error;
+  run = run_ep("render " + design_argument() + " --out " + (directory.path() / "big.png").string() +
+               " --width 4000");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("offwidth"), std::string::npos) << run.error;
+  EXPECT_TRUE(std::filesystem::is_empty(directory.path()));
+}
+
+TEST(EpBody, PrintsRAndKAndDrawsTheLeg) {
+  test::TemporaryDirectory directory;
+  const std::filesystem::path svg = directory.path() / "leg.svg";
+  const ProgramRun run = run_ep("body " + design_argument() + " --svg " + svg.string());
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  for (const char* text : {"R [m]", "hip_extensor", "ankle_flexor", "k [sqrt(N)/m]"}) {
+    EXPECT_NE(run.out.find(text), std::string::npos) << text << "\n" << run.out;
+  }
+  const test::XmlCheck check = test::check_well_formed(test::read_file(svg));
+  EXPECT_TRUE(check.valid) << check.messages;
+  const ProgramRun latex = run_ep("body " + design_argument() + " --latex");
+  ASSERT_EQ(latex.exit_code, 0) << latex.error;
+  EXPECT_NE(latex.out.find("\\begin{bmatrix}"), std::string::npos);
+}
+
+TEST(EpSweep, RunsAndContinuesAReducedGrid) {
+  test::TemporaryDirectory directory;
+  const std::string command =
+      "sweep --experiment C --protocol reduced --seeds 1 --iterations 1 "
+      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
+      directory.path().string();
+  ProgramRun run = run_ep(command);
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("run 6/6 conventional_32x32_seed1"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("sweep done: 6 runs (0 done before)"), std::string::npos) << run.out;
+  run = run_ep(command);
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("(6 done before)"), std::string::npos) << run.out;
+  run = run_ep("sweep --experiment C --protocol reduced --seeds 2 --iterations 1 --out " +
+               directory.path().string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("holds another sweep"), std::string::npos) << run.error;
+}
+
+TEST(EpSweep, NamesMissingOrBadOptions) {
+  ProgramRun run = run_ep("sweep --protocol reduced --out /tmp/never");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("--experiment"), std::string::npos) << run.error;
+  run = run_ep("sweep --experiment B --protocol reduced --out /tmp/never");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("A (embodied sizes) or C"), std::string::npos) << run.error;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never"));
+}
+
+}  // namespace
+}  // namespace ep

@@ -1,0 +1,146 @@
+// Sweeps: the plans of experiments A and C, a sweep folder's bookkeeping, and a small real
+// sweep that, stopped midway and started again, ends exactly where an uninterrupted one does.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "host/common/input_error.h"
+#include "host/config/settings.h"
+#include "host/experiment/sweep_results.h"
+#include "host/experiment/sweep_runner.h"
+#include "tests/support/paths.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep::experiment {
+namespace {
+
+TEST(SweepPlan, ExperimentAGridsTheEmbodiedHiddenWidth) {
+  const SweepPlan plan = make_sweep_plan(Experiment::embodied_sizes, Protocol::full, 0, 0);
+  EXPECT_EQ(plan.seeds, 10);
+  EXPECT_EQ(plan.iterations, 1000);
+  ASSERT_EQ(plan.groups.size(), 6u);
+  const std::vector<std::string> labels = {"[1]", "[2]", "[4]", "[8]", "[16]", "[32]"};
+  for (std::size_t group = 0; group < labels.size(); ++group) {
+    EXPECT_EQ(plan.groups[group].label, labels[group]);
+    EXPECT_EQ(plan.groups[group].kind, ControllerKind::embodied);
+  }
+  ASSERT_EQ(plan.runs.size(), 60u);
+  EXPECT_EQ(plan.runs[0].name, "embodied_1_seed1");
+  EXPECT_EQ(plan.runs[59].name, "embodied_32_seed10");
+}
+
+TEST(SweepPlan, ExperimentCGridsTwoEqualConventionalLayers) {
+  const SweepPlan plan = make_sweep_plan(Experiment::conventional_sizes, Protocol::reduced, 2, 7);
+  EXPECT_EQ(plan.seeds, 2);
+  EXPECT_EQ(plan.iterations, 7);
+  ASSERT_EQ(plan.groups.size(), 6u);
+  EXPECT_EQ(plan.groups[4].label, "[16,16]");
+  EXPECT_EQ(plan.groups[4].hidden_sizes, (std::vector<int>{16, 16}));
+  EXPECT_EQ(plan.groups[0].kind, ControllerKind::conventional);
+  EXPECT_EQ(plan.runs[3].name, "conventional_2x2_seed2");
+  const RunConfig config = planned_run_config(plan, plan.runs[3], default_run_config());
+  EXPECT_EQ(config.controller.kind, ControllerKind::conventional);
+  EXPECT_EQ(config.controller.hidden_sizes, (std::vector<int>{2, 2}));
+  EXPECT_EQ(config.train.iterations, 7);
+}
+
+TEST(SweepPlan, RoundTripsThroughJsonAndRejectsUnknownNames) {
+  const SweepPlan plan = make_sweep_plan(Experiment::conventional_sizes, Protocol::reduced, 0, 0);
+  EXPECT_EQ(sweep_plan_json(sweep_plan_from_json(sweep_plan_json(plan), "test")),
+            sweep_plan_json(plan));
+  EXPECT_THROW(parse_experiment("B"), InputError);
+  EXPECT_THROW(parse_protocol("quick"), InputError);
+  nlohmann::json broken = sweep_plan_json(plan);
+  broken["runs"][0]["group"] = 17;
+  EXPECT_THROW(sweep_plan_from_json(broken, "test"), InputError);
+}
+
+TEST(SweepFolder, RefusesToContinueADifferentSweep) {
+  test::TemporaryDirectory directory;
+  const RunConfig config = default_run_config();
+  const SweepPlan plan = make_sweep_plan(Experiment::embodied_sizes, Protocol::reduced, 1, 2);
+  open_sweep(directory.path(), plan, config, test::model_path(), true);
+  EXPECT_NO_THROW(open_sweep(directory.path(), plan, config, test::model_path(), true));
+  const SweepPlan other = make_sweep_plan(Experiment::embodied_sizes, Protocol::reduced, 1, 3);
+  EXPECT_THROW(open_sweep(directory.path(), other, config, test::model_path(), true), InputError);
+  RunConfig changed = config;
+  changed.reward.alpha *= 2;
+  EXPECT_THROW(open_sweep(directory.path(), plan, changed, test::model_path(), true), InputError);
+  EXPECT_THROW(read_sweep(directory.path() / "runs"), InputError);
+}
+
+RunConfig tiny_config() {
+  RunConfig config = default_run_config();
+  config.episode.control_steps = 40;
+  config.train.checkpoint_every = 1;
+  config.train.validation_episodes = 1;
+  return config;
+}
+
+// The evaluation files of every run, without their wall times.
+std::vector<nlohmann::json> evaluations(const std::filesystem::path& folder,
+                                        const SweepPlan& plan) {
+  std::vector<nlohmann::json> result;
+  for (const PlannedRun& run : plan.runs) {
+    std::ifstream stream(folder / "runs" / run.name / kEvaluationFileName);
+    nlohmann::json json = nlohmann::json::parse(stream);
+    json.erase("training_wall_s");
+    result.push_back(json);
+  }
+  return result;
+}
+
+TEST(SweepRun, StoppedAndStartedAgainEndsAsAnUninterruptedSweep) {
+  const SweepPlan plan = make_sweep_plan(Experiment::conventional_sizes, Protocol::reduced, 1, 3);
+  const RunConfig config = tiny_config();
+  test::TemporaryDirectory whole;
+  test::TemporaryDirectory interrupted;
+  std::atomic<bool> never{false};
+  const SweepSetup setup = open_sweep(whole.path(), plan, config, test::model_path(), true);
+  const SweepProgress done = run_sweep(whole.path(), setup, 2, true, never, {});
+  EXPECT_TRUE(done.finished);
+  EXPECT_EQ(done.runs_done, 6);
+
+  // Stop after 8 generations: inside the third run (3 generations per run).
+  std::atomic<bool> stop{false};
+  int generations = 0;
+  SweepObserver observer;
+  observer.generation = [&](const train::GenerationSummary&, double) {
+    if (++generations == 8) stop = true;
+  };
+  const SweepSetup setup_b = open_sweep(interrupted.path(), plan, config, test::model_path(), true);
+  const SweepProgress first = run_sweep(interrupted.path(), setup_b, 2, true, stop, observer);
+  EXPECT_FALSE(first.finished);
+  EXPECT_EQ(first.runs_done, 2);
+  std::atomic<bool> go_on{false};
+  std::vector<std::size_t> started;
+  std::vector<bool> resumed;
+  SweepObserver watcher;
+  watcher.run_started = [&](std::size_t index, bool was_resumed) {
+    started.push_back(index);
+    resumed.push_back(was_resumed);
+  };
+  const SweepProgress second =
+      run_sweep(interrupted.path(), read_sweep(interrupted.path()), 2, true, go_on, watcher);
+  EXPECT_TRUE(second.finished);
+  EXPECT_EQ(second.runs_skipped, 2);
+  ASSERT_EQ(started.size(), 4u);
+  EXPECT_EQ(started.front(), 2u);
+  EXPECT_TRUE(resumed.front());
+  EXPECT_EQ(evaluations(interrupted.path(), plan), evaluations(whole.path(), plan));
+
+  const SweepResults results = load_sweep_results(whole.path());
+  const std::vector<GroupStatistics> groups = group_statistics(results);
+  ASSERT_EQ(groups.size(), 6u);
+  for (const GroupStatistics& group : groups) {
+    EXPECT_EQ(group.runs, 1);
+    EXPECT_EQ(group.runs_evaluated, 1);
+    EXPECT_EQ(group.iteration, (std::vector<int>{1, 2, 3}));
+    EXPECT_EQ(group.final_distance_std_m, 0.0);  // one seed
+  }
+  EXPECT_EQ(results.runs[0].curve.iteration.size(), 3u);
+  EXPECT_EQ(groups[0].final_distance_mean_m, results.runs[0].evaluation->mean_distance_m);
+}
+
+}  // namespace
+}  // namespace ep::experiment
