@@ -86,8 +86,9 @@ struct TrainConfig {
   int checkpoint_every;
   // Selection of the run's best design: each generation's best candidate is re-run on this many
   // fixed held-out initial-angle seeds at physics_step_s / validation_step_divisor, and the
-  // best design is the one with the best validation reward (0 episodes: the best training
-  // reward, which rewards candidates that exploit the coarse step or a lucky seed).
+  // best design is the validated one that keeps the motors within rated torque with the best
+  // validation reward (0 episodes: the best training reward, which rewards candidates that
+  // exploit the coarse step or a lucky seed).
   int validation_episodes;
   int validation_step_divisor;
 };

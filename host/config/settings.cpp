@@ -193,15 +193,15 @@ const std::array<SettingSpec, 38> kSettings = {{
      IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1, 1'000'000}},
     {"train.validation_episodes", "",
      "Episodes on fixed held-out seeds, at a finer physics step, that each generation's best "
-     "candidate is re-run on; the run's best design is the best of these validations. 0 keeps "
+     "candidate is re-run on; the run's best design is the best of these validations, those "
+     "within the motors' rated torque first. 0 keeps "
      "the best training reward instead, which a candidate can win by exploiting the coarse "
      "step or a lucky initial posture.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.validation_episodes; }, 2, 0, 1000}},
     {"train.validation_step_divisor", "",
      "Validation episodes run at episode.physics_step_s divided by this (5: the finer step "
      "designs are judged at).",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.validation_step_divisor; }, 5, 1,
-                  100}},
+     IntegerField{[](RunConfig& c) -> int& { return c.train.validation_step_divisor; }, 5, 1, 100}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",

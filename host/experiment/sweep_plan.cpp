@@ -21,8 +21,8 @@ std::string run_name(const SweepGroup& group, std::uint64_t seed) {
 }  // namespace
 
 ProtocolSize protocol_size(Protocol protocol) {
-  // Reduced: 3 seeds give a spread; 40 iterations of all 36 runs of A and C took about
-  // two hours here (README, "Experiments").
+  // Reduced: 3 seeds give a spread over seeds; 40 iterations is what fits the 36 runs of A
+  // and C into about two hours on 2 cores (docs/results.md records the measured time).
   return protocol == Protocol::full ? ProtocolSize{10, 1000} : ProtocolSize{3, 40};
 }
 

@@ -30,7 +30,8 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
   svg.text({svg.width() / 2, 24}, title, 15, TextAnchor::middle, "#000", 0, true);
   // One y range for every panel, so that sizes compare at a glance.
   double y_low = 0;
-  double y_high = success_distance_m;
+  // Headroom above the success line, so that it never sits on the frame.
+  double y_high = 1.2 * success_distance_m;
   int x_high = 1;
   for (const experiment::GroupStatistics& group : groups) {
     for (std::size_t index = 0; index < group.iteration.size(); ++index) {
@@ -89,7 +90,7 @@ std::string size_summary_svg(std::span<const NamedStatistics> experiments,
   svg.title("Distance at the last iteration and success rate per network size");
   svg.text({svg.width() / 2, 24}, "Last iteration, judged on 10 unseen seeds", 15,
            TextAnchor::middle, "#000", 0, true);
-  double y_high = success_distance_m;
+  double y_high = 1.2 * success_distance_m;
   for (const NamedStatistics& named : experiments) {
     for (const experiment::GroupStatistics& group : named.groups) {
       y_high = std::max(y_high, group.final_distance_mean_m + group.final_distance_std_m);
@@ -153,10 +154,12 @@ std::string size_summary_svg(std::span<const NamedStatistics> experiments,
     svg.text({legend_x + 18, legend_y + 1}, experiments[series].name, 11);
     legend_x += 40 + 7.0 * double(experiments[series].name.size());
   }
-  svg.text({kMarginLeft, legend_y + 24},
-           "Each run's best design on 10 unseen initial-angle seeds; success: every episode past " +
-               fixed_text(success_distance_m, 0) + " m without falling is counted per episode.",
-           10, TextAnchor::start, "#444");
+  svg.text(
+      {kMarginLeft, legend_y + 24},
+      "Each run's best design on 10 unseen initial-angle seeds. Success rate: the share of those "
+      "episodes that pass " +
+          fixed_text(success_distance_m, 0) + " m without falling, averaged over seeds.",
+      10, TextAnchor::start, "#444");
   return svg.str();
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "host/common/random.h"
+#include "host/sim/episode_summary.h"
 
 namespace ep::train {
 namespace {
@@ -132,7 +133,16 @@ GenerationSummary Trainer::step() {
       summary.validation_reward += result.reward / validation_episodes;
       summary.validation_distance_m += result.distance_m / validation_episodes;
     }
-    if (summary.validation_reward > best_reward_) {
+    // Feasibility first: a candidate whose validation keeps every motor within its rated
+    // (thermal) torque beats one that does not, whatever their rewards; among equals the
+    // higher reward wins. The thermal term of the reward alone lets a design trade a little
+    // overheating for distance.
+    const bool feasible = summarize_episodes(validation, config_.actuator).within_rated_torque;
+    const bool best_feasible =
+        !best_results_.empty() &&
+        summarize_episodes(best_results_, config_.actuator).within_rated_torque;
+    summary.validation_within_rated_torque = feasible;
+    if (feasible != best_feasible ? feasible : summary.validation_reward > best_reward_) {
       best_reward_ = summary.validation_reward;
       best_iteration_ = iteration_;
       best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());

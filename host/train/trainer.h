@@ -38,6 +38,7 @@ struct GenerationSummary {
   // on the held-out seeds at the finer step; 0 without validation.
   double validation_reward = 0;
   double validation_distance_m = 0;
+  bool validation_within_rated_torque = false;  // every joint's RMS torque within rated
   double sigma = 0;
   long evaluations = 0;  // candidates evaluated so far (each on episodes_per_candidate seeds)
   long episodes = 0;     // episodes run so far

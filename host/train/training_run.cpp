@@ -52,6 +52,7 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
           {"evaluation_s", summary.evaluation_seconds},
           {"validation_reward", summary.validation_reward},
           {"validation_distance_m", summary.validation_distance_m},
+          {"validation_within_rated_torque", summary.validation_within_rated_torque},
           {"validation_s", summary.validation_seconds},
           {"wall_s", wall_s}};
 }

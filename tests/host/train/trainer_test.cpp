@@ -116,9 +116,11 @@ TEST(Trainer, ValidationSeedsAreNeverTrainingSeeds) {
 }
 
 // With a validator the run's best design is chosen by its episodes on the held-out seeds at
-// the finer step, and its recorded results are exactly those episodes.
-TEST(Trainer, ValidatedBestDesignCarriesItsValidationEpisodes) {
+// the finer step, those within rated torque first, and its recorded results are exactly those
+// episodes.
+void check_validated_selection(double rated_torque_nm, bool expect_feasible) {
   RunConfig config = small_config();
+  config.actuator.rated_torque_nm.fill(rated_torque_nm);
   config.train.iterations = 4;
   config.train.validation_episodes = 3;
   config.train.validation_step_divisor = 5;
@@ -130,12 +132,18 @@ TEST(Trainer, ValidatedBestDesignCarriesItsValidationEpisodes) {
   PopulationEvaluator evaluator(robot, config, 2);
   PopulationEvaluator validator(fine_robot, fine, 2);
   Trainer trainer(config, 17, evaluator, &validator);
-  double best_validation = -1e300;
+  double best_feasible = -1e300;
+  double best_any = -1e300;
   while (!trainer.finished()) {
-    best_validation = std::max(best_validation, trainer.step().validation_reward);
+    const GenerationSummary summary = trainer.step();
+    best_any = std::max(best_any, summary.validation_reward);
+    if (summary.validation_within_rated_torque) {
+      best_feasible = std::max(best_feasible, summary.validation_reward);
+    }
   }
   ASSERT_EQ(trainer.best_results().size(), 3u);
-  EXPECT_EQ(trainer.best_reward(), best_validation);
+  EXPECT_EQ(best_feasible > -1e300, expect_feasible);
+  EXPECT_EQ(trainer.best_reward(), best_feasible > -1e300 ? best_feasible : best_any);
   const Design best = trainer.best_design();
   const std::vector<std::uint64_t> seeds = {validation_episode_seed(17, 0),
                                             validation_episode_seed(17, 1),
@@ -149,6 +157,15 @@ TEST(Trainer, ValidatedBestDesignCarriesItsValidationEpisodes) {
     mean_reward += again[episode].reward / 3;
   }
   EXPECT_NEAR(mean_reward, trainer.best_reward(), 1e-12);
+}
+
+TEST(Trainer, ValidatedBestDesignIsTheBestWithinRatedTorque) {
+  check_validated_selection(6.0, true);
+}
+
+// With a rated torque no candidate can keep to, the best validation reward decides.
+TEST(Trainer, ValidatedBestDesignFallsBackToTheBestRewardWhenNoneIsWithinRatedTorque) {
+  check_validated_selection(1e-3, false);
 }
 
 // The initial mean has no active force (the robot stands on its springs); within eight
