@@ -79,6 +79,9 @@ if(EP_BUILD_HOST)
     add_test(NAME train.mpi_two_ranks_match_threads
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/train/mpi_train_test.sh $<TARGET_FILE:ep>)
     set_tests_properties(train.mpi_two_ranks_match_threads PROPERTIES LABELS integration)
+    add_test(NAME sweep.mpi_two_ranks_match_threads
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/experiment/mpi_sweep_test.sh $<TARGET_FILE:ep>)
+    set_tests_properties(sweep.mpi_two_ranks_match_threads PROPERTIES LABELS integration)
   endif()
 
 endif()
