@@ -120,7 +120,9 @@ int run_report(std::span<const std::string> arguments) {
   input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
 
   const std::filesystem::path figures = folder / "figures";
-  std::filesystem::create_directories(figures);
+  std::error_code error;
+  std::filesystem::create_directories(figures, error);
+  if (error) throw InputError("cannot create '" + figures.string() + "': " + error.message());
   for (const report::ExperimentSection& section : input.experiments) {
     const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
     write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
@@ -148,9 +150,15 @@ int run_report(std::span<const std::string> arguments) {
         clip.duration_s = 10;
         robot.set_physics_step_s(design.config.episode.physics_step_s);
         const std::filesystem::path gif = figures / "single_neuron_walking.gif";
-        render::render_episode_clip(robot, design.config, design.design,
-                                    experiment::kFirstEvaluationSeed, gif, clip);
-        body.gif = read_bytes(gif);
+        // Without a GIF the page is still worth having; say why it is missing.
+        try {
+          render::render_episode_clip(robot, design.config, design.design,
+                                      experiment::kFirstEvaluationSeed, gif, clip);
+          body.gif = read_bytes(gif);
+        } catch (const InputError& failure) {
+          std::fprintf(stderr, "ep report: warning: no GIF of the design walking: %s\n",
+                       failure.what());
+        }
       }
       input.body = std::move(body);
     }
