@@ -2,7 +2,7 @@
 // single-neuron design still meets issue 3's walking target (more than 15 m on each of 10
 // unseen seeds at a 5x finer physics step, every joint within its rated RMS torque). A change
 // to the model or the simulation that breaks this needs the design retrained
-// (`ep train --seed 1 --iterations 100`).
+// (`ep train --seed 2 --iterations 100`).
 #include <gtest/gtest.h>
 
 #include "host/common/file_hash.h"
@@ -20,7 +20,11 @@ TEST(ShippedDesigns, TrainedSingleNeuronNamesTheShippedModelsHash) {
       load_design_file(test::source_dir() / "models" / "designs" / "trained_single_neuron.json");
   EXPECT_NO_THROW(check_model_hash(file, sha256_file_hex(file.model_path)));
   EXPECT_EQ(file.design.controller.hidden_sizes(), std::vector<int>{1});
-  EXPECT_TRUE(file.design.body.has_value());
+  ASSERT_TRUE(file.design.body.has_value());
+  // Trained with hard constraints: every pulley radius and spring can be made.
+  for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+    EXPECT_TRUE(body::muscle_buildable(*file.design.body, muscle)) << muscle;
+  }
 }
 
 TEST(ShippedDesigns, TrainedSingleNeuronWalksOnUnseenSeedsAtAFinerStepWithinRatedTorque) {
