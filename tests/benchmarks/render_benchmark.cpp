@@ -41,7 +41,12 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["frames_per_s"] =
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderFrame)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond);
+// Wall time: llvmpipe rasterizes on a thread of its own, which CPU time of this one misses.
+BENCHMARK(BM_RenderFrame)
+    ->Args({640, 480})
+    ->Args({320, 240})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
