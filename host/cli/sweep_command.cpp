@@ -122,7 +122,7 @@ int run_sweep(std::span<const std::string> arguments) {
       last_wall_s = wall_s;
     };
   }
-  observer.run_finished = [&](std::size_t index, const nlohmann::json& evaluation) {
+  observer.run_finished = [&](std::size_t, const nlohmann::json& evaluation) {
     progress.finish();
     std::printf("  done in %s: unseen seeds mean %.2f m, min %.2f m, success %.0f%%, fell %.0f%%\n",
                 format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
@@ -131,7 +131,6 @@ int run_sweep(std::span<const std::string> arguments) {
                 100.0 * evaluation.at("success_rate").get<double>(),
                 100.0 * evaluation.at("fall_rate").get<double>());
     std::fflush(stdout);
-    (void)index;
   };
   const experiment::SweepProgress result =
       experiment::run_sweep(folder, setup, threads, primary, stop_requested, observer);

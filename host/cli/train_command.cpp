@@ -30,7 +30,7 @@ constexpr OptionSpec kOptions[] = {
     {"resume", "DIR", "Continue the stopped run in DIR (takes only --threads besides)."},
 };
 
-int train(const train::TrainingRun& run, int threads, bool primary) {
+int train(train::TrainingRun run, int threads, bool primary) {
   train::RunEvaluators evaluator(run.model_path(), run.config(), threads);
   train::Trainer trainer = run.make_trainer(evaluator);
   const int iterations = run.config().train.iterations;

@@ -138,7 +138,7 @@ SweepProgress run_sweep(const std::filesystem::path& folder, const SweepSetup& s
       continue;
     }
     const bool resumed = train::TrainingRun::has_checkpoint(run_folder);
-    const train::TrainingRun run =
+    train::TrainingRun run =
         resumed ? train::TrainingRun::resume(run_folder, primary)
                 : train::TrainingRun::start(
                       run_folder, planned_run_config(setup.plan, planned, setup.base_config),

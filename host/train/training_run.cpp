@@ -160,7 +160,7 @@ void TrainingRun::save(const Trainer& trainer, double wall_s) const {
 
 bool TrainingRun::train(Trainer& trainer, CandidateEvaluator& evaluator,
                         const std::atomic<bool>& stop_requested,
-                        const GenerationObserver& observer) const {
+                        const GenerationObserver& observer) {
   using Clock = std::chrono::steady_clock;
   std::ofstream log;
   if (primary_) {

@@ -69,7 +69,7 @@ class TrainingRun {
   // `stop_requested` is set), logging each and saving at every checkpoint and at the end.
   // Returns whether the run is finished (false: it stopped early and can be resumed).
   bool train(Trainer& trainer, CandidateEvaluator& evaluator,
-             const std::atomic<bool>& stop_requested, const GenerationObserver& observer) const;
+             const std::atomic<bool>& stop_requested, const GenerationObserver& observer);
 
   // Wall time of the run when it stopped or finished, set by train().
   double wall_s() const { return wall_s_; }
@@ -86,7 +86,7 @@ class TrainingRun {
   std::uint64_t seed_ = 0;
   std::optional<TrainerCheckpoint> checkpoint_;
   double wall_before_s_ = 0;
-  mutable double wall_s_ = 0;
+  double wall_s_ = 0;
 };
 
 }  // namespace ep::train
