@@ -9,6 +9,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(ep_host STATIC
   common/atomic_file.cpp
   common/file_hash.cpp
+  common/json_file.cpp
   common/number_text.cpp
   config/settings.cpp
   config/toml_config.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/common/input_error.h"
+#include "host/common/json_file.h"
 #include "host/train/training_run.h"
 
 namespace ep::experiment {
@@ -35,10 +36,9 @@ RunCurve read_curve(const std::filesystem::path& path) {
 }
 
 std::optional<RunEvaluation> read_evaluation(const std::filesystem::path& path) {
-  std::ifstream stream(path);
-  if (!stream) return std::nullopt;
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  const nlohmann::json json = read_json_file(path);
   try {
-    const nlohmann::json json = nlohmann::json::parse(stream);
     return RunEvaluation{
         json.at("mean_distance_m").get<double>(), json.at("min_distance_m").get<double>(),
         json.at("success_rate").get<double>(),    json.at("fall_rate").get<double>(),

@@ -1,10 +1,10 @@
 #include "host/experiment/sweep_runner.h"
 
-#include <fstream>
 
 #include "host/common/atomic_file.h"
 #include "host/common/file_hash.h"
 #include "host/common/input_error.h"
+#include "host/common/json_file.h"
 #include "host/config/settings.h"
 #include "host/sim/episode_summary.h"
 #include "host/train/process_evaluator.h"
@@ -12,16 +12,6 @@
 
 namespace ep::experiment {
 namespace {
-
-nlohmann::json read_json_file(const std::filesystem::path& path) {
-  std::ifstream stream(path);
-  if (!stream) throw InputError("cannot read '" + path.string() + "'");
-  try {
-    return nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError("'" + path.string() + "' is not valid JSON (" + error.what() + ")");
-  }
-}
 
 nlohmann::json sweep_json(const SweepSetup& setup) {
   return {{"format", "ep-sweep"},
