@@ -21,7 +21,7 @@ constexpr OptionSpec kOptions[] = {
      "A: embodied controllers with one hidden layer of 1..32 neurons; C: conventional "
      "controllers [n,n], n = 1..32."},
     {"protocol", "reduced|full",
-     "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 40 iterations."},
+     "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 30 iterations."},
     {"seeds", "S", "Seeds per network size (overrides the protocol's)."},
     {"iterations", "I", "CMA-ES generations per run (overrides the protocol's)."},
     {"config", "FILE.toml", "Base settings of every run (the controller is set per run)."},

@@ -21,9 +21,10 @@ std::string run_name(const SweepGroup& group, std::uint64_t seed) {
 }  // namespace
 
 ProtocolSize protocol_size(Protocol protocol) {
-  // Reduced: 3 seeds give a spread over seeds; 40 iterations is what fits the 36 runs of A
-  // and C into about two hours on 2 cores (docs/results.md records the measured time).
-  return protocol == Protocol::full ? ProtocolSize{10, 1000} : ProtocolSize{3, 40};
+  // Reduced: 3 seeds give a spread over seeds. A generation takes about 6 s on 2 cores at the
+  // default settings, so 30 iterations fit the 36 runs of A and C into about two hours
+  // (docs/experiments.md records the measured time).
+  return protocol == Protocol::full ? ProtocolSize{10, 1000} : ProtocolSize{3, 30};
 }
 
 std::string_view experiment_letter(Experiment experiment) {
