@@ -19,6 +19,9 @@ endfunction()
 ep_add_test(NAME shared_test
             SOURCES shared/body/body_network_test.cpp shared/body/equivalence_transform_test.cpp
                     shared/body/two_legs_test.cpp shared/util/sha256_test.cpp
+                    shared/util/crc32_test.cpp shared/fixed/fixed_point_test.cpp
+                    shared/fixed/tanh_table_test.cpp shared/fixed/fixed_controller_test.cpp
+                    shared/weights/weights_file_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 

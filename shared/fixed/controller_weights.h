@@ -1,0 +1,96 @@
+// The fixed-point controller as the robot runs it: what a weights file holds once read.
+// Fixed capacity, no heap: the firmware keeps one of these in static storage (about 35 KB).
+//
+// Data flow (shared/fixed/fixed_controller.h), every tensor int16 at its own scale:
+//   observation (input_count, input_scale: angles [rad] 0..5, velocities [rad/s] 6..11, ...)
+//   -> layers: acc = bias + W x (int64) -> tanh: requantize to Q3.12, table tanh -> Q0.15
+//                                          identity: requantize to the layer's output scale
+//   mode direct:    last layer = joint torque (6) at torque_scale
+//   mode physical:  last layer = f_a' (20) at force_scale; tau = R'^T f_a' per leg
+//   mode emulated:  last layer = f_a' (20); z1 = R' theta + b', u = ReLU(K' z1), p = u^2,
+//                   tau = R'^T (f_a' - p) per leg: the motors also render the springs
+//   -> tau clamped to each joint's torque limit, at torque_scale.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "shared/body/leg_topology.h"
+#include "shared/fixed/fixed_point.h"
+#include "shared/robot/robot_layout.h"
+
+namespace ep::fixed {
+
+inline constexpr int kMaxLayers = 4;
+inline constexpr int kMaxLayerWidth = 64;
+inline constexpr int kMaxInputs = 16;
+inline constexpr int kMuscleCount = robot::kLegCount * body::kMusclesPerLeg;  // 20
+
+enum class LayerActivation : std::uint8_t { identity = 0, tanh = 1 };
+
+// What the controller's output drives (DESIGN.md section 5 modes).
+enum class ControllerMode : std::uint8_t {
+  physical = 0,  // built springs and pulleys: the motors give only tau_a = R'^T f_a'
+  emulated = 1,  // no springs: the motors render the whole body network
+  direct = 2,    // conventional controller: the network outputs joint torques, no body
+};
+
+struct QuantizedLayer {
+  std::uint16_t inputs = 0;
+  std::uint16_t outputs = 0;
+  LayerActivation activation = LayerActivation::identity;
+  TensorScale weight_scale{};  // real weight = q * weight_scale
+  // Of the layer's output: Q0.15 (2^-15) for tanh; the calibrated scale for identity.
+  TensorScale output_scale{};
+  // acc (scale weight_scale * input scale) -> Q3.12 pre-activation (tanh) or output (identity).
+  Requantizer requantizer{};
+  std::array<std::int16_t, kMaxLayerWidth * kMaxLayerWidth> weights{};  // (outputs x inputs)
+  std::array<std::int32_t, kMaxLayerWidth> bias{};  // at scale weight_scale * input scale
+};
+
+// The scaled body (R', K', b') of both legs, for modes physical and emulated.
+struct QuantizedBody {
+  TensorScale moment_arm_scale{};  // [m]
+  TensorScale stiffness_scale{};   // [sqrt(N)/m]
+  TensorScale extension_scale{};   // z1 [m]
+  TensorScale stretch_scale{};     // u = K' z1 [sqrt(N)]
+  TensorScale force_scale{};       // f_a', p, f_a' - p [N]: the last layer's output scale
+  std::array<std::int16_t, body::kMomentArmCount> moment_arm{};  // r'_0..r'_13 magnitudes
+  std::array<std::int16_t, body::kMusclesPerLeg> stiffness{};    // k'
+  std::array<std::int32_t, body::kMusclesPerLeg> bias{};  // b' at moment_arm * input scale
+  Requantizer extension{};  // R' theta + b' (moment_arm * input) -> extension_scale
+  Requantizer stretch{};    // k' z1 (stiffness * extension) -> stretch_scale
+  Requantizer tension{};    // u^2 (stretch^2) -> force_scale
+  Requantizer torque{};     // R'^T f (moment_arm * force) -> torque_scale
+};
+
+// One joint's motor: where it is on the bus and what it may do.
+struct JointActuator {
+  std::uint8_t can_id = 0;           // motor driver id on the bus, 1..127
+  std::int8_t direction = 1;         // +1: motor and joint angles agree; -1: mirrored
+  std::int16_t torque_limit = 0;     // peak |tau| at torque_scale, > 0
+  std::int16_t position_min = 0;     // joint range at input_scale [rad]
+  std::int16_t position_max = 0;
+};
+
+struct ControllerWeights {
+  std::uint16_t format_version = 0;
+  ControllerMode mode = ControllerMode::physical;
+  std::uint8_t layer_count = 0;
+  std::uint8_t input_count = 0;  // 12 (angles, velocities) or 14 (+ phase clock sin, cos)
+  std::uint32_t control_period_us = 0;
+  std::array<std::uint8_t, 32> model_sha256{};   // the MJCF the design was trained on
+  std::array<std::uint8_t, 32> config_sha256{};  // its settings (canonical JSON)
+  TensorScale input_scale{};   // observation
+  TensorScale torque_scale{};  // joint torque [N m]
+  std::array<JointActuator, robot::kActuatedJointCount> actuators{};
+  std::array<QuantizedLayer, kMaxLayers> layers{};
+  QuantizedBody body{};  // unused in mode direct
+
+  // Width of the controller's output for the mode: 20 muscle forces or 6 torques.
+  constexpr int output_count() const {
+    return mode == ControllerMode::direct ? robot::kActuatedJointCount : kMuscleCount;
+  }
+};
+
+}  // namespace ep::fixed

@@ -1,0 +1,403 @@
+// The controller weights file (.epw): what the exporter writes and the firmware loads. The
+// format is specified in docs/weights-format.md; this header is its one implementation, used by
+// the host (write, inspect) and the target (read).
+//
+// Layout, little-endian, offsets in bytes:
+//   0   magic 89 45 50 57 0D 0A 1A 0A ("\x89EPW\r\n\x1a\n": catches text-mode transfers)
+//   8   u16 format version (1)          10  u16 flags (bit 0: signed)
+//   12  u32 file size, bytes            16  u8 mode (0 physical, 1 emulated, 2 direct)
+//   17  u8 layer count (1..4)           18  u8 input count (12..16)   19  u8 joint count (6)
+//   20  u32 control period [us]         24  model SHA-256 (32)        56  config SHA-256 (32)
+//   88  input scale                     96  torque scale              (scale: i32 significand,
+//   104 6 x actuator: u8 CAN id, i8 direction, i16 torque limit,        i32 exponent)
+//       i16 position min, i16 position max
+//   152 layers, each: u16 inputs, u16 outputs, u8 activation, 3 zero bytes, weight scale,
+//       output scale, requantizer (i32 multiplier, i32 shift), i16 weights[outputs x inputs],
+//       i32 bias[outputs]
+//   then, modes physical and emulated: body: scales of moment arm, stiffness, extension,
+//       stretch, force; i16 moment arm[14], i16 stiffness[10], i32 bias[10]; requantizers
+//       extension, stretch, tension, torque
+//   then u32 CRC-32 of every byte before it; then, when signed, the 64-byte Ed25519 signature
+//   of every byte before it (header to CRC).
+//
+// The reader checks, in this order: size, magic, version, flags, declared size, CRC, the
+// signature (when the caller requires one), then every field against its range and the shapes
+// against each other. It never reads outside the buffer and never trusts a count before
+// checking it, so any byte string gives either valid weights or one specific error.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "shared/fixed/controller_weights.h"
+#include "shared/util/crc32.h"
+#include "shared/util/little_endian.h"
+
+namespace ep::weights {
+
+inline constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'E', 'P', 'W', '\r', '\n', 0x1A,
+                                                       '\n'};
+inline constexpr std::uint16_t kFormatVersion = 1;
+inline constexpr std::uint16_t kFlagSigned = 1;
+inline constexpr std::size_t kSignatureSize = 64;
+inline constexpr std::size_t kCrcSize = 4;
+inline constexpr std::size_t kHeaderSize = 152;
+inline constexpr std::size_t kLayerHeaderSize = 32;
+inline constexpr std::size_t kBodySize = 5 * 8 + 2 * body::kMomentArmCount +
+                                         2 * body::kMusclesPerLeg + 4 * body::kMusclesPerLeg +
+                                         4 * 8;
+inline constexpr std::size_t kMaxFileSize =
+    kHeaderSize +
+    fixed::kMaxLayers * (kLayerHeaderSize + 2 * fixed::kMaxLayerWidth * fixed::kMaxLayerWidth +
+                         4 * fixed::kMaxLayerWidth) +
+    kBodySize + kCrcSize + kSignatureSize;
+// Control periods a file may ask for: 0.1 ms .. 1 s.
+inline constexpr std::uint32_t kMinControlPeriodUs = 100;
+inline constexpr std::uint32_t kMaxControlPeriodUs = 1000000;
+
+enum class ReadError : std::uint8_t {
+  none,
+  too_short,            // shorter than the fixed header
+  bad_magic,            // not a weights file
+  unsupported_version,  // another format version
+  unknown_flags,        // flag bits this version does not define
+  truncated,            // fewer bytes than the header declares
+  trailing_bytes,       // more bytes than the header declares
+  bad_crc,              // corrupted
+  unsigned_file,        // a key is required and the file carries no signature
+  bad_signature,        // the signature does not verify with the required key
+  bad_mode,
+  bad_shape,            // layer count, widths, chaining, input or joint count
+  bad_activation,
+  bad_scale,            // a tensor scale outside its normalized range
+  bad_requantizer,
+  bad_actuator,         // CAN id, direction, torque limit or joint range
+  bad_control_period,
+  bad_layout,           // reserved bytes set, or the fields do not end at the CRC
+};
+
+constexpr const char* read_error_message(ReadError error) {
+  switch (error) {
+    case ReadError::none: return "valid";
+    case ReadError::too_short: return "too short to be a weights file";
+    case ReadError::bad_magic: return "not a weights file (bad magic)";
+    case ReadError::unsupported_version: return "unsupported format version";
+    case ReadError::unknown_flags: return "unknown flag bits";
+    case ReadError::truncated: return "truncated: fewer bytes than the header declares";
+    case ReadError::trailing_bytes: return "more bytes than the header declares";
+    case ReadError::bad_crc: return "CRC mismatch: the file is corrupted";
+    case ReadError::unsigned_file: return "not signed, and a signing key is required";
+    case ReadError::bad_signature: return "signature does not verify with the given key";
+    case ReadError::bad_mode: return "unknown controller mode";
+    case ReadError::bad_shape: return "controller shape out of range or layers do not chain";
+    case ReadError::bad_activation: return "unknown activation";
+    case ReadError::bad_scale: return "tensor scale out of range";
+    case ReadError::bad_requantizer: return "requantizer out of range";
+    case ReadError::bad_actuator: return "bad actuator map (CAN id, direction, limit or range)";
+    case ReadError::bad_control_period: return "control period out of range";
+    case ReadError::bad_layout: return "fields do not match the layout";
+  }
+  return "unknown error";
+}
+
+struct ReadResult {
+  ReadError error = ReadError::none;
+  std::uint32_t offset = 0;  // byte where the problem was found
+  bool signature_present = false;
+  bool signature_verified = false;
+  constexpr bool ok() const { return error == ReadError::none; }
+};
+
+// Checks an Ed25519 signature with a key it holds; the platform supplies it (the host and
+// the Linux firmware use libsodium), so this header needs no crypto library.
+struct SignatureVerifier {
+  bool (*verify)(const void* context, std::span<const std::uint8_t> message,
+                 std::span<const std::uint8_t, kSignatureSize> signature) = nullptr;
+  const void* context = nullptr;
+};
+
+namespace detail {
+
+inline void put_scale(util::LittleEndianWriter& writer, const fixed::TensorScale& scale) {
+  writer.put(scale.significand);
+  writer.put(scale.exponent);
+}
+
+inline void put_requantizer(util::LittleEndianWriter& writer,
+                            const fixed::Requantizer& requantizer) {
+  writer.put(requantizer.multiplier);
+  writer.put(requantizer.shift);
+}
+
+inline fixed::TensorScale get_scale(util::LittleEndianReader& reader) {
+  fixed::TensorScale scale{};
+  scale.significand = reader.get<std::int32_t>();
+  scale.exponent = reader.get<std::int32_t>();
+  return scale;
+}
+
+inline fixed::Requantizer get_requantizer(util::LittleEndianReader& reader) {
+  fixed::Requantizer requantizer{};
+  requantizer.multiplier = reader.get<std::int32_t>();
+  requantizer.shift = reader.get<std::int32_t>();
+  return requantizer;
+}
+
+constexpr bool has_body(fixed::ControllerMode mode) {
+  return mode != fixed::ControllerMode::direct;
+}
+
+}  // namespace detail
+
+// Bytes of the file for `weights` (valid shapes assumed), with or without a signature.
+constexpr std::size_t encoded_size(const fixed::ControllerWeights& weights, bool is_signed) {
+  std::size_t size = kHeaderSize;
+  for (int index = 0; index < weights.layer_count && index < fixed::kMaxLayers; ++index) {
+    const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
+    size += kLayerHeaderSize + 2 * std::size_t(layer.outputs) * layer.inputs + 4 * layer.outputs;
+  }
+  if (detail::has_body(weights.mode)) size += kBodySize;
+  return size + kCrcSize + (is_signed ? kSignatureSize : 0);
+}
+
+// Writes the file into `out`: header to CRC, and with `is_signed` the signed flag and room for
+// the signature, which the caller fills: the last kSignatureSize bytes, an Ed25519 signature of
+// every byte before them. Returns the file size, or 0 when `out` is too small.
+inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool is_signed,
+                                 std::span<std::uint8_t> out) {
+  const std::size_t size = encoded_size(weights, is_signed);
+  if (out.size() < size) return 0;
+  util::LittleEndianWriter writer(out.first(size));
+  writer.put_bytes(kMagic);
+  writer.put(kFormatVersion);
+  writer.put(std::uint16_t(is_signed ? kFlagSigned : 0));
+  writer.put(std::uint32_t(size));
+  writer.put(std::uint8_t(weights.mode));
+  writer.put(weights.layer_count);
+  writer.put(weights.input_count);
+  writer.put(std::uint8_t(robot::kActuatedJointCount));
+  writer.put(weights.control_period_us);
+  writer.put_bytes(weights.model_sha256);
+  writer.put_bytes(weights.config_sha256);
+  detail::put_scale(writer, weights.input_scale);
+  detail::put_scale(writer, weights.torque_scale);
+  for (const fixed::JointActuator& actuator : weights.actuators) {
+    writer.put(actuator.can_id);
+    writer.put(actuator.direction);
+    writer.put(actuator.torque_limit);
+    writer.put(actuator.position_min);
+    writer.put(actuator.position_max);
+  }
+  for (int index = 0; index < weights.layer_count; ++index) {
+    const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
+    writer.put(layer.inputs);
+    writer.put(layer.outputs);
+    writer.put(std::uint8_t(layer.activation));
+    for (int pad = 0; pad < 3; ++pad) writer.put(std::uint8_t(0));
+    detail::put_scale(writer, layer.weight_scale);
+    detail::put_scale(writer, layer.output_scale);
+    detail::put_requantizer(writer, layer.requantizer);
+    for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
+      writer.put(layer.weights[item]);
+    }
+    for (std::size_t item = 0; item < layer.outputs; ++item) writer.put(layer.bias[item]);
+  }
+  if (detail::has_body(weights.mode)) {
+    const fixed::QuantizedBody& body = weights.body;
+    for (const fixed::TensorScale& scale : {body.moment_arm_scale, body.stiffness_scale,
+                                            body.extension_scale, body.stretch_scale,
+                                            body.force_scale}) {
+      detail::put_scale(writer, scale);
+    }
+    for (const std::int16_t value : body.moment_arm) writer.put(value);
+    for (const std::int16_t value : body.stiffness) writer.put(value);
+    for (const std::int32_t value : body.bias) writer.put(value);
+    for (const fixed::Requantizer& requantizer :
+         {body.extension, body.stretch, body.tension, body.torque}) {
+      detail::put_requantizer(writer, requantizer);
+    }
+  }
+  const std::size_t crc_offset = writer.position();
+  writer.put(util::crc32(out.first(crc_offset)));
+  return writer.overflowed() ? 0 : size;
+}
+
+// Reads and checks a whole file. `verifier`: when given, the file must carry a signature that
+// it accepts. On any error `out` holds no usable controller.
+inline ReadResult read_weights(std::span<const std::uint8_t> file,
+                               const SignatureVerifier* verifier,
+                               fixed::ControllerWeights& out) {
+  using fixed::ControllerMode;
+  out = fixed::ControllerWeights{};
+  ReadResult result;
+  auto fail = [&](ReadError error, std::size_t offset) {
+    out = fixed::ControllerWeights{};
+    result.error = error;
+    result.offset = std::uint32_t(offset);
+    return result;
+  };
+  if (file.size() < kHeaderSize) {
+    if (file.size() >= kMagic.size() && !std::equal(kMagic.begin(), kMagic.end(), file.begin())) {
+      return fail(ReadError::bad_magic, 0);
+    }
+    return fail(ReadError::too_short, file.size());
+  }
+  util::LittleEndianReader header(file);
+  std::array<std::uint8_t, 8> magic{};
+  header.get_bytes(magic);
+  if (magic != kMagic) return fail(ReadError::bad_magic, 0);
+  const auto version = header.get<std::uint16_t>();
+  if (version != kFormatVersion) return fail(ReadError::unsupported_version, 8);
+  const auto flags = header.get<std::uint16_t>();
+  if ((flags & ~kFlagSigned) != 0) return fail(ReadError::unknown_flags, 10);
+  const bool is_signed = (flags & kFlagSigned) != 0;
+  const auto declared_size = header.get<std::uint32_t>();
+  if (file.size() < declared_size) return fail(ReadError::truncated, file.size());
+  if (file.size() > declared_size) return fail(ReadError::trailing_bytes, declared_size);
+  const std::size_t trailer = kCrcSize + (is_signed ? kSignatureSize : 0);
+  if (declared_size < kHeaderSize + trailer) return fail(ReadError::bad_layout, 12);
+  const std::size_t crc_offset = declared_size - trailer;
+  util::LittleEndianReader crc_reader(file.subspan(crc_offset, kCrcSize));
+  if (crc_reader.get<std::uint32_t>() != util::crc32(file.first(crc_offset))) {
+    return fail(ReadError::bad_crc, crc_offset);
+  }
+  result.signature_present = is_signed;
+  if (verifier != nullptr) {
+    if (!is_signed) return fail(ReadError::unsigned_file, 10);
+    const std::size_t signed_size = crc_offset + kCrcSize;
+    if (verifier->verify == nullptr ||
+        !verifier->verify(verifier->context, file.first(signed_size),
+                          file.subspan(signed_size).first<kSignatureSize>())) {
+      result.signature_present = true;
+      return fail(ReadError::bad_signature, signed_size);
+    }
+    result.signature_verified = true;
+  }
+
+  // Fields, read only from the checked region before the CRC.
+  util::LittleEndianReader reader(file.first(crc_offset));
+  fixed::ControllerWeights& weights = out;  // parsed in place: the firmware's stack is small
+  reader.skip(16);                          // magic, version, flags, size: checked above
+  weights.format_version = version;
+  const auto mode = reader.get<std::uint8_t>();
+  if (mode > std::uint8_t(ControllerMode::direct)) return fail(ReadError::bad_mode, 16);
+  weights.mode = ControllerMode(mode);
+  weights.layer_count = reader.get<std::uint8_t>();
+  weights.input_count = reader.get<std::uint8_t>();
+  const auto joint_count = reader.get<std::uint8_t>();
+  if (weights.layer_count < 1 || weights.layer_count > fixed::kMaxLayers) {
+    return fail(ReadError::bad_shape, 17);
+  }
+  if (weights.input_count < 2 * robot::kActuatedJointCount ||
+      weights.input_count > fixed::kMaxInputs) {
+    return fail(ReadError::bad_shape, 18);
+  }
+  if (joint_count != robot::kActuatedJointCount) return fail(ReadError::bad_shape, 19);
+  weights.control_period_us = reader.get<std::uint32_t>();
+  if (weights.control_period_us < kMinControlPeriodUs ||
+      weights.control_period_us > kMaxControlPeriodUs) {
+    return fail(ReadError::bad_control_period, 20);
+  }
+  reader.get_bytes(weights.model_sha256);
+  reader.get_bytes(weights.config_sha256);
+  weights.input_scale = detail::get_scale(reader);
+  if (!fixed::valid_scale(weights.input_scale)) return fail(ReadError::bad_scale, 88);
+  weights.torque_scale = detail::get_scale(reader);
+  if (!fixed::valid_scale(weights.torque_scale)) return fail(ReadError::bad_scale, 96);
+  for (std::size_t joint = 0; joint < weights.actuators.size(); ++joint) {
+    const std::size_t offset = reader.position();
+    fixed::JointActuator& actuator = weights.actuators[joint];
+    actuator.can_id = reader.get<std::uint8_t>();
+    actuator.direction = reader.get<std::int8_t>();
+    actuator.torque_limit = reader.get<std::int16_t>();
+    actuator.position_min = reader.get<std::int16_t>();
+    actuator.position_max = reader.get<std::int16_t>();
+    bool duplicate = false;
+    for (std::size_t other = 0; other < joint; ++other) {
+      duplicate = duplicate || weights.actuators[other].can_id == actuator.can_id;
+    }
+    if (actuator.can_id < 1 || actuator.can_id > 127 || duplicate ||
+        (actuator.direction != 1 && actuator.direction != -1) || actuator.torque_limit <= 0 ||
+        actuator.position_min >= actuator.position_max) {
+      return fail(ReadError::bad_actuator, offset);
+    }
+  }
+  int previous_outputs = weights.input_count;
+  for (int index = 0; index < weights.layer_count; ++index) {
+    const std::size_t offset = reader.position();
+    fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
+    layer.inputs = reader.get<std::uint16_t>();
+    layer.outputs = reader.get<std::uint16_t>();
+    const bool last = index + 1 == weights.layer_count;
+    if (reader.exhausted()) return fail(ReadError::bad_layout, offset);
+    if (layer.inputs != previous_outputs || layer.outputs < 1 ||
+        layer.outputs > fixed::kMaxLayerWidth ||
+        (last && layer.outputs != weights.output_count())) {
+      return fail(ReadError::bad_shape, offset);
+    }
+    previous_outputs = layer.outputs;
+    const auto activation = reader.get<std::uint8_t>();
+    if (activation > std::uint8_t(fixed::LayerActivation::tanh)) {
+      return fail(ReadError::bad_activation, offset + 4);
+    }
+    layer.activation = fixed::LayerActivation(activation);
+    for (int pad = 0; pad < 3; ++pad) {
+      if (reader.get<std::uint8_t>() != 0) return fail(ReadError::bad_layout, offset + 5);
+    }
+    layer.weight_scale = detail::get_scale(reader);
+    layer.output_scale = detail::get_scale(reader);
+    if (!fixed::valid_scale(layer.weight_scale) || !fixed::valid_scale(layer.output_scale)) {
+      return fail(ReadError::bad_scale, offset + 8);
+    }
+    layer.requantizer = detail::get_requantizer(reader);
+    if (!fixed::valid_requantizer(layer.requantizer)) {
+      return fail(ReadError::bad_requantizer, offset + 24);
+    }
+    for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
+      layer.weights[item] = reader.get<std::int16_t>();
+    }
+    for (std::size_t item = 0; item < layer.outputs; ++item) {
+      layer.bias[item] = reader.get<std::int32_t>();
+    }
+    if (reader.exhausted()) return fail(ReadError::bad_layout, reader.position());
+  }
+  if (detail::has_body(weights.mode)) {
+    const std::size_t offset = reader.position();
+    fixed::QuantizedBody& body = weights.body;
+    for (fixed::TensorScale* scale : {&body.moment_arm_scale, &body.stiffness_scale,
+                                      &body.extension_scale, &body.stretch_scale,
+                                      &body.force_scale}) {
+      *scale = detail::get_scale(reader);
+      if (!reader.exhausted() && !fixed::valid_scale(*scale)) {
+        return fail(ReadError::bad_scale, reader.position() - 8);
+      }
+    }
+    for (std::int16_t& value : body.moment_arm) value = reader.get<std::int16_t>();
+    for (std::int16_t& value : body.stiffness) value = reader.get<std::int16_t>();
+    for (std::int32_t& value : body.bias) value = reader.get<std::int32_t>();
+    for (fixed::Requantizer* requantizer :
+         {&body.extension, &body.stretch, &body.tension, &body.torque}) {
+      *requantizer = detail::get_requantizer(reader);
+      if (!reader.exhausted() && !fixed::valid_requantizer(*requantizer)) {
+        return fail(ReadError::bad_requantizer, reader.position() - 8);
+      }
+    }
+    if (reader.exhausted()) return fail(ReadError::bad_layout, offset);
+  }
+  if (reader.exhausted() || reader.position() != crc_offset) {
+    return fail(ReadError::bad_layout, reader.position());
+  }
+  // The network's output feeds the torque stage directly (direct) or as muscle force.
+  const fixed::TensorScale& output_scale =
+      weights.layers[std::size_t(weights.layer_count - 1)].output_scale;
+  if (output_scale != (detail::has_body(weights.mode) ? weights.body.force_scale
+                                                      : weights.torque_scale)) {
+    return fail(ReadError::bad_scale, kHeaderSize);
+  }
+  return result;
+}
+
+}  // namespace ep::weights
