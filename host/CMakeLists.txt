@@ -5,6 +5,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 # ep render: a headless OpenGL context through EGL (Mesa's surfaceless platform).
 find_package(OpenGL REQUIRED COMPONENTS EGL)
+# Signed weights files: Ed25519 from Debian's libsodium-dev (pkg-config only, no CMake package).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 add_library(ep_host STATIC
   common/atomic_file.cpp
@@ -16,6 +19,16 @@ add_library(ep_host STATIC
   control/mlp_controller.cpp
   design/design_file.cpp
   experiment/sweep_plan.cpp
+  export/calibration.cpp
+  export/controller_quantizer.cpp
+  export/design_export.cpp
+  export/fixed_point_command.cpp
+  export/muscle_spec.cpp
+  export/muscle_spec_files.cpp
+  export/parity_check.cpp
+  export/scaled_design.cpp
+  export/signing.cpp
+  export/weights_c_header.cpp
   experiment/sweep_results.cpp
   experiment/sweep_runner.cpp
   optimize/cma_es.cpp
@@ -32,6 +45,8 @@ add_library(ep_host STATIC
   report/muscle_color.cpp
   report/svg_document.cpp
   report/sweep_figures.cpp
+  sim/design_command.cpp
+  sim/design_model.cpp
   sim/episode_result_json.cpp
   sim/episode_runner.cpp
   sim/episode_summary.cpp
@@ -66,7 +81,7 @@ endif()
 target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
                       Eigen3::Eigen tomlplusplus::tomlplusplus OpenGL::EGL
-                      PRIVATE ep_warnings)
+                      PRIVATE PkgConfig::SODIUM ep_warnings)
 
 add_executable(ep
   cli/body_command.cpp
@@ -75,6 +90,9 @@ add_executable(ep
   cli/default_model.cpp
   cli/ep_main.cpp
   cli/eval_command.cpp
+  cli/export_command.cpp
+  cli/inspect_command.cpp
+  cli/keygen_command.cpp
   cli/progress.cpp
   cli/render_command.cpp
   cli/report_command.cpp

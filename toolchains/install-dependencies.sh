@@ -20,6 +20,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev jq
   # the report tests validate the SVG and HTML they generate
   libxml2-utils
+  # signed weights files (Ed25519: ep keygen, ep export --key, ep inspect --key)
+  libsodium-dev
+  # the weights-file reader's fuzz target (libFuzzer comes with clang's runtime)
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -142,4 +142,27 @@ double parse_real(std::string_view option, std::string_view text) {
   return value;
 }
 
+std::vector<long long> parse_integer_list(std::string_view option, std::string_view text,
+                                          std::size_t count) {
+  std::vector<long long> values;
+  bool valid = true;
+  std::size_t start = 0;
+  while (valid) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view piece =
+        text.substr(start, comma == std::string_view::npos ? text.size() - start : comma - start);
+    long long value = 0;
+    const auto [end, error] = std::from_chars(piece.data(), piece.data() + piece.size(), value);
+    valid = !piece.empty() && error == std::errc() && end == piece.data() + piece.size();
+    values.push_back(value);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (!valid || values.size() != count) {
+    throw InputError("option '--" + std::string(option) + "' expects " + std::to_string(count) +
+                     " comma-separated integers, got '" + std::string(text) + "'");
+  }
+  return values;
+}
+
 }  // namespace ep::cli

@@ -43,5 +43,9 @@ unsigned long long parse_unsigned(std::string_view option, std::string_view text
 
 // Parses a finite decimal number option value; throws InputError naming the option.
 double parse_real(std::string_view option, std::string_view text);
+// Parses exactly `count` comma-separated integers, e.g. "1,2,3,4,5,6"; throws InputError naming
+// the option otherwise.
+std::vector<long long> parse_integer_list(std::string_view option, std::string_view text,
+                                          std::size_t count);
 
 }  // namespace ep::cli

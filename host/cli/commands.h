@@ -20,5 +20,8 @@ int run_sweep(std::span<const std::string> arguments);
 int run_report(std::span<const std::string> arguments);
 int run_render(std::span<const std::string> arguments);
 int run_body(std::span<const std::string> arguments);
+int run_export(std::span<const std::string> arguments);
+int run_keygen(std::span<const std::string> arguments);
+int run_inspect(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

@@ -21,6 +21,11 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_report},
     {"render", "Draw a design's episode offscreen to MP4, GIF or PNG.", ep::cli::run_render},
     {"body", "Print a design's R and K (paper Eq. 21); draw its leg (Fig. 6).", ep::cli::run_body},
+    {"export", "Write a design's fixed-point weights for the robot and its muscle/pulley spec.",
+     ep::cli::run_export},
+    {"keygen", "Create an Ed25519 key pair for signing weights files.", ep::cli::run_keygen},
+    {"inspect", "Check a weights file as the firmware does and print what it holds.",
+     ep::cli::run_inspect},
 };
 
 void print_usage() {

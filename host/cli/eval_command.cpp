@@ -10,11 +10,11 @@
 #include "host/cli/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
-#include "host/common/file_hash.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
+#include "host/sim/design_model.h"
 #include "host/sim/episode_result_json.h"
 #include "host/sim/episode_runner.h"
 #include "host/sim/episode_summary.h"
@@ -192,9 +192,7 @@ int run_eval(std::span<const std::string> arguments) {
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
 
-  RobotModel robot = RobotModel::load(file.model_path);
-  check_model_hash(file, sha256_file_hex(file.model_path));
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  RobotModel robot = load_design_model(file, config.episode.physics_step_s);
   std::vector<EpisodeResult> results;
   EpisodeRecording recording;
   int substeps = 0;

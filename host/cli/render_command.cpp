@@ -6,10 +6,10 @@
 
 #include "host/cli/command_line.h"
 #include "host/cli/commands.h"
-#include "host/common/file_hash.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
+#include "host/sim/design_model.h"
 #include "host/render/episode_video.h"
 #include "host/render/video_writer.h"
 
@@ -73,9 +73,7 @@ int run_render(std::span<const std::string> arguments) {
   const std::uint64_t seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 1000;
 
-  RobotModel robot = RobotModel::load(file.model_path);
-  check_model_hash(file, sha256_file_hex(file.model_path));
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  RobotModel robot = load_design_model(file, config.episode.physics_step_s);
   const render::ClipStatistics statistics =
       render::render_episode_clip(robot, config, file.design, seed, *out, options);
   std::printf("wrote %s: %d frame%s of %dx%d; episode seed %llu walked %.2f m%s\n", out->c_str(),

@@ -11,7 +11,8 @@
 
 namespace ep {
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+void write_file_atomically(const std::filesystem::path& path, std::string_view content,
+                           unsigned permissions) {
   const std::filesystem::path folder =
       path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   std::string temporary = (folder / ("." + path.filename().string() + ".XXXXXX")).string();
@@ -40,8 +41,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temporary.c_str());
     throw InputError("cannot write '" + path.string() + "': " + std::strerror(errno));
   }
-  // mkstemp creates 0600; outputs are ordinary files.
-  ::chmod(temporary.c_str(), 0644);
+  // mkstemp creates 0600, so a secret is never readable by others, even for a moment.
+  ::chmod(temporary.c_str(), mode_t(permissions));
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     std::remove(temporary.c_str());

@@ -7,7 +7,7 @@
 
 namespace ep {
 
-std::string sha256_file_hex(const std::filesystem::path& path) {
+util::Sha256Digest sha256_file_digest(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError("cannot read '" + path.string() + "' to hash it");
   util::Sha256 hash;
@@ -16,7 +16,11 @@ std::string sha256_file_hex(const std::filesystem::path& path) {
     stream.read(buffer, sizeof buffer);
     hash.update(buffer, std::size_t(stream.gcount()));
   }
-  const auto hex = util::to_hex(hash.finish());
+  return hash.finish();
+}
+
+std::string sha256_file_hex(const std::filesystem::path& path) {
+  const auto hex = util::to_hex(sha256_file_digest(path));
   return std::string(hex.begin(), hex.end());
 }
 

@@ -64,6 +64,19 @@ std::vector<int> MlpController::hidden_sizes() const {
   return sizes;
 }
 
+void evaluate_dense_layer(const DenseLayer& layer, std::span<const double> input,
+                          std::span<double> output) {
+  const double* weight = layer.weights.data();
+  for (int row = 0; row < layer.outputs; ++row) {
+    double sum = layer.bias[std::size_t(row)];
+    for (int column = 0; column < layer.inputs; ++column) {
+      sum += weight[column] * input[std::size_t(column)];
+    }
+    weight += layer.inputs;
+    output[std::size_t(row)] = layer.activation == Activation::tanh ? std::tanh(sum) : sum;
+  }
+}
+
 void MlpController::evaluate(std::span<const double> input, std::span<double> output,
                              std::span<double> scratch) const {
   assert(int(input.size()) == input_size());
@@ -77,15 +90,7 @@ void MlpController::evaluate(std::span<const double> input, std::span<double> ou
     const std::span<double> next =
         last ? output
              : scratch.subspan(index % 2 == 0 ? 0 : std::size_t(half), std::size_t(layer.outputs));
-    const double* weight = layer.weights.data();
-    for (int row = 0; row < layer.outputs; ++row) {
-      double sum = layer.bias[std::size_t(row)];
-      for (int column = 0; column < layer.inputs; ++column) {
-        sum += weight[column] * current[std::size_t(column)];
-      }
-      weight += layer.inputs;
-      next[std::size_t(row)] = layer.activation == Activation::tanh ? std::tanh(sum) : sum;
-    }
+    evaluate_dense_layer(layer, current, next);
     current = next;
   }
 }

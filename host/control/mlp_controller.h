@@ -23,6 +23,10 @@ struct DenseLayer {
   std::vector<double> bias;     // (outputs)
 };
 
+// One layer: output = activation(W input + bias). Sizes: layer.inputs, layer.outputs.
+void evaluate_dense_layer(const DenseLayer& layer, std::span<const double> input,
+                          std::span<double> output);
+
 class MlpController {
  public:
   // Throws InputError if the layers do not chain (layer i's outputs != layer i+1's inputs) or a

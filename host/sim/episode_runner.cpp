@@ -9,6 +9,7 @@
 #include "host/config/settings.h"
 #include "host/control/observation.h"
 #include "host/sim/actuator_model.h"
+#include "host/sim/design_command.h"
 #include "host/sim/reward.h"
 #include "shared/body/two_legs.h"
 
@@ -71,7 +72,7 @@ void EpisodeRunner::reset(std::uint64_t seed) {
 }
 
 EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
-                                 EpisodeRecording* recording) {
+                                 EpisodeRecording* recording, CommandSource* command_source) {
   const bool embodied = design.kind == ControllerKind::embodied;
   if (design.controller.input_size() != int(observation_.size())) {
     throw InputError("controller takes " + std::to_string(design.controller.input_size()) +
@@ -88,13 +89,13 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     throw InputError(embodied ? "an embodied design needs a body"
                               : "a conventional design has no body");
   }
-  output_.resize(std::size_t(design.controller.output_size()));
-  scratch_.resize(std::size_t(design.controller.scratch_size()));
 
   const mjModel& model = robot_.model();
   mjData& data = *data_;
   const EpisodeConfig& episode = config_.episode;
   const bool physical_muscles = episode.muscles == MuscleRealization::physical;
+  DesignCommand design_command(design, episode.muscles);
+  if (!command_source) command_source = &design_command;
   const LegBody<double> leg_body = embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
   std::array<MotorLimits, robot::kActuatedJointCount> limits{};
   for (std::size_t joint = 0; joint < limits.size(); ++joint) {
@@ -141,22 +142,9 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     // Sense and decide, once per control period.
     read_joints();
     build_observation(config_.observation, angle, velocity, data.time, observation_);
-    design.controller.evaluate(observation_, output_, scratch_);
     JointArray commanded{};
     body::RobotMuscleVector<double> active_force{};  // f_a (20), embodied designs only
-    if (embodied) {
-      std::copy(output_.begin(), output_.end(), active_force.begin());
-      for (int leg = 0; leg < robot::kLegCount; ++leg) {
-        const MuscleVector<double> active = body::leg_muscles(active_force, leg);
-        body::set_leg_joints(
-            commanded, leg,
-            physical_muscles
-                ? body::joint_torque_from_muscle_force_nm(leg_body, active)
-                : body::joint_torque_nm(leg_body, body::leg_joints(angle, leg), active));
-      }
-    } else {
-      std::copy(output_.begin(), output_.end(), commanded.begin());
-    }
+    command_source->command(observation_, commanded, active_force);
 
     // Act: hold the command over the period's physics steps.
     for (int substep = 0; substep < substeps_; ++substep) {

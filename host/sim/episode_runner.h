@@ -23,6 +23,7 @@
 
 #include "host/config/run_config.h"
 #include "host/design/design.h"
+#include "host/sim/command_source.h"
 #include "host/sim/mujoco_handles.h"
 #include "host/sim/robot_model.h"
 #include "shared/body/two_legs.h"
@@ -78,8 +79,11 @@ class EpisodeRunner {
 
   // Runs one episode. Throws InputError if the design does not fit the config (observation or
   // output size, body present for embodied designs only). `recording`, when given, is filled.
+  // `command_source`, when given, decides the motor commands instead of the design's
+  // controller; the design's body still sets the built springs (physical muscles).
   EpisodeResult run(const Design& design, std::uint64_t seed,
-                    EpisodeRecording* recording = nullptr);
+                    EpisodeRecording* recording = nullptr,
+                    CommandSource* command_source = nullptr);
 
   const RunConfig& config() const { return config_; }
   int physics_steps_per_control_step() const { return substeps_; }
@@ -92,8 +96,6 @@ class EpisodeRunner {
   DataHandle data_;
   int substeps_ = 1;
   std::vector<double> observation_;
-  std::vector<double> output_;
-  std::vector<double> scratch_;
 };
 
 }  // namespace ep

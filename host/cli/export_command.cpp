@@ -1,0 +1,144 @@
+// `ep export DESIGN.json --out DIR`: the fixed-point controller weights for the robot and the
+// manufacturing spec of its muscles and pulleys (host/export/design_export.h).
+#include <algorithm>
+#include <cstdio>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/common/input_error.h"
+#include "host/common/number_text.h"
+#include "host/design/design_file.h"
+#include "host/export/design_export.h"
+#include "host/export/scaled_design.h"
+#include "host/sim/design_model.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"out", "DIR", "Output folder (created if missing)."},
+    {"mode", "physical|emulated",
+     "physical (default): the robot has the springs and pulleys, the motors give R'^T f_a'; "
+     "emulated: no springs, the motors render the whole body network."},
+    {"max-pulley-radius", "M",
+     "Largest pulley radius [m] (default 0.03): the body is scaled so its largest moment arm "
+     "is this."},
+    {"min-pulley-radius", "M", "Smallest pulley radius [m] that can be made (default 0.001)."},
+    {"max-spring-force", "N", "Largest spring force [N] over the joint ranges (default: none)."},
+    {"max-spring-extension", "M",
+     "Largest spring extension [m] over the joint ranges (default: none)."},
+    {"key", "KEY", "Sign the weights file with this secret key (from ep keygen)."},
+    {"can-ids", "LIST",
+     "CAN ids of the motors of hip_l knee_l ankle_l hip_r knee_r ankle_r (default 1,2,3,4,5,6)."},
+    {"motor-directions", "LIST",
+     "+1 or -1 per joint in the same order: -1 where the motor turns against the joint's "
+     "positive (extension) direction (default all 1)."},
+};
+
+std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " mm"; }
+
+void print_export(const DesignExport& result, const DesignFile& file) {
+  std::printf("design: %s%s%s\n", file.path.string().c_str(), file.name.empty() ? "" : " - ",
+              file.name.c_str());
+  if (file.design.body) {
+    std::printf("pulley scale a = %s: largest moment arm %s -> %s\n",
+                fixed_text(result.scale, 4).c_str(),
+                millimetres(largest_moment_arm_m(*file.design.body)).c_str(),
+                millimetres(largest_moment_arm_m(*result.robot_design.body)).c_str());
+  }
+  const TorqueParity& torque = result.torque_parity;
+  std::printf("open loop, %zu held-out observations: largest torque error %s of an actuator's "
+              "range (target <= 1%%)\n  per joint [N m]:",
+              torque.observations, (fixed_text(100 * torque.worst_error_of_range, 3) + "%").c_str());
+  for (std::size_t joint = 0; joint < torque.largest_error_nm.size(); ++joint) {
+    std::printf(" %s %s", std::string(robot::kActuatedJointNames[joint]).c_str(),
+                fixed_text(torque.largest_error_nm[joint], 4).c_str());
+  }
+  std::printf("\nclosed loop, %zu seeds x %d steps: fixed-point / float distance",
+              result.closed_loop.seeds.size(), result.config.episode.control_steps);
+  for (std::size_t index = 0; index < result.closed_loop.seeds.size(); ++index) {
+    std::printf(" %s/%s m", fixed_text(result.closed_loop.fixed_distance_m[index], 2).c_str(),
+                fixed_text(result.closed_loop.float_distance_m[index], 2).c_str());
+  }
+  std::printf("; worst %s (target >= 95%%)\n",
+              (fixed_text(100 * result.closed_loop.worst_ratio, 2) + "%").c_str());
+}
+
+}  // namespace
+
+int run_export(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("export", arguments, kOptions, false);
+  if (parsed.help) {
+    std::printf(
+        "Usage: ep export DESIGN.json --out DIR [--mode physical|emulated]\n"
+        "                 [--max-pulley-radius M] [--key KEY] [options]\n\n"
+        "Writes what leaves the workstation for a trained design:\n"
+        "  DIR/controller.epw   fixed-point controller weights for the firmware\n"
+        "                       (docs/weights-format.md), signed with --key\n"
+        "  DIR/controller.h     the same bytes as a C array, for targets that compile them in\n"
+        "  DIR/muscles.json, muscles.csv, muscles.md, muscles.svg   (embodied designs)\n"
+        "                       the muscles and pulleys to build: radii, sides, spring\n"
+        "                       coefficients, natural lengths, worst-case extension and force\n"
+        "The body is first scaled so its largest pulley has --max-pulley-radius (the\n"
+        "equivalence transform: R' = aR, K' = a^-3/2 K, b' = ab, f_a' = f_a/a). The integer\n"
+        "controller is calibrated on simulated walks and checked against the float design:\n"
+        "torques within 1%% of each actuator's range on held-out walks, and at least 95%% of the\n"
+        "float distance walked in closed loop. A missed target or a body that cannot be built\n"
+        "within the limits refuses the export (exit 2) and writes nothing.\n\n%s",
+        options_help(kOptions, false).c_str());
+    return 0;
+  }
+  if (parsed.positional.size() != 1) {
+    throw InputError("ep export takes exactly one design file (see 'ep export --help')");
+  }
+  const std::string* out = parsed.value("out");
+  if (!out) throw InputError("ep export needs --out DIR (see 'ep export --help')");
+  ExportOptions options;
+  if (const std::string* mode = parsed.value("mode")) {
+    if (*mode == "physical") {
+      options.mode = fixed::ControllerMode::physical;
+    } else if (*mode == "emulated") {
+      options.mode = fixed::ControllerMode::emulated;
+    } else {
+      throw InputError("--mode expects physical or emulated, got '" + *mode + "'");
+    }
+  }
+  auto positive_real = [&](std::string_view name, double& target) {
+    if (const std::string* text = parsed.value(name)) {
+      target = parse_real(name, *text);
+      if (!(target > 0.0)) throw InputError("--" + std::string(name) + " must be positive");
+    }
+  };
+  positive_real("max-pulley-radius", options.limits.max_pulley_radius_m);
+  positive_real("min-pulley-radius", options.limits.min_pulley_radius_m);
+  positive_real("max-spring-force", options.limits.max_force_n);
+  positive_real("max-spring-extension", options.limits.max_extension_m);
+  if (options.limits.min_pulley_radius_m > options.limits.max_pulley_radius_m) {
+    throw InputError("--min-pulley-radius is larger than --max-pulley-radius");
+  }
+  if (const std::string* text = parsed.value("can-ids")) {
+    const auto values = parse_integer_list("can-ids", *text, robot::kActuatedJointCount);
+    for (std::size_t joint = 0; joint < values.size(); ++joint) {
+      options.actuators.can_id[joint] = int(std::clamp<long long>(values[joint], -1, 1000));
+    }
+  }
+  if (const std::string* text = parsed.value("motor-directions")) {
+    const auto values = parse_integer_list("motor-directions", *text, robot::kActuatedJointCount);
+    for (std::size_t joint = 0; joint < values.size(); ++joint) {
+      options.actuators.direction[joint] = int(std::clamp<long long>(values[joint], -2, 2));
+    }
+  }
+  if (const std::string* key = parsed.value("key")) options.secret_key = *key;
+
+  const DesignFile file = load_design_file(parsed.positional[0]);
+  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const DesignExport result = export_design(file, robot, options);
+  print_export(result, file);
+  const ExportFiles files = write_design_export(result, file, robot, *out);
+  for (const std::filesystem::path& path : files.paths) {
+    std::printf("wrote %s\n", path.string().c_str());
+  }
+  return 0;
+}
+
+}  // namespace ep::cli

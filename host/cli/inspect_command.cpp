@@ -1,0 +1,136 @@
+// `ep inspect FILE.epw [--key KEY]`: what a weights file holds and whether it verifies.
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <vector>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/common/input_error.h"
+#include "host/common/number_text.h"
+#include "host/export/design_export.h"
+#include "host/export/signing.h"
+#include "shared/fixed/scale_conversion.h"
+#include "shared/util/sha256.h"
+#include "shared/weights/weights_file.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"key", "KEY",
+     "Require a signature by this key (signing.pub, or the secret key file), as the firmware "
+     "does when it has one."},
+};
+
+std::string scale_text(const fixed::TensorScale& scale) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", fixed::scale_value(scale));
+  return text;
+}
+
+std::string hex(const std::array<std::uint8_t, 32>& digest) {
+  const auto text = util::to_hex(digest);
+  return std::string(text.begin(), text.end());
+}
+
+void print_weights(const fixed::ControllerWeights& weights) {
+  std::printf("mode %s, control period %u us (%s Hz), %d inputs\n",
+              std::string(controller_mode_name(weights.mode)).c_str(), weights.control_period_us,
+              fixed_text(1e6 / weights.control_period_us, 1).c_str(), weights.input_count);
+  std::printf("trained on model sha256 %s\n           config sha256 %s\n",
+              hex(weights.model_sha256).c_str(), hex(weights.config_sha256).c_str());
+  std::printf("formats (real value of one int16 step): observation %s, torque %s N m\n",
+              scale_text(weights.input_scale).c_str(), scale_text(weights.torque_scale).c_str());
+  for (int index = 0; index < weights.layer_count; ++index) {
+    const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
+    std::printf("layer %d: %d -> %d %s, weights %s, output %s, requantize x%d >> %d\n",
+                index + 1, layer.inputs, layer.outputs,
+                layer.activation == fixed::LayerActivation::tanh ? "tanh" : "identity",
+                scale_text(layer.weight_scale).c_str(), scale_text(layer.output_scale).c_str(),
+                layer.requantizer.multiplier, layer.requantizer.shift);
+  }
+  if (weights.mode != fixed::ControllerMode::direct) {
+    const fixed::QuantizedBody& body = weights.body;
+    std::printf("body: moment arm %s m, stiffness %s sqrt(N)/m, extension %s m, stretch %s, "
+                "force %s N\n  r' [mm]:",
+                scale_text(body.moment_arm_scale).c_str(), scale_text(body.stiffness_scale).c_str(),
+                scale_text(body.extension_scale).c_str(), scale_text(body.stretch_scale).c_str(),
+                scale_text(body.force_scale).c_str());
+    for (const std::int16_t value : body.moment_arm) {
+      std::printf(" %s", fixed_text(fixed::dequantize(value, body.moment_arm_scale) * 1e3, 2).c_str());
+    }
+    std::printf("\n  k' [sqrt(N)/m]:");
+    for (const std::int16_t value : body.stiffness) {
+      std::printf(" %s", fixed_text(fixed::dequantize(value, body.stiffness_scale), 1).c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf("actuators:  joint     CAN id  direction  torque limit [N m]  range [rad]\n");
+  for (std::size_t joint = 0; joint < weights.actuators.size(); ++joint) {
+    const fixed::JointActuator& actuator = weights.actuators[joint];
+    std::printf("            %-8s  %6d  %9d  %18s  %s .. %s\n",
+                std::string(robot::kActuatedJointNames[joint]).c_str(), actuator.can_id,
+                actuator.direction,
+                fixed_text(fixed::dequantize(actuator.torque_limit, weights.torque_scale), 2).c_str(),
+                fixed_text(fixed::dequantize(actuator.position_min, weights.input_scale), 3).c_str(),
+                fixed_text(fixed::dequantize(actuator.position_max, weights.input_scale), 3).c_str());
+  }
+}
+
+}  // namespace
+
+int run_inspect(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("inspect", arguments, kOptions, false);
+  if (parsed.help) {
+    std::printf(
+        "Usage: ep inspect FILE.epw [--key KEY]\n\n"
+        "Checks a weights file as the firmware does (size, magic, version, CRC, every field and\n"
+        "shape, and with --key the Ed25519 signature) and prints what it holds. Exit 0 when it\n"
+        "verifies, 2 when it does not (the message names the problem and the byte).\n\n%s",
+        options_help(kOptions, false).c_str());
+    return 0;
+  }
+  if (parsed.positional.size() != 1) {
+    throw InputError("ep inspect takes exactly one weights file (see 'ep inspect --help')");
+  }
+  const std::string& path = parsed.positional[0];
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw InputError("cannot read '" + path + "'");
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(weights::kMaxFileSize + 1);
+  // A weights file is at most kMaxFileSize bytes; read one more to tell a larger one.
+  for (std::size_t count = 0; count <= weights::kMaxFileSize; ++count) {
+    const int byte = stream.get();
+    if (byte == std::char_traits<char>::eof()) break;
+    bytes.push_back(std::uint8_t(byte));
+  }
+  if (bytes.size() > weights::kMaxFileSize) {
+    throw InputError("'" + path + "' is larger than any weights file (" +
+                     std::to_string(weights::kMaxFileSize) + " bytes at most)");
+  }
+  std::optional<PublicKey> key;
+  weights::SignatureVerifier verifier;
+  if (const std::string* key_path = parsed.value("key")) {
+    key = read_public_key(*key_path);
+    verifier = signature_verifier(*key);
+  }
+  fixed::ControllerWeights weights;
+  const weights::ReadResult result =
+      weights::read_weights(bytes, key ? &verifier : nullptr, weights);
+  if (!result.ok()) {
+    throw InputError("'" + path + "' does not verify: " +
+                     weights::read_error_message(result.error) + " (byte " +
+                     std::to_string(result.offset) + ")");
+  }
+  std::printf("%s: valid weights file, format version %u, %zu bytes, CRC-32 ok, %s\n",
+              path.c_str(), unsigned(weights.format_version), bytes.size(),
+              result.signature_verified
+                  ? ("signature verified with key " + key_fingerprint(*key).substr(0, 16)).c_str()
+                  : (result.signature_present ? "signed (not checked: no --key)" : "unsigned"));
+  print_weights(weights);
+  return 0;
+}
+
+}  // namespace ep::cli

@@ -1,0 +1,95 @@
+#include "host/export/muscle_spec.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/common/number_text.h"
+
+namespace ep {
+namespace {
+
+// Scaling makes the largest radius equal to the bound up to rounding; allow for that.
+constexpr double kRadiusTolerance = 1e-9;
+
+std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " mm"; }
+
+}  // namespace
+
+ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body, double scale,
+                                     const RobotModel& robot, const SpringLimits& limits) {
+  ManufacturingSpec spec;
+  spec.scale = scale;
+  spec.limits = limits;
+  const body::LegBody<double> leg_body = body::make_leg_body(scaled_body);
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    const MuscleLengths& route_length = robot.route_length_at_zero_m(leg);
+    for (int row = 0; row < body::kMusclesPerLeg; ++row) {
+      const std::size_t index = std::size_t(row);
+      MuscleSpec muscle;
+      muscle.name = std::string(body::kMuscleNames[index]) +
+                    std::string(robot::kLegSuffixes[std::size_t(leg)]);
+      muscle.leg = leg;
+      muscle.row = row;
+      muscle.biarticular = body::spanned_joint_count(row) == 2;
+      muscle.stiffness = scaled_body.stiffness[index];
+      muscle.spring_coefficient_n_per_m2 = muscle.stiffness * muscle.stiffness;
+      muscle.route_length_m = route_length[index];
+      muscle.pre_extension_m = scaled_body.bias_m[index];
+      muscle.natural_length_m = muscle.route_length_m - muscle.pre_extension_m;
+      // z1 is linear in the angles, so its maximum over the box of joint ranges is at a corner:
+      // each joint at whichever end lengthens the muscle.
+      double max_extension_m = muscle.pre_extension_m;
+      for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
+        const double arm = leg_body.moment_arm_m[index][std::size_t(joint)];
+        if (body::moment_arm_sign(row, joint) == 0) continue;
+        const JointBinding& binding =
+            robot.joints()[std::size_t(robot::actuated_joint_index(leg, joint))];
+        max_extension_m += std::max(arm * binding.range_min_rad, arm * binding.range_max_rad);
+        muscle.pulleys.push_back({joint, std::abs(arm), arm > 0.0});
+      }
+      muscle.max_extension_m = max_extension_m;
+      const double stretch = std::max(0.0, muscle.stiffness * max_extension_m);
+      muscle.max_force_n = stretch * stretch;
+
+      // Each reason names the muscle and the numbers, so the designer knows what to change.
+      if (!body::muscle_buildable(scaled_body, row)) {
+        spec.problems.push_back(muscle.name +
+                                ": a negative moment arm or stiffness cannot be built");
+      }
+      if (muscle.natural_length_m <= 0.0) {
+        spec.problems.push_back(muscle.name + ": natural length l_0 = l(0) - b' = " +
+                                millimetres(muscle.route_length_m) + " - " +
+                                millimetres(muscle.pre_extension_m) + " <= 0");
+      }
+      for (const PulleySpec& pulley : muscle.pulleys) {
+        const std::string joint_name(robot::kLegJointNames[std::size_t(pulley.joint)]);
+        if (pulley.radius_m > limits.max_pulley_radius_m * (1.0 + kRadiusTolerance)) {
+          spec.problems.push_back(muscle.name + ": " + joint_name + " pulley radius " +
+                                  millimetres(pulley.radius_m) + " above the largest allowed " +
+                                  millimetres(limits.max_pulley_radius_m));
+        }
+        if (pulley.radius_m < limits.min_pulley_radius_m) {
+          spec.problems.push_back(muscle.name + ": " + joint_name + " pulley radius " +
+                                  millimetres(pulley.radius_m) + " below the smallest allowed " +
+                                  millimetres(limits.min_pulley_radius_m));
+        }
+      }
+      if (muscle.max_force_n > limits.max_force_n) {
+        spec.problems.push_back(muscle.name + ": spring force up to " +
+                                fixed_text(muscle.max_force_n, 1) +
+                                " N over the joint ranges, above the limit of " +
+                                fixed_text(limits.max_force_n, 1) + " N");
+      }
+      if (muscle.max_extension_m > limits.max_extension_m) {
+        spec.problems.push_back(muscle.name + ": spring extension up to " +
+                                millimetres(muscle.max_extension_m) +
+                                " over the joint ranges, above the limit of " +
+                                millimetres(limits.max_extension_m));
+      }
+      spec.muscles.push_back(std::move(muscle));
+    }
+  }
+  return spec;
+}
+
+}  // namespace ep

@@ -1,0 +1,63 @@
+#include "host/export/parity_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "host/export/fixed_point_command.h"
+#include "host/sim/design_command.h"
+#include "host/sim/episode_runner.h"
+
+namespace ep {
+
+TorqueParity torque_parity(const Design& design, MuscleRealization muscles,
+                           const fixed::ControllerWeights& weights, const ActuatorConfig& actuator,
+                           const ObservationSet& observations) {
+  DesignCommand float_command(design, muscles);
+  FixedPointCommand fixed_command(weights);
+  TorqueParity parity;
+  parity.observations = observations.rows();
+  JointArray float_torque{};
+  JointArray fixed_torque{};
+  body::RobotMuscleVector<double> active{};
+  for (std::size_t row = 0; row < observations.rows(); ++row) {
+    float_command.command(observations.row(row), float_torque, active);
+    fixed_command.command(observations.row(row), fixed_torque, active);
+    for (std::size_t joint = 0; joint < float_torque.size(); ++joint) {
+      const double peak = actuator.peak_torque_nm[joint];
+      const double error = std::abs(std::clamp(float_torque[joint], -peak, peak) -
+                                    std::clamp(fixed_torque[joint], -peak, peak));
+      parity.largest_error_nm[joint] = std::max(parity.largest_error_nm[joint], error);
+    }
+  }
+  for (std::size_t joint = 0; joint < parity.largest_error_nm.size(); ++joint) {
+    parity.largest_error_of_range[joint] =
+        parity.largest_error_nm[joint] / (2.0 * actuator.peak_torque_nm[joint]);
+    parity.worst_error_of_range =
+        std::max(parity.worst_error_of_range, parity.largest_error_of_range[joint]);
+  }
+  return parity;
+}
+
+ClosedLoopParity closed_loop_parity(const RobotModel& robot, const RunConfig& config,
+                                    const Design& design, const Design& plant_design,
+                                    const fixed::ControllerWeights& weights,
+                                    const std::vector<std::uint64_t>& seeds) {
+  EpisodeRunner runner(robot, config);
+  FixedPointCommand fixed_command(weights);
+  ClosedLoopParity parity;
+  parity.seeds = seeds;
+  parity.worst_ratio = std::numeric_limits<double>::infinity();
+  for (const std::uint64_t seed : seeds) {
+    const EpisodeResult reference = runner.run(design, seed);
+    const EpisodeResult fixed_result = runner.run(plant_design, seed, nullptr, &fixed_command);
+    parity.float_distance_m.push_back(reference.distance_m);
+    parity.fixed_distance_m.push_back(fixed_result.distance_m);
+    parity.fixed_fell.push_back(fixed_result.fell);
+    parity.worst_ratio =
+        std::min(parity.worst_ratio, fixed_result.distance_m / reference.distance_m);
+  }
+  return parity;
+}
+
+}  // namespace ep

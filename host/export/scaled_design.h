@@ -1,0 +1,22 @@
+// The equivalence transform applied to a whole design (DESIGN.md section 2, corrected Eq. 20):
+// the body becomes R' = aR, K' = a^(-3/2) K, b' = ab, and the controller's active-force output
+// layer is divided by a so that it emits f_a' = f_a / a. Every state then gives the same joint
+// torques, so the scaled design walks as the trained one while its pulleys meet a size bound.
+#pragma once
+
+#include "host/design/design.h"
+
+namespace ep {
+
+// max_k r_k [m]: the largest pulley radius of the body.
+double largest_moment_arm_m(const body::BodyDesign<double>& body);
+
+// a = max_radius_m / max_k r_k. Throws InputError when the body has no positive moment arm or
+// `max_radius_m` is not positive.
+double pulley_scale_for_radius(const body::BodyDesign<double>& body, double max_radius_m);
+
+// The design with the transform for `scale` (a > 0) applied. An embodied design only: throws
+// InputError for a conventional one.
+Design scaled_design(const Design& design, double scale);
+
+}  // namespace ep

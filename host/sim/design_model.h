@@ -1,0 +1,13 @@
+// The robot model a design file names, checked against the hash the design was trained on and
+// set to the physics step it will be run at.
+#pragma once
+
+#include "host/design/design_file.h"
+#include "host/sim/robot_model.h"
+
+namespace ep {
+
+// Throws InputError when the model cannot be loaded or its SHA-256 differs from the design's.
+RobotModel load_design_model(const DesignFile& file, double physics_step_s);
+
+}  // namespace ep
