@@ -59,6 +59,11 @@ if(EP_BUILD_HOST)
                       host/experiment/sweep_test.cpp
               LABELS integration
               LIBRARIES ep::host)
+  ep_add_test(NAME host_export_test
+              SOURCES host/export/export_parity_test.cpp
+                      host/export/muscle_spec_test.cpp
+              LABELS integration
+              LIBRARIES ep::host)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp
@@ -75,6 +80,7 @@ if(EP_BUILD_HOST)
   ep_add_cli_test(ep_cli_test host/cli/ep_cli_test.cpp)
   ep_add_cli_test(ep_train_cli_test host/cli/ep_train_cli_test.cpp)
   ep_add_cli_test(ep_report_cli_test host/cli/ep_report_cli_test.cpp)
+  ep_add_cli_test(ep_export_cli_test host/cli/ep_export_cli_test.cpp)
   # With MPI: a 2-rank run on localhost equals the threaded run.
   find_program(EP_MPIRUN mpirun)
   get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)

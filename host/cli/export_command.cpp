@@ -10,6 +10,7 @@
 #include "host/design/design_file.h"
 #include "host/export/design_export.h"
 #include "host/export/scaled_design.h"
+#include "host/export/signing.h"
 #include "host/sim/design_model.h"
 
 namespace ep::cli {
@@ -128,7 +129,8 @@ int run_export(std::span<const std::string> arguments) {
       options.actuators.direction[joint] = int(std::clamp<long long>(values[joint], -2, 2));
     }
   }
-  if (const std::string* key = parsed.value("key")) options.secret_key = *key;
+  // Read the key first: a bad key path should not wait for the calibration walks.
+  if (const std::string* key = parsed.value("key")) options.secret_key = read_secret_key(*key);
 
   const DesignFile file = load_design_file(parsed.positional[0]);
   const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);

@@ -112,7 +112,7 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
       result.weights_file.size()) {
     throw std::logic_error("weights file encoding did not fill its buffer");
   }
-  if (result.is_signed) sign_weights_file(result.weights_file, read_secret_key(*options.secret_key));
+  if (result.is_signed) sign_weights_file(result.weights_file, *options.secret_key);
   // What is written must read back: the same checks the firmware makes.
   fixed::ControllerWeights read_back;
   const weights::ReadResult check = weights::read_weights(result.weights_file, nullptr, read_back);

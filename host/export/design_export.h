@@ -18,6 +18,7 @@
 #include "host/export/controller_quantizer.h"
 #include "host/export/muscle_spec.h"
 #include "host/export/parity_check.h"
+#include "host/export/signing.h"
 #include "host/sim/robot_model.h"
 
 namespace ep {
@@ -32,7 +33,7 @@ struct ExportOptions {
   fixed::ControllerMode mode = fixed::ControllerMode::physical;
   SpringLimits limits;
   ActuatorMap actuators;
-  std::optional<std::filesystem::path> secret_key;  // sign the weights file
+  std::optional<SecretKey> secret_key;  // sign the weights file
   std::vector<std::uint64_t> calibration_seeds{3000, 3001, 3002, 3003};
   std::vector<std::uint64_t> parity_seeds{4000, 4001, 4002, 4003};      // open loop
   std::vector<std::uint64_t> closed_loop_seeds{1000, 1001, 1002};

@@ -1,0 +1,135 @@
+// The manufacturing spec (host/export/muscle_spec.h): lengths, pulleys and worst-case springs
+// follow from the scaled body and the model, and a body that cannot be built is refused with a
+// reason that names the muscle.
+#include "host/export/muscle_spec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "host/design/design_file.h"
+#include "host/export/muscle_spec_files.h"
+#include "host/export/scaled_design.h"
+#include "shared/body/equivalence_transform.h"
+#include "tests/support/paths.h"
+
+namespace ep {
+namespace {
+
+class MuscleSpecTest : public ::testing::Test {
+ protected:
+  RobotModel robot_ = RobotModel::load(test::model_path());
+  body::BodyDesign<double> body_ = *load_design_file(test::trained_design_path()).design.body;
+  double scale_ = pulley_scale_for_radius(body_, 0.03);
+  body::BodyDesign<double> scaled_ = body::scale_body_design(body_, scale_);
+};
+
+bool mentions(const std::vector<std::string>& problems, const std::string& text) {
+  for (const std::string& problem : problems) {
+    if (problem.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST_F(MuscleSpecTest, ListsBothLegsWithLengthsFromTheModelAndTheScaledBias) {
+  const ManufacturingSpec spec = manufacturing_spec(scaled_, scale_, robot_, SpringLimits{});
+  ASSERT_EQ(spec.muscles.size(), 20u);
+  EXPECT_TRUE(spec.problems.empty());
+  for (const MuscleSpec& muscle : spec.muscles) {
+    const std::size_t row = std::size_t(muscle.row);
+    EXPECT_DOUBLE_EQ(muscle.route_length_m, robot_.route_length_at_zero_m(muscle.leg)[row]);
+    EXPECT_DOUBLE_EQ(muscle.pre_extension_m, scaled_.bias_m[row]);
+    EXPECT_DOUBLE_EQ(muscle.natural_length_m, muscle.route_length_m - scaled_.bias_m[row]);
+    EXPECT_DOUBLE_EQ(muscle.spring_coefficient_n_per_m2,
+                     scaled_.stiffness[row] * scaled_.stiffness[row]);
+    EXPECT_EQ(muscle.pulleys.size(), std::size_t(muscle.biarticular ? 2 : 1));
+  }
+  EXPECT_EQ(spec.muscles[0].name, "hip_extensor_l");
+  EXPECT_EQ(spec.muscles[19].name, "ankle_flexor_r");
+  EXPECT_TRUE(spec.muscles[0].pulleys[0].extensor);
+  EXPECT_FALSE(spec.muscles[7].pulleys[0].extensor);  // hip_flexor: -r11
+  EXPECT_NEAR(spec.muscles[0].pulleys[0].radius_m, 0.03, 1e-12);  // r0 is the largest arm
+}
+
+TEST_F(MuscleSpecTest, WorstExtensionIsTheMaximumOverAGridOfTheJointRanges) {
+  const ManufacturingSpec spec = manufacturing_spec(scaled_, scale_, robot_, SpringLimits{});
+  const body::LegBody<double> leg = body::make_leg_body(scaled_);
+  constexpr int kSteps = 20;
+  for (int row = 0; row < body::kMusclesPerLeg; ++row) {
+    double grid_max = -1e9;
+    for (int hip = 0; hip <= kSteps; ++hip) {
+      for (int knee = 0; knee <= kSteps; ++knee) {
+        for (int ankle = 0; ankle <= kSteps; ++ankle) {
+          body::JointVector<double> angle{};
+          const int steps[3] = {hip, knee, ankle};
+          for (int joint = 0; joint < 3; ++joint) {
+            const JointBinding& binding = robot_.joints()[std::size_t(joint)];
+            angle[std::size_t(joint)] = binding.range_min_rad +
+                                        (binding.range_max_rad - binding.range_min_rad) *
+                                            steps[joint] / kSteps;
+          }
+          grid_max = std::max(grid_max, body::muscle_extension_m(leg, angle)[std::size_t(row)]);
+        }
+      }
+    }
+    const MuscleSpec& muscle = spec.muscles[std::size_t(row)];
+    EXPECT_NEAR(muscle.max_extension_m, grid_max, 1e-12) << muscle.name;
+    EXPECT_NEAR(muscle.max_force_n,
+                std::pow(std::max(0.0, muscle.stiffness * muscle.max_extension_m), 2), 1e-6);
+  }
+}
+
+TEST_F(MuscleSpecTest, RefusesABodyBeyondTheStatedLimitsNamingEachMuscle) {
+  SpringLimits limits;
+  limits.min_pulley_radius_m = 0.002;  // knee_ankle_flexor's knee arm is about 1 mm
+  limits.max_force_n = 5000.0;
+  limits.max_extension_m = 0.03;
+  const ManufacturingSpec spec = manufacturing_spec(scaled_, scale_, robot_, limits);
+  EXPECT_TRUE(mentions(spec.problems, "knee_ankle_flexor_l: knee pulley radius"));
+  EXPECT_TRUE(mentions(spec.problems, "hip_extensor_l: spring force up to"));
+  EXPECT_TRUE(mentions(spec.problems, "hip_extensor_l: spring extension up to"));
+  EXPECT_TRUE(mentions(spec.problems, "_r: "));  // the right leg is checked as well
+}
+
+TEST_F(MuscleSpecTest, RefusesANonPositiveNaturalLength) {
+  body::BodyDesign<double> stretched = scaled_;
+  stretched.bias_m[2] = robot_.route_length_at_zero_m(0)[2] + 0.001;
+  const ManufacturingSpec spec = manufacturing_spec(stretched, scale_, robot_, SpringLimits{});
+  EXPECT_TRUE(mentions(spec.problems, "ankle_extensor_l: natural length"));
+}
+
+TEST_F(MuscleSpecTest, RefusesAnUnbuildableMuscleAndAnOversizedPulley) {
+  body::BodyDesign<double> bad = scaled_;
+  bad.stiffness[4] = -1.0;
+  const ManufacturingSpec spec = manufacturing_spec(bad, scale_, robot_, SpringLimits{});
+  EXPECT_TRUE(mentions(spec.problems, "hip_knee_flexor_l: a negative"));
+  SpringLimits small;
+  small.max_pulley_radius_m = 0.02;
+  EXPECT_TRUE(mentions(manufacturing_spec(scaled_, scale_, robot_, small).problems,
+                       "hip pulley radius 30.00 mm above"));
+}
+
+TEST_F(MuscleSpecTest, FilesCarryEveryMuscle) {
+  const ManufacturingSpec spec = manufacturing_spec(scaled_, scale_, robot_, SpringLimits{});
+  const SpecSource source{"design.json", "test", "muscles.svg"};
+  const nlohmann::json json = muscle_spec_json(spec, source);
+  EXPECT_EQ(json["format"], "ep-muscle-spec");
+  EXPECT_EQ(json["muscles"].size(), 20u);
+  EXPECT_TRUE(json["limits"]["max_force_n"].is_null());
+  EXPECT_NEAR(json["muscles"][0]["pulleys"][0]["radius_mm"].get<double>(), 30.0, 1e-9);
+  const std::string csv = muscle_spec_csv(spec);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+  for (std::size_t start = 0; start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string line = csv.substr(start, end - start);
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
+    start = end + 1;
+  }
+  const std::string sheet = muscle_spec_markdown(spec, source);
+  EXPECT_NE(sheet.find("| ankle_flexor_r |"), std::string::npos);
+  EXPECT_NE(sheet.find("](muscles.svg)"), std::string::npos);
+  EXPECT_NE(sheet.find("**Buildable**"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ep
