@@ -81,6 +81,11 @@ if(EP_BUILD_HOST)
   ep_add_cli_test(ep_train_cli_test host/cli/ep_train_cli_test.cpp)
   ep_add_cli_test(ep_report_cli_test host/cli/ep_report_cli_test.cpp)
   ep_add_cli_test(ep_export_cli_test host/cli/ep_export_cli_test.cpp)
+  # The weights-file reader under libFuzzer for a bounded time (clang, see the script).
+  add_test(NAME fuzz.weights_reader
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_weights_reader_fuzz.sh
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ep> ${CMAKE_CURRENT_BINARY_DIR}/fuzz 30)
+  set_tests_properties(fuzz.weights_reader PROPERTIES LABELS fuzz TIMEOUT 300)
   # With MPI: a 2-rank run on localhost equals the threaded run.
   find_program(EP_MPIRUN mpirun)
   get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)

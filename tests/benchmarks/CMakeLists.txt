@@ -25,3 +25,11 @@ target_include_directories(render_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME benchmark.render.smoke COMMAND render_benchmark --benchmark_min_time=0.05)
 set_tests_properties(benchmark.render.smoke PROPERTIES LABELS benchmark)
+
+add_executable(fixed_controller_benchmark fixed_controller_benchmark.cpp)
+target_link_libraries(fixed_controller_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
+target_include_directories(fixed_controller_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fixed_controller_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME benchmark.fixed_controller.smoke
+         COMMAND fixed_controller_benchmark --benchmark_min_time=0.05)
+set_tests_properties(benchmark.fixed_controller.smoke PROPERTIES LABELS benchmark)
