@@ -97,8 +97,8 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
   }
 
   if (embodied) {
-    result.spec =
-        manufacturing_spec(*result.robot_design.body, result.scale, robot, options.limits);
+    result.spec = manufacturing_spec(*result.robot_design.body, result.scale, robot,
+                                     options.limits, &calibration);
     if (!result.spec->problems.empty()) {
       std::string reasons;
       for (const std::string& problem : result.spec->problems) reasons += "\n  " + problem;

@@ -1,7 +1,9 @@
 #include "host/export/muscle_spec.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "host/common/number_text.h"
 
@@ -13,14 +15,43 @@ constexpr double kRadiusTolerance = 1e-9;
 
 std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " mm"; }
 
+double squared_stretch(double stiffness, double extension_m) {
+  const double stretch = std::max(0.0, stiffness * extension_m);
+  return stretch * stretch;
+}
+
+// Per leg and muscle, the largest extension z1 over the walks' postures.
+std::array<body::MuscleVector<double>, robot::kLegCount> walking_extension_m(
+    const body::LegBody<double>& leg_body, const ObservationSet& walks) {
+  std::array<body::MuscleVector<double>, robot::kLegCount> largest{};
+  for (auto& leg : largest) leg.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t row = 0; row < walks.rows(); ++row) {
+    for (int leg = 0; leg < robot::kLegCount; ++leg) {
+      body::JointVector<double> angle{};
+      std::copy_n(walks.row(row).begin() + robot::actuated_joint_index(leg, 0), angle.size(),
+                  angle.begin());
+      const auto extension = body::muscle_extension_m(leg_body, angle);
+      for (std::size_t muscle = 0; muscle < extension.size(); ++muscle) {
+        largest[std::size_t(leg)][muscle] =
+            std::max(largest[std::size_t(leg)][muscle], extension[muscle]);
+      }
+    }
+  }
+  return largest;
+}
+
 }  // namespace
 
 ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body, double scale,
-                                     const RobotModel& robot, const SpringLimits& limits) {
+                                     const RobotModel& robot, const SpringLimits& limits,
+                                     const ObservationSet* walks) {
   ManufacturingSpec spec;
   spec.scale = scale;
   spec.limits = limits;
   const body::LegBody<double> leg_body = body::make_leg_body(scaled_body);
+  const bool walked = walks != nullptr && walks->rows() > 0;
+  const auto walking = walked ? walking_extension_m(leg_body, *walks)
+                              : std::array<body::MuscleVector<double>, robot::kLegCount>{};
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     const MuscleLengths& route_length = robot.route_length_at_zero_m(leg);
     for (int row = 0; row < body::kMusclesPerLeg; ++row) {
@@ -47,9 +78,13 @@ ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body
         max_extension_m += std::max(arm * binding.range_min_rad, arm * binding.range_max_rad);
         muscle.pulleys.push_back({joint, std::abs(arm), arm > 0.0});
       }
+      if (walked) {
+        muscle.walking_max_extension_m = walking[std::size_t(leg)][index];
+        muscle.walking_max_force_n = squared_stretch(muscle.stiffness, muscle.walking_max_extension_m);
+        max_extension_m = std::max(max_extension_m, muscle.walking_max_extension_m);
+      }
       muscle.max_extension_m = max_extension_m;
-      const double stretch = std::max(0.0, muscle.stiffness * max_extension_m);
-      muscle.max_force_n = stretch * stretch;
+      muscle.max_force_n = squared_stretch(muscle.stiffness, max_extension_m);
 
       // Each reason names the muscle and the numbers, so the designer knows what to change.
       if (!body::muscle_buildable(scaled_body, row)) {
@@ -83,7 +118,7 @@ ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body
       if (muscle.max_extension_m > limits.max_extension_m) {
         spec.problems.push_back(muscle.name + ": spring extension up to " +
                                 millimetres(muscle.max_extension_m) +
-                                " over the joint ranges, above the limit of " +
+                                " over the joint ranges and walks, above the limit of " +
                                 millimetres(limits.max_extension_m));
       }
       spec.muscles.push_back(std::move(muscle));

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "host/export/calibration.h"
 #include "host/sim/robot_model.h"
 #include "shared/body/body_network.h"
 
@@ -42,8 +43,13 @@ struct MuscleSpec {
   double route_length_m = 0;               // l(0)
   double natural_length_m = 0;             // l_0 = l(0) - b'
   double pre_extension_m = 0;              // b' = z1 at the zero posture (< 0: slack by |b'|)
-  double max_extension_m = 0;              // max of z1 over the joint ranges
-  double max_force_n = 0;                  // kappa' max(0, max extension)^2
+  // Worst case: max of z1 over the joint ranges, or over the walks where they reach further
+  // (MuJoCo's joint limits are soft, so a walk can pass a range slightly).
+  double max_extension_m = 0;
+  double max_force_n = 0;  // kappa' max(0, max extension)^2
+  // The same over the postures of the walks alone: what the spring meets in normal use.
+  double walking_max_extension_m = 0;
+  double walking_max_force_n = 0;
 };
 
 struct ManufacturingSpec {
@@ -54,8 +60,10 @@ struct ManufacturingSpec {
 };
 
 // `scaled_body`: R', K', b' after the transform with `scale`. Route lengths and joint ranges
-// come from `robot`.
+// come from `robot`. `walks`: observations of simulated walks of the design (their first six
+// values are the joint angles, host/control/observation.h), or none.
 ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body, double scale,
-                                     const RobotModel& robot, const SpringLimits& limits);
+                                     const RobotModel& robot, const SpringLimits& limits,
+                                     const ObservationSet* walks = nullptr);
 
 }  // namespace ep

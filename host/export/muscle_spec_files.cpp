@@ -11,7 +11,10 @@ constexpr const char* kConventions =
     "Extension z1 = R' theta + b' (positive: stretched). Side 'extensor' where R'_ij > 0 (the "
     "route lengthens as the joint extends; the paper's convention), 'flexor' where R'_ij < 0. "
     "Spring force f = kappa' * max(0, z1)^2 with kappa' = k'^2. Natural length l_0 = l(0) - b', "
-    "l(0) the model's route length at the zero posture. Maxima are over the model's joint ranges.";
+    "l(0) the model's route length at the zero posture. Max extension and force are the worst case "
+    "over the model's joint ranges and the walks (MuJoCo's joint limits are soft, so a walk can "
+    "pass a range slightly); the walking ones are over the postures of the calibration walks "
+    "alone (simulated episodes of the design).";
 
 std::string joint_name(int joint) { return std::string(robot::kLegJointNames[std::size_t(joint)]); }
 
@@ -58,7 +61,9 @@ nlohmann::json muscle_spec_json(const ManufacturingSpec& spec, const SpecSource&
                        {"natural_length_mm", muscle.natural_length_m * 1e3},
                        {"pre_extension_mm", muscle.pre_extension_m * 1e3},
                        {"max_extension_mm", muscle.max_extension_m * 1e3},
-                       {"max_force_n", muscle.max_force_n}});
+                       {"max_force_n", muscle.max_force_n},
+                       {"walking_max_extension_mm", muscle.walking_max_extension_m * 1e3},
+                       {"walking_max_force_n", muscle.walking_max_force_n}});
   }
   return {{"format", "ep-muscle-spec"},
           {"version", 1},
@@ -76,7 +81,7 @@ std::string muscle_spec_csv(const ManufacturingSpec& spec) {
   std::string csv =
       "name,leg,type,joints,hip_radius_mm,hip_side,knee_radius_mm,knee_side,ankle_radius_mm,"
       "ankle_side,spring_coefficient_n_per_m2,natural_length_mm,pre_extension_mm,"
-      "max_extension_mm,max_force_n\n";
+      "max_extension_mm,max_force_n,walking_max_extension_mm,walking_max_force_n\n";
   for (const MuscleSpec& muscle : spec.muscles) {
     csv += muscle.name + "," + std::string(robot::kLegSuffixes[std::size_t(muscle.leg)]).substr(1) +
            "," + (muscle.biarticular ? "bi-articular" : "mono-articular") + "," +
@@ -92,7 +97,9 @@ std::string muscle_spec_csv(const ManufacturingSpec& spec) {
     }
     csv += "," + fixed_text(muscle.spring_coefficient_n_per_m2, 1) + "," +
            mm(muscle.natural_length_m, 3) + "," + mm(muscle.pre_extension_m, 3) + "," +
-           mm(muscle.max_extension_m, 3) + "," + fixed_text(muscle.max_force_n, 2) + "\n";
+           mm(muscle.max_extension_m, 3) + "," + fixed_text(muscle.max_force_n, 2) + "," +
+           mm(muscle.walking_max_extension_m, 3) + "," + fixed_text(muscle.walking_max_force_n, 2) +
+           "\n";
   }
   return csv;
 }
@@ -117,8 +124,9 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
   }
   text +=
       "| muscle | type | pulleys: joint radius [mm] side | kappa' [N/m^2] | l_0 [mm] | "
-      "pre-extension [mm] | max extension [mm] | max force [N] |\n"
-      "|---|---|---|---:|---:|---:|---:|---:|\n";
+      "pre-extension [mm] | max extension [mm] | max force [N] | walking: max extension [mm] | "
+      "walking: max force [N] |\n"
+      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const MuscleSpec& muscle : spec.muscles) {
     std::string pulleys;
     for (const PulleySpec& pulley : muscle.pulleys) {
@@ -128,7 +136,9 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
     text += "| " + muscle.name + " | " + (muscle.biarticular ? "bi" : "mono") + " | " + pulleys +
             " | " + fixed_text(muscle.spring_coefficient_n_per_m2, 0) + " | " +
             mm(muscle.natural_length_m) + " | " + mm(muscle.pre_extension_m) + " | " +
-            mm(muscle.max_extension_m) + " | " + fixed_text(muscle.max_force_n, 1) + " |\n";
+            mm(muscle.max_extension_m) + " | " + fixed_text(muscle.max_force_n, 1) + " | " +
+            mm(muscle.walking_max_extension_m) + " | " + fixed_text(muscle.walking_max_force_n, 1) +
+            " |\n";
   }
   text += "\nConventions: " + std::string(kConventions) + "\n";
   if (!source.drawing_file.empty()) {

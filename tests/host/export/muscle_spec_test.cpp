@@ -79,6 +79,32 @@ TEST_F(MuscleSpecTest, WorstExtensionIsTheMaximumOverAGridOfTheJointRanges) {
   }
 }
 
+TEST_F(MuscleSpecTest, WalkingExtremesComeFromTheObservedPosturesAndRaiseTheWorstCase) {
+  ObservationSet walks;
+  walks.size = 12;
+  walks.values.assign(24, 0.0);
+  walks.values[0] = 0.5;         // row 0: hip_l extended by 0.5 rad
+  walks.values[12 + 3] = -0.5;   // row 1: hip_r flexed by 0.5 rad
+  walks.values[12 + 2] = 0.9;    // row 1: ankle_l past its range's end (0.6 rad)
+  const ManufacturingSpec spec =
+      manufacturing_spec(scaled_, scale_, robot_, SpringLimits{}, &walks);
+  const ManufacturingSpec ranges_only = manufacturing_spec(scaled_, scale_, robot_, SpringLimits{});
+  const double r0 = scaled_.moment_arm_m[0];
+  EXPECT_NEAR(spec.muscles[0].walking_max_extension_m, scaled_.bias_m[0] + 0.5 * r0, 1e-12);
+  EXPECT_NEAR(spec.muscles[10].walking_max_extension_m, scaled_.bias_m[0], 1e-12);
+  const double r11 = scaled_.moment_arm_m[11];
+  EXPECT_NEAR(spec.muscles[17].walking_max_extension_m, scaled_.bias_m[7] + 0.5 * r11, 1e-12);
+  const double r2 = scaled_.moment_arm_m[2];
+  EXPECT_NEAR(spec.muscles[2].max_extension_m, scaled_.bias_m[2] + 0.9 * r2, 1e-12);
+  EXPECT_GT(spec.muscles[2].max_extension_m, ranges_only.muscles[2].max_extension_m);
+  for (std::size_t index = 0; index < spec.muscles.size(); ++index) {
+    const MuscleSpec& muscle = spec.muscles[index];
+    EXPECT_LE(muscle.walking_max_extension_m, muscle.max_extension_m) << muscle.name;
+    EXPECT_LE(muscle.walking_max_force_n, muscle.max_force_n) << muscle.name;
+    EXPECT_GE(muscle.max_extension_m, ranges_only.muscles[index].max_extension_m);
+  }
+}
+
 TEST_F(MuscleSpecTest, RefusesABodyBeyondTheStatedLimitsNamingEachMuscle) {
   SpringLimits limits;
   limits.min_pulley_radius_m = 0.002;  // knee_ankle_flexor's knee arm is about 1 mm
@@ -122,7 +148,7 @@ TEST_F(MuscleSpecTest, FilesCarryEveryMuscle) {
   for (std::size_t start = 0; start < csv.size();) {
     const std::size_t end = csv.find('\n', start);
     const std::string line = csv.substr(start, end - start);
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
     start = end + 1;
   }
   const std::string sheet = muscle_spec_markdown(spec, source);
