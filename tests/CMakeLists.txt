@@ -22,6 +22,8 @@ ep_add_test(NAME shared_test
                     shared/util/crc32_test.cpp shared/fixed/fixed_point_test.cpp
                     shared/fixed/tanh_table_test.cpp shared/fixed/fixed_controller_test.cpp
                     shared/weights/weights_file_test.cpp
+                    shared/motor/torque_speed_envelope_test.cpp
+                    shared/motor/mit_protocol_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 
@@ -38,7 +40,6 @@ if(EP_BUILD_HOST)
                       host/config/toml_config_test.cpp
                       host/control/mlp_controller_test.cpp
                       host/design/design_file_test.cpp
-                      host/sim/actuator_model_test.cpp
                       host/sim/reward_test.cpp
                       host/common/atomic_file_test.cpp
                       host/report/figures_test.cpp

@@ -8,10 +8,10 @@
 #include "host/common/random.h"
 #include "host/config/settings.h"
 #include "host/control/observation.h"
-#include "host/sim/actuator_model.h"
 #include "host/sim/design_command.h"
 #include "host/sim/reward.h"
 #include "shared/body/two_legs.h"
+#include "shared/motor/torque_speed_envelope.h"
 
 namespace ep {
 namespace {
@@ -97,7 +97,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   DesignCommand design_command(design, episode.muscles);
   if (!command_source) command_source = &design_command;
   const LegBody<double> leg_body = embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
-  std::array<MotorLimits, robot::kActuatedJointCount> limits{};
+  std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};
   for (std::size_t joint = 0; joint < limits.size(); ++joint) {
     limits[joint] = {config_.actuator.peak_torque_nm[joint],
                      config_.actuator.no_load_speed_rad_s[joint]};
@@ -157,16 +157,17 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
         }
       }
       JointArray applied{};
-      JointArray motor{};
+      JointArray motor_torque{};
       double joint_power_w = 0.0;
       double motor_power_w = 0.0;
       for (std::size_t joint = 0; joint < joints.size(); ++joint) {
-        motor[joint] = deliverable_torque_nm(limits[joint], commanded[joint], velocity[joint]);
-        applied[joint] = motor[joint] + passive[joint];
+        motor_torque[joint] =
+            motor::deliverable_torque_nm(limits[joint], commanded[joint], velocity[joint]);
+        applied[joint] = motor_torque[joint] + passive[joint];
         data.qfrc_applied[joints[joint].dof_address] = applied[joint];
         joint_power_w += std::abs(applied[joint] * velocity[joint]);
-        motor_power_w += std::abs(motor[joint] * velocity[joint]);
-        motor_torque_squared_sum[joint] += motor[joint] * motor[joint];
+        motor_power_w += std::abs(motor_torque[joint] * velocity[joint]);
+        motor_torque_squared_sum[joint] += motor_torque[joint] * motor_torque[joint];
       }
       joint_energy_j += joint_power_w * physics_step_s;
       motor_energy_j += motor_power_w * physics_step_s;
@@ -180,7 +181,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
           record.angle_rad = angle;
           record.velocity_rad_s = velocity;
           record.commanded_torque_nm = commanded;
-          record.motor_torque_nm = motor;
+          record.motor_torque_nm = motor_torque;
           record.passive_torque_nm = passive;
           record.active_force_n = active_force;
           std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());

@@ -11,7 +11,7 @@
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 #include "host/control/observation.h"
-#include "host/sim/actuator_model.h"
+#include "shared/motor/torque_speed_envelope.h"
 #include "tests/support/designs.h"
 #include "tests/support/paths.h"
 
@@ -182,11 +182,11 @@ TEST(EpisodeRunner, MotorTorqueStaysInsideTheTorqueSpeedEnvelope) {
   for (const StepRecord& record : recording.steps) {
     for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
       const std::size_t j = std::size_t(joint);
-      const MotorLimits limits{config.actuator.peak_torque_nm[j],
+      const motor::TorqueSpeedLimits<double> limits{config.actuator.peak_torque_nm[j],
                                config.actuator.no_load_speed_rad_s[j]};
       EXPECT_EQ(
           record.motor_torque_nm[j],
-          deliverable_torque_nm(limits, record.commanded_torque_nm[j], record.velocity_rad_s[j]));
+          motor::deliverable_torque_nm(limits, record.commanded_torque_nm[j], record.velocity_rad_s[j]));
       EXPECT_LE(std::abs(record.motor_torque_nm[j]), limits.peak_torque_nm);
       limited += record.motor_torque_nm[j] != record.commanded_torque_nm[j];
     }

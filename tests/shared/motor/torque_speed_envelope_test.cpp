@@ -1,14 +1,14 @@
-// The torque-speed envelope (host/sim/actuator_model.h).
-#include "host/sim/actuator_model.h"
+// The torque-speed envelope (shared/motor/torque_speed_envelope.h).
+#include "shared/motor/torque_speed_envelope.h"
 
 #include <random>
 
 #include <gtest/gtest.h>
 
-namespace ep {
+namespace ep::motor {
 namespace {
 
-constexpr MotorLimits kAk80{12.0, 38.0};
+constexpr TorqueSpeedLimits<double> kAk80{12.0, 38.0};
 
 TEST(ActuatorModel, DeliversPeakTorqueAtRest) {
   EXPECT_EQ(deliverable_torque_nm(kAk80, 20.0, 0.0), 12.0);
@@ -46,4 +46,4 @@ TEST(ActuatorModel, NeverExceedsTheEnvelopeNorReversesTheCommand) {
 }
 
 }  // namespace
-}  // namespace ep
+}  // namespace ep::motor
