@@ -27,6 +27,7 @@ endif()
 include(toolchains/dependencies.cmake)
 
 add_subdirectory(shared)
+add_subdirectory(firmware)
 if(EP_BUILD_HOST)
   add_subdirectory(host)
 endif()

@@ -27,6 +27,15 @@ ep_add_test(NAME shared_test
             LABELS unit
             LIBRARIES ep::shared)
 
+ep_add_test(NAME firmware_core_test
+            SOURCES firmware/core/firmware_core_test.cpp
+            LABELS unit
+            LIBRARIES ep::firmware_core)
+# firmware/core references no allocator, exception runtime, RTTI or OS function.
+add_test(NAME firmware.core_symbols
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_core_symbols.sh
+                 $<TARGET_FILE:ep_firmware_core>)
+set_tests_properties(firmware.core_symbols PROPERTIES LABELS unit)
 
 # The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule

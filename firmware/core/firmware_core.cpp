@@ -1,0 +1,222 @@
+#include "firmware/core/firmware_core.h"
+
+#include <cmath>
+
+#include "shared/fixed/scale_conversion.h"
+#include "shared/motor/bus_load.h"
+#include "shared/motor/torque_speed_envelope.h"
+
+namespace ep::firmware {
+namespace {
+
+constexpr int kObservationInputs = 2 * kJointCount;  // angles, then velocities
+
+std::int16_t quantize(float value, float steps_per_unit) {
+  const float steps = value * steps_per_unit;
+  if (!(steps > -32768.0f)) return -32768;  // also NaN: the bound, never a random value
+  if (steps >= 32767.0f) return 32767;
+  return std::int16_t(std::lround(steps));
+}
+
+}  // namespace
+
+const char* weights_reload_name(WeightsReload result) {
+  switch (result) {
+    case WeightsReload::accepted: return "accepted";
+    case WeightsReload::not_running: return "not running";
+    case WeightsReload::unusable: return "weights this firmware cannot run";
+    case WeightsReload::different_actuators: return "a different actuator map or limits";
+    case WeightsReload::different_mode: return "a different muscle mode";
+    case WeightsReload::different_period: return "a different control period";
+  }
+  return "?";
+}
+
+SafeCause check_weights(const fixed::ControllerWeights& weights) {
+  if (weights.input_count != kObservationInputs || weights.layer_count < 1) {
+    return SafeCause::weights_rejected;
+  }
+  return SafeCause::none;
+}
+
+State FirmwareCore::start(const fixed::ControllerWeights* weights, const FirmwareConfig& config) {
+  config_ = config;
+  weights_ = weights;
+  ticks_ = 0;
+  state_since_tick_ = 0;
+  feedback_ = {};
+  commanded_nm_ = {};
+  pending_cause_ = SafeCause::none;
+  motors_armed_ = false;
+  if (weights == nullptr || check_weights(*weights) != SafeCause::none) {
+    enter_safe(SafeCause::weights_rejected);
+    return state_;
+  }
+  const double rate_hz = 1e6 / double(weights->control_period_us);
+  const int buses = config.bus_count > 0 ? config.bus_count : 1;
+  const std::size_t motors_per_bus = std::size_t((kJointCount + buses - 1) / buses);
+  bus_load_ = motor::bus_load(motors_per_bus, rate_hz, config.reply_bytes, config.bitrate_bps);
+  if (!(bus_load_ <= config.max_bus_load) ||
+      (config.reply_bytes != motor::kReplySize && config.reply_bytes != motor::kReplyWithStatusSize)) {
+    enter_safe(SafeCause::config_rejected);
+    return state_;
+  }
+  input_steps_per_unit_ = float(1.0 / fixed::scale_value(weights->input_scale));
+  torque_scale_nm_ = float(fixed::scale_value(weights->torque_scale));
+  state_ = State::arming;
+  cause_ = SafeCause::none;
+  return state_;
+}
+
+bool FirmwareCore::on_frame(std::span<const std::uint8_t> data) {
+  motor::MotorReply reply;
+  if (weights_ == nullptr || data.size() != config_.reply_bytes ||
+      !motor::decode_reply(data, config_.ranges, reply)) {
+    ++ignored_frames_;
+    return false;
+  }
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
+    if (actuator.can_id != reply.motor_id) continue;
+    const float direction = float(actuator.direction);
+    JointFeedback& feedback = feedback_[std::size_t(joint)];
+    feedback.received = true;
+    feedback.tick = ticks_;
+    feedback.angle_rad = direction * (reply.position_rad - config_.zero_offset_rad[std::size_t(joint)]);
+    feedback.velocity_rad_s = direction * reply.velocity_rad_s;
+    feedback.torque_nm = direction * reply.torque_nm;
+    feedback.error_code = reply.error_code;
+    feedback.temperature_c = reply.temperature_c;
+    return true;
+  }
+  ++ignored_frames_;
+  return false;
+}
+
+void FirmwareCore::send(int joint, const motor::CommandFrame& data) {
+  frames_.frames[frames_.count++] = {weights_->actuators[std::size_t(joint)].can_id, data};
+}
+
+void FirmwareCore::enter_safe(SafeCause cause) {
+  if (state_ == State::safe) return;  // the first cause is the one reported
+  state_ = State::safe;
+  cause_ = cause;
+  state_since_tick_ = ticks_;
+  commanded_nm_ = {};
+}
+
+SafeCause FirmwareCore::run_checks() const {
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const JointFeedback& feedback = feedback_[std::size_t(joint)];
+    if (feedback.error_code != 0) return SafeCause::motor_error;
+    if (!feedback.received || ticks_ - feedback.tick > config_.feedback_timeout_ticks) {
+      return SafeCause::feedback_timeout;
+    }
+    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
+    const float scale = 1.0f / input_steps_per_unit_;
+    const float margin = config_.joint_range_margin_rad;
+    if (!(feedback.angle_rad >= float(actuator.position_min) * scale - margin &&
+          feedback.angle_rad <= float(actuator.position_max) * scale + margin)) {
+      return SafeCause::joint_out_of_range;
+    }
+  }
+  return SafeCause::none;
+}
+
+void FirmwareCore::run_controller_step() {
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const JointFeedback& feedback = feedback_[std::size_t(joint)];
+    observation_[std::size_t(joint)] = quantize(feedback.angle_rad, input_steps_per_unit_);
+    observation_[std::size_t(kJointCount + joint)] =
+        quantize(feedback.velocity_rad_s, input_steps_per_unit_);
+  }
+  fixed::run_controller(*weights_, observation_.data(), step_);
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
+    const motor::TorqueSpeedLimits<float> limits{float(actuator.torque_limit) * torque_scale_nm_,
+                                                 config_.no_load_speed_rad_s[std::size_t(joint)]};
+    const float torque_nm = motor::deliverable_torque_nm(
+        limits, float(step_.torque[std::size_t(joint)]) * torque_scale_nm_,
+        feedback_[std::size_t(joint)].velocity_rad_s);
+    commanded_nm_[std::size_t(joint)] = torque_nm;
+    motor::MotorCommand command;
+    command.torque_nm = float(actuator.direction) * torque_nm;
+    send(joint, motor::encode_command(command, config_.ranges));
+  }
+}
+
+const TickFrames& FirmwareCore::tick() {
+  ++ticks_;
+  frames_.count = 0;
+  if (state_ != State::safe && pending_cause_ != SafeCause::none) enter_safe(pending_cause_);
+  if (state_ == State::arming) {
+    bool all_replied = true;
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      const JointFeedback& feedback = feedback_[std::size_t(joint)];
+      if (feedback.received && feedback.error_code != 0) {
+        enter_safe(SafeCause::motor_error);
+        break;
+      }
+      // A motor counts once it answered after arming began; until then it is asked again.
+      if (feedback.received && feedback.tick > state_since_tick_) continue;
+      all_replied = false;
+      send(joint, motor::kEnterMotorMode);
+      motors_armed_ = true;
+    }
+    if (state_ == State::arming && all_replied) {
+      state_ = State::run;
+      state_since_tick_ = ticks_;
+    } else if (state_ == State::arming &&
+               ticks_ - state_since_tick_ > config_.arming_timeout_ticks) {
+      enter_safe(SafeCause::arming_timeout);
+    }
+  }
+  if (state_ == State::run) {
+    const SafeCause cause = run_checks();
+    if (cause == SafeCause::none) {
+      run_controller_step();
+    } else {
+      enter_safe(cause);
+    }
+  }
+  if (state_ == State::safe && weights_ != nullptr) {
+    // First a tick of zero torque (motors in motor mode hold nothing), then exit motor mode.
+    const std::uint64_t since = ticks_ - state_since_tick_;
+    const bool zero_torque = motors_armed_ && since == 0;
+    if (zero_torque || since <= config_.exit_frames_ticks) {
+      frames_.count = 0;
+      for (int joint = 0; joint < kJointCount; ++joint) {
+        send(joint, zero_torque ? motor::encode_command(motor::MotorCommand{}, config_.ranges)
+                                : motor::kExitMotorMode);
+      }
+    }
+  }
+  return frames_;
+}
+
+WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weights) {
+  if (state_ != State::run && state_ != State::arming) return WeightsReload::not_running;
+  if (weights == nullptr || check_weights(*weights) != SafeCause::none) {
+    return WeightsReload::unusable;
+  }
+  if (weights->mode != weights_->mode) return WeightsReload::different_mode;
+  if (weights->control_period_us != weights_->control_period_us) {
+    return WeightsReload::different_period;
+  }
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const fixed::JointActuator& now = weights_->actuators[std::size_t(joint)];
+    const fixed::JointActuator& next = weights->actuators[std::size_t(joint)];
+    const double now_limit = now.torque_limit * fixed::scale_value(weights_->torque_scale);
+    const double next_limit = next.torque_limit * fixed::scale_value(weights->torque_scale);
+    if (now.can_id != next.can_id || now.direction != next.direction ||
+        std::abs(now_limit - next_limit) > 1e-3 * now_limit) {
+      return WeightsReload::different_actuators;
+    }
+  }
+  weights_ = weights;
+  input_steps_per_unit_ = float(1.0 / fixed::scale_value(weights->input_scale));
+  torque_scale_nm_ = float(fixed::scale_value(weights->torque_scale));
+  return WeightsReload::accepted;
+}
+
+}  // namespace ep::firmware

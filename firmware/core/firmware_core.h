@@ -1,0 +1,119 @@
+// The robot's controller between the bus and the motors, one tick at a time (DESIGN.md
+// section 5): the state machine, the watchdog and limits around the fixed-point controller of
+// shared/fixed. Portable C++: no heap, no exceptions, no RTTI, no OS calls; the Linux program
+// (firmware/linux) owns the sockets, the clock and the threads, and calls this.
+//
+// Per tick in RUN: newest motor replies -> joint angles and velocities (mounting applied) ->
+// observation at the weights' input scale -> fixed-point controller -> torque clamped to the
+// torque-speed envelope -> one MIT torque command per motor (kp = kd = 0).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "firmware/core/firmware_config.h"
+#include "firmware/core/safety.h"
+#include "shared/fixed/controller_weights.h"
+#include "shared/fixed/fixed_controller.h"
+#include "shared/motor/mit_protocol.h"
+
+namespace ep::firmware {
+
+inline constexpr int kJointCount = robot::kActuatedJointCount;
+
+struct OutgoingFrame {
+  std::uint8_t can_id = 0;
+  motor::CommandFrame data{};
+};
+
+// A tick's frames to send, one per motor at most.
+struct TickFrames {
+  std::array<OutgoingFrame, kJointCount> frames{};
+  std::size_t count = 0;
+};
+
+// The newest reply of one joint's motor, in the joint's frame (extension positive).
+struct JointFeedback {
+  bool received = false;
+  std::uint64_t tick = 0;  // ticks completed when it arrived
+  float angle_rad = 0;
+  float velocity_rad_s = 0;
+  float torque_nm = 0;
+  std::uint8_t error_code = 0;
+  std::int16_t temperature_c = 0;
+};
+
+enum class WeightsReload : std::uint8_t {
+  accepted,
+  not_running,         // only in ARMING or RUN
+  unusable,            // the firmware cannot run them (see check_weights)
+  different_actuators, // the CAN map, directions or limits changed: restart instead
+  different_mode,      // physical <-> emulated changes what the robot needs: restart instead
+  different_period,    // the loop rate would change: restart instead
+};
+
+const char* weights_reload_name(WeightsReload result);
+
+// Whether this firmware can run `weights`: 12 inputs (angles and velocities; format 1 carries
+// no phase clock frequency). SafeCause::none when it can.
+SafeCause check_weights(const fixed::ControllerWeights& weights);
+
+class FirmwareCore {
+ public:
+  // BOOT -> ARMING, or SAFE (weights_rejected, config_rejected). `weights` (already verified
+  // by the reader) must outlive the core.
+  State start(const fixed::ControllerWeights* weights, const FirmwareConfig& config);
+
+  // A frame received from the bus. Replies are matched to joints by the motor id in their first
+  // byte; returns false for anything else (wrong size, unknown id), which is ignored.
+  bool on_frame(std::span<const std::uint8_t> data);
+
+  // One control period: the checks, the controller step in RUN, the frames to send.
+  const TickFrames& tick();
+
+  void request_stop() { pending_cause_ = SafeCause::stop_requested; }
+  void report_bus_error() { pending_cause_ = SafeCause::bus_error; }
+
+  // New weights between ticks (a reload): taken only when compatible with the running ones.
+  WeightsReload replace_weights(const fixed::ControllerWeights* weights);
+
+  State state() const { return state_; }
+  SafeCause cause() const { return cause_; }
+  std::uint64_t ticks() const { return ticks_; }
+  double bus_load() const { return bus_load_; }
+  const fixed::ControllerWeights* weights() const { return weights_; }
+  const FirmwareConfig& config() const { return config_; }
+  const std::array<JointFeedback, kJointCount>& feedback() const { return feedback_; }
+  // The torques commanded this tick [N m], joint frame (0 outside RUN).
+  const std::array<float, kJointCount>& commanded_torque_nm() const { return commanded_nm_; }
+  const fixed::ControllerStep& controller_step() const { return step_; }
+  std::uint32_t ignored_frames() const { return ignored_frames_; }
+
+ private:
+  void enter_safe(SafeCause cause);
+  void send(int joint, const motor::CommandFrame& data);
+  SafeCause run_checks() const;
+  void run_controller_step();
+
+  const fixed::ControllerWeights* weights_ = nullptr;
+  FirmwareConfig config_{};
+  State state_ = State::boot;
+  SafeCause cause_ = SafeCause::none;
+  SafeCause pending_cause_ = SafeCause::none;
+  bool motors_armed_ = false;  // enter-motor-mode frames have been sent
+  std::uint64_t ticks_ = 0;
+  std::uint64_t state_since_tick_ = 0;
+  double bus_load_ = 0;
+  float input_steps_per_unit_ = 0;  // 1 / input scale
+  float torque_scale_nm_ = 0;
+  std::array<JointFeedback, kJointCount> feedback_{};
+  std::array<float, kJointCount> commanded_nm_{};
+  std::array<std::int16_t, fixed::kMaxInputs> observation_{};
+  fixed::ControllerStep step_{};
+  TickFrames frames_{};
+  std::uint32_t ignored_frames_ = 0;
+};
+
+}  // namespace ep::firmware

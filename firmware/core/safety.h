@@ -1,0 +1,52 @@
+// The firmware's states and the causes that end in SAFE (DESIGN.md section 5):
+//
+//   BOOT --(weights verified, configuration possible)--> ARMING --(every motor replied)--> RUN
+//   any state --(a cause below)--> SAFE: zero torque, exit motor mode, keep reporting the cause
+//
+// SAFE is latched: only a restart leaves it, so a fault is never papered over.
+#pragma once
+
+#include <cstdint>
+
+namespace ep::firmware {
+
+enum class State : std::uint8_t { boot = 0, arming = 1, run = 2, safe = 3 };
+
+enum class SafeCause : std::uint8_t {
+  none = 0,
+  weights_rejected,     // no weights, or weights this firmware cannot run
+  config_rejected,      // e.g. a bus load the configured buses cannot carry
+  arming_timeout,       // not every motor answered "enter motor mode" in time
+  feedback_timeout,     // a motor's replies stopped for too many ticks (the watchdog)
+  motor_error,          // a motor reported an error code
+  joint_out_of_range,   // a joint left its range (plus margin)
+  stop_requested,       // SIGTERM / SIGINT or an operator's stop
+  bus_error,            // a frame could not be sent or the bus went off
+};
+
+constexpr const char* state_name(State state) {
+  switch (state) {
+    case State::boot: return "BOOT";
+    case State::arming: return "ARMING";
+    case State::run: return "RUN";
+    case State::safe: return "SAFE";
+  }
+  return "?";
+}
+
+constexpr const char* safe_cause_name(SafeCause cause) {
+  switch (cause) {
+    case SafeCause::none: return "none";
+    case SafeCause::weights_rejected: return "weights_rejected";
+    case SafeCause::config_rejected: return "config_rejected";
+    case SafeCause::arming_timeout: return "arming_timeout";
+    case SafeCause::feedback_timeout: return "feedback_timeout";
+    case SafeCause::motor_error: return "motor_error";
+    case SafeCause::joint_out_of_range: return "joint_out_of_range";
+    case SafeCause::stop_requested: return "stop_requested";
+    case SafeCause::bus_error: return "bus_error";
+  }
+  return "?";
+}
+
+}  // namespace ep::firmware
