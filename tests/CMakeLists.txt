@@ -21,7 +21,7 @@ ep_add_test(NAME shared_test
                     shared/body/two_legs_test.cpp shared/util/sha256_test.cpp
                     shared/util/crc32_test.cpp shared/fixed/fixed_point_test.cpp
                     shared/fixed/tanh_table_test.cpp shared/fixed/fixed_controller_test.cpp
-                    shared/weights/weights_file_test.cpp
+                    shared/weights/weights_file_test.cpp shared/weights/key_file_test.cpp
                     shared/motor/torque_speed_envelope_test.cpp
                     shared/motor/mit_protocol_test.cpp
             LABELS unit

@@ -3,15 +3,14 @@
 #include <sodium.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
+#include "shared/weights/key_file.h"
 
 namespace ep {
 namespace {
-
-constexpr const char* kSecretKind = "ep-ed25519-secret-key";
-constexpr const char* kPublicKind = "ep-ed25519-public-key";
 
 static_assert(crypto_sign_PUBLICKEYBYTES == std::tuple_size_v<PublicKey>);
 static_assert(crypto_sign_SECRETKEYBYTES == std::tuple_size_v<SecretKey>);
@@ -21,35 +20,15 @@ void initialize_sodium() {
   if (sodium_init() < 0) throw InputError("libsodium could not be initialized");
 }
 
-std::string hex(std::span<const std::uint8_t> bytes) {
-  std::string text(bytes.size() * 2 + 1, '\0');
-  sodium_bin2hex(text.data(), text.size(), bytes.data(), bytes.size());
-  text.pop_back();
-  return text;
-}
-
-// The kind line and the hex key of a key file.
-std::pair<std::string, std::string> read_key_file(const std::filesystem::path& path) {
+weights::KeyFile read_key_file(const std::filesystem::path& path) {
   std::ifstream file(path);
   if (!file) throw InputError("cannot read key file '" + path.string() + "'");
-  std::string kind;
-  std::string key;
-  std::getline(file, kind);
-  std::getline(file, key);
-  return {kind, key};
-}
-
-template <std::size_t Size>
-std::array<std::uint8_t, Size> parse_hex_key(const std::string& text,
-                                             const std::filesystem::path& path) {
-  std::array<std::uint8_t, Size> key{};
-  std::size_t length = 0;
-  if (text.size() != 2 * Size ||
-      sodium_hex2bin(key.data(), key.size(), text.data(), text.size(), nullptr, &length,
-                     nullptr) != 0 ||
-      length != Size) {
-    throw InputError("key file '" + path.string() + "' does not hold a " + std::to_string(Size) +
-                     "-byte key in hex on its second line");
+  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  weights::KeyFile key;
+  if (!weights::parse_key_file(text, key)) {
+    throw InputError("'" + path.string() + "' is not a key file: a first line '" +
+                     std::string(weights::kPublicKeyKind) + "' or '" +
+                     std::string(weights::kSecretKeyKind) + "', then the key in hex");
   }
   return key;
 }
@@ -70,35 +49,26 @@ KeyPairFiles generate_key_pair(const std::filesystem::path& folder) {
   PublicKey public_key{};
   SecretKey secret_key{};
   crypto_sign_keypair(public_key.data(), secret_key.data());
-  write_file_atomically(files.secret_key, std::string(kSecretKind) + "\n" + hex(secret_key) + "\n",
-                        0600);
+  std::string secret_text = weights::key_file_text(weights::KeyKind::secret, secret_key);
   sodium_memzero(secret_key.data(), secret_key.size());
-  write_file_atomically(files.public_key, std::string(kPublicKind) + "\n" + hex(public_key) + "\n");
+  write_file_atomically(files.secret_key, secret_text, 0600);
+  sodium_memzero(secret_text.data(), secret_text.size());
+  write_file_atomically(files.public_key,
+                        weights::key_file_text(weights::KeyKind::public_key, public_key));
   return files;
 }
 
 SecretKey read_secret_key(const std::filesystem::path& path) {
-  const auto [kind, text] = read_key_file(path);
-  if (kind != kSecretKind) {
-    throw InputError("'" + path.string() + "' is not a secret key file (first line '" +
-                     std::string(kSecretKind) + "')");
+  const weights::KeyFile key = read_key_file(path);
+  if (key.kind != weights::KeyKind::secret) {
+    throw InputError("'" + path.string() + "' is a public key; signing needs the secret key (" +
+                     std::string(weights::kSecretKeyKind) + ")");
   }
-  return parse_hex_key<64>(text, path);
+  return key.bytes;
 }
 
 PublicKey read_public_key(const std::filesystem::path& path) {
-  const auto [kind, text] = read_key_file(path);
-  if (kind == kSecretKind) {
-    const SecretKey secret = parse_hex_key<64>(text, path);
-    PublicKey key{};
-    crypto_sign_ed25519_sk_to_pk(key.data(), secret.data());
-    return key;
-  }
-  if (kind != kPublicKind) {
-    throw InputError("'" + path.string() + "' is not a key file (first line '" +
-                     std::string(kPublicKind) + "' or '" + kSecretKind + "')");
-  }
-  return parse_hex_key<32>(text, path);
+  return read_key_file(path).public_key();
 }
 
 void sign_weights_file(std::span<std::uint8_t> file, const SecretKey& key) {
@@ -119,6 +89,9 @@ weights::SignatureVerifier signature_verifier(const PublicKey& key) {
           &key};
 }
 
-std::string key_fingerprint(const PublicKey& key) { return hex(key); }
+std::string key_fingerprint(const PublicKey& key) {
+  std::string text = weights::key_file_text(weights::KeyKind::public_key, key);
+  return text.substr(weights::kPublicKeyKind.size() + 1, 2 * key.size());
+}
 
 }  // namespace ep
