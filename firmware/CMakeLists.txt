@@ -6,3 +6,23 @@ add_library(ep_firmware_core STATIC core/firmware_core.cpp)
 add_library(ep::firmware_core ALIAS ep_firmware_core)
 target_link_libraries(ep_firmware_core PUBLIC ep::shared PRIVATE ep_warnings)
 target_compile_options(ep_firmware_core PRIVATE -fno-exceptions -fno-rtti)
+
+# firmware/linux: the target program, ep-firmware (SocketCAN, the real-time loop).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+  find_package(Threads REQUIRED)
+  add_library(ep_firmware_linux STATIC
+    linux/actuators_file.cpp
+    linux/can_buses.cpp
+    linux/control_loop.cpp
+    linux/realtime.cpp
+    linux/weights_loader.cpp
+  )
+  target_link_libraries(ep_firmware_linux PUBLIC ep::firmware_core nlohmann_json::nlohmann_json
+                        PkgConfig::SODIUM Threads::Threads PRIVATE ep_warnings)
+  add_executable(ep-firmware linux/ep_firmware_main.cpp)
+  target_link_libraries(ep-firmware PRIVATE ep_firmware_linux ep_warnings)
+  install(TARGETS ep-firmware RUNTIME DESTINATION bin)
+endif()

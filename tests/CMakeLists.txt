@@ -31,6 +31,12 @@ ep_add_test(NAME firmware_core_test
             SOURCES firmware/core/firmware_core_test.cpp
             LABELS unit
             LIBRARIES ep::firmware_core)
+if(TARGET ep_firmware_linux)
+  ep_add_test(NAME firmware_linux_test
+              SOURCES firmware/linux/control_loop_test.cpp
+              LABELS unit
+              LIBRARIES ep_firmware_linux)
+endif()
 # firmware/core references no allocator, exception runtime, RTTI or OS function.
 add_test(NAME firmware.core_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_core_symbols.sh

@@ -21,7 +21,8 @@ struct FirmwareConfig {
                                                                     38.0f, 38.0f, 38.0f};
   std::size_t reply_bytes = motor::kReplySize;  // 6, or 8 for replies with status
   double bitrate_bps = 1e6;
-  int bus_count = 1;                   // motors are spread evenly over the buses
+  // Which bus (index into the program's --can list) each joint's motor is on, actuated order.
+  std::array<int, robot::kActuatedJointCount> bus_of_joint{};
   double max_bus_load = 0.8;           // refuse configurations above this share of a bus
   std::uint32_t arming_timeout_ticks = 200;   // 1 s at 200 Hz
   std::uint32_t feedback_timeout_ticks = 5;   // 25 ms at 200 Hz

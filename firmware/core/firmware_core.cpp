@@ -53,9 +53,14 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights, const Firmwar
     return state_;
   }
   const double rate_hz = 1e6 / double(weights->control_period_us);
-  const int buses = config.bus_count > 0 ? config.bus_count : 1;
-  const std::size_t motors_per_bus = std::size_t((kJointCount + buses - 1) / buses);
-  bus_load_ = motor::bus_load(motors_per_bus, rate_hz, config.reply_bytes, config.bitrate_bps);
+  // The busiest bus decides.
+  std::size_t busiest = 0;
+  for (const int bus : config.bus_of_joint) {
+    std::size_t motors = 0;
+    for (const int other : config.bus_of_joint) motors += other == bus;
+    busiest = motors > busiest ? motors : busiest;
+  }
+  bus_load_ = motor::bus_load(busiest, rate_hz, config.reply_bytes, config.bitrate_bps);
   if (!(bus_load_ <= config.max_bus_load) ||
       (config.reply_bytes != motor::kReplySize && config.reply_bytes != motor::kReplyWithStatusSize)) {
     enter_safe(SafeCause::config_rejected);
@@ -94,7 +99,8 @@ bool FirmwareCore::on_frame(std::span<const std::uint8_t> data) {
 }
 
 void FirmwareCore::send(int joint, const motor::CommandFrame& data) {
-  frames_.frames[frames_.count++] = {weights_->actuators[std::size_t(joint)].can_id, data};
+  frames_.frames[frames_.count++] = {std::uint8_t(joint),
+                                     weights_->actuators[std::size_t(joint)].can_id, data};
 }
 
 void FirmwareCore::enter_safe(SafeCause cause) {

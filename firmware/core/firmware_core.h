@@ -24,6 +24,7 @@ namespace ep::firmware {
 inline constexpr int kJointCount = robot::kActuatedJointCount;
 
 struct OutgoingFrame {
+  std::uint8_t joint = 0;  // actuated order, for the bus the motor is on
   std::uint8_t can_id = 0;
   motor::CommandFrame data{};
 };

@@ -9,35 +9,12 @@
 #include <cmath>
 
 #include "shared/fixed/scale_conversion.h"
+#include "tests/support/constant_torque_weights.h"
 
 namespace ep::firmware {
 namespace {
 
-constexpr fixed::Requantizer kIdentity{1 << 14, 14};
-
-// A direct-mode controller whose torques are the constants `torque_nm` (bias of one identity
-// layer), at a torque scale of 1/1024 N m and an input scale of 1/1024 rad.
-fixed::ControllerWeights constant_torque_weights(float torque_nm) {
-  fixed::ControllerWeights weights;
-  weights.format_version = 1;
-  weights.mode = fixed::ControllerMode::direct;
-  weights.layer_count = 1;
-  weights.input_count = 12;
-  weights.control_period_us = 5000;
-  weights.input_scale = *fixed::tensor_scale_from_real(1.0 / 1024.0);
-  weights.torque_scale = *fixed::tensor_scale_from_real(1.0 / 1024.0);
-  fixed::QuantizedLayer& layer = weights.layers[0];
-  layer.inputs = 12;
-  layer.outputs = 6;
-  layer.requantizer = kIdentity;
-  layer.output_scale = weights.torque_scale;
-  for (int joint = 0; joint < kJointCount; ++joint) {
-    layer.bias[std::size_t(joint)] = std::int32_t(std::lround(torque_nm * 1024.0f));
-    weights.actuators[std::size_t(joint)] = {std::uint8_t(joint + 1), 1, std::int16_t(12 * 1024),
-                                             std::int16_t(-1024), std::int16_t(1024)};
-  }
-  return weights;
-}
+using test::constant_torque_weights;
 
 class FirmwareCoreTest : public ::testing::Test {
  protected:
@@ -143,7 +120,7 @@ TEST_F(FirmwareCoreTest, RefusesABusLoadTheBusesCannotCarry) {
   EXPECT_EQ(core_.start(&weights_, config_), State::safe);
   EXPECT_EQ(core_.cause(), SafeCause::config_rejected);
   EXPECT_NEAR(core_.bus_load(), 6 * 1000.0 * (135 + 135) / 1e6, 1e-9);
-  config_.bus_count = 2;  // 3 motors a bus: 81%, over the 80% margin
+  config_.bus_of_joint = {0, 0, 0, 1, 1, 1};  // 3 motors a bus: 81%, over the 80% margin
   EXPECT_EQ(core_.start(&weights_, config_), State::safe);
   config_.max_bus_load = 0.9;
   EXPECT_EQ(core_.start(&weights_, config_), State::arming);

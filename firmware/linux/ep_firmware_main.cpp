@@ -1,0 +1,278 @@
+// ep-firmware: the robot's controller program (DESIGN.md section 5). Loads and verifies the
+// weights file, opens the CAN buses, and runs the fixed-rate loop on the main thread; a signal
+// thread turns SIGTERM/SIGINT into a stop (zero torque, exit motor mode, exit) and SIGHUP into a
+// reload of the weights file between ticks; a status thread reports from the telemetry queue.
+#include <signal.h>
+
+#include <atomic>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "firmware/core/firmware_core.h"
+#include "firmware/linux/actuators_file.h"
+#include "firmware/linux/can_buses.h"
+#include "firmware/linux/control_loop.h"
+#include "firmware/linux/firmware_error.h"
+#include "firmware/linux/realtime.h"
+#include "firmware/linux/weights_loader.h"
+
+namespace {
+
+using namespace ep::firmware;
+
+constexpr const char* kUsage =
+    "Usage: ep-firmware --weights FILE.epw --can IFACE[,IFACE...] [--tick timer|sync]\n"
+    "                   [--actuators FILE.json] [--key signing.pub] [--priority N] [--cpu N]\n"
+    "                   [--max-ticks N] [--status-every S]\n\n"
+    "Runs the controller in the weights file at its control period: BOOT (weights verified)\n"
+    "-> ARMING (motors enter motor mode) -> RUN; any fault -> SAFE (zero torque, exit motor\n"
+    "mode, the cause is reported). SIGTERM/SIGINT stop the same way and exit; SIGHUP reloads\n"
+    "the weights file between ticks when it is compatible, else keeps the running one.\n\n"
+    "  --weights FILE.epw   controller weights from ep export\n"
+    "  --can LIST           SocketCAN interfaces, e.g. can0 or can0,can1 (actuators file\n"
+    "                       bus_of_joint says which motor is on which)\n"
+    "  --tick timer|sync    absolute-deadline timer (default), or one tick per SYNC frame\n"
+    "                       (id 0x080) from the bus, for a plant in lockstep\n"
+    "  --actuators FILE     motor ranges, mounting and safety thresholds (JSON; see\n"
+    "                       firmware/linux/actuators_file.h); default AK80-6-class\n"
+    "  --key FILE           require weights signed by this key (ep keygen's signing.pub)\n"
+    "  --priority N         SCHED_FIFO priority of the loop (default 80; 0: none)\n"
+    "  --cpu N              pin the loop to CPU N\n"
+    "  --max-ticks N        stop after N ticks (tests)\n"
+    "  --status-every S     seconds between status lines on stderr (default 1)\n\n"
+    "Exit status: 0 stopped on request, 2 bad input or missing device, 3 stopped after a fault.\n";
+
+struct Options {
+  std::string weights;
+  std::vector<std::string> interfaces;
+  TickSource tick = TickSource::timer;
+  std::optional<std::string> actuators;
+  std::optional<std::string> key;
+  RealtimeRequest realtime;
+  std::uint64_t max_ticks = 0;
+  double status_every_s = 1.0;
+};
+
+long long parse_integer(std::string_view option, std::string_view text, long long low,
+                        long long high) {
+  long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < low || value > high) {
+    throw FirmwareError("--" + std::string(option) + " expects an integer from " +
+                        std::to_string(low) + " to " + std::to_string(high) + ", got '" +
+                        std::string(text) + "'");
+  }
+  return value;
+}
+
+Options parse_options(int argc, char** argv) {
+  Options options;
+  for (int index = 1; index < argc; ++index) {
+    const std::string_view argument = argv[index];
+    if (argument == "--help" || argument == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    if (!argument.starts_with("--") || index + 1 >= argc) {
+      throw FirmwareError("unexpected argument '" + std::string(argument) +
+                          "' (options take a value; see --help)");
+    }
+    const std::string_view name = argument.substr(2);
+    const std::string value = argv[++index];
+    if (name == "weights") {
+      options.weights = value;
+    } else if (name == "can") {
+      std::size_t start = 0;
+      while (start <= value.size()) {
+        const std::size_t comma = value.find(',', start);
+        const std::string interface =
+            value.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (interface.empty()) throw FirmwareError("--can has an empty interface name");
+        options.interfaces.push_back(interface);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    } else if (name == "tick") {
+      if (value == "timer") {
+        options.tick = TickSource::timer;
+      } else if (value == "sync") {
+        options.tick = TickSource::sync;
+      } else {
+        throw FirmwareError("--tick expects timer or sync, got '" + value + "'");
+      }
+    } else if (name == "actuators") {
+      options.actuators = value;
+    } else if (name == "key") {
+      options.key = value;
+    } else if (name == "priority") {
+      options.realtime.priority = int(parse_integer(name, value, 0, 99));
+    } else if (name == "cpu") {
+      options.realtime.cpu = int(parse_integer(name, value, 0, 1023));
+    } else if (name == "max-ticks") {
+      options.max_ticks = std::uint64_t(parse_integer(name, value, 1, 1LL << 62));
+    } else if (name == "status-every") {
+      options.status_every_s = double(parse_integer(name, value, 1, 3600));
+    } else {
+      throw FirmwareError("unknown option '--" + std::string(name) + "' (see --help)");
+    }
+  }
+  if (options.weights.empty()) throw FirmwareError("--weights FILE.epw is required");
+  if (options.interfaces.empty()) throw FirmwareError("--can IFACE is required");
+  return options;
+}
+
+// Static storage: the loop's data never comes from the heap. Two weights buffers so a reload
+// can be verified into one while the loop runs the other.
+ep::fixed::ControllerWeights g_weights[2];
+FirmwareCore g_core;
+TelemetryQueue g_telemetry;
+LoopControl g_control;
+LoopStatistics g_statistics;
+
+void log_line(const std::string& text) { std::fprintf(stderr, "ep-firmware: %s\n", text.c_str()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  FirmwareConfig config;
+  std::optional<PublicKey> key;
+  try {
+    options = parse_options(argc, argv);
+    if (options.key) key = read_public_key_file(*options.key);
+    load_weights_file(options.weights, key, g_weights[0]);
+    if (options.actuators) config = read_actuators_file(*options.actuators);
+    for (const int bus : config.bus_of_joint) {
+      if (std::size_t(bus) >= options.interfaces.size()) {
+        throw FirmwareError("the actuators file puts a motor on bus " + std::to_string(bus) +
+                            " but --can names " + std::to_string(options.interfaces.size()));
+      }
+    }
+  } catch (const FirmwareError& error) {
+    log_line(std::string("error: ") + error.what());
+    return 2;
+  }
+  if (g_core.start(&g_weights[0], config) == State::safe) {
+    log_line(std::string("error: refusing to start: ") + safe_cause_name(g_core.cause()) +
+             (g_core.cause() == SafeCause::config_rejected
+                  ? " (bus load " + std::to_string(int(100 * g_core.bus_load())) +
+                        "% of the busiest bus, limit " +
+                        std::to_string(int(100 * config.max_bus_load)) + "%)"
+                  : std::string(" (the weights need 12 inputs: joint angles and velocities)")));
+    return 2;
+  }
+  std::optional<CanBuses> buses;
+  try {
+    buses.emplace(options.interfaces);
+  } catch (const FirmwareError& error) {
+    log_line(std::string("error: ") + error.what());
+    return 2;
+  }
+
+  // Signals go to the signal thread only: block them here, before any thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::atomic<bool> done{false};
+
+  std::thread signal_thread([&] {
+    int active = 0;
+    while (!done.load()) {
+      const timespec timeout{0, 100000000};
+      const int signal = sigtimedwait(&signals, nullptr, &timeout);
+      if (signal == SIGTERM || signal == SIGINT) {
+        log_line(std::string("stop requested (") + strsignal(signal) + ")");
+        g_control.stop.store(true);
+      } else if (signal == SIGHUP) {
+        const int spare = 1 - active;
+        try {
+          load_weights_file(options.weights, key, g_weights[spare]);
+        } catch (const FirmwareError& error) {
+          log_line(std::string("reload refused, keeping the running weights: ") + error.what());
+          continue;
+        }
+        g_control.reload_result.store(-1);
+        g_control.new_weights.store(&g_weights[spare]);
+        while (g_control.reload_result.load() < 0 && !done.load()) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        const auto result = WeightsReload(g_control.reload_result.load());
+        if (result == WeightsReload::accepted) active = spare;
+        log_line(result == WeightsReload::accepted
+                     ? "reloaded " + options.weights
+                     : std::string("reload refused, keeping the running weights: ") +
+                           weights_reload_name(result));
+      }
+    }
+  });
+
+  std::thread status_thread([&] {
+    TelemetrySample sample;
+    State last_state = State::boot;
+    std::int64_t next_report_ns = 0;
+    while (!done.load()) {
+      bool any = false;
+      while (g_telemetry.pop(sample)) {
+        any = true;
+        if (sample.state != last_state || sample.time_ns >= next_report_ns) {
+          std::fprintf(stderr,
+                       "ep-firmware: tick %llu %s%s%s, overruns %u, jitter %.1f us, neuron %.3f, "
+                       "torque hip_l %.2f N m\n",
+                       (unsigned long long)sample.tick, state_name(sample.state),
+                       sample.state == State::safe ? " cause " : "",
+                       sample.state == State::safe ? safe_cause_name(sample.cause) : "",
+                       sample.overruns, sample.jitter_ns / 1000.0,
+                       double(sample.neuron_activation), double(sample.commanded_torque_nm[0]));
+          last_state = sample.state;
+          next_report_ns = sample.time_ns + std::int64_t(options.status_every_s * 1e9);
+        }
+      }
+      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+
+  const RealtimeReport realtime = enter_realtime(options.realtime);
+  for (std::size_t start = 0; start < realtime.text.size();) {
+    const std::size_t end = realtime.text.find('\n', start);
+    log_line(realtime.text.substr(start, end - start));
+    start = end + 1;
+  }
+  LoopOptions loop;
+  loop.source = options.tick;
+  loop.period_ns = std::int64_t(g_weights[0].control_period_us) * 1000;
+  loop.max_ticks = options.max_ticks;
+  log_line("running " + options.weights + " at " +
+           std::to_string(1e6 / g_weights[0].control_period_us).substr(0, 5) + " Hz on " +
+           std::to_string(options.interfaces.size()) + " bus(es), tick " +
+           (options.tick == TickSource::timer ? "timer" : "sync") + ", bus load " +
+           std::to_string(int(100 * g_core.bus_load() + 0.5)) + "%");
+  run_control_loop(g_core, *buses, g_telemetry, g_control, loop, g_statistics);
+
+  done.store(true);
+  signal_thread.join();
+  status_thread.join();
+  const JitterHistogram& jitter = g_statistics.jitter;
+  std::fprintf(stderr,
+               "ep-firmware: stopped in %s (cause %s) after %llu ticks; overruns %llu, sync "
+               "timeouts %llu, send failures %llu, telemetry dropped %llu; tick lateness p50 "
+               "%lld us, p99 %lld us, max %lld us\n",
+               state_name(g_core.state()), safe_cause_name(g_core.cause()),
+               (unsigned long long)g_statistics.ticks, (unsigned long long)g_statistics.overruns,
+               (unsigned long long)g_statistics.sync_timeouts,
+               (unsigned long long)g_statistics.send_failures,
+               (unsigned long long)g_telemetry.dropped(),
+               (long long)(jitter.quantile_ns(0.5) / 1000), (long long)(jitter.quantile_ns(0.99) / 1000),
+               (long long)(jitter.max_ns() / 1000));
+  const bool requested = g_core.cause() == SafeCause::stop_requested || g_core.cause() == SafeCause::none;
+  return requested ? 0 : 3;
+}

@@ -1,0 +1,186 @@
+// The firmware's control loop (firmware/linux/control_loop.h) against in-process motors: it
+// arms them, commands every tick at the weights' rate, stops with zero torque and exit frames,
+// follows SYNC frames in lockstep, turns a failed send into SAFE, and allocates nothing on its
+// thread once running (malloc is interposed and counted per thread).
+#include "firmware/linux/control_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <thread>
+
+#include "tests/support/constant_torque_weights.h"
+#include "tests/support/loopback_motors.h"
+
+// glibc lets a program interpose malloc; these count the calls of threads that ask to be counted.
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+extern "C" void __libc_free(void* pointer);
+
+namespace {
+thread_local bool g_counting = false;
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" void* malloc(std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1);
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1);
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1);
+  return __libc_realloc(pointer, size);
+}
+extern "C" void free(void* pointer) { __libc_free(pointer); }
+
+namespace ep::firmware {
+namespace {
+
+class ControlLoopTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    weights_ = test::constant_torque_weights(2.0f);
+    weights_.control_period_us = 2500;  // 400 Hz: 60% of one bus
+    ASSERT_EQ(core_.start(&weights_, config_), State::arming);
+    options_.period_ns = 2500000;
+  }
+  fixed::ControllerWeights weights_;
+  FirmwareConfig config_{};
+  FirmwareCore core_;
+  test::LoopbackMotors motors_{config_.ranges};
+  TelemetryQueue telemetry_;
+  LoopControl control_;
+  LoopOptions options_;
+  LoopStatistics statistics_;
+};
+
+TEST_F(ControlLoopTest, ArmsAndCommandsEveryMotorEveryTick) {
+  options_.max_ticks = 100;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(statistics_.ticks, 100u);
+  EXPECT_EQ(core_.state(), State::run);
+  for (int motor = 0; motor < 6; ++motor) {
+    EXPECT_TRUE(motors_.armed[std::size_t(motor)]);
+    EXPECT_NEAR(motors_.last_torque_nm[std::size_t(motor)], 2.0f, 0.01f);
+  }
+  // One tick of arming, then six commands per tick.
+  EXPECT_EQ(motors_.motion_frames, 6u * 99u);
+  TelemetrySample sample;
+  std::uint64_t samples = 0;
+  while (telemetry_.pop(sample)) ++samples;
+  EXPECT_EQ(samples, 100u);
+  EXPECT_EQ(sample.state, State::run);
+  EXPECT_EQ(statistics_.jitter.count(), 100u);
+  std::printf("400 Hz for 100 ticks: lateness p50 %lld us, p99 %lld us, max %lld us, overruns %llu\n",
+              (long long)(statistics_.jitter.quantile_ns(0.5) / 1000),
+              (long long)(statistics_.jitter.quantile_ns(0.99) / 1000),
+              (long long)(statistics_.jitter.max_ns() / 1000),
+              (unsigned long long)statistics_.overruns);
+}
+
+TEST_F(ControlLoopTest, StopsWithZeroTorqueThenExitFramesThenReturns) {
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    control_.stop.store(true);
+  });
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  stopper.join();
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::stop_requested);
+  for (int motor = 0; motor < 6; ++motor) {
+    EXPECT_FALSE(motors_.armed[std::size_t(motor)]);
+    EXPECT_NEAR(motors_.last_torque_nm[std::size_t(motor)], 0.0f, 0.01f);
+  }
+  EXPECT_EQ(motors_.exit_frames, 6u * config_.exit_frames_ticks);
+}
+
+TEST_F(ControlLoopTest, FollowsSyncFramesInLockstep) {
+  options_.source = TickSource::sync;
+  options_.max_ticks = 50;
+  motors_.sync_every_wait = true;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(statistics_.ticks, 50u);
+  EXPECT_EQ(statistics_.sync_timeouts, 0u);
+  EXPECT_EQ(core_.state(), State::run);
+}
+
+TEST_F(ControlLoopTest, ForcesTicksWhenSyncStopsSoTheWatchdogStillRuns) {
+  options_.source = TickSource::sync;
+  options_.sync_timeout_ns = 2000000;
+  options_.max_ticks = 20;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(statistics_.sync_timeouts, 20u);
+}
+
+TEST_F(ControlLoopTest, AFailedSendIsABusErrorAndGoesSafe) {
+  options_.max_ticks = 30;
+  motors_.fail_sends.store(true);
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::bus_error);
+  EXPECT_GT(statistics_.send_failures, 0u);
+}
+
+TEST_F(ControlLoopTest, ASilentMotorTripsTheWatchdog) {
+  options_.max_ticks = 40;
+  std::thread silencer([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    motors_.silent_motor.store(4);
+  });
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  silencer.join();
+  EXPECT_EQ(core_.cause(), SafeCause::feedback_timeout);
+}
+
+TEST_F(ControlLoopTest, TakesCompatibleNewWeightsBetweenTicks) {
+  fixed::ControllerWeights next = test::constant_torque_weights(-1.0f);
+  next.control_period_us = weights_.control_period_us;
+  options_.max_ticks = 40;
+  control_.new_weights.store(&next);
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(WeightsReload(control_.reload_result.load()), WeightsReload::accepted);
+  EXPECT_EQ(core_.weights(), &next);
+  EXPECT_NEAR(motors_.last_torque_nm[0], -1.0f, 0.01f);
+  EXPECT_EQ(control_.new_weights.load(), nullptr);  // taken exactly once
+}
+
+TEST_F(ControlLoopTest, AllocatesNothingOnItsThreadOnceRunning) {
+  options_.max_ticks = 400;  // one second at 400 Hz, through arming into RUN
+  long allocations = -1;
+  std::thread loop([&] {
+    g_counting = true;
+    run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+    g_counting = false;
+    allocations = g_allocations.load();
+  });
+  loop.join();
+  ASSERT_EQ(statistics_.ticks, 400u);
+  EXPECT_EQ(core_.state(), State::run);
+  EXPECT_EQ(allocations, 0);
+  // The counter does count: one allocation on a counted thread shows up.
+  g_counting = true;
+  void* probe = std::malloc(16);
+  g_counting = false;
+  std::free(probe);
+  EXPECT_EQ(g_allocations.load(), allocations + 1);
+}
+
+TEST(JitterHistogram, GivesQuantilesAndMaximum) {
+  JitterHistogram histogram;
+  for (int sample = 1; sample <= 100; ++sample) histogram.record(sample * 1000 - 500);
+  EXPECT_EQ(histogram.count(), 100u);
+  EXPECT_EQ(histogram.quantile_ns(0.5), 50000);
+  EXPECT_EQ(histogram.quantile_ns(0.99), 99000);
+  EXPECT_EQ(histogram.max_ns(), 99500);
+  histogram.record(-5);  // early counts as on time
+  histogram.record(1000000000);  // past the last bin: in it, and the maximum
+  EXPECT_EQ(histogram.max_ns(), 1000000000);
+}
+
+}  // namespace
+}  // namespace ep::firmware
