@@ -33,3 +33,20 @@ target_compile_definitions(fixed_controller_benchmark PRIVATE EP_SOURCE_DIR="${P
 add_test(NAME benchmark.fixed_controller.smoke
          COMMAND fixed_controller_benchmark --benchmark_min_time=0.05)
 set_tests_properties(benchmark.fixed_controller.smoke PROPERTIES LABELS benchmark)
+
+if(TARGET ep_firmware_linux)
+  add_executable(firmware_tick_benchmark firmware_tick_benchmark.cpp)
+  target_link_libraries(firmware_tick_benchmark PRIVATE ep::host ep::firmware_core
+                        benchmark::benchmark ep_warnings)
+  target_include_directories(firmware_tick_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(firmware_tick_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME benchmark.firmware_tick.smoke
+           COMMAND firmware_tick_benchmark --benchmark_min_time=0.05)
+  set_tests_properties(benchmark.firmware_tick.smoke PROPERTIES LABELS benchmark)
+
+  add_executable(firmware_loop_jitter firmware_loop_jitter.cpp)
+  target_link_libraries(firmware_loop_jitter PRIVATE ep_firmware_linux ep_warnings)
+  target_include_directories(firmware_loop_jitter PRIVATE ${PROJECT_SOURCE_DIR})
+  add_test(NAME benchmark.firmware_loop_jitter.smoke COMMAND firmware_loop_jitter 1 200)
+  set_tests_properties(benchmark.firmware_loop_jitter.smoke PROPERTIES LABELS benchmark)
+endif()
