@@ -26,3 +26,10 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_libraries(ep-firmware PRIVATE ep_firmware_linux ep_warnings)
   install(TARGETS ep-firmware RUNTIME DESTINATION bin)
 endif()
+
+# The bare-metal image of the Cortex-M build (toolchains/arm-none-eabi.cmake).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_executable(ep_cortex_m_image cortex_m/image_main.cpp)
+  target_link_libraries(ep_cortex_m_image PRIVATE ep::firmware_core ep_warnings)
+  set_target_properties(ep_cortex_m_image PROPERTIES SUFFIX ".elf")
+endif()

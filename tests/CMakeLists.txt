@@ -42,6 +42,11 @@ add_test(NAME firmware.core_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_core_symbols.sh
                  $<TARGET_FILE:ep_firmware_core>)
 set_tests_properties(firmware.core_symbols PROPERTIES LABELS unit)
+# firmware/core cross-built for a Cortex-M4F: no heap, no exception tables in the linked image.
+add_test(NAME firmware.cortex_m_build
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cortex_m_build.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cortex-m)
+set_tests_properties(firmware.cortex_m_build PROPERTIES LABELS integration TIMEOUT 300)
 
 # The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule

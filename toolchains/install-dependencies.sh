@@ -24,6 +24,8 @@ packages=(
   libsodium-dev
   # the weights-file reader's fuzz target (libFuzzer comes with clang's runtime)
   clang libclang-rt-14-dev
+  # firmware/core cross-built for a Cortex-M (toolchains/arm-none-eabi.cmake)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
 )
 
 missing=()

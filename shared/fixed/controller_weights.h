@@ -67,7 +67,7 @@ struct QuantizedBody {
 // One joint's motor: where it is on the bus and what it may do.
 struct JointActuator {
   std::uint8_t can_id = 0;           // motor driver id on the bus, 1..127
-  std::int8_t direction = 1;         // +1: motor and joint angles agree; -1: mirrored
+  std::int8_t direction = 0;         // +1: motor and joint angles agree; -1: mirrored (0: unset)
   std::int16_t torque_limit = 0;     // peak |tau| at torque_scale, > 0
   std::int16_t position_min = 0;     // joint range at input_scale [rad]
   std::int16_t position_max = 0;
