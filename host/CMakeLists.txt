@@ -42,7 +42,9 @@ add_library(ep_host STATIC
   report/chart_axes.cpp
   report/html_report.cpp
   report/leg_drawing.cpp
+  report/markdown_report.cpp
   report/muscle_color.cpp
+  report/report_tables.cpp
   report/svg_document.cpp
   report/sweep_figures.cpp
   sim/design_command.cpp

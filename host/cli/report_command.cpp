@@ -13,6 +13,7 @@
 #include "host/render/episode_video.h"
 #include "host/report/body_matrices.h"
 #include "host/report/html_report.h"
+#include "host/report/markdown_report.h"
 #include "host/report/leg_drawing.h"
 #include "host/report/sweep_figures.h"
 #include "host/sim/leg_geometry.h"
@@ -165,7 +166,8 @@ int run_report(std::span<const std::string> arguments) {
   }
   const std::filesystem::path page = folder / "report.html";
   write_file_atomically(page, report::report_html(input));
-  std::printf("wrote %s (%zu sweep%s; figures in %s)\n", page.string().c_str(),
+  write_file_atomically(folder / "summary.md", report::report_markdown(input, "figures"));
+  std::printf("wrote %s and summary.md (%zu sweep%s; figures in %s)\n", page.string().c_str(),
               input.experiments.size(), input.experiments.size() == 1 ? "" : "s",
               figures.string().c_str());
   return 0;

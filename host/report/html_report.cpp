@@ -4,6 +4,7 @@
 
 #include "host/common/number_text.h"
 #include "host/report/base64.h"
+#include "host/report/report_tables.h"
 #include "host/report/svg_document.h"
 
 namespace ep::report {
@@ -15,71 +16,15 @@ std::string inline_svg(const std::string& svg) {
   return start == std::string::npos ? std::string() : svg.substr(start);
 }
 
-std::string group_table(const std::vector<experiment::GroupStatistics>& groups) {
-  std::string html =
-      "<table><tr><th>N</th><th>parameters</th><th>runs done</th><th>distance [m], mean &#177; "
-      "sd over seeds</th><th>success</th><th>training time</th></tr>\n";
-  for (const experiment::GroupStatistics& group : groups) {
-    html += "<tr><td>" + xml_escape(group.label) + "</td><td>" +
-            (group.runs_evaluated ? std::to_string(group.parameters) : "&#8211;") + "</td><td>" +
-            std::to_string(group.runs_evaluated) + " / " + std::to_string(group.runs) + "</td>";
-    if (group.runs_evaluated) {
-      html += "<td>" + fixed_text(group.final_distance_mean_m, 2) + " &#177; " +
-              fixed_text(group.final_distance_std_m, 2) + "</td><td>" +
-              (fixed_text(100 * group.success_rate, 0) + "%") + "</td><td>" +
-              (fixed_text(group.training_wall_s, 0) + " s") + "</td></tr>\n";
-    } else {
-      html += "<td>&#8211;</td><td>&#8211;</td><td>&#8211;</td></tr>\n";
-    }
+std::string html_table(const std::vector<std::string>& header, const TableRows& rows) {
+  std::string html = "<table><tr>";
+  for (const std::string& cell : header) html += "<th>" + xml_escape(cell) + "</th>";
+  html += "</tr>\n";
+  for (const std::vector<std::string>& row : rows) {
+    html += "<tr>";
+    for (const std::string& cell : row) html += "<td>" + xml_escape(cell) + "</td>";
+    html += "</tr>\n";
   }
-  return html + "</table>\n";
-}
-
-const experiment::GroupStatistics* find_group(const std::vector<ExperimentSection>& experiments,
-                                              experiment::Experiment kind,
-                                              const std::string& label) {
-  for (const ExperimentSection& section : experiments) {
-    if (section.results.setup.plan.experiment != kind) continue;
-    for (const experiment::GroupStatistics& group : section.groups) {
-      if (group.label == label && group.runs_evaluated > 0) return &group;
-    }
-  }
-  return nullptr;
-}
-
-std::string measured(const experiment::GroupStatistics* group) {
-  if (!group) return "not measured";
-  return xml_escape(group->label) + ": " + (fixed_text(group->final_distance_mean_m, 1) + " m") +
-         ", " + (fixed_text(100 * group->success_rate, 0) + "% success");
-}
-
-std::string claims_table(const ReportInput& input) {
-  using experiment::Experiment;
-  std::string conventional;
-  for (const ExperimentSection& section : input.experiments) {
-    if (section.results.setup.plan.experiment != Experiment::conventional_sizes) continue;
-    for (const experiment::GroupStatistics& group : section.groups) {
-      if (!group.runs_evaluated) continue;
-      conventional += (conventional.empty() ? "" : "; ") + measured(&group);
-    }
-  }
-  std::string embodied_large;
-  for (const char* label : {"[8]", "[16]", "[32]"}) {
-    const experiment::GroupStatistics* group =
-        find_group(input.experiments, Experiment::embodied_sizes, label);
-    if (group) embodied_large += (embodied_large.empty() ? "" : "; ") + measured(group);
-  }
-  std::string html =
-      "<table><tr><th>the paper says</th><th>this report measured (last iteration, unseen "
-      "seeds)</th></tr>\n";
-  html += "<tr><td>A single neuron with a co-designed body learns to walk (Fig. 3)</td><td>" +
-          measured(find_group(input.experiments, Experiment::embodied_sizes, "[1]")) +
-          "</td></tr>\n";
-  html +=
-      "<tr><td>Conventional two-layer networks need about 16 or more neurons (Fig. 5)</td><td>" +
-      (conventional.empty() ? std::string("not measured") : conventional) + "</td></tr>\n";
-  html += "<tr><td>Embodied networks past 16 neurons learn slightly less efficiently</td><td>" +
-          (embodied_large.empty() ? std::string("not measured") : embodied_large) + "</td></tr>\n";
   return html + "</table>\n";
 }
 
@@ -101,8 +46,10 @@ std::string report_html(const ReportInput& input) {
       "</style>\n</head>\n<body>\n<h1>" +
       xml_escape(input.title) + "</h1>\n<p>Regenerate with <code>" + xml_escape(input.command) +
       "</code>. Distances are q<sub>T</sub> over 5000 control steps; success means walking past " +
-      fixed_text(input.success_distance_m, 0) + " m without falling.</p>\n";
-  html += "<h2>The paper's claims and this report</h2>\n" + claims_table(input);
+      fixed_text(input.success_distance_m, 0) + " m without falling. Training time of all runs: " +
+      fixed_text(total_training_wall_s(input), 0) + " s.</p>\n";
+  html += "<h2>The paper's claims and this report</h2>\n" +
+          html_table(claims_table_header(), claims_table_rows(input));
   if (!input.summary_svg.empty()) {
     html +=
         "<h2>Network size summary</h2>\n<figure>" + inline_svg(input.summary_svg) + "</figure>\n";
@@ -115,7 +62,7 @@ std::string report_html(const ReportInput& input) {
             std::to_string(plan.iterations) + " iterations per network size; folder <code>" +
             xml_escape(section.results.folder.string()) + "</code>.</p>\n";
     html += "<figure>" + inline_svg(section.curves_svg) + "</figure>\n";
-    html += group_table(section.groups);
+    html += html_table(group_table_header(), group_table_rows(section.groups));
   }
   if (input.body) {
     const BodySection& body = *input.body;

@@ -69,8 +69,16 @@ TEST(EpReport, WritesAPageAndFiguresThatParseFromASyntheticSweep) {
   const test::XmlCheck check = test::check_well_formed(page);
   EXPECT_TRUE(check.valid) << check.messages;
   for (const char* text : {"Experiment A", "N = [1] (2 seeds)", "Experiment B", "hip_knee_flexor",
-                           "The paper's claims", "17.50 &#177; 0.71", "2 / 2", "0 / 2"}) {
+                           "The paper's claims", "17.50 \u00b1 0.71", "2 / 2", "0 / 2",
+                           "Training time of all runs"}) {
     EXPECT_NE(page.find(text), std::string::npos) << text;
+  }
+  // The same tables in Markdown, for results documents.
+  const std::string summary = test::read_file(directory.path() / "summary.md");
+  for (const char* text : {"## The paper's claims and this report", "| [1] | ",
+                           "17.50 \u00b1 0.71", "![training curves A](figures/training_curves_A.svg)",
+                           "![leg drawing](figures/leg_single_neuron.svg)", "```\nR [m]"}) {
+    EXPECT_NE(summary.find(text), std::string::npos) << text;
   }
   EXPECT_EQ(page.find("data:image/gif"), std::string::npos);
   for (const char* figure :

@@ -1,0 +1,62 @@
+#include "host/report/markdown_report.h"
+
+#include "host/common/number_text.h"
+#include "host/report/report_tables.h"
+
+namespace ep::report {
+namespace {
+
+std::string markdown_table(const std::vector<std::string>& header, const TableRows& rows) {
+  auto line = [](const std::vector<std::string>& cells) {
+    std::string text = "|";
+    for (const std::string& cell : cells) text += " " + cell + " |";
+    return text + "\n";
+  };
+  std::string text = line(header) + "|";
+  for (std::size_t column = 0; column < header.size(); ++column) text += "---|";
+  text += "\n";
+  for (const std::vector<std::string>& row : rows) text += line(row);
+  return text;
+}
+
+}  // namespace
+
+std::string report_markdown(const ReportInput& input, const std::string& figures) {
+  const double total_s = total_training_wall_s(input);
+  std::string text = "# " + input.title + "\n\nRegenerate with `" + input.command +
+                     "`. Distances are q_T over 5000 control steps; success means walking past " +
+                     fixed_text(input.success_distance_m, 0) +
+                     " m without falling. Training time of all runs: " + fixed_text(total_s, 0) +
+                     " s (" + fixed_text(total_s / 3600.0, 2) + " h).\n\n";
+  text += "## The paper's claims and this report\n\n" +
+          markdown_table(claims_table_header(), claims_table_rows(input)) + "\n";
+  if (!input.summary_svg.empty()) {
+    text += "## Network size summary\n\n![distance and success per size](" + figures +
+            "/size_summary.svg)\n\n";
+  }
+  for (const ExperimentSection& section : input.experiments) {
+    const experiment::SweepPlan& plan = section.results.setup.plan;
+    const std::string letter(experiment::experiment_letter(plan.experiment));
+    text += "## " + section.heading + "\n\n" + std::string(experiment::protocol_name(plan.protocol)) +
+            " protocol: " + std::to_string(plan.seeds) + " seeds x " +
+            std::to_string(plan.iterations) + " iterations per network size.\n\n";
+    text += "![training curves " + letter + "](" + figures + "/training_curves_" + letter +
+            ".svg)\n\n";
+    text += markdown_table(group_table_header(), group_table_rows(section.groups)) + "\n";
+  }
+  if (input.body) {
+    const BodySection& body = *input.body;
+    text += "## Experiment B: the co-designed body of the single neuron\n\nBest single-neuron run "
+            "by distance on unseen seeds: `" +
+            body.design_label + "` (" + fixed_text(body.mean_distance_m, 2) + " m, " +
+            fixed_text(100 * body.success_rate, 0) +
+            "% success). R [m] and K as in the paper's Eq. (21):\n\n```\n" + body.matrices_text +
+            "```\n\n![leg drawing](" + figures + "/leg_single_neuron.svg)\n";
+    if (!body.gif.empty()) {
+      text += "\n![the design walking](" + figures + "/single_neuron_walking.gif)\n";
+    }
+  }
+  return text;
+}
+
+}  // namespace ep::report

@@ -1,0 +1,14 @@
+// The report's tables and figure links as Markdown (`ep report` writes DIR/summary.md beside
+// report.html), so that results documents can carry exactly what the command produced.
+#pragma once
+
+#include <string>
+
+#include "host/report/html_report.h"
+
+namespace ep::report {
+
+// `figures`: the figures folder as the Markdown file should link it, e.g. "figures".
+std::string report_markdown(const ReportInput& input, const std::string& figures);
+
+}  // namespace ep::report

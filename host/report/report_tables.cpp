@@ -1,0 +1,87 @@
+#include "host/report/report_tables.h"
+
+#include "host/common/number_text.h"
+
+namespace ep::report {
+namespace {
+
+const experiment::GroupStatistics* find_group(const std::vector<ExperimentSection>& experiments,
+                                              experiment::Experiment kind,
+                                              const std::string& label) {
+  for (const ExperimentSection& section : experiments) {
+    if (section.results.setup.plan.experiment != kind) continue;
+    for (const experiment::GroupStatistics& group : section.groups) {
+      if (group.label == label && group.runs_evaluated > 0) return &group;
+    }
+  }
+  return nullptr;
+}
+
+std::string measured(const experiment::GroupStatistics* group) {
+  if (!group) return "not measured";
+  return group->label + ": " + fixed_text(group->final_distance_mean_m, 1) + " m, " +
+         fixed_text(100 * group->success_rate, 0) + "% success";
+}
+
+}  // namespace
+
+std::vector<std::string> group_table_header() {
+  return {"N", "parameters", "runs done", "distance [m], mean \u00b1 sd over seeds", "success",
+          "training time"};
+}
+
+TableRows group_table_rows(const std::vector<experiment::GroupStatistics>& groups) {
+  TableRows rows;
+  for (const experiment::GroupStatistics& group : groups) {
+    const std::string done =
+        std::to_string(group.runs_evaluated) + " / " + std::to_string(group.runs);
+    if (group.runs_evaluated) {
+      rows.push_back({group.label, std::to_string(group.parameters), done,
+                      fixed_text(group.final_distance_mean_m, 2) + " \u00b1 " +
+                          fixed_text(group.final_distance_std_m, 2),
+                      fixed_text(100 * group.success_rate, 0) + "%",
+                      fixed_text(group.training_wall_s, 0) + " s"});
+    } else {
+      rows.push_back({group.label, "\u2013", done, "\u2013", "\u2013", "\u2013"});
+    }
+  }
+  return rows;
+}
+
+std::vector<std::string> claims_table_header() {
+  return {"the paper says", "this report measured (last iteration, unseen seeds)"};
+}
+
+TableRows claims_table_rows(const ReportInput& input) {
+  using experiment::Experiment;
+  std::string conventional;
+  for (const ExperimentSection& section : input.experiments) {
+    if (section.results.setup.plan.experiment != Experiment::conventional_sizes) continue;
+    for (const experiment::GroupStatistics& group : section.groups) {
+      if (!group.runs_evaluated) continue;
+      conventional += (conventional.empty() ? "" : "; ") + measured(&group);
+    }
+  }
+  std::string embodied_large;
+  for (const char* label : {"[8]", "[16]", "[32]"}) {
+    const experiment::GroupStatistics* group =
+        find_group(input.experiments, Experiment::embodied_sizes, label);
+    if (group) embodied_large += (embodied_large.empty() ? "" : "; ") + measured(group);
+  }
+  return {{"A single neuron with a co-designed body learns to walk (Fig. 3)",
+           measured(find_group(input.experiments, Experiment::embodied_sizes, "[1]"))},
+          {"Conventional two-layer networks need about 16 or more neurons (Fig. 5)",
+           conventional.empty() ? std::string("not measured") : conventional},
+          {"Embodied networks past 16 neurons learn slightly less efficiently",
+           embodied_large.empty() ? std::string("not measured") : embodied_large}};
+}
+
+double total_training_wall_s(const ReportInput& input) {
+  double total = 0;
+  for (const ExperimentSection& section : input.experiments) {
+    for (const experiment::GroupStatistics& group : section.groups) total += group.training_wall_s;
+  }
+  return total;
+}
+
+}  // namespace ep::report

@@ -1,0 +1,25 @@
+// The tables of a sweep report as plain text cells, one definition for both renderings: the
+// HTML page (html_report.h) and the Markdown summary (markdown_report.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/report/html_report.h"
+
+namespace ep::report {
+
+using TableRows = std::vector<std::vector<std::string>>;
+
+// Per network size: N, parameters, runs done, distance mean ± sd, success, training time.
+std::vector<std::string> group_table_header();
+TableRows group_table_rows(const std::vector<experiment::GroupStatistics>& groups);
+
+// The paper's three claims (first cell) beside what the sweeps measured (second).
+std::vector<std::string> claims_table_header();
+TableRows claims_table_rows(const ReportInput& input);
+
+// Training time summed over every evaluated run of every sweep [s].
+double total_training_wall_s(const ReportInput& input);
+
+}  // namespace ep::report
