@@ -10,6 +10,7 @@
 #include "firmware/linux/firmware_error.h"
 #include "shared/weights/key_file.h"
 #include "shared/weights/weights_file.h"
+#include "shared/weights/weights_file_bytes.h"
 
 namespace ep::firmware {
 
@@ -26,18 +27,9 @@ PublicKey read_public_key_file(const std::filesystem::path& path) {
 
 void load_weights_file(const std::filesystem::path& path, const std::optional<PublicKey>& key,
                        fixed::ControllerWeights& weights) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw FirmwareError("cannot read weights file '" + path.string() + "'");
   std::vector<std::uint8_t> bytes;
-  bytes.reserve(weights::kMaxFileSize + 1);
-  for (std::size_t count = 0; count <= weights::kMaxFileSize; ++count) {
-    const int byte = stream.get();
-    if (byte == std::char_traits<char>::eof()) break;
-    bytes.push_back(std::uint8_t(byte));
-  }
-  if (bytes.size() > weights::kMaxFileSize) {
-    throw FirmwareError("'" + path.string() + "' is larger than any weights file");
-  }
+  std::string error;
+  if (!weights::read_weights_file_bytes(path, bytes, error)) throw FirmwareError(error);
   if (key && sodium_init() < 0) throw FirmwareError("libsodium could not be initialized");
   const weights::SignatureVerifier verifier{
       [](const void* context, std::span<const std::uint8_t> message,

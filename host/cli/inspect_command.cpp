@@ -1,7 +1,5 @@
 // `ep inspect FILE.epw [--key KEY]`: what a weights file holds and whether it verifies.
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "shared/fixed/scale_conversion.h"
 #include "shared/util/sha256.h"
 #include "shared/weights/weights_file.h"
+#include "shared/weights/weights_file_bytes.h"
 
 namespace ep::cli {
 namespace {
@@ -96,20 +95,9 @@ int run_inspect(std::span<const std::string> arguments) {
     throw InputError("ep inspect takes exactly one weights file (see 'ep inspect --help')");
   }
   const std::string& path = parsed.positional[0];
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw InputError("cannot read '" + path + "'");
   std::vector<std::uint8_t> bytes;
-  bytes.reserve(weights::kMaxFileSize + 1);
-  // A weights file is at most kMaxFileSize bytes; read one more to tell a larger one.
-  for (std::size_t count = 0; count <= weights::kMaxFileSize; ++count) {
-    const int byte = stream.get();
-    if (byte == std::char_traits<char>::eof()) break;
-    bytes.push_back(std::uint8_t(byte));
-  }
-  if (bytes.size() > weights::kMaxFileSize) {
-    throw InputError("'" + path + "' is larger than any weights file (" +
-                     std::to_string(weights::kMaxFileSize) + " bytes at most)");
-  }
+  std::string error;
+  if (!weights::read_weights_file_bytes(path, bytes, error)) throw InputError(error);
   std::optional<PublicKey> key;
   weights::SignatureVerifier verifier;
   if (const std::string* key_path = parsed.value("key")) {

@@ -1,52 +1,33 @@
-# Benchmarks print figures; they never assert on time (the machines are shared and noisy).
+# Benchmarks print figures; they never assert on time (the machines are shared and noisy). Each
+# has a short smoke run under ctest (label benchmark) that keeps it building and running; its
+# figure is printed, not judged.
 find_package(benchmark REQUIRED)
 
-add_executable(episode_overhead_benchmark episode_overhead_benchmark.cpp)
-target_link_libraries(episode_overhead_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
-target_include_directories(episode_overhead_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(episode_overhead_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# ep_add_benchmark(NAME <target> SOURCE <file> LIBRARIES <targets...> SMOKE <arguments...>)
+function(ep_add_benchmark)
+  cmake_parse_arguments(BENCH "" "NAME;SOURCE" "LIBRARIES;SMOKE" ${ARGN})
+  add_executable(${BENCH_NAME} ${BENCH_SOURCE})
+  target_link_libraries(${BENCH_NAME} PRIVATE ${BENCH_LIBRARIES} ep_warnings)
+  target_include_directories(${BENCH_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${BENCH_NAME} PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  string(REPLACE "_benchmark" "" short_name ${BENCH_NAME})
+  add_test(NAME benchmark.${short_name}.smoke COMMAND ${BENCH_NAME} ${BENCH_SMOKE})
+  set_tests_properties(benchmark.${short_name}.smoke PROPERTIES LABELS benchmark)
+endfunction()
 
-# A short smoke run keeps the benchmark building and running; its figure is printed, not judged.
-add_test(NAME benchmark.episode_overhead.smoke
-         COMMAND episode_overhead_benchmark --benchmark_min_time=0.05 --repetitions=1)
-set_tests_properties(benchmark.episode_overhead.smoke PROPERTIES LABELS benchmark)
-
-add_executable(training_throughput_benchmark training_throughput_benchmark.cpp)
-target_link_libraries(training_throughput_benchmark PRIVATE ep::host ep_warnings)
-target_include_directories(training_throughput_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(training_throughput_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME benchmark.training_throughput.smoke
-         COMMAND training_throughput_benchmark --generations=1)
-set_tests_properties(benchmark.training_throughput.smoke PROPERTIES LABELS benchmark)
-
-add_executable(render_benchmark render_benchmark.cpp)
-target_link_libraries(render_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
-target_include_directories(render_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(render_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME benchmark.render.smoke COMMAND render_benchmark --benchmark_min_time=0.05)
-set_tests_properties(benchmark.render.smoke PROPERTIES LABELS benchmark)
-
-add_executable(fixed_controller_benchmark fixed_controller_benchmark.cpp)
-target_link_libraries(fixed_controller_benchmark PRIVATE ep::host benchmark::benchmark ep_warnings)
-target_include_directories(fixed_controller_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(fixed_controller_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME benchmark.fixed_controller.smoke
-         COMMAND fixed_controller_benchmark --benchmark_min_time=0.05)
-set_tests_properties(benchmark.fixed_controller.smoke PROPERTIES LABELS benchmark)
-
+ep_add_benchmark(NAME episode_overhead_benchmark SOURCE episode_overhead_benchmark.cpp
+                 LIBRARIES ep::host benchmark::benchmark
+                 SMOKE --benchmark_min_time=0.05 --repetitions=1)
+ep_add_benchmark(NAME training_throughput_benchmark SOURCE training_throughput_benchmark.cpp
+                 LIBRARIES ep::host SMOKE --generations=1)
+ep_add_benchmark(NAME render_benchmark SOURCE render_benchmark.cpp
+                 LIBRARIES ep::host benchmark::benchmark SMOKE --benchmark_min_time=0.05)
+ep_add_benchmark(NAME fixed_controller_benchmark SOURCE fixed_controller_benchmark.cpp
+                 LIBRARIES ep::host benchmark::benchmark SMOKE --benchmark_min_time=0.05)
 if(TARGET ep_firmware_linux)
-  add_executable(firmware_tick_benchmark firmware_tick_benchmark.cpp)
-  target_link_libraries(firmware_tick_benchmark PRIVATE ep::host ep::firmware_core
-                        benchmark::benchmark ep_warnings)
-  target_include_directories(firmware_tick_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(firmware_tick_benchmark PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_test(NAME benchmark.firmware_tick.smoke
-           COMMAND firmware_tick_benchmark --benchmark_min_time=0.05)
-  set_tests_properties(benchmark.firmware_tick.smoke PROPERTIES LABELS benchmark)
-
-  add_executable(firmware_loop_jitter firmware_loop_jitter.cpp)
-  target_link_libraries(firmware_loop_jitter PRIVATE ep_firmware_linux ep_warnings)
-  target_include_directories(firmware_loop_jitter PRIVATE ${PROJECT_SOURCE_DIR})
-  add_test(NAME benchmark.firmware_loop_jitter.smoke COMMAND firmware_loop_jitter 1 200)
-  set_tests_properties(benchmark.firmware_loop_jitter.smoke PROPERTIES LABELS benchmark)
+  ep_add_benchmark(NAME firmware_tick_benchmark SOURCE firmware_tick_benchmark.cpp
+                   LIBRARIES ep::host ep::firmware_core benchmark::benchmark
+                   SMOKE --benchmark_min_time=0.05)
+  ep_add_benchmark(NAME firmware_loop_jitter SOURCE firmware_loop_jitter.cpp
+                   LIBRARIES ep_firmware_linux SMOKE 1 200)
 endif()
