@@ -43,6 +43,10 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
                            const ExportOptions& options) {
   const Design& design = file.design;
   const bool embodied = design.kind == ControllerKind::embodied;
+  if (file.config.observation.phase_clock_hz > 0.0) {
+    throw InputError("weights format 1 carries no phase clock frequency: a design with "
+                     "observation.phase_clock_hz > 0 cannot be exported for the firmware");
+  }
   RunConfig config = file.config;
   fixed::ControllerMode mode = fixed::ControllerMode::direct;
   double scale = 1.0;

@@ -142,6 +142,13 @@ TEST(ConventionalExport, DrivesTheJointsDirectlyWithinTheParityTarget) {
   EXPECT_THROW(quantize_controller(request), InputError);
 }
 
+TEST(DesignExport, RefusesADesignWithAPhaseClock) {
+  DesignFile file = load_design_file(test::trained_design_path());
+  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  file.config.observation.phase_clock_hz = 1.5;
+  EXPECT_THROW(export_design(file, robot, ExportOptions{}), InputError);
+}
+
 TEST(ControllerQuantizer, RefusesWhatTheFirmwareCannotRun) {
   DesignFile file = load_design_file(test::trained_design_path());
   const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
