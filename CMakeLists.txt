@@ -32,6 +32,25 @@ if(EP_BUILD_HOST)
   add_subdirectory(host)
 endif()
 
+# Packages: `cpack -G DEB` in a build folder makes ep-firmware_VERSION_ARCH.deb, the robot's
+# controller with its systemd unit (the firmware component only; the host tools are not packaged).
+set(CPACK_PACKAGE_NAME "ep-firmware")
+set(CPACK_PACKAGE_VENDOR "Embodied Perceptron project")
+set(CPACK_PACKAGE_CONTACT "Embodied Perceptron developers <ep@localhost>")
+set(CPACK_COMPONENT_FIRMWARE_DESCRIPTION
+    "Embodied Perceptron robot controller\nep-firmware runs a trained fixed-point controller (from ep export) in a fixed-rate loop over SocketCAN, as a systemd service.")
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL firmware)
+set(CPACK_DEBIAN_FIRMWARE_PACKAGE_NAME "ep-firmware")
+set(CPACK_DEBIAN_FIRMWARE_FILE_NAME "DEB-DEFAULT")
+set(CPACK_DEBIAN_FIRMWARE_PACKAGE_SECTION "misc")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
+set(CPACK_DEBIAN_FIRMWARE_PACKAGE_DEPENDS "libsodium23, libstdc++6, libc6")
+set(CPACK_DEBIAN_FIRMWARE_PACKAGE_CONTROL_EXTRA
+    "${PROJECT_SOURCE_DIR}/firmware/linux/deploy/conffiles")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+include(CPack)
+
 if(EP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -24,7 +24,16 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
                         PkgConfig::SODIUM Threads::Threads PRIVATE ep_warnings)
   add_executable(ep-firmware linux/ep_firmware_main.cpp)
   target_link_libraries(ep-firmware PRIVATE ep_firmware_linux ep_warnings)
-  install(TARGETS ep-firmware RUNTIME DESTINATION bin)
+  # Deployment (DESIGN.md section 5): the program, its systemd unit and its settings; packaged
+  # alone as the ep-firmware Debian package (cpack -G DEB, see the top-level CMakeLists.txt).
+  include(GNUInstallDirs)
+  install(TARGETS ep-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT firmware)
+  install(FILES linux/deploy/ep-firmware.service DESTINATION lib/systemd/system
+          COMPONENT firmware)
+  install(FILES linux/deploy/ep-firmware.default DESTINATION /etc/default RENAME ep-firmware
+          COMPONENT firmware)
+  install(FILES linux/deploy/actuators.json DESTINATION /etc/ep-firmware COMPONENT firmware)
+  install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/ep-firmware COMPONENT firmware)
 endif()
 
 # The bare-metal image of the Cortex-M build (toolchains/arm-none-eabi.cmake).

@@ -104,6 +104,8 @@ add_executable(ep
 )
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(ep PRIVATE ep::host ep_warnings)
-install(TARGETS ep RUNTIME DESTINATION bin)
-install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/designs DESTINATION share/embodied-perceptron/models)
+install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
+install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models
+        COMPONENT host)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/designs DESTINATION share/embodied-perceptron/models
+        COMPONENT host)

@@ -36,6 +36,10 @@ if(TARGET ep_firmware_linux)
               SOURCES firmware/linux/control_loop_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
+  # The Debian package of ep-firmware: program, systemd unit, conffiles.
+  add_test(NAME firmware.debian_package
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_debian_package.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(firmware.debian_package PROPERTIES LABELS integration)
 endif()
 # firmware/core references no allocator, exception runtime, RTTI or OS function.
 add_test(NAME firmware.core_symbols

@@ -146,9 +146,9 @@ int main(int argc, char** argv) {
   std::optional<PublicKey> key;
   try {
     options = parse_options(argc, argv);
+    if (options.actuators) config = read_actuators_file(*options.actuators);
     if (options.key) key = read_public_key_file(*options.key);
     load_weights_file(options.weights, key, g_weights[0]);
-    if (options.actuators) config = read_actuators_file(*options.actuators);
     for (const int bus : config.bus_of_joint) {
       if (std::size_t(bus) >= options.interfaces.size()) {
         throw FirmwareError("the actuators file puts a motor on bus " + std::to_string(bus) +
