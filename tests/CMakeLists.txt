@@ -33,7 +33,7 @@ ep_add_test(NAME firmware_core_test
             LIBRARIES ep::firmware_core)
 if(TARGET ep_firmware_linux)
   ep_add_test(NAME firmware_linux_test
-              SOURCES firmware/linux/control_loop_test.cpp
+              SOURCES firmware/linux/control_loop_test.cpp firmware/linux/actuators_file_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
   # The Debian package of ep-firmware: program, systemd unit, conffiles.
