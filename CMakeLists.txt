@@ -13,6 +13,11 @@ option(EP_BUILD_HOST "Build the host tools (needs MuJoCo)" ON)
 option(EP_BUILD_TESTS "Build the test suite" ON)
 option(EP_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ON)
 
+# The same floating-point results on every target: no fused multiply-add contraction, which
+# GCC applies by default on aarch64 and which changes the last bits of a - b * c. (The robot's
+# controller is integer-only; this keeps the float code and its tests identical across boards.)
+add_compile_options(-ffp-contract=off)
+
 # Warning flags for this project's own targets (not for dependencies).
 add_library(ep_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside libstdc++'s std::string at -O2
@@ -49,6 +54,12 @@ set(CPACK_DEBIAN_FIRMWARE_PACKAGE_DEPENDS "libsodium23, libstdc++6, libc6")
 set(CPACK_DEBIAN_FIRMWARE_PACKAGE_CONTROL_EXTRA
     "${PROJECT_SOURCE_DIR}/firmware/linux/deploy/conffiles")
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+# The package's architecture is the target's, also in a cross build.
+if(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE armhf)
+endif()
 include(CPack)
 
 if(EP_BUILD_TESTS)

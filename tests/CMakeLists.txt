@@ -36,21 +36,31 @@ if(TARGET ep_firmware_linux)
               SOURCES firmware/linux/control_loop_test.cpp firmware/linux/actuators_file_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
-  # The Debian package of ep-firmware: program, systemd unit, conffiles.
-  add_test(NAME firmware.debian_package
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_debian_package.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(firmware.debian_package PROPERTIES LABELS integration)
+  if(NOT CMAKE_CROSSCOMPILING)
+    # The Debian package of ep-firmware: program, systemd unit, conffiles (it runs the program).
+    add_test(NAME firmware.debian_package
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_debian_package.sh
+                     ${PROJECT_BINARY_DIR})
+    set_tests_properties(firmware.debian_package PROPERTIES LABELS integration)
+  endif()
 endif()
 # firmware/core references no allocator, exception runtime, RTTI or OS function.
 add_test(NAME firmware.core_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_core_symbols.sh
-                 $<TARGET_FILE:ep_firmware_core>)
+                 $<TARGET_FILE:ep_firmware_core> ${CMAKE_NM})
 set_tests_properties(firmware.core_symbols PROPERTIES LABELS unit)
-# firmware/core cross-built for a Cortex-M4F: no heap, no exception tables in the linked image.
-add_test(NAME firmware.cortex_m_build
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cortex_m_build.sh ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/cortex-m)
-set_tests_properties(firmware.cortex_m_build PROPERTIES LABELS integration TIMEOUT 300)
+if(NOT CMAKE_CROSSCOMPILING)
+  # firmware/core cross-built for a Cortex-M4F: no heap, no exception tables in the image.
+  add_test(NAME firmware.cortex_m_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cortex_m_build.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cortex-m)
+  set_tests_properties(firmware.cortex_m_build PROPERTIES LABELS integration TIMEOUT 300)
+  # The firmware cross-built for aarch64, its tests run under qemu-aarch64-static.
+  add_test(NAME firmware.aarch64_cross_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cross_build.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/aarch64 aarch64-linux-gnu)
+  set_tests_properties(firmware.aarch64_cross_build PROPERTIES LABELS integration TIMEOUT 1200)
+endif()
 
 # The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule

@@ -26,6 +26,9 @@ packages=(
   clang libclang-rt-14-dev
   # firmware/core cross-built for a Cortex-M (toolchains/arm-none-eabi.cmake)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
+  # the firmware cross-built for aarch64 boards, its tests run under qemu user mode
+  # (toolchains/aarch64-linux-gnu.cmake; the :arm64 packages come through multiarch)
+  g++-aarch64-linux-gnu qemu-user-static libsodium-dev:arm64 libgtest-dev:arm64
 )
 
 missing=()
@@ -46,6 +49,10 @@ run_as_root() {
 
 echo "install-dependencies: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+# Target libraries of the aarch64 cross build install beside the host's (multiarch).
+if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  run_as_root dpkg --add-architecture arm64
+fi
 # A fresh machine has no package lists yet; refresh once, then install.
 run_as_root apt-get update -qq
 run_as_root apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -34,6 +34,9 @@ class LoopbackMotors final : public firmware::FrameBus {
         velocity_[std::size_t(motor)] = 0.5f * command.torque_nm;
         position_[std::size_t(motor)] += 0.0005f * command.torque_nm;
         ++motion_frames;
+        // Scripted events, counted in motion frames so tests need no timing or threads.
+        if (motion_frames == stop_after_motion_frames && stop_request) stop_request->store(true);
+        if (motion_frames == silence_after_motion_frames) silent_motor.store(motor_to_silence);
         break;
       }
       default: break;
@@ -76,6 +79,11 @@ class LoopbackMotors final : public firmware::FrameBus {
   std::atomic<bool> fail_sends{false};
   std::atomic<int> silent_motor{-1};
   bool sync_every_wait = false;  // sync mode: a SYNC frame whenever the loop waits
+  // After this many motion frames: set *stop_request, or make motor_to_silence stop replying.
+  std::uint64_t stop_after_motion_frames = 0;
+  std::atomic<bool>* stop_request = nullptr;
+  std::uint64_t silence_after_motion_frames = 0;
+  int motor_to_silence = -1;
 
  private:
   void push(const can::Frame& frame) {

@@ -1,14 +1,14 @@
 // The firmware's control loop (firmware/linux/control_loop.h) against in-process motors: it
 // arms them, commands every tick at the weights' rate, stops with zero torque and exit frames,
 // follows SYNC frames in lockstep, turns a failed send into SAFE, and allocates nothing on its
-// thread once running (malloc is interposed and counted per thread).
+// thread once running (malloc is interposed and counted per thread). Events are scripted by
+// the motors' frame count, not by timing or helper threads.
 #include "firmware/linux/control_loop.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
-#include <thread>
 
 #include "tests/support/constant_torque_weights.h"
 #include "tests/support/loopback_motors.h"
@@ -84,12 +84,9 @@ TEST_F(ControlLoopTest, ArmsAndCommandsEveryMotorEveryTick) {
 }
 
 TEST_F(ControlLoopTest, StopsWithZeroTorqueThenExitFramesThenReturns) {
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    control_.stop.store(true);
-  });
+  motors_.stop_request = &control_.stop;  // as a signal would, after 20 ticks of RUN
+  motors_.stop_after_motion_frames = 6 * 20;
   run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
-  stopper.join();
   EXPECT_EQ(core_.state(), State::safe);
   EXPECT_EQ(core_.cause(), SafeCause::stop_requested);
   for (int motor = 0; motor < 6; ++motor) {
@@ -128,12 +125,9 @@ TEST_F(ControlLoopTest, AFailedSendIsABusErrorAndGoesSafe) {
 
 TEST_F(ControlLoopTest, ASilentMotorTripsTheWatchdog) {
   options_.max_ticks = 40;
-  std::thread silencer([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(30));
-    motors_.silent_motor.store(4);
-  });
+  motors_.silence_after_motion_frames = 6 * 10;
+  motors_.motor_to_silence = 4;
   run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
-  silencer.join();
   EXPECT_EQ(core_.cause(), SafeCause::feedback_timeout);
 }
 
@@ -151,14 +145,10 @@ TEST_F(ControlLoopTest, TakesCompatibleNewWeightsBetweenTicks) {
 
 TEST_F(ControlLoopTest, AllocatesNothingOnItsThreadOnceRunning) {
   options_.max_ticks = 400;  // one second at 400 Hz, through arming into RUN
-  long allocations = -1;
-  std::thread loop([&] {
-    g_counting = true;
-    run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
-    g_counting = false;
-    allocations = g_allocations.load();
-  });
-  loop.join();
+  g_counting = true;  // this thread is the loop's
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  g_counting = false;
+  const long allocations = g_allocations.load();
   ASSERT_EQ(statistics_.ticks, 400u);
   EXPECT_EQ(core_.state(), State::run);
   EXPECT_EQ(allocations, 0);
