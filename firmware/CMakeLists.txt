@@ -22,6 +22,12 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   )
   target_link_libraries(ep_firmware_linux PUBLIC ep::firmware_core nlohmann_json::nlohmann_json
                         PkgConfig::SODIUM Threads::Threads PRIVATE ep_warnings)
+  # Telemetry over DDS when shared/ could generate the types (Fast DDS found).
+  if(TARGET ep_telemetry_types)
+    target_sources(ep_firmware_linux PRIVATE linux/dds_telemetry.cpp)
+    target_link_libraries(ep_firmware_linux PUBLIC ep::telemetry_types)
+    target_compile_definitions(ep_firmware_linux PUBLIC EP_HAVE_DDS)
+  endif()
   add_executable(ep-firmware linux/ep_firmware_main.cpp)
   target_link_libraries(ep-firmware PRIVATE ep_firmware_linux ep_warnings)
   # Deployment (DESIGN.md section 5): the program, its systemd unit and its settings; packaged

@@ -102,6 +102,13 @@ add_executable(ep
   cli/sweep_command.cpp
   cli/train_command.cpp
 )
+# ep telemetry (and the HIL harness's telemetry check) read the firmware's DDS topics.
+if(TARGET ep_telemetry_types)
+  target_sources(ep_host PRIVATE telemetry/telemetry_subscriber.cpp)
+  target_link_libraries(ep_host PUBLIC ep::telemetry_types)
+  target_compile_definitions(ep_host PUBLIC EP_HAVE_DDS)
+  target_sources(ep PRIVATE cli/telemetry_command.cpp)
+endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(ep PRIVATE ep::host ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)

@@ -36,6 +36,13 @@ if(TARGET ep_firmware_linux)
               SOURCES firmware/linux/control_loop_test.cpp firmware/linux/actuators_file_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
+  if(TARGET ep_telemetry_types AND EP_BUILD_HOST)
+    # The firmware's DDS publisher against the host's subscriber, plain and with DDS Security.
+    ep_add_test(NAME dds_telemetry_test
+                SOURCES firmware/linux/dds_telemetry_test.cpp
+                LABELS integration
+                LIBRARIES ep_firmware_linux ep::host)
+  endif()
   if(NOT CMAKE_CROSSCOMPILING)
     # The Debian package of ep-firmware: program, systemd unit, conffiles (it runs the program).
     add_test(NAME firmware.debian_package

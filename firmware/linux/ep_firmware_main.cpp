@@ -1,7 +1,8 @@
 // ep-firmware: the robot's controller program (DESIGN.md section 5). Loads and verifies the
 // weights file, opens the CAN buses, and runs the fixed-rate loop on the main thread; a signal
 // thread turns SIGTERM/SIGINT into a stop (zero torque, exit motor mode, exit) and SIGHUP into a
-// reload of the weights file between ticks; a status thread reports from the telemetry queue.
+// reload of the weights file between ticks; a telemetry thread takes the loop's samples from the
+// lock-free queue, publishes them over DDS and prints a status line now and then.
 #include <signal.h>
 
 #include <atomic>
@@ -19,6 +20,9 @@
 #include "firmware/linux/actuators_file.h"
 #include "firmware/linux/can_buses.h"
 #include "firmware/linux/control_loop.h"
+#ifdef EP_HAVE_DDS
+#include "firmware/linux/dds_telemetry.h"
+#endif
 #include "firmware/linux/firmware_error.h"
 #include "firmware/linux/realtime.h"
 #include "firmware/linux/weights_loader.h"
@@ -29,7 +33,8 @@ using namespace ep::firmware;
 
 constexpr const char* kUsage =
     "Usage: ep-firmware --weights FILE.epw --can IFACE[,IFACE...] [--tick timer|sync]\n"
-    "                   [--actuators FILE.json] [--key signing.pub] [--priority N] [--cpu N]\n"
+    "                   [--actuators FILE.json] [--dds-domain N] [--dds-profile FILE.xml]\n"
+    "                   [--no-dds] [--key signing.pub] [--priority N] [--cpu N]\n"
     "                   [--max-ticks N] [--status-every S]\n\n"
     "Runs the controller in the weights file at its control period: BOOT (weights verified)\n"
     "-> ARMING (motors enter motor mode) -> RUN; any fault -> SAFE (zero torque, exit motor\n"
@@ -42,6 +47,11 @@ constexpr const char* kUsage =
     "                       (id 0x080) from the bus, for a plant in lockstep\n"
     "  --actuators FILE     motor ranges, mounting and safety thresholds (JSON; see\n"
     "                       firmware/linux/actuators_file.h); default AK80-6-class\n"
+    "  --dds-domain N       publish telemetry on DDS domain N (default 0): JointState on\n"
+    "                       rt/ep/joint_states, ep_msgs/Telemetry on rt/ep/telemetry\n"
+    "  --dds-profile FILE   Fast DDS XML profiles; the participant profile \"ep_firmware\"\n"
+    "                       is used (e.g. DDS Security: firmware/linux/deploy/dds-security)\n"
+    "  --no-dds             no DDS telemetry (status lines on stderr only)\n"
     "  --key FILE           require weights signed by this key (ep keygen's signing.pub)\n"
     "  --priority N         SCHED_FIFO priority of the loop (default 80; 0: none)\n"
     "  --cpu N              pin the loop to CPU N\n"
@@ -58,6 +68,10 @@ struct Options {
   RealtimeRequest realtime;
   std::uint64_t max_ticks = 0;
   double status_every_s = 1.0;
+  bool dds = true;
+  int dds_domain = 0;
+  bool dds_domain_given = false;
+  std::optional<std::string> dds_profile;
 };
 
 long long parse_integer(std::string_view option, std::string_view text, long long low,
@@ -79,6 +93,10 @@ Options parse_options(int argc, char** argv) {
     if (argument == "--help" || argument == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(0);
+    }
+    if (argument == "--no-dds") {
+      options.dds = false;
+      continue;
     }
     if (!argument.starts_with("--") || index + 1 >= argc) {
       throw FirmwareError("unexpected argument '" + std::string(argument) +
@@ -109,6 +127,11 @@ Options parse_options(int argc, char** argv) {
       }
     } else if (name == "actuators") {
       options.actuators = value;
+    } else if (name == "dds-domain") {
+      options.dds_domain = int(parse_integer(name, value, 0, 232));
+      options.dds_domain_given = true;
+    } else if (name == "dds-profile") {
+      options.dds_profile = value;
     } else if (name == "key") {
       options.key = value;
     } else if (name == "priority") {
@@ -125,6 +148,14 @@ Options parse_options(int argc, char** argv) {
   }
   if (options.weights.empty()) throw FirmwareError("--weights FILE.epw is required");
   if (options.interfaces.empty()) throw FirmwareError("--can IFACE is required");
+#ifndef EP_HAVE_DDS
+  if (options.dds_profile || options.dds_domain_given) {
+    throw FirmwareError(std::string(options.dds_profile ? "--dds-profile" : "--dds-domain") +
+                        ": this ep-firmware was built without DDS telemetry (Fast DDS was not "
+                        "found at build time)");
+  }
+  options.dds = false;
+#endif
   return options;
 }
 
@@ -169,8 +200,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::optional<CanBuses> buses;
+#ifdef EP_HAVE_DDS
+  std::optional<DdsTelemetry> dds;
+#endif
   try {
     buses.emplace(options.interfaces);
+#ifdef EP_HAVE_DDS
+    if (options.dds) dds.emplace(DdsOptions{options.dds_domain, options.dds_profile});
+#endif
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());
     return 2;
@@ -216,14 +253,25 @@ int main(int argc, char** argv) {
     }
   });
 
-  std::thread status_thread([&] {
+  std::thread telemetry_thread([&] {
     TelemetrySample sample;
     State last_state = State::boot;
     std::int64_t next_report_ns = 0;
-    while (!done.load()) {
+    // ROS stamps are wall-clock times; the loop stamps ticks on the monotonic clock.
+    timespec monotonic{}, wall{};
+    clock_gettime(CLOCK_MONOTONIC, &monotonic);
+    clock_gettime(CLOCK_REALTIME, &wall);
+    const std::int64_t wall_minus_monotonic_ns =
+        (std::int64_t(wall.tv_sec) - monotonic.tv_sec) * 1000000000 + (wall.tv_nsec - monotonic.tv_nsec);
+    for (;;) {
+      // Read before draining: the samples of the last ticks (the stop's SAFE) still go out.
+      const bool finishing = done.load();
       bool any = false;
       while (g_telemetry.pop(sample)) {
         any = true;
+#ifdef EP_HAVE_DDS
+        if (dds) dds->publish(sample, sample.time_ns + wall_minus_monotonic_ns, g_telemetry.dropped());
+#endif
         if (sample.state != last_state || sample.time_ns >= next_report_ns) {
           std::fprintf(stderr,
                        "ep-firmware: tick %llu %s%s%s, overruns %u, jitter %.1f us, neuron %.3f, "
@@ -237,8 +285,13 @@ int main(int argc, char** argv) {
           next_report_ns = sample.time_ns + std::int64_t(options.status_every_s * 1e9);
         }
       }
-      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (finishing) break;
+      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+#ifdef EP_HAVE_DDS
+    // Reliable readers get the last samples (the stop) before the participant goes away.
+    if (dds) dds->wait_for_acknowledgments(std::chrono::milliseconds(500));
+#endif
   });
 
   const RealtimeReport realtime = enter_realtime(options.realtime);
@@ -255,12 +308,13 @@ int main(int argc, char** argv) {
            std::to_string(1e6 / g_weights[0].control_period_us).substr(0, 5) + " Hz on " +
            std::to_string(options.interfaces.size()) + " bus(es), tick " +
            (options.tick == TickSource::timer ? "timer" : "sync") + ", bus load " +
-           std::to_string(int(100 * g_core.bus_load() + 0.5)) + "%");
+           std::to_string(int(100 * g_core.bus_load() + 0.5)) + "%, telemetry " +
+           (options.dds ? "on DDS domain " + std::to_string(options.dds_domain) : std::string("off")));
   run_control_loop(g_core, *buses, g_telemetry, g_control, loop, g_statistics);
 
   done.store(true);
   signal_thread.join();
-  status_thread.join();
+  telemetry_thread.join();
   const JitterHistogram& jitter = g_statistics.jitter;
   std::fprintf(stderr,
                "ep-firmware: stopped in %s (cause %s) after %llu ticks; overruns %llu, sync "

@@ -23,5 +23,6 @@ int run_body(std::span<const std::string> arguments);
 int run_export(std::span<const std::string> arguments);
 int run_keygen(std::span<const std::string> arguments);
 int run_inspect(std::span<const std::string> arguments);
+int run_telemetry(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

@@ -26,6 +26,10 @@ constexpr ep::cli::Command kCommands[] = {
     {"keygen", "Create an Ed25519 key pair for signing weights files.", ep::cli::run_keygen},
     {"inspect", "Check a weights file as the firmware does and print what it holds.",
      ep::cli::run_inspect},
+#ifdef EP_HAVE_DDS
+    {"telemetry", "Print or record the firmware's telemetry (DDS) as it runs.",
+     ep::cli::run_telemetry},
+#endif
 };
 
 void print_usage() {
@@ -33,7 +37,7 @@ void print_usage() {
       "ep: the Embodied Perceptron co-design toolchain\n\n"
       "Usage: ep COMMAND [ARGS...]\n       ep COMMAND --help\n\nCommands:\n");
   for (const ep::cli::Command& command : kCommands) {
-    std::printf("  %-8s %s\n", std::string(command.name).c_str(),
+    std::printf("  %-9s %s\n", std::string(command.name).c_str(),
                 std::string(command.summary).c_str());
   }
   std::printf(

@@ -1,0 +1,162 @@
+#include "firmware/linux/dds_telemetry.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "JointStatePubSubTypes.h"
+#include "TelemetryPubSubTypes.h"
+#include "firmware/linux/firmware_error.h"
+#include "shared/robot/robot_layout.h"
+#include "shared/telemetry/telemetry_topics.h"
+
+namespace ep::firmware {
+
+namespace dds = eprosima::fastdds::dds;
+
+struct DdsTelemetry::Participant {
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Topic* joint_topic = nullptr;
+  dds::Topic* telemetry_topic = nullptr;
+  dds::DataWriter* joint_writer = nullptr;
+  dds::DataWriter* telemetry_writer = nullptr;
+  sensor_msgs::msg::JointState joint_state;
+  ep_msgs::msg::Telemetry telemetry;
+
+  ~Participant() {
+    if (participant == nullptr) return;
+    participant->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+};
+
+namespace {
+
+builtin_interfaces::msg::Time stamp_of(std::int64_t wall_time_ns) {
+  builtin_interfaces::msg::Time stamp;
+  stamp.sec(std::int32_t(wall_time_ns / 1000000000));
+  stamp.nanosec(std::uint32_t(wall_time_ns % 1000000000));
+  return stamp;
+}
+
+// Late joiners get the last kHistoryDepth samples; a slow reader loses old ones instead of
+// holding the writer up. Data sharing off: it crashed subscribers under overload (NOTES.md).
+dds::DataWriterQos writer_qos(const dds::Publisher& publisher) {
+  dds::DataWriterQos qos = publisher.get_default_datawriter_qos();
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = telemetry::kHistoryDepth;
+  qos.data_sharing().off();
+  return qos;
+}
+
+}  // namespace
+
+DdsTelemetry::DdsTelemetry(const DdsOptions& options) : participant_(new Participant) {
+  dds::DomainParticipantFactory* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos participant_qos = factory->get_default_participant_qos();
+  if (options.profile_path) {
+    if (factory->load_XML_profiles_file(*options.profile_path) != ReturnCode_t::RETCODE_OK) {
+      throw FirmwareError("--dds-profile " + *options.profile_path +
+                          ": Fast DDS could not load it as an XML profiles file");
+    }
+    if (factory->get_participant_qos_from_profile("ep_firmware", participant_qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw FirmwareError("--dds-profile " + *options.profile_path +
+                          ": no participant profile named \"ep_firmware\"");
+    }
+  }
+  participant_qos.name("ep-firmware");
+  participant_->participant = factory->create_participant(options.domain, participant_qos);
+  if (participant_->participant == nullptr) {
+    throw FirmwareError("DDS refused the participant on domain " + std::to_string(options.domain) +
+                        (options.profile_path ? " with the profile " + *options.profile_path +
+                                                    " (check its security files)"
+                                              : std::string()));
+  }
+  dds::DomainParticipant& participant = *participant_->participant;
+  dds::TypeSupport joint_type(new sensor_msgs::msg::JointStatePubSubType());
+  dds::TypeSupport telemetry_type(new ep_msgs::msg::TelemetryPubSubType());
+  joint_type.register_type(&participant);
+  telemetry_type.register_type(&participant);
+  participant_->joint_topic = participant.create_topic(
+      telemetry::kJointStatesTopic, joint_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  participant_->telemetry_topic = participant.create_topic(
+      telemetry::kTelemetryTopic, telemetry_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  participant_->publisher = participant.create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  if (participant_->joint_topic == nullptr || participant_->telemetry_topic == nullptr ||
+      participant_->publisher == nullptr) {
+    throw FirmwareError("DDS refused the telemetry topics (check the permissions file)");
+  }
+  const dds::DataWriterQos qos = writer_qos(*participant_->publisher);
+  participant_->joint_writer = participant_->publisher->create_datawriter(participant_->joint_topic, qos);
+  participant_->telemetry_writer =
+      participant_->publisher->create_datawriter(participant_->telemetry_topic, qos);
+  if (participant_->joint_writer == nullptr || participant_->telemetry_writer == nullptr) {
+    throw FirmwareError("DDS refused the telemetry writers (check the permissions file)");
+  }
+
+  // The parts that never change are filled once.
+  sensor_msgs::msg::JointState& joint_state = participant_->joint_state;
+  for (const std::string_view name : robot::kActuatedJointNames) {
+    joint_state.name().emplace_back(name);
+  }
+  joint_state.position().resize(kJointCount);
+  joint_state.velocity().resize(kJointCount);
+  joint_state.effort().resize(kJointCount);
+}
+
+DdsTelemetry::~DdsTelemetry() = default;
+
+void DdsTelemetry::publish(const TelemetrySample& sample, std::int64_t wall_time_ns,
+                           std::uint64_t dropped) {
+  const builtin_interfaces::msg::Time stamp = stamp_of(wall_time_ns);
+  sensor_msgs::msg::JointState& joint_state = participant_->joint_state;
+  joint_state.header().stamp(stamp);
+  ep_msgs::msg::Telemetry& telemetry = participant_->telemetry;
+  telemetry.stamp(stamp);
+  telemetry.tick(sample.tick);
+  telemetry.state(std::uint8_t(sample.state));
+  telemetry.state_name(state_name(sample.state));
+  telemetry.safe_cause(std::uint8_t(sample.cause));
+  telemetry.safe_cause_name(safe_cause_name(sample.cause));
+  telemetry.overruns(sample.overruns);
+  telemetry.jitter_ns(sample.jitter_ns);
+  telemetry.neuron_activation(sample.neuron_activation);
+  telemetry.saturated_joints(sample.saturated_joints);
+  telemetry.telemetry_dropped(dropped);
+  for (std::size_t joint = 0; joint < std::size_t(kJointCount); ++joint) {
+    joint_state.position()[joint] = double(sample.angle_rad[joint]);
+    joint_state.velocity()[joint] = double(sample.velocity_rad_s[joint]);
+    joint_state.effort()[joint] = double(sample.measured_torque_nm[joint]);
+    telemetry.angle_rad()[joint] = sample.angle_rad[joint];
+    telemetry.velocity_rad_s()[joint] = sample.velocity_rad_s[joint];
+    telemetry.measured_torque_nm()[joint] = sample.measured_torque_nm[joint];
+    telemetry.commanded_torque_nm()[joint] = sample.commanded_torque_nm[joint];
+  }
+  participant_->joint_writer->write(&joint_state);
+  participant_->telemetry_writer->write(&telemetry);
+}
+
+bool DdsTelemetry::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  const eprosima::fastrtps::Duration_t duration(double(timeout.count()) / 1000.0);
+  const bool joints = participant_->joint_writer->wait_for_acknowledgments(duration) ==
+                      ReturnCode_t::RETCODE_OK;
+  return participant_->telemetry_writer->wait_for_acknowledgments(duration) ==
+             ReturnCode_t::RETCODE_OK &&
+         joints;
+}
+
+int DdsTelemetry::matched_readers() const {
+  dds::PublicationMatchedStatus status;
+  participant_->telemetry_writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace ep::firmware

@@ -1,0 +1,154 @@
+// `ep telemetry [--domain N] [--csv FILE] [--count N]`: reads the firmware's DDS telemetry
+// (rt/ep/telemetry and rt/ep/joint_states) and prints it, or records it as CSV.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "host/cli/command_line.h"
+#include "host/cli/commands.h"
+#include "host/cli/stop_signal.h"
+#include "host/common/atomic_file.h"
+#include "host/common/input_error.h"
+#include "host/telemetry/telemetry_subscriber.h"
+#include "shared/robot/robot_layout.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"domain", "N", "DDS domain (default 0; the firmware's --dds-domain)."},
+    {"csv", "FILE", "Record every sample to FILE as CSV (written when the command ends)."},
+    {"count", "N", "Stop after N telemetry samples."},
+    {"timeout", "S", "Give up after S seconds (exit status 3 if --count was not reached)."},
+    {"dds-profile", "FILE",
+     "Fast DDS XML profiles; the participant profile \"ep_telemetry\" is used (e.g. DDS "
+     "Security)."},
+};
+
+std::string csv_header() {
+  std::string header =
+      "stamp_ns,tick,state,safe_cause,overruns,jitter_ns,neuron_activation,saturated_joints,"
+      "telemetry_dropped";
+  for (const char* quantity : {"angle_rad", "velocity_rad_s", "measured_torque_nm",
+                               "commanded_torque_nm"}) {
+    for (const std::string_view joint : robot::kActuatedJointNames) {
+      header += "," + std::string(quantity) + "_" + std::string(joint);
+    }
+  }
+  return header + "\n";
+}
+
+std::string csv_row(const telemetry::TelemetryRecord& record) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%lld,%llu,%s,%s,%u,%d,%.6g,%u,%llu",
+                (long long)record.stamp_ns, (unsigned long long)record.tick,
+                record.state_name.c_str(), record.safe_cause_name.c_str(), record.overruns,
+                record.jitter_ns, double(record.neuron_activation),
+                unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped);
+  std::string row = text;
+  for (const auto* values : {&record.angle_rad, &record.velocity_rad_s, &record.measured_torque_nm,
+                             &record.commanded_torque_nm}) {
+    for (const float value : *values) {
+      std::snprintf(text, sizeof text, ",%.6g", double(value));
+      row += text;
+    }
+  }
+  return row + "\n";
+}
+
+void print_record(const telemetry::TelemetryRecord& record) {
+  std::printf("tick %llu %s cause %s overruns %u jitter %.1f us neuron %.3f torque [N m]",
+              (unsigned long long)record.tick, record.state_name.c_str(),
+              record.safe_cause_name.c_str(), record.overruns, record.jitter_ns / 1000.0,
+              double(record.neuron_activation));
+  for (const float torque : record.commanded_torque_nm) std::printf(" %.2f", double(torque));
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int run_telemetry(std::span<const std::string> arguments) {
+  const ParsedCommandLine parsed = parse_command_line("telemetry", arguments, kOptions, false);
+  if (parsed.help) {
+    std::printf(
+        "Usage: ep telemetry [--domain N] [--csv FILE] [--count N] [--timeout S]\n"
+        "                    [--dds-profile FILE.xml]\n\n"
+        "Subscribes to the firmware's telemetry over DDS: ep_msgs/Telemetry on rt/ep/telemetry\n"
+        "(state, fault cause, overruns, jitter, neuron, joints, commanded torques) and\n"
+        "sensor_msgs/JointState on rt/ep/joint_states. Prints a line per sample, or with --csv\n"
+        "records them; a summary goes to stderr. Stops at --count, --timeout or Ctrl-C.\n"
+        "Exit status: 0 done, 2 bad input, 3 timed out before --count samples.\n\n%s",
+        options_help(kOptions, false).c_str());
+    return 0;
+  }
+  if (!parsed.positional.empty()) {
+    throw InputError("ep telemetry takes no positional arguments (see 'ep telemetry --help')");
+  }
+  telemetry::SubscriberOptions options;
+  if (const std::string* domain = parsed.value("domain")) {
+    const unsigned long long value = parse_unsigned("domain", *domain);
+    if (value > 232) throw InputError("--domain expects a DDS domain from 0 to 232");
+    options.domain = int(value);
+  }
+  if (const std::string* profile = parsed.value("dds-profile")) options.profile_path = *profile;
+  std::optional<unsigned long long> count;
+  if (const std::string* text = parsed.value("count")) {
+    count = parse_unsigned("count", *text);
+    if (*count == 0) throw InputError("--count expects at least 1");
+  }
+  std::optional<double> timeout_s;
+  if (const std::string* text = parsed.value("timeout")) {
+    timeout_s = parse_real("timeout", *text);
+    if (*timeout_s <= 0) throw InputError("--timeout expects a positive number of seconds");
+  }
+  std::unique_ptr<AtomicFile> csv;
+  if (const std::string* path = parsed.value("csv")) {
+    csv = std::make_unique<AtomicFile>(*path);
+    csv->append(csv_header());
+  }
+
+  const std::atomic<bool>& stop = install_stop_handlers();
+  telemetry::TelemetrySubscriber subscriber(options);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point give_up =
+      timeout_s ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(*timeout_s))
+                : Clock::time_point::max();
+  unsigned long long received = 0, missing = 0;
+  std::optional<telemetry::TelemetryRecord> first, last;
+  while (!stop.load() && (!count || received < *count) && Clock::now() < give_up) {
+    std::optional<telemetry::TelemetryRecord> record =
+        subscriber.next(std::chrono::milliseconds(100));
+    if (!record) continue;
+    ++received;
+    if (last && record->tick > last->tick + 1) missing += record->tick - last->tick - 1;
+    if (csv) {
+      csv->append(csv_row(*record));
+    } else {
+      print_record(*record);
+    }
+    if (!first) first = record;
+    last = std::move(record);
+  }
+  if (csv) csv->commit();
+  if (last) {
+    std::fprintf(stderr,
+                 "ep telemetry: %llu samples on domain %d, ticks %llu..%llu (%llu missing), %llu "
+                 "joint states; last %s (cause %s)%s%s\n",
+                 received, options.domain, (unsigned long long)first->tick,
+                 (unsigned long long)last->tick, missing,
+                 (unsigned long long)subscriber.joint_states_received(), last->state_name.c_str(),
+                 last->safe_cause_name.c_str(), csv ? ", recorded to " : "",
+                 csv ? parsed.value("csv")->c_str() : "");
+  } else {
+    std::fprintf(stderr, "ep telemetry: no samples on domain %d (%d writers matched)\n",
+                 options.domain, subscriber.matched_writers());
+  }
+  if (count && received < *count) return 3;
+  return 0;
+}
+
+}  // namespace ep::cli

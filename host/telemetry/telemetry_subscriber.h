@@ -1,0 +1,63 @@
+// Reads the firmware's DDS telemetry (DESIGN.md section 5): the ep_msgs/Telemetry samples on
+// rt/ep/telemetry, and a count of the sensor_msgs/JointState samples on rt/ep/joint_states.
+// Used by `ep telemetry` and by the HIL harness to check what the firmware says it did. The
+// DDS types stay behind this interface.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace ep::telemetry {
+
+// One ep_msgs/Telemetry sample, as plain data. Arrays in the robot's actuated joint order.
+struct TelemetryRecord {
+  std::int64_t stamp_ns = 0;  // wall clock of the tick
+  std::uint64_t tick = 0;
+  std::uint8_t state = 0;
+  std::string state_name;
+  std::uint8_t safe_cause = 0;
+  std::string safe_cause_name;
+  std::uint32_t overruns = 0;
+  std::int32_t jitter_ns = 0;
+  float neuron_activation = 0;
+  std::uint8_t saturated_joints = 0;
+  std::uint64_t telemetry_dropped = 0;
+  std::array<float, 6> angle_rad{};
+  std::array<float, 6> velocity_rad_s{};
+  std::array<float, 6> measured_torque_nm{};
+  std::array<float, 6> commanded_torque_nm{};
+};
+
+struct SubscriberOptions {
+  int domain = 0;
+  // A Fast DDS XML profiles file; its participant profile named `profile_name` configures the
+  // participant (e.g. DDS Security). Without it: the default participant.
+  std::optional<std::string> profile_path;
+  std::string profile_name = "ep_telemetry";
+};
+
+class TelemetrySubscriber {
+ public:
+  // Throws InputError when the profile cannot be used or DDS refuses the participant.
+  explicit TelemetrySubscriber(const SubscriberOptions& options);
+  ~TelemetrySubscriber();
+  TelemetrySubscriber(const TelemetrySubscriber&) = delete;
+  TelemetrySubscriber& operator=(const TelemetrySubscriber&) = delete;
+
+  // The next sample in arrival order, waiting at most `timeout`; nullopt when none came.
+  std::optional<TelemetryRecord> next(std::chrono::milliseconds timeout);
+
+  std::uint64_t joint_states_received() const;
+  // Writers matched on the telemetry topic so far (a firmware discovered and accepted).
+  int matched_writers() const;
+
+ private:
+  struct Participant;
+  std::unique_ptr<Participant> participant_;
+};
+
+}  // namespace ep::telemetry
