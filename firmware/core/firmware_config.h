@@ -28,6 +28,11 @@ struct FirmwareConfig {
   std::uint32_t feedback_timeout_ticks = 5;   // 25 ms at 200 Hz
   float joint_range_margin_rad = 0.1f;        // beyond the weights' joint range
   std::uint32_t exit_frames_ticks = 3;        // ticks of "exit motor mode" sent in SAFE
+  // A stuck encoder: this many replies in a row with the same position while the motor reports
+  // at least this speed. At 0.5 rad/s and 200 Hz a joint moves 2.5 mrad a tick, about 6.5
+  // steps of the 16-bit position over +-12.5 rad, so an unchanged position cannot be motion.
+  std::uint32_t encoder_stuck_replies = 3;
+  float encoder_stuck_velocity_rad_s = 0.5f;
 };
 
 }  // namespace ep::firmware

@@ -85,6 +85,12 @@ bool FirmwareCore::on_frame(std::span<const std::uint8_t> data) {
     if (actuator.can_id != reply.motor_id) continue;
     const float direction = float(actuator.direction);
     JointFeedback& feedback = feedback_[std::size_t(joint)];
+    const bool moving = std::abs(reply.velocity_rad_s) >= config_.encoder_stuck_velocity_rad_s;
+    feedback.stuck_replies = feedback.received && moving &&
+                                     reply.position_rad == feedback.motor_position_rad
+                                 ? feedback.stuck_replies + 1
+                                 : 0;
+    feedback.motor_position_rad = reply.position_rad;
     feedback.received = true;
     feedback.tick = ticks_;
     feedback.angle_rad = direction * (reply.position_rad - config_.zero_offset_rad[std::size_t(joint)]);
@@ -115,6 +121,7 @@ SafeCause FirmwareCore::run_checks() const {
   for (int joint = 0; joint < kJointCount; ++joint) {
     const JointFeedback& feedback = feedback_[std::size_t(joint)];
     if (feedback.error_code != 0) return SafeCause::motor_error;
+    if (feedback.stuck_replies >= config_.encoder_stuck_replies) return SafeCause::encoder_stuck;
     if (!feedback.received || ticks_ - feedback.tick > config_.feedback_timeout_ticks) {
       return SafeCause::feedback_timeout;
     }

@@ -44,6 +44,8 @@ struct JointFeedback {
   float torque_nm = 0;
   std::uint8_t error_code = 0;
   std::int16_t temperature_c = 0;
+  float motor_position_rad = 0;      // as decoded, before mounting: to spot a stuck encoder
+  std::uint32_t stuck_replies = 0;   // replies in a row: same position, yet moving
 };
 
 enum class WeightsReload : std::uint8_t {
@@ -76,6 +78,8 @@ class FirmwareCore {
 
   void request_stop() { pending_cause_ = SafeCause::stop_requested; }
   void report_bus_error() { pending_cause_ = SafeCause::bus_error; }
+  // Lockstep: the tick was forced because no SYNC came (the loop's sync timeout).
+  void report_sync_lost() { pending_cause_ = SafeCause::sync_lost; }
 
   // New weights between ticks (a reload): taken only when compatible with the running ones.
   WeightsReload replace_weights(const fixed::ControllerWeights* weights);

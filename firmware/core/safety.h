@@ -22,6 +22,8 @@ enum class SafeCause : std::uint8_t {
   joint_out_of_range,   // a joint left its range (plus margin)
   stop_requested,       // SIGTERM / SIGINT or an operator's stop
   bus_error,            // a frame could not be sent or the bus went off
+  encoder_stuck,        // a motor's position stood still while it reported motion
+  sync_lost,            // lockstep: the SYNC frames stopped (the plant or the bus is gone)
 };
 
 constexpr const char* state_name(State state) {
@@ -45,6 +47,8 @@ constexpr const char* safe_cause_name(SafeCause cause) {
     case SafeCause::joint_out_of_range: return "joint_out_of_range";
     case SafeCause::stop_requested: return "stop_requested";
     case SafeCause::bus_error: return "bus_error";
+    case SafeCause::encoder_stuck: return "encoder_stuck";
+    case SafeCause::sync_lost: return "sync_lost";
   }
   return "?";
 }

@@ -73,7 +73,8 @@ FirmwareConfig read_actuators_file(const std::filesystem::path& path) {
   const std::set<std::string> known = {
       "format", "version", "ranges", "reply_bytes", "bitrate_bps", "bus_of_joint",
       "zero_offset_rad", "no_load_speed_rad_s", "arming_timeout_ticks",
-      "feedback_timeout_ticks", "joint_range_margin_rad", "max_bus_load"};
+      "feedback_timeout_ticks", "joint_range_margin_rad", "max_bus_load",
+      "encoder_stuck_replies", "encoder_stuck_velocity_rad_s"};
   for (const auto& [key, value] : document.items()) {
     if (!known.contains(key)) refuse(path, "unknown key '" + key + "'");
     if (key == "ranges") {
@@ -114,6 +115,13 @@ FirmwareConfig read_actuators_file(const std::filesystem::path& path) {
       config.arming_timeout_ticks = positive_count(value, path, key);
     } else if (key == "feedback_timeout_ticks") {
       config.feedback_timeout_ticks = positive_count(value, path, key);
+    } else if (key == "encoder_stuck_replies") {
+      config.encoder_stuck_replies = positive_count(value, path, key);
+    } else if (key == "encoder_stuck_velocity_rad_s") {
+      config.encoder_stuck_velocity_rad_s = float(number(value, path, key));
+      if (!(config.encoder_stuck_velocity_rad_s > 0.0f)) {
+        refuse(path, "encoder_stuck_velocity_rad_s must be positive");
+      }
     } else if (key == "joint_range_margin_rad") {
       config.joint_range_margin_rad = float(number(value, path, key));
       if (!(config.joint_range_margin_rad >= 0.0f)) refuse(path, "joint_range_margin_rad must be >= 0");

@@ -11,7 +11,8 @@
 //     "zero_offset_rad": [0, 0, 0, 0, 0, 0], motor position at the joint's zero
 //     "no_load_speed_rad_s": [38, 38, 38, 38, 38, 38],
 //     "arming_timeout_ticks": 200, "feedback_timeout_ticks": 5,
-//     "joint_range_margin_rad": 0.1, "max_bus_load": 0.8
+//     "joint_range_margin_rad": 0.1, "max_bus_load": 0.8,
+//     "encoder_stuck_replies": 3, "encoder_stuck_velocity_rad_s": 0.5
 //   }
 //
 // Every key is optional (the defaults above); unknown keys and bad values are refused.

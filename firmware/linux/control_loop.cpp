@@ -30,6 +30,7 @@ void run_control_loop(FirmwareCore& core, FrameBus& bus, TelemetryQueue& telemet
   std::int64_t deadline_ns = monotonic_ns() + options.period_ns;
   std::uint64_t safe_since_ticks = 0;
   bool stop_passed = false;
+  bool synced_before = false;  // SYNC loss counts only once the plant has been heard
   can::Frame frame;
   while (options.max_ticks == 0 || statistics.ticks < options.max_ticks) {
     std::int64_t late_ns = 0;
@@ -60,10 +61,12 @@ void run_control_loop(FirmwareCore& core, FrameBus& bus, TelemetryQueue& telemet
         const std::int64_t left_ns = give_up_ns - monotonic_ns();
         if (left_ns <= 0) {
           ++statistics.sync_timeouts;
+          if (synced_before) core.report_sync_lost();
           break;
         }
         bus.wait_readable(left_ns < 10000000 ? left_ns : 10000000);
       }
+      synced_before |= synced;
       statistics.jitter.record(0);
     }
     while (bus.receive(frame)) {

@@ -64,7 +64,8 @@ class LoopbackMotors final : public firmware::FrameBus {
   }
 
   void wait_readable(std::int64_t /*timeout_ns*/) override {
-    if (sync_every_wait) {
+    if (sync_every_wait && (sync_frame_limit == 0 || sync_frames_sent < sync_frame_limit)) {
+      ++sync_frames_sent;
       can::Frame sync;
       sync.id = firmware::kSyncFrameId;
       push(sync);
@@ -79,6 +80,8 @@ class LoopbackMotors final : public firmware::FrameBus {
   std::atomic<bool> fail_sends{false};
   std::atomic<int> silent_motor{-1};
   bool sync_every_wait = false;  // sync mode: a SYNC frame whenever the loop waits
+  std::uint64_t sync_frame_limit = 0;  // > 0: the SYNC frames stop after this many
+  std::uint64_t sync_frames_sent = 0;
   // After this many motion frames: set *stop_request, or make motor_to_silence stop replying.
   std::uint64_t stop_after_motion_frames = 0;
   std::atomic<bool>* stop_request = nullptr;

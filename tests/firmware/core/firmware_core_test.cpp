@@ -180,6 +180,43 @@ TEST_F(FirmwareCoreTest, StopRequestAndBusErrorGoSafe) {
   EXPECT_EQ(other.cause(), SafeCause::bus_error);
 }
 
+TEST_F(FirmwareCoreTest, GoesSafeWhenAnEncoderStandsStillWhileTheMotorReportsMotion) {
+  run();
+  const float moving = 2.0f * config_.encoder_stuck_velocity_rad_s;
+  // Slow enough to stand still is fine: the same position at a speed below the threshold.
+  for (int tick = 0; tick < 10; ++tick) {
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      reply(joint, 0.1f, 0.5f * config_.encoder_stuck_velocity_rad_s);
+    }
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run);
+  }
+  // Moving with a changing position is fine too.
+  for (int tick = 0; tick < 10; ++tick) {
+    for (int joint = 0; joint < kJointCount; ++joint) reply(joint, 0.1f + 0.01f * float(tick), moving);
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run);
+  }
+  // Joint 3's position freezes while it reports motion: SAFE on the Nth such reply.
+  const float frozen = 0.1f + 0.01f * 9.0f;  // its last moving position
+  for (std::uint32_t stuck = 1; stuck < config_.encoder_stuck_replies; ++stuck) {
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      reply(joint, joint == 3 ? frozen : 0.2f + 0.01f * float(stuck), moving);
+    }
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run) << "stuck reply " << stuck;
+  }
+  for (int joint = 0; joint < kJointCount; ++joint) reply(joint, joint == 3 ? frozen : 0.3f, moving);
+  expect_safe_sequence(core_.tick(), SafeCause::encoder_stuck);
+}
+
+TEST_F(FirmwareCoreTest, SyncLossGoesSafe) {
+  run();
+  reply_all();
+  core_.report_sync_lost();
+  expect_safe_sequence(core_.tick(), SafeCause::sync_lost);
+}
+
 TEST_F(FirmwareCoreTest, FirstCauseIsTheOneReported) {
   run();
   core_.report_bus_error();

@@ -114,6 +114,18 @@ TEST_F(ControlLoopTest, ForcesTicksWhenSyncStopsSoTheWatchdogStillRuns) {
   EXPECT_EQ(statistics_.sync_timeouts, 20u);
 }
 
+TEST_F(ControlLoopTest, SyncThatStopsAfterItWasHeardGoesSafe) {
+  options_.source = TickSource::sync;
+  options_.sync_timeout_ns = 2000000;
+  options_.max_ticks = 40;
+  motors_.sync_every_wait = true;
+  motors_.sync_frame_limit = 20;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::sync_lost);
+  EXPECT_GT(statistics_.sync_timeouts, 0u);
+}
+
 TEST_F(ControlLoopTest, AFailedSendIsABusErrorAndGoesSafe) {
   options_.max_ticks = 30;
   motors_.fail_sends.store(true);
