@@ -4,19 +4,11 @@
 
 #include "shared/fixed/scale_conversion.h"
 #include "shared/motor/bus_load.h"
-#include "shared/motor/torque_speed_envelope.h"
 
 namespace ep::firmware {
 namespace {
 
 constexpr int kObservationInputs = 2 * kJointCount;  // angles, then velocities
-
-std::int16_t quantize(float value, float steps_per_unit) {
-  const float steps = value * steps_per_unit;
-  if (!(steps > -32768.0f)) return -32768;  // also NaN: the bound, never a random value
-  if (steps >= 32767.0f) return 32767;
-  return std::int16_t(std::lround(steps));
-}
 
 }  // namespace
 
@@ -66,8 +58,7 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights, const Firmwar
     enter_safe(SafeCause::config_rejected);
     return state_;
   }
-  input_steps_per_unit_ = float(1.0 / fixed::scale_value(weights->input_scale));
-  torque_scale_nm_ = float(fixed::scale_value(weights->torque_scale));
+  scales_ = fixed::robot_scales(*weights);
   state_ = State::arming;
   cause_ = SafeCause::none;
   return state_;
@@ -93,7 +84,8 @@ bool FirmwareCore::on_frame(std::span<const std::uint8_t> data) {
     feedback.motor_position_rad = reply.position_rad;
     feedback.received = true;
     feedback.tick = ticks_;
-    feedback.angle_rad = direction * (reply.position_rad - config_.zero_offset_rad[std::size_t(joint)]);
+    feedback.angle_rad = fixed::joint_angle_from_motor(
+        actuator.direction, config_.zero_offset_rad[std::size_t(joint)], reply.position_rad);
     feedback.velocity_rad_s = direction * reply.velocity_rad_s;
     feedback.torque_nm = direction * reply.torque_nm;
     feedback.error_code = reply.error_code;
@@ -126,7 +118,7 @@ SafeCause FirmwareCore::run_checks() const {
       return SafeCause::feedback_timeout;
     }
     const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
-    const float scale = 1.0f / input_steps_per_unit_;
+    const float scale = 1.0f / scales_.input_steps_per_unit;
     const float margin = config_.joint_range_margin_rad;
     if (!(feedback.angle_rad >= float(actuator.position_min) * scale - margin &&
           feedback.angle_rad <= float(actuator.position_max) * scale + margin)) {
@@ -137,23 +129,17 @@ SafeCause FirmwareCore::run_checks() const {
 }
 
 void FirmwareCore::run_controller_step() {
+  fixed::JointFloats angle{}, velocity{};
   for (int joint = 0; joint < kJointCount; ++joint) {
-    const JointFeedback& feedback = feedback_[std::size_t(joint)];
-    observation_[std::size_t(joint)] = quantize(feedback.angle_rad, input_steps_per_unit_);
-    observation_[std::size_t(kJointCount + joint)] =
-        quantize(feedback.velocity_rad_s, input_steps_per_unit_);
+    angle[std::size_t(joint)] = feedback_[std::size_t(joint)].angle_rad;
+    velocity[std::size_t(joint)] = feedback_[std::size_t(joint)].velocity_rad_s;
   }
-  fixed::run_controller(*weights_, observation_.data(), step_);
+  fixed::robot_controller_step(*weights_, scales_, angle, velocity, config_.no_load_speed_rad_s,
+                               observation_, step_, commanded_nm_);
   for (int joint = 0; joint < kJointCount; ++joint) {
-    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
-    const motor::TorqueSpeedLimits<float> limits{float(actuator.torque_limit) * torque_scale_nm_,
-                                                 config_.no_load_speed_rad_s[std::size_t(joint)]};
-    const float torque_nm = motor::deliverable_torque_nm(
-        limits, float(step_.torque[std::size_t(joint)]) * torque_scale_nm_,
-        feedback_[std::size_t(joint)].velocity_rad_s);
-    commanded_nm_[std::size_t(joint)] = torque_nm;
     motor::MotorCommand command;
-    command.torque_nm = float(actuator.direction) * torque_nm;
+    command.torque_nm =
+        float(weights_->actuators[std::size_t(joint)].direction) * commanded_nm_[std::size_t(joint)];
     send(joint, motor::encode_command(command, config_.ranges));
   }
 }
@@ -227,8 +213,7 @@ WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weig
     }
   }
   weights_ = weights;
-  input_steps_per_unit_ = float(1.0 / fixed::scale_value(weights->input_scale));
-  torque_scale_nm_ = float(fixed::scale_value(weights->torque_scale));
+  scales_ = fixed::robot_scales(*weights);
   return WeightsReload::accepted;
 }
 

@@ -17,6 +17,7 @@
 #include "firmware/core/safety.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/fixed_controller.h"
+#include "shared/fixed/robot_controller_step.h"
 #include "shared/motor/mit_protocol.h"
 
 namespace ep::firmware {
@@ -111,8 +112,7 @@ class FirmwareCore {
   std::uint64_t ticks_ = 0;
   std::uint64_t state_since_tick_ = 0;
   double bus_load_ = 0;
-  float input_steps_per_unit_ = 0;  // 1 / input scale
-  float torque_scale_nm_ = 0;
+  fixed::RobotScales scales_{};
   std::array<JointFeedback, kJointCount> feedback_{};
   std::array<float, kJointCount> commanded_nm_{};
   std::array<std::int16_t, fixed::kMaxInputs> observation_{};
