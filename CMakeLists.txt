@@ -35,6 +35,7 @@ add_subdirectory(shared)
 add_subdirectory(firmware)
 if(EP_BUILD_HOST)
   add_subdirectory(host)
+  add_subdirectory(hil)
 endif()
 
 # Packages: `cpack -G DEB` in a build folder makes ep-firmware_VERSION_ARCH.deb, the robot's

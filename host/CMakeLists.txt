@@ -93,6 +93,7 @@ add_executable(ep
   cli/ep_main.cpp
   cli/eval_command.cpp
   cli/export_command.cpp
+  cli/hil_command.cpp
   cli/inspect_command.cpp
   cli/keygen_command.cpp
   cli/progress.cpp

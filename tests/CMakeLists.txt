@@ -69,6 +69,16 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(firmware.aarch64_cross_build PROPERTIES LABELS integration TIMEOUT 1200)
 endif()
 
+if(EP_BUILD_HOST)
+  # The HIL harness's parts that need no CAN bus: drivers, scenarios, recordings, checks.
+  ep_add_test(NAME hil_unit_test
+              SOURCES hil/emulated_motor_test.cpp hil/scenario_test.cpp
+                      hil/candump_file_test.cpp hil/bit_exact_check_test.cpp
+                      hil/dbc_file_test.cpp
+              LABELS unit
+              LIBRARIES ep_hil)
+endif()
+
 # The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule.sh

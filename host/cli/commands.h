@@ -24,5 +24,6 @@ int run_export(std::span<const std::string> arguments);
 int run_keygen(std::span<const std::string> arguments);
 int run_inspect(std::span<const std::string> arguments);
 int run_telemetry(std::span<const std::string> arguments);
+int run_hil(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

@@ -26,6 +26,8 @@ constexpr ep::cli::Command kCommands[] = {
     {"keygen", "Create an Ed25519 key pair for signing weights files.", ep::cli::run_keygen},
     {"inspect", "Check a weights file as the firmware does and print what it holds.",
      ep::cli::run_inspect},
+    {"hil", "Run the firmware against the simulated robot on a CAN bus (ep-hil).",
+     ep::cli::run_hil},
 #ifdef EP_HAVE_DDS
     {"telemetry", "Print or record the firmware's telemetry (DDS) as it runs.",
      ep::cli::run_telemetry},

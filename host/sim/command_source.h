@@ -18,6 +18,10 @@ class CommandSource {
   // muscle forces f_a (20) [N] it used, for recordings.
   virtual void command(std::span<const double> observation, JointArray& commanded_torque_nm,
                        body::RobotMuscleVector<double>& active_force_n) = 0;
+
+  // True when the episode should end before its configured length (checked before each
+  // control step; e.g. the HIL plant once the firmware has been SAFE long enough).
+  virtual bool finished() const { return false; }
 };
 
 }  // namespace ep

@@ -139,6 +139,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   };
 
   for (int step = 0; step < episode.control_steps; ++step) {
+    if (command_source->finished()) break;
     // Sense and decide, once per control period.
     read_joints();
     build_observation(config_.observation, angle, velocity, data.time, observation_);

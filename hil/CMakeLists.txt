@@ -1,0 +1,19 @@
+# hil/: the hardware-in-the-loop harness (DESIGN.md section 6). Uses shared/ and the host's
+# simulation; runs the firmware as a separate program and never links it.
+add_library(ep_hil STATIC
+  check/bit_exact_check.cpp
+  check/candump_file.cpp
+  harness/firmware_process.cpp
+  harness/hil_run.cpp
+  plant/bus_plant.cpp
+  plant/candump_log.cpp
+  plant/emulated_motor.cpp
+  scenario/scenario.cpp
+)
+if(TARGET ep_telemetry_types)
+  target_sources(ep_hil PRIVATE check/telemetry_check.cpp)
+endif()
+target_link_libraries(ep_hil PUBLIC ep::host PRIVATE ep_warnings)
+
+add_executable(ep-hil ep_hil_main.cpp)
+target_link_libraries(ep-hil PRIVATE ep_hil ep_warnings)

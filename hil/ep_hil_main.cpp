@@ -1,0 +1,216 @@
+// ep-hil (also `ep hil`): the hardware-in-the-loop harness (DESIGN.md section 6). Plays the
+// robot on a CAN interface with the simulator behind it, starts the unmodified firmware against
+// it, runs a scenario and judges it; prints a summary or one JSON object.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "hil/harness/hil_run.h"
+#include "host/common/atomic_file.h"
+#include "host/common/input_error.h"
+
+namespace {
+
+using ep::InputError;
+using nlohmann::json;
+
+constexpr const char* kUsage =
+    "Usage: ep hil --design DESIGN.json --weights FILE.epw --can IFACE [--scenario FILE]\n"
+    "              [--lockstep|--realtime] [--firmware PATH | --firmware-elsewhere]\n"
+    "              [--out DIR] [--dds-domain N | --no-dds] [--frame-wait-ms N] [--json]\n\n"
+    "Plays the robot on IFACE: MuJoCo with the design's physical muscle network behind six\n"
+    "emulated MIT-protocol motor drivers. Starts the firmware (ep-firmware beside this program\n"
+    "unless --firmware says otherwise) against it, walks the scenario's seeds, injects its\n"
+    "faults, and checks: SAFE cause and latency, command limits, the firmware's commands\n"
+    "against the fixed-point reference bit for bit (lockstep), its DDS telemetry against the\n"
+    "bus, and the distance walked against the host's run of the same design and seeds.\n\n"
+    "  --scenario FILE      hil/scenarios/*.json (default: a nominal 5000-step walk, seed 1000)\n"
+    "  --lockstep           the plant sends SYNC and steps one period per tick (default)\n"
+    "  --realtime           the firmware ticks on its timer; the plant runs in wall-clock time\n"
+    "  --out DIR            recordings (candump logs), firmware logs, report.json\n"
+    "                       (default hil-out/SCENARIO)\n"
+    "  --dds-domain N       the firmware's telemetry domain (default 0)\n"
+    "  --no-dds             no telemetry check (the firmware runs --no-dds)\n"
+    "  --frame-wait-ms N    lockstep: how long a tick waits for the firmware (default 500)\n"
+    "  --json               print one JSON object instead of the summary\n\n"
+    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n";
+
+std::filesystem::path default_firmware(const char* argv0) {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::filesystem::path beside = (error ? std::filesystem::path(argv0) : self).parent_path() / "ep-firmware";
+  return beside;
+}
+
+json seed_json(const ep::hil::SeedOutcome& seed) {
+  json item = {{"seed", seed.seed},
+               {"distance_m", seed.distance_m},
+               {"host_distance_m", seed.host_distance_m},
+               {"fell", seed.fell},
+               {"control_steps", seed.control_steps},
+               {"ticks", seed.ticks},
+               {"frames_sent", seed.counters.frames_sent},
+               {"frames_received", seed.counters.frames_received},
+               {"frames_lost", seed.counters.frames_lost},
+               {"wait_timeouts", seed.counters.wait_timeouts},
+               {"max_command_nm", seed.counters.max_command_nm},
+               {"final_state", seed.final_state},
+               {"safe_cause", seed.safe_cause.empty() ? json(nullptr) : json(seed.safe_cause)},
+               {"firmware_exit_status", seed.firmware_exit_status},
+               {"wall_s", seed.wall_s},
+               {"simulated_s", seed.simulated_s},
+               {"real_time_factor", seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0},
+               {"candump", seed.candump_path.string()},
+               {"firmware_log", seed.firmware_log_path.string()},
+               {"failures", seed.failures}};
+  item["detectable_tick"] = seed.detectable_tick ? json(*seed.detectable_tick) : json(nullptr);
+  item["safe_latency_ticks"] = seed.safe_latency_ticks ? json(*seed.safe_latency_ticks) : json(nullptr);
+  if (seed.bit_exact) {
+    item["bit_exact"] = {{"ticks_checked", seed.bit_exact->ticks_checked},
+                         {"ticks_matching", seed.bit_exact->ticks_matching},
+                         {"max_torque_difference_nm", seed.bit_exact->max_torque_difference_nm},
+                         {"passed", seed.bit_exact->passed()}};
+  }
+  if (seed.telemetry) {
+    item["telemetry"] = {{"samples", seed.telemetry->samples},
+                         {"run_samples_compared", seed.telemetry->run_samples_compared},
+                         {"mismatches", seed.telemetry->mismatches},
+                         {"passed", seed.telemetry->passed}};
+  }
+  return item;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ep::hil::HilSetup setup;
+  bool print_json = false;
+  bool firmware_elsewhere = false;
+  std::optional<std::filesystem::path> out_dir;
+  std::optional<std::string> scenario_path;
+  try {
+    setup.firmware_path = default_firmware(argv[0]);
+    for (int index = 1; index < argc; ++index) {
+      const std::string_view argument = argv[index];
+      auto value = [&]() -> std::string {
+        if (index + 1 >= argc) throw InputError("option '" + std::string(argument) + "' needs a value");
+        return argv[++index];
+      };
+      if (argument == "--help" || argument == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      } else if (argument == "--design") {
+        setup.design_path = value();
+      } else if (argument == "--weights") {
+        setup.weights_path = value();
+      } else if (argument == "--can") {
+        setup.interface = value();
+      } else if (argument == "--scenario") {
+        scenario_path = value();
+      } else if (argument == "--lockstep") {
+        setup.lockstep = true;
+      } else if (argument == "--realtime") {
+        setup.lockstep = false;
+      } else if (argument == "--firmware") {
+        setup.firmware_path = value();
+      } else if (argument == "--firmware-elsewhere") {
+        firmware_elsewhere = true;
+      } else if (argument == "--out") {
+        out_dir = value();
+      } else if (argument == "--dds-domain") {
+        const std::string text = value();
+        char* end = nullptr;
+        const long domain = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || domain < 0 || domain > 232) {
+          throw InputError("--dds-domain expects a DDS domain from 0 to 232, got '" + text + "'");
+        }
+        setup.dds_domain = int(domain);
+      } else if (argument == "--no-dds") {
+        setup.dds_domain = -1;
+      } else if (argument == "--frame-wait-ms") {
+        const std::string text = value();
+        char* end = nullptr;
+        const long wait = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || wait < 1 || wait > 60000) {
+          throw InputError("--frame-wait-ms expects 1 to 60000, got '" + text + "'");
+        }
+        setup.frame_wait_ms = int(wait);
+      } else if (argument == "--json") {
+        print_json = true;
+      } else {
+        throw InputError("unknown argument '" + std::string(argument) + "' (see --help)");
+      }
+    }
+    if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
+    if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");
+    if (firmware_elsewhere) setup.firmware_path.clear();
+#ifndef EP_HAVE_DDS
+    setup.dds_domain = -1;
+#endif
+    setup.scenario = scenario_path ? ep::hil::read_scenario_file(*scenario_path)
+                                   : ep::hil::nominal_scenario();
+    setup.out_dir = out_dir ? *out_dir : std::filesystem::path("hil-out") / setup.scenario.name;
+    const ep::hil::HilOutcome outcome = ep::hil::run_hil(setup);
+
+    json report = {{"scenario", setup.scenario.name},
+                   {"mode", setup.lockstep ? "lockstep" : "realtime"},
+                   {"design", setup.design_path.string()},
+                   {"weights", setup.weights_path.string()},
+                   {"interface", setup.interface},
+                   {"distance_m", outcome.distance_m},
+                   {"host_distance_m", outcome.host_distance_m},
+                   {"max_command_nm", outcome.max_command_nm},
+                   {"torque_limit_nm", outcome.torque_limit_nm},
+                   {"passed", outcome.passed},
+                   {"failures", outcome.failures},
+                   {"out_dir", setup.out_dir.string()}};
+    // The fixed fields, from the last seed (one seed: that run), plus the totals.
+    const ep::hil::SeedOutcome& last = outcome.seeds.back();
+    report["final_state"] = last.final_state;
+    report["safe_cause"] = last.safe_cause.empty() ? json(nullptr) : json(last.safe_cause);
+    std::uint64_t ticks = 0, sent = 0, lost = 0;
+    json seeds = json::array();
+    for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
+      ticks += seed.ticks;
+      sent += seed.counters.frames_sent;
+      lost += seed.counters.frames_lost;
+      seeds.push_back(seed_json(seed));
+    }
+    report["ticks"] = ticks;
+    report["frames_sent"] = sent;
+    report["frames_lost"] = lost;
+    report["seeds"] = seeds;
+    ep::write_file_atomically(setup.out_dir / "report.json", report.dump(2) + "\n");
+    if (print_json) {
+      std::printf("%s\n", report.dump().c_str());
+    } else {
+      std::printf("scenario %s (%s) on %s, %zu seed(s)\n", setup.scenario.name.c_str(),
+                  setup.lockstep ? "lockstep" : "realtime", setup.interface.c_str(),
+                  outcome.seeds.size());
+      for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
+        std::printf("  seed %llu: walked %.3f m (host %.3f m) in %d steps, final %s%s%s, %llu "
+                    "ticks, %.1fx real time%s\n",
+                    (unsigned long long)seed.seed, seed.distance_m, seed.host_distance_m,
+                    seed.control_steps, seed.final_state.c_str(),
+                    seed.safe_cause.empty() ? "" : " cause ", seed.safe_cause.c_str(),
+                    (unsigned long long)seed.ticks, seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
+                    seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact") : "");
+      }
+      std::printf("mean %.3f m (host %.3f m); max command %.2f N m (limit %.2f); %s\n",
+                  outcome.distance_m, outcome.host_distance_m, outcome.max_command_nm,
+                  outcome.torque_limit_nm, outcome.passed ? "PASSED" : "FAILED");
+      for (const std::string& failure : outcome.failures) std::printf("  %s\n", failure.c_str());
+      std::printf("artifacts in %s (report.json, candump logs, firmware logs)\n",
+                  setup.out_dir.string().c_str());
+    }
+    return outcome.passed ? 0 : 1;
+  } catch (const InputError& error) {
+    std::fprintf(stderr, "ep hil: error: %s\n", error.what());
+    return 2;
+  }
+}

@@ -1,0 +1,67 @@
+// One HIL run (DESIGN.md section 6): for each of the scenario's seeds, the plant on the CAN
+// interface, the firmware started against it (or already running elsewhere), the episode
+// walked, the firmware stopped, and the run judged: distance against the host's, SAFE cause and
+// latency against the faults, command limits, the bit-exact and telemetry checks.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hil/check/bit_exact_check.h"
+#include "hil/check/telemetry_check.h"
+#include "hil/scenario/scenario.h"
+
+namespace ep::hil {
+
+struct HilSetup {
+  std::filesystem::path design_path;
+  std::filesystem::path weights_path;
+  std::string interface = "vcan0";
+  bool lockstep = true;
+  // The firmware program; empty: it runs elsewhere (started by the user on the same bus).
+  std::filesystem::path firmware_path;
+  int dds_domain = 0;       // telemetry; -1: do not subscribe (and start the firmware --no-dds)
+  std::filesystem::path out_dir;  // per-seed recordings, logs and the actuators file
+  Scenario scenario;
+  int frame_wait_ms = 500;
+};
+
+struct SeedOutcome {
+  std::uint64_t seed = 0;
+  double distance_m = 0;
+  double host_distance_m = 0;
+  bool fell = false;
+  int control_steps = 0;           // physics control steps the plant ran
+  std::uint64_t ticks = 0;         // plant ticks, arming included
+  PlantCounters counters;
+  std::string final_state;         // before the harness stopped the firmware
+  std::string safe_cause;          // "" when it never went SAFE on its own
+  std::optional<std::uint64_t> detectable_tick;  // plant ticks
+  std::optional<std::int64_t> safe_latency_ticks;  // SAFE tick - detectable tick
+  int firmware_exit_status = -1;
+  std::optional<BitExactResult> bit_exact;         // lockstep only
+  std::optional<TelemetryCheck> telemetry;         // with DDS
+  double wall_s = 0;
+  double simulated_s = 0;
+  std::filesystem::path candump_path;
+  std::filesystem::path firmware_log_path;
+  std::vector<std::string> failures;               // why this seed did not pass
+};
+
+struct HilOutcome {
+  std::vector<SeedOutcome> seeds;
+  double distance_m = 0;         // means over seeds
+  double host_distance_m = 0;
+  double max_command_nm = 0;
+  double torque_limit_nm = 0;    // the weights' largest actuator limit
+  std::vector<std::string> failures;
+  bool passed = false;
+};
+
+// Throws InputError for bad inputs (design, weights, scenario, interface, firmware path).
+HilOutcome run_hil(const HilSetup& setup);
+
+}  // namespace ep::hil

@@ -1,0 +1,148 @@
+// The robot's side of the CAN bus for the HIL harness (DESIGN.md section 6): six emulated motor
+// drivers answering the firmware, faults injected as the scenario says, every frame recorded.
+// It is the episode's command source (host/sim/command_source.h): the host's episode runner
+// steps MuJoCo with the physical muscle network and asks this plant, once per control period,
+// what torques the motors produce; the plant gets them from the firmware over the bus.
+//
+// Lockstep (deterministic): per tick the plant delivers the replies due, sends SYNC (id 0x080),
+// waits for the firmware's frames, then the runner advances one control period. Replies are
+// generated at the start of the tick after the command they answer, from the state there, so
+// the firmware's tick k sees the robot at the start of period k, as the host's controller does.
+// Real time: no SYNC; the firmware ticks on its timer, each frame is answered at once from the
+// state at the start of the current period, and a period lasts its wall-clock time.
+//
+// Ticks before every motor is in motor mode and commanded (ARMING) do not advance the physics.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "hil/plant/candump_log.h"
+#include "hil/plant/emulated_motor.h"
+#include "hil/scenario/scenario.h"
+#include "host/sim/command_source.h"
+#include "shared/can/can_socket.h"
+#include "shared/robot/robot_layout.h"
+
+namespace ep::hil {
+
+inline constexpr int kMotorCount = robot::kActuatedJointCount;
+inline constexpr std::uint32_t kSyncId = 0x080;  // CANopen SYNC, as the firmware expects
+
+struct PlantOptions {
+  bool lockstep = true;
+  double control_period_s = 0.005;
+  // Lockstep: how long a tick waits for the firmware's frames before it goes on without them.
+  int frame_wait_ms = 500;
+  // Ticks the firmware may take to arm before the plant gives up on it.
+  std::uint64_t arming_tick_limit = 2000;
+  // The firmware's watchdog and stuck-encoder thresholds (the actuators file the plant writes
+  // for it), to know when a fault became detectable.
+  std::uint32_t feedback_timeout_ticks = 5;
+  std::uint32_t encoder_stuck_replies = 3;
+  float encoder_stuck_velocity_rad_s = 0.5f;
+  std::uint64_t random_seed = 1;
+};
+
+using FrameBytes = std::array<std::uint8_t, 8>;
+
+// What crossed the bus in one plant tick.
+struct TickRecord {
+  std::uint64_t tick = 0;
+  int episode_step = -1;  // the control step it drove, -1 while arming
+  bool sync_sent = false;
+  // Newest reply of each motor the firmware has been sent by this tick's SYNC (cumulative).
+  std::array<std::optional<FrameBytes>, kMotorCount> newest_reply{};
+  std::array<std::uint8_t, kMotorCount> newest_reply_size{};
+  // The frame the firmware sent each motor this tick, if any (the last one, if several), and
+  // whether it was lost on the way to the driver.
+  std::array<std::optional<FrameBytes>, kMotorCount> command{};
+  std::array<bool, kMotorCount> command_lost{};
+  std::array<float, kMotorCount> torque_nm{};  // what the motors produced, joint frame
+};
+
+struct PlantCounters {
+  std::uint64_t frames_sent = 0;      // replies and SYNC the plant put on the bus
+  std::uint64_t frames_received = 0;  // frames from the firmware
+  std::uint64_t frames_lost = 0;      // dropped by the frame_loss fault, both ways
+  std::uint64_t unknown_frames = 0;   // ids that are no motor's
+  std::uint64_t wait_timeouts = 0;    // lockstep ticks that ended without every motor's frame
+  double max_command_nm = 0;          // largest |feed-forward torque| commanded [N m]
+  std::uint64_t motion_ticks = 0;     // ticks with physics
+};
+
+class BusPlant final : public CommandSource {
+ public:
+  // `socket`, `scenario` and `log` (optional) must outlive this.
+  BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCount>& motors,
+           const Scenario& scenario, const PlantOptions& options, CandumpLog* log);
+
+  void command(std::span<const double> observation, JointArray& commanded_torque_nm,
+               body::RobotMuscleVector<double>& active_force_n) override;
+  bool finished() const override;
+
+  const std::vector<TickRecord>& ticks() const { return ticks_; }
+  const PlantCounters& counters() const { return counters_; }
+  // The first tick in which the firmware's SAFE sequence was seen on the bus: its zero-torque
+  // tick (the tick before its first "exit motor mode" frames), when it had been running.
+  std::optional<std::uint64_t> safe_tick() const { return safe_tick_; }
+  // The first tick at which the scenario's fault could be detected by the firmware.
+  std::optional<std::uint64_t> detectable_tick() const { return detectable_tick_; }
+  std::optional<std::uint64_t> first_run_tick() const { return first_run_tick_; }
+  bool armed() const { return physics_started_; }
+  std::uint64_t tick_count() const { return tick_; }
+
+ private:
+  struct PendingReply {
+    std::uint64_t release_tick;
+    int motor;
+    FrameBytes data;
+    std::uint8_t size;
+  };
+
+  void run_tick(const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+  void apply_faults();
+  bool active(const Fault& fault) const { return episode_step_ >= fault.start_step; }
+  bool lose_frame();
+  void send(std::uint32_t id, std::span<const std::uint8_t> data);
+  void make_replies(const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+  void deliver_replies(TickRecord& record);
+  void receive_frame(const can::Frame& frame, TickRecord& record,
+                     std::array<bool, kMotorCount>& heard, bool& exit_seen, bool& motion_seen,
+                     const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+  void note_delivery(int motor, const FrameBytes& data, std::uint8_t size);
+  double now_s() const;
+
+  can::CanSocket& socket_;
+  std::array<EmulatedMotor, kMotorCount> motors_;
+  const Scenario& scenario_;
+  PlantOptions options_;
+  CandumpLog* log_;
+  std::mt19937_64 random_;
+
+  std::uint64_t tick_ = 0;
+  int episode_step_ = -1;
+  bool physics_started_ = false;
+  bool bus_silent_ = false;
+  int delay_ticks_ = 0;
+  double loss_rate_ = 0;
+  std::vector<PendingReply> pending_;
+  std::array<std::optional<FrameBytes>, kMotorCount> newest_reply_{};
+  std::array<std::uint8_t, kMotorCount> newest_reply_size_{};
+  std::array<std::uint64_t, kMotorCount> last_delivery_tick_{};
+  std::array<std::uint32_t, kMotorCount> stuck_deliveries_{};
+  std::array<std::optional<float>, kMotorCount> last_delivered_position_{};
+  std::vector<TickRecord> ticks_;
+  PlantCounters counters_;
+  bool ever_ran_ = false;
+  std::optional<std::uint64_t> safe_tick_;
+  std::optional<std::uint64_t> detectable_tick_;
+  std::optional<std::uint64_t> first_run_tick_;
+  double realtime_start_s_ = 0;
+  int frames_this_tick_ = 0;
+};
+
+}  // namespace ep::hil

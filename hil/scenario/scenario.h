@@ -1,0 +1,79 @@
+// A HIL scenario file: how long the robot walks and from which initial postures, the faults to
+// inject and when, and what must hold for the run to pass (DESIGN.md section 6).
+//
+//   {
+//     "format": "ep-hil-scenario", "version": 1,
+//     "name": "silent knee",
+//     "description": "the left knee's driver stops answering mid-walk",
+//     "control_steps": 5000,          episode length once the motors are armed
+//     "seeds": [1000, 1001],          initial-posture seeds, one firmware run each
+//     "reply_bytes": 6,               6, or 8 (replies with temperature and error code)
+//     "driver_timeout_ticks": 20,     a driver zeroes its torque after this long without commands
+//     "after_safe_ticks": 10,         ticks the plant keeps running once the firmware is SAFE
+//     "faults": [
+//       {"type": "frame_loss", "start_step": 0, "rate": 0.01},
+//       {"type": "delay", "start_step": 0, "ticks": 1},
+//       {"type": "silent_motor", "start_step": 1000, "joint": "knee_l"},
+//       {"type": "motor_error", "start_step": 1000, "joint": "hip_r", "code": 3},
+//       {"type": "stuck_encoder", "start_step": 1000, "joint": "ankle_l"},
+//       {"type": "bus_silence", "start_step": 1000}
+//     ],
+//     "expect": {
+//       "safe_cause": "feedback_timeout",   or null: the firmware must stay in RUN
+//       "safe_within_ticks": 2,             of the tick when detection became possible
+//       "min_distance_ratio": 0.9,          mean HIL distance / mean host distance
+//       "min_distance_m": 0                 mean HIL distance
+//     }
+//   }
+//
+// Every key but "format" and "version" is optional (the defaults above, no faults, and
+// "expect": {"safe_cause": null, "min_distance_ratio": 0.9}). Unknown keys are refused.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ep::hil {
+
+enum class FaultType { frame_loss, delay, silent_motor, motor_error, stuck_encoder, bus_silence };
+
+const char* fault_type_name(FaultType type);
+
+struct Fault {
+  FaultType type = FaultType::frame_loss;
+  int start_step = 0;       // control step of the episode from which it is active
+  int joint = -1;           // actuated index (silent_motor, motor_error, stuck_encoder)
+  double rate = 0.0;        // frame_loss: probability that a frame (either way) is lost
+  int delay_ticks = 0;      // delay: replies reach the firmware this many ticks late
+  std::uint8_t error_code = 1;  // motor_error
+};
+
+struct Expectation {
+  std::optional<std::string> safe_cause;  // the SAFE cause required; none: must stay in RUN
+  int safe_within_ticks = 2;
+  std::optional<double> min_distance_ratio;
+  std::optional<double> min_distance_m;
+};
+
+struct Scenario {
+  std::string name = "nominal";
+  std::string description;
+  int control_steps = 5000;
+  std::vector<std::uint64_t> seeds{1000};
+  int reply_bytes = 6;
+  std::uint32_t driver_timeout_ticks = 20;
+  std::uint32_t after_safe_ticks = 10;
+  std::vector<Fault> faults;
+  Expectation expect;
+};
+
+// The built-in scenario without a file: a nominal walk that must reach 90% of the host.
+Scenario nominal_scenario();
+
+// Throws InputError naming the file and the key.
+Scenario read_scenario_file(const std::filesystem::path& path);
+
+}  // namespace ep::hil

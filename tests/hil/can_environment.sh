@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# tests/hil/can_environment.sh - the wrapper every HIL test runs through: it gives COMMAND a
+# SocketCAN bus with virtual interfaces vcan0..vcan{N-1}, natively when this host can, else inside
+# a small VM (hil/vm/run), and passes COMMAND's output and exit status through.
+#
+#   tests/hil/can_environment.sh [--share DIR]... [--vcan N] [--timeout S] [--memory MiB] \
+#                                [--] COMMAND [ARGS...]
+#
+#   --share DIR   a directory COMMAND needs (its binary, inputs, outputs). Used only in the VM,
+#                 where it appears read-write at the same absolute path; pass the source and the
+#                 build tree. EP_SOURCE_DIR and EP_BINARY_DIR, when set, are shared as well.
+#                 The host's /usr and /etc are always there (read-only), so host-built programs
+#                 and their shared libraries run unchanged.
+#   --vcan N      number of vcan interfaces [2]
+#   --timeout S, --memory MiB   passed to hil/vm/run (VM only) [1200 s, 1024 MiB]
+#
+# Which environment (stderr says which one was used):
+#   native  vcan0..vcan{N-1} exist and are up, or this host can make them (root: modprobe vcan,
+#           ip link add vcanI type vcan, ip link set vcanI up; they are left in place).
+#   vm      otherwise, if qemu-system-x86_64 is installed: hil/vm/run boots Debian's kernel under
+#           qemu (TCG when there is no usable KVM) and runs COMMAND there, with the cwd kept when
+#           it lies inside a share. CPU-bound code runs about 30x slower there than natively.
+#   skip    neither: prints "SKIPPED: <reason>" and exits 77 (CMake: SKIP_RETURN_CODE 77).
+#           With CI=true this is a failure (exit 1) instead: CI installs qemu and must not skip.
+# EP_CAN_ENVIRONMENT=native|vm forces one (for trying the VM path on a host with vcan); COMMAND
+# sees EP_CAN_ENVIRONMENT=native or vm, so a test can widen its timing tolerances in the VM.
+# Exit status: COMMAND's, or 77 (skipped), 125 (the VM failed: hil/vm/run says why), 2 (usage).
+#
+# CMake:
+#   add_test(NAME hil_x COMMAND ${PROJECT_SOURCE_DIR}/tests/hil/can_environment.sh
+#            --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} -- $<TARGET_FILE:x>)
+#   set_tests_properties(hil_x PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500 PROCESSORS 1)
+set -euo pipefail
+
+readonly SKIP=77
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+vm_run=$here/../../hil/vm/run
+say() { echo "can_environment: $*" >&2; }
+
+shares=()
+vm_options=()
+vcan=2
+while [ $# -gt 0 ]; do
+  case $1 in
+    --share) shares+=("${2:?--share needs a directory}"); shift 2 ;;
+    --vcan) vcan=${2:?--vcan needs a number}; shift 2 ;;
+    --timeout|--memory) vm_options+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --) shift; break ;;
+    -*) echo "can_environment: unknown option $1" >&2; exit 2 ;;
+    *) break ;;
+  esac
+done
+[ $# -gt 0 ] || { echo "usage: can_environment.sh [--share DIR]... [--vcan N] [--] COMMAND [ARGS...]" >&2; exit 2; }
+case $vcan in ''|*[!0-9]*) echo "can_environment: --vcan wants a number" >&2; exit 2 ;; esac
+[ -n "${EP_SOURCE_DIR:-}" ] && shares+=("$EP_SOURCE_DIR")
+[ -n "${EP_BINARY_DIR:-}" ] && shares+=("$EP_BINARY_DIR")
+
+IP=$(command -v ip || ls /usr/sbin/ip /sbin/ip 2>/dev/null | head -1 || true)
+MODPROBE=$(command -v modprobe || ls /usr/sbin/modprobe /sbin/modprobe 2>/dev/null | head -1 || true)
+
+is_vcan_up() {  # interface: exists, is of type vcan, and is up
+  "$IP" -details link show dev "$1" 2>/dev/null | grep -qw vcan &&
+    "$IP" link show dev "$1" up 2>/dev/null | grep -q .
+}
+native_reason=
+native_ready() {  # vcan0..vcan{N-1} usable on this host, making them if need be
+  [ -n "$IP" ] || { native_reason="no ip command (iproute2)"; return 1; }
+  local i
+  for ((i = 0; i < vcan; i++)); do
+    is_vcan_up "vcan$i" && continue
+    if [ ! -d /sys/module/vcan ]; then
+      if [ -z "$MODPROBE" ] || ! "$MODPROBE" vcan 2>/dev/null; then
+        native_reason="this kernel has no vcan module ($(uname -r))"; return 1
+      fi
+    fi
+    if ! { "$IP" link show dev "vcan$i" > /dev/null 2>&1 || "$IP" link add dev "vcan$i" type vcan 2>/dev/null; } ||
+       ! "$IP" link set "vcan$i" up 2>/dev/null || ! is_vcan_up "vcan$i"; then
+      native_reason="cannot create and bring up vcan$i (needs root)"; return 1
+    fi
+  done
+}
+
+want=${EP_CAN_ENVIRONMENT:-auto}
+case $want in auto|native|vm) ;; *) echo "can_environment: EP_CAN_ENVIRONMENT must be native or vm" >&2; exit 2 ;; esac
+
+if [ "$want" != vm ] && native_ready; then
+  say "native SocketCAN on this host (vcan0..vcan$((vcan - 1)))"
+  export EP_CAN_ENVIRONMENT=native
+  exec "$@"
+fi
+if [ "$want" = native ]; then
+  say "EP_CAN_ENVIRONMENT=native, but $native_reason"; exit 1
+fi
+[ "$want" = vm ] && native_reason="EP_CAN_ENVIRONMENT=vm"
+
+if ! command -v qemu-system-x86_64 > /dev/null; then
+  reason="no native vcan ($native_reason) and no qemu-system-x86_64 for a VM (install qemu-system-x86, see toolchains/install-dependencies.sh)"
+  if [ "${CI:-}" = true ]; then echo "FAILED: $reason; CI must not skip HIL tests" >&2; exit 1; fi
+  echo "SKIPPED: $reason"
+  exit $SKIP
+fi
+
+say "no native vcan ($native_reason): running in a VM (hil/vm/run)"
+export EP_CAN_ENVIRONMENT=vm
+share_args=()
+for s in ${shares[@]+"${shares[@]}"}; do share_args+=(--share "$s"); done
+exec "$vm_run" --vcan "$vcan" ${share_args[@]+"${share_args[@]}"} ${vm_options[@]+"${vm_options[@]}"} -- "$@"
