@@ -172,6 +172,14 @@ void log_line(const std::string& text) { std::fprintf(stderr, "ep-firmware: %s\n
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Signals go to the signal thread only: block them first, before any thread starts (DDS
+  // starts its own threads, which would otherwise take a SIGTERM and end the process at once).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   Options options;
   FirmwareConfig config;
   std::optional<PublicKey> key;
@@ -213,13 +221,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  // Signals go to the signal thread only: block them here, before any thread starts.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGHUP);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::atomic<bool> done{false};
 
   std::thread signal_thread([&] {
