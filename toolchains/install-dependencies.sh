@@ -32,6 +32,11 @@ packages=(
   # the firmware cross-built for aarch64 boards, its tests run under qemu user mode
   # (toolchains/aarch64-linux-gnu.cmake; the :arm64 packages come through multiarch)
   g++-aarch64-linux-gnu qemu-user-static libsodium-dev:arm64 libgtest-dev:arm64
+  # HIL tests on hosts whose kernel has no SocketCAN: hil/vm/run boots Debian's kernel (fetched
+  # by apt-get download, not installed) under qemu with a static-busybox initramfs (cpio, kmod's
+  # modprobe/depmod); xz-utils extracts the uncompressed kernel when python3 is absent;
+  # can-utils and iproute2 serve the tests natively and inside the VM (from the host's /usr)
+  qemu-system-x86 busybox-static cpio kmod xz-utils can-utils iproute2
 )
 
 missing=()
