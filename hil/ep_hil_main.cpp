@@ -59,6 +59,7 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                {"frames_lost", seed.counters.frames_lost},
                {"wait_timeouts", seed.counters.wait_timeouts},
                {"max_command_nm", seed.counters.max_command_nm},
+               {"command_rate_hz", seed.counters.command_rate_hz()},
                {"final_state", seed.final_state},
                {"safe_cause", seed.safe_cause.empty() ? json(nullptr) : json(seed.safe_cause)},
                {"firmware_exit_status", seed.firmware_exit_status},

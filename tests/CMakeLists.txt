@@ -79,6 +79,48 @@ if(EP_BUILD_HOST)
               LIBRARIES ep_hil)
 endif()
 
+# HIL (DESIGN.md section 6): the unmodified firmware program against the simulated robot on real
+# SocketCAN: natively where vcan exists, otherwise inside the VM of hil/vm/run (this project's CI
+# machines); tests/hil/can_environment.sh decides, and under CI=true never skips. Each test has
+# its own vcan interface and DDS domain so that native runs in parallel do not hear each other.
+if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
+  set(_ep_can_environment ${CMAKE_CURRENT_SOURCE_DIR}/hil/can_environment.sh
+      --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} --vcan 10)
+  set(_ep_hil_weights ${PROJECT_BINARY_DIR}/hil/weights/controller.epw)
+  add_test(NAME hil.export_weights
+           COMMAND $<TARGET_FILE:ep> export
+                   ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
+                   --out ${PROJECT_BINARY_DIR}/hil/weights)
+  set_tests_properties(hil.export_weights PROPERTIES LABELS hil FIXTURES_SETUP hil_weights)
+  add_test(NAME hil.vcan_smoke
+           COMMAND ${_ep_can_environment} -- ${CMAKE_CURRENT_SOURCE_DIR}/hil/vcan_smoke.sh)
+  set_tests_properties(hil.vcan_smoke PROPERTIES LABELS hil SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set(_ep_interface 2)
+  foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence)
+    math(EXPR _ep_domain "40 + ${_ep_interface}")
+    add_test(NAME hil.scenario.${_ep_scenario}
+             COMMAND ${_ep_can_environment} -- $<TARGET_FILE:ep-hil>
+                     --design ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
+                     --weights ${_ep_hil_weights} --can vcan${_ep_interface}
+                     --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${_ep_scenario}.json
+                     --firmware $<TARGET_FILE:ep-firmware> --dds-domain ${_ep_domain}
+                     --out ${PROJECT_BINARY_DIR}/hil/${_ep_scenario})
+    set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES
+                         LABELS hil FIXTURES_REQUIRED hil_weights SKIP_RETURN_CODE 77
+                         TIMEOUT 1500)
+    math(EXPR _ep_interface "${_ep_interface} + 1")
+  endforeach()
+  # The firmware issue's end-to-end check: arming, SAFE causes, telemetry, real time. Two VM
+  # CPUs: in real time the plant and the firmware must run side by side.
+  add_test(NAME firmware.on_vcan
+           COMMAND ${_ep_can_environment} --cpus 2 --
+                   ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_on_vcan.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} vcan9 49)
+  set_tests_properties(firmware.on_vcan PROPERTIES
+                       LABELS "hil;integration" FIXTURES_REQUIRED hil_weights
+                       SKIP_RETURN_CODE 77 TIMEOUT 1500 PROCESSORS 2)
+endif()
+
 # The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule.sh

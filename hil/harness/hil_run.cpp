@@ -111,6 +111,15 @@ HilOutcome run_hil(const HilSetup& setup) {
   options.lockstep = setup.lockstep;
   options.control_period_s = period_s;
   options.frame_wait_ms = setup.frame_wait_ms;
+  // In real time the plant is not a real-time system: its state changes once per its own
+  // period, unsynchronized with the firmware's ticks, and on a general-purpose host (more so
+  // under qemu) it stalls for tens of ms now and then. The firmware it starts is told so: its
+  // watchdog and stuck-encoder checks get 40 ticks (200 ms at 200 Hz) instead of the 5 and 3
+  // meant for real drivers, which answer within a millisecond. Lockstep keeps the real ones.
+  if (!setup.lockstep) {
+    options.feedback_timeout_ticks = 40;
+    options.encoder_stuck_replies = 40;
+  }
   std::filesystem::create_directories(setup.out_dir);
   const std::filesystem::path actuators_path = setup.out_dir / "actuators.json";
   write_file_atomically(actuators_path,

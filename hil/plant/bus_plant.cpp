@@ -178,6 +178,11 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
       motor::decode_command(frame.bytes(), motors_[index].setup().ranges, decoded)) {
     motion_seen = true;
     counters_.max_command_nm = std::max(counters_.max_command_nm, double(std::abs(decoded.torque_nm)));
+    if (index == 0) {
+      const double now = monotonic_s();
+      if (counters_.first_motor_commands++ == 0) first_command_s_ = now;
+      counters_.first_motor_command_span_s = now - first_command_s_;
+    }
   }
   if (bus_silent_ || lose_frame()) {
     // Lost on the wire (or the bus is off): the driver never sees it.

@@ -72,6 +72,15 @@ struct PlantCounters {
   std::uint64_t wait_timeouts = 0;    // lockstep ticks that ended without every motor's frame
   double max_command_nm = 0;          // largest |feed-forward torque| commanded [N m]
   std::uint64_t motion_ticks = 0;     // ticks with physics
+  // Motion commands to the first motor and the wall-clock span between the first and the last
+  // [s]: the firmware's command rate, (count - 1) / span (real time: its loop rate).
+  std::uint64_t first_motor_commands = 0;
+  double first_motor_command_span_s = 0;
+  double command_rate_hz() const {
+    return first_motor_commands > 1 && first_motor_command_span_s > 0
+               ? double(first_motor_commands - 1) / first_motor_command_span_s
+               : 0.0;
+  }
 };
 
 class BusPlant final : public CommandSource {
@@ -142,6 +151,7 @@ class BusPlant final : public CommandSource {
   std::optional<std::uint64_t> detectable_tick_;
   std::optional<std::uint64_t> first_run_tick_;
   double realtime_start_s_ = 0;
+  double first_command_s_ = 0;
   int frames_this_tick_ = 0;
 };
 

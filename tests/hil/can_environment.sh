@@ -3,7 +3,7 @@
 # SocketCAN bus with virtual interfaces vcan0..vcan{N-1}, natively when this host can, else inside
 # a small VM (hil/vm/run), and passes COMMAND's output and exit status through.
 #
-#   tests/hil/can_environment.sh [--share DIR]... [--vcan N] [--timeout S] [--memory MiB] \
+#   tests/hil/can_environment.sh [--share DIR]... [--vcan N] [--timeout S] [--memory MiB] [--cpus N] \
 #                                [--] COMMAND [ARGS...]
 #
 #   --share DIR   a directory COMMAND needs (its binary, inputs, outputs). Used only in the VM,
@@ -12,7 +12,7 @@
 #                 The host's /usr and /etc are always there (read-only), so host-built programs
 #                 and their shared libraries run unchanged.
 #   --vcan N      number of vcan interfaces [2]
-#   --timeout S, --memory MiB   passed to hil/vm/run (VM only) [1200 s, 1024 MiB]
+#   --timeout S, --memory MiB, --cpus N   passed to hil/vm/run (VM only) [1200 s, 1024 MiB, 1]
 #
 # Which environment (stderr says which one was used):
 #   native  vcan0..vcan{N-1} exist and are up, or this host can make them (root: modprobe vcan,
@@ -44,7 +44,7 @@ while [ $# -gt 0 ]; do
   case $1 in
     --share) shares+=("${2:?--share needs a directory}"); shift 2 ;;
     --vcan) vcan=${2:?--vcan needs a number}; shift 2 ;;
-    --timeout|--memory) vm_options+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --timeout|--memory|--cpus) vm_options+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --) shift; break ;;
     -*) echo "can_environment: unknown option $1" >&2; exit 2 ;;
     *) break ;;
