@@ -29,7 +29,7 @@ TEST(Scenario, EveryShippedScenarioReadsAndNamesItsExpectation) {
     EXPECT_EQ(scenario.expect.safe_cause.has_value(), detectable_fault);
     ++count;
   }
-  EXPECT_EQ(count, 7);
+  EXPECT_EQ(count, 8);
 }
 
 TEST(Scenario, ReadsEveryField) {
