@@ -81,16 +81,16 @@ endif()
 
 # HIL (DESIGN.md section 6): the unmodified firmware program against the simulated robot on real
 # SocketCAN: natively where vcan exists, otherwise inside the VM of hil/vm/run (this project's CI
-# machines); tests/hil/can_environment.sh decides, and under CI=true never skips. Each test has
+# machines); hil/can_environment.sh decides, and under CI=true never skips. Each test has
 # its own vcan interface and DDS domain so that native runs in parallel do not hear each other.
 if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
-  set(_ep_can_environment ${CMAKE_CURRENT_SOURCE_DIR}/hil/can_environment.sh
+  set(_ep_can_environment ${PROJECT_SOURCE_DIR}/hil/can_environment.sh
       --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} --vcan 10)
-  set(_ep_hil_weights ${PROJECT_BINARY_DIR}/hil/weights/controller.epw)
+  set(_ep_hil_weights ${PROJECT_BINARY_DIR}/hil-runs/weights/controller.epw)
   add_test(NAME hil.export_weights
            COMMAND $<TARGET_FILE:ep> export
                    ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
-                   --out ${PROJECT_BINARY_DIR}/hil/weights)
+                   --out ${PROJECT_BINARY_DIR}/hil-runs/weights)
   set_tests_properties(hil.export_weights PROPERTIES LABELS hil FIXTURES_SETUP hil_weights)
   add_test(NAME hil.vcan_smoke
            COMMAND ${_ep_can_environment} -- ${CMAKE_CURRENT_SOURCE_DIR}/hil/vcan_smoke.sh)
@@ -104,7 +104,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
                      --weights ${_ep_hil_weights} --can vcan${_ep_interface}
                      --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${_ep_scenario}.json
                      --firmware $<TARGET_FILE:ep-firmware> --dds-domain ${_ep_domain}
-                     --out ${PROJECT_BINARY_DIR}/hil/${_ep_scenario})
+                     --out ${PROJECT_BINARY_DIR}/hil-runs/${_ep_scenario})
     set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES
                          LABELS hil FIXTURES_REQUIRED hil_weights SKIP_RETURN_CODE 77
                          TIMEOUT 1500)

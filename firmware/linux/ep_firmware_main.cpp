@@ -258,12 +258,14 @@ int main(int argc, char** argv) {
     TelemetrySample sample;
     State last_state = State::boot;
     std::int64_t next_report_ns = 0;
+#ifdef EP_HAVE_DDS
     // ROS stamps are wall-clock times; the loop stamps ticks on the monotonic clock.
     timespec monotonic{}, wall{};
     clock_gettime(CLOCK_MONOTONIC, &monotonic);
     clock_gettime(CLOCK_REALTIME, &wall);
     const std::int64_t wall_minus_monotonic_ns =
         (std::int64_t(wall.tv_sec) - monotonic.tv_sec) * 1000000000 + (wall.tv_nsec - monotonic.tv_nsec);
+#endif
     for (;;) {
       // Read before draining: the samples of the last ticks (the stop's SAFE) still go out.
       const bool finishing = done.load();

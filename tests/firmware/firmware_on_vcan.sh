@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # firmware_on_vcan.sh BINARY_DIR SOURCE_DIR INTERFACE DDS_DOMAIN
 #
-# ep-firmware on real SocketCAN (run it through tests/hil/can_environment.sh, which gives it a
+# ep-firmware on real SocketCAN (run it through hil/can_environment.sh, which gives it a
 # vcan natively or in the VM): the firmware issue's "done when" beyond what the HIL scenarios
-# check. Needs the weights ctest's hil.export_weights made in BINARY_DIR/hil/weights.
+# check. Needs the weights ctest's hil.export_weights made in BINARY_DIR/hil-runs/weights.
 #   1. no motor answers: ARMING sends one well-formed "enter motor mode" frame to every motor
 #      each tick for the arming timeout, then SAFE with cause arming_timeout: one zero-torque
 #      frame and three "exit motor mode" frames per motor; `ep telemetry` receives it all
@@ -16,7 +16,7 @@ set -euo pipefail
 bin=$1 src=$2 iface=$3 domain=$4
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
-weights=$bin/hil/weights/controller.epw
+weights=$bin/hil-runs/weights/controller.epw
 [ -f "$weights" ] || { echo "FAIL: $weights is missing (ctest runs hil.export_weights first)"; exit 1; }
 fail() { echo "FAIL: $*"; for log in "$work"/*.log; do echo "--- $log"; tail -20 "$log"; done; exit 1; }
 ok() { echo "ok   $*"; }

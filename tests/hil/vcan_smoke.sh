@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tests/hil/vcan_smoke.sh - the smallest HIL test: the CAN environment given by
-# tests/hil/can_environment.sh works. cansend on vcan0 reaches candump on vcan0 (id, length and
+# hil/can_environment.sh works. cansend on vcan0 reaches candump on vcan0 (id, length and
 # data intact, an extended id and a remote frame included), and vcan1 is a separate bus.
-# Run it as:  tests/hil/can_environment.sh -- tests/hil/vcan_smoke.sh
+# Run it as:  hil/can_environment.sh -- tests/hil/vcan_smoke.sh
 # Needs can-utils (candump, cansend).
 set -euo pipefail
 for tool in candump cansend; do

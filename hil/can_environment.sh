@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# tests/hil/can_environment.sh - the wrapper every HIL test runs through: it gives COMMAND a
+# hil/can_environment.sh - the wrapper every HIL test and the main job run through: it gives COMMAND a
 # SocketCAN bus with virtual interfaces vcan0..vcan{N-1}, natively when this host can, else inside
 # a small VM (hil/vm/run), and passes COMMAND's output and exit status through.
 #
-#   tests/hil/can_environment.sh [--share DIR]... [--vcan N] [--timeout S] [--memory MiB] [--cpus N] \
+#   hil/can_environment.sh [--share DIR]... [--vcan N] [--timeout S] [--memory MiB] [--cpus N] \
 #                                [--] COMMAND [ARGS...]
 #
 #   --share DIR   a directory COMMAND needs (its binary, inputs, outputs). Used only in the VM,
@@ -27,14 +27,14 @@
 # Exit status: COMMAND's, or 77 (skipped), 125 (the VM failed: hil/vm/run says why), 2 (usage).
 #
 # CMake:
-#   add_test(NAME hil_x COMMAND ${PROJECT_SOURCE_DIR}/tests/hil/can_environment.sh
+#   add_test(NAME hil_x COMMAND ${PROJECT_SOURCE_DIR}/hil/can_environment.sh
 #            --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} -- $<TARGET_FILE:x>)
 #   set_tests_properties(hil_x PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500 PROCESSORS 1)
 set -euo pipefail
 
 readonly SKIP=77
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-vm_run=$here/../../hil/vm/run
+vm_run=$here/vm/run
 say() { echo "can_environment: $*" >&2; }
 
 shares=()
