@@ -47,6 +47,16 @@ std::filesystem::path default_firmware(const char* argv0) {
   return beside;
 }
 
+int integer_option(std::string_view option, const std::string& text, long low, long high) {
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || value < low || value > high) {
+    throw InputError(std::string(option) + " expects an integer from " + std::to_string(low) +
+                     " to " + std::to_string(high) + ", got '" + text + "'");
+  }
+  return int(value);
+}
+
 json seed_json(const ep::hil::SeedOutcome& seed) {
   json item = {{"seed", seed.seed},
                {"distance_m", seed.distance_m},
@@ -124,23 +134,11 @@ int main(int argc, char** argv) {
       } else if (argument == "--out") {
         out_dir = value();
       } else if (argument == "--dds-domain") {
-        const std::string text = value();
-        char* end = nullptr;
-        const long domain = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || domain < 0 || domain > 232) {
-          throw InputError("--dds-domain expects a DDS domain from 0 to 232, got '" + text + "'");
-        }
-        setup.dds_domain = int(domain);
+        setup.dds_domain = integer_option(argument, value(), 0, 232);
       } else if (argument == "--no-dds") {
         setup.dds_domain = -1;
       } else if (argument == "--frame-wait-ms") {
-        const std::string text = value();
-        char* end = nullptr;
-        const long wait = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || wait < 1 || wait > 60000) {
-          throw InputError("--frame-wait-ms expects 1 to 60000, got '" + text + "'");
-        }
-        setup.frame_wait_ms = int(wait);
+        setup.frame_wait_ms = integer_option(argument, value(), 1, 60000);
       } else if (argument == "--json") {
         print_json = true;
       } else {

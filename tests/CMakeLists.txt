@@ -175,6 +175,10 @@ if(EP_BUILD_HOST)
   ep_add_cli_test(ep_train_cli_test host/cli/ep_train_cli_test.cpp)
   ep_add_cli_test(ep_report_cli_test host/cli/ep_report_cli_test.cpp)
   ep_add_cli_test(ep_export_cli_test host/cli/ep_export_cli_test.cpp)
+  if(TARGET ep_telemetry_types)
+    ep_add_cli_test(ep_hil_cli_test hil/ep_hil_cli_test.cpp)
+    add_dependencies(ep_hil_cli_test ep-hil)
+  endif()
   # The weights-file reader under libFuzzer for a bounded time (clang, see the script).
   add_test(NAME fuzz.weights_reader
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_weights_reader_fuzz.sh

@@ -20,6 +20,7 @@ struct FirmwareConfig {
   std::array<float, robot::kActuatedJointCount> no_load_speed_rad_s{38.0f, 38.0f, 38.0f,
                                                                     38.0f, 38.0f, 38.0f};
   std::size_t reply_bytes = motor::kReplySize;  // 6, or 8 for replies with status
+  std::uint32_t reply_can_id = 0;  // the id the drivers answer on (their host id; bgkatz: 0)
   double bitrate_bps = 1e6;
   // Which bus (index into the program's --can list) each joint's motor is on, actuated order.
   std::array<int, robot::kActuatedJointCount> bus_of_joint{};

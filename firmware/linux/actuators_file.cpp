@@ -71,7 +71,7 @@ FirmwareConfig read_actuators_file(const std::filesystem::path& path) {
   }
   FirmwareConfig config;
   const std::set<std::string> known = {
-      "format", "version", "ranges", "reply_bytes", "bitrate_bps", "bus_of_joint",
+      "format", "version", "ranges", "reply_bytes", "reply_can_id", "bitrate_bps", "bus_of_joint",
       "zero_offset_rad", "no_load_speed_rad_s", "arming_timeout_ticks",
       "feedback_timeout_ticks", "joint_range_margin_rad", "max_bus_load",
       "encoder_stuck_replies", "encoder_stuck_velocity_rad_s"};
@@ -91,6 +91,12 @@ FirmwareConfig read_actuators_file(const std::filesystem::path& path) {
       const double bytes = number(value, path, key);
       if (bytes != 6 && bytes != 8) refuse(path, "reply_bytes must be 6 or 8");
       config.reply_bytes = std::size_t(bytes);
+    } else if (key == "reply_can_id") {
+      const double id = number(value, path, key);
+      if (!(id >= 0 && id <= 0x7FF) || id != std::floor(id) || id == 0x080) {
+        refuse(path, "reply_can_id must be a standard id 0 .. 2047 other than SYNC's 128");
+      }
+      config.reply_can_id = std::uint32_t(id);
     } else if (key == "bitrate_bps") {
       config.bitrate_bps = number(value, path, key);
       if (!(config.bitrate_bps >= 10000 && config.bitrate_bps <= 1000000)) {

@@ -6,6 +6,7 @@
 //     "ranges": {"position_rad": [-12.5, 12.5], "velocity_rad_s": [-50, 50],
 //                "kp": [0, 500], "kd": [0, 5], "torque_nm": [-12, 12]},
 //     "reply_bytes": 6,                      6, or 8 for replies with temperature and error
+//     "reply_can_id": 0,                     the id the drivers answer on (their host id)
 //     "bitrate_bps": 1000000,
 //     "bus_of_joint": [0, 0, 0, 0, 0, 0],    index into --can, actuated order
 //     "zero_offset_rad": [0, 0, 0, 0, 0, 0], motor position at the joint's zero

@@ -9,11 +9,13 @@ constexpr int kReceiveBufferBytes = 1 << 20;
 
 }  // namespace
 
-CanBuses::CanBuses(const std::vector<std::string>& interfaces) {
+CanBuses::CanBuses(const std::vector<std::string>& interfaces, std::uint32_t reply_can_id) {
+  const std::array<can::IdFilter, 2> filters = {can::IdFilter{kSyncFrameId, 0x7FF},
+                                                can::IdFilter{reply_can_id, 0x7FF}};
   for (const std::string& interface : interfaces) {
     can::CanSocket socket;
     std::string error;
-    if (!socket.open(interface, {}, kReceiveBufferBytes, error)) throw FirmwareError(error);
+    if (!socket.open(interface, filters, kReceiveBufferBytes, error)) throw FirmwareError(error);
     poll_set_.push_back({socket.fd(), POLLIN, 0});
     sockets_.push_back(std::move(socket));
   }

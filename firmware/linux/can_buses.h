@@ -14,8 +14,10 @@ namespace ep::firmware {
 
 class CanBuses final : public FrameBus {
  public:
-  // Opens every interface (throws FirmwareError naming the one that failed and why).
-  explicit CanBuses(const std::vector<std::string>& interfaces);
+  // Opens every interface (throws FirmwareError naming the one that failed and why). The
+  // kernel passes only what the loop reads: SYNC (0x080) and the motors' replies, which come on
+  // `reply_can_id` (the drivers' host id); other traffic on a shared bus never reaches the loop.
+  CanBuses(const std::vector<std::string>& interfaces, std::uint32_t reply_can_id);
 
   bool send(int bus, const can::Frame& frame) override;
   bool receive(can::Frame& frame) override;

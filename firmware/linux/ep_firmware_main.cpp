@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
   std::optional<DdsTelemetry> dds;
 #endif
   try {
-    buses.emplace(options.interfaces);
+    buses.emplace(options.interfaces, config.reply_can_id);
 #ifdef EP_HAVE_DDS
     if (options.dds) dds.emplace(DdsOptions{options.dds_domain, options.dds_profile});
 #endif

@@ -8,8 +8,6 @@
 namespace ep::hil {
 namespace {
 
-constexpr std::uint32_t kReplyId = 0x000;  // drivers answer to the host's id (bgkatz: 0)
-
 std::array<EmulatedMotor, kMotorCount> make_motors(const std::array<MotorSetup, kMotorCount>& setups) {
   return {EmulatedMotor(setups[0]), EmulatedMotor(setups[1]), EmulatedMotor(setups[2]),
           EmulatedMotor(setups[3]), EmulatedMotor(setups[4]), EmulatedMotor(setups[5])};

@@ -31,6 +31,7 @@ namespace ep::hil {
 
 inline constexpr int kMotorCount = robot::kActuatedJointCount;
 inline constexpr std::uint32_t kSyncId = 0x080;  // CANopen SYNC, as the firmware expects
+inline constexpr std::uint32_t kReplyId = 0x000;  // drivers answer to the host's id (bgkatz: 0)
 
 struct PlantOptions {
   bool lockstep = true;

@@ -44,9 +44,13 @@ TEST(ActuatorsFile, ReadsEveryKey) {
   const auto path = directory.path() / "actuators.json";
   std::ofstream(path) << "{" << kHeader << R"(, "reply_bytes": 8, "bus_of_joint": [0,0,0,1,1,1],
       "zero_offset_rad": [0.1,0,0,0,0,-0.1], "ranges": {"torque_nm": [-18, 18]},
-      "feedback_timeout_ticks": 3, "max_bus_load": 0.5})";
+      "feedback_timeout_ticks": 3, "max_bus_load": 0.5, "reply_can_id": 16,
+      "encoder_stuck_replies": 7, "encoder_stuck_velocity_rad_s": 1.5})";
   const FirmwareConfig config = read_actuators_file(path);
   EXPECT_EQ(config.reply_bytes, 8u);
+  EXPECT_EQ(config.reply_can_id, 16u);
+  EXPECT_EQ(config.encoder_stuck_replies, 7u);
+  EXPECT_FLOAT_EQ(config.encoder_stuck_velocity_rad_s, 1.5f);
   EXPECT_EQ(config.bus_of_joint[4], 1);
   EXPECT_FLOAT_EQ(config.zero_offset_rad[5], -0.1f);
   EXPECT_FLOAT_EQ(config.ranges.torque_nm.max, 18.0f);
@@ -72,6 +76,13 @@ TEST(ActuatorsFile, RefusesBadKeysAndValuesByName) {
   EXPECT_NE(error_of(header + R"(, "feedback_timeout_ticks": 0})").find("feedback_timeout_ticks"),
             std::string::npos);
   EXPECT_NE(error_of(header + R"(, "bitrate_bps": 5e6})").find("bitrate_bps"), std::string::npos);
+  EXPECT_NE(error_of(header + R"(, "reply_can_id": 128})").find("reply_can_id"), std::string::npos);
+  EXPECT_NE(error_of(header + R"(, "reply_can_id": 4096})").find("reply_can_id"), std::string::npos);
+  EXPECT_NE(error_of(header + R"(, "encoder_stuck_replies": 0})").find("encoder_stuck_replies"),
+            std::string::npos);
+  EXPECT_NE(error_of(header + R"(, "encoder_stuck_velocity_rad_s": -1})")
+                .find("encoder_stuck_velocity_rad_s"),
+            std::string::npos);
 }
 
 }  // namespace
