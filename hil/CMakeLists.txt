@@ -4,6 +4,7 @@ add_library(ep_hil STATIC
   check/bit_exact_check.cpp
   check/candump_file.cpp
   harness/firmware_process.cpp
+  harness/hil_judgement.cpp
   harness/hil_run.cpp
   plant/bus_plant.cpp
   plant/candump_log.cpp

@@ -74,7 +74,7 @@ if(EP_BUILD_HOST)
   ep_add_test(NAME hil_unit_test
               SOURCES hil/emulated_motor_test.cpp hil/scenario_test.cpp
                       hil/candump_file_test.cpp hil/bit_exact_check_test.cpp
-                      hil/dbc_file_test.cpp
+                      hil/dbc_file_test.cpp hil/hil_judgement_test.cpp
               LABELS unit
               LIBRARIES ep_hil)
 endif()

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hil/harness/firmware_process.h"
+#include "hil/harness/hil_judgement.h"
 #include "hil/plant/bus_plant.h"
 #include "hil/plant/candump_log.h"
 #include "host/common/atomic_file.h"
@@ -72,10 +73,6 @@ std::string actuators_file(const std::array<MotorSetup, kMotorCount>& motors,
   document["zero_offset_rad"] = zero;
   document["no_load_speed_rad_s"] = speed;
   return document.dump(2) + "\n";
-}
-
-std::string seed_failure(const SeedOutcome& outcome, const std::string& what) {
-  return "seed " + std::to_string(outcome.seed) + ": " + what;
 }
 
 }  // namespace
@@ -244,53 +241,11 @@ HilOutcome run_hil(const HilSetup& setup) {
     // The host's own run of the same design and seed: what the HIL is measured against.
     result.host_distance_m = runner.run(design_file.design, seed).distance_m;
 
-    const Expectation& expect = scenario.expect;
-    if (expect.safe_cause) {
-      if (result.safe_cause != *expect.safe_cause) {
-        result.failures.push_back(seed_failure(
-            result, "expected SAFE with cause " + *expect.safe_cause + ", got " +
-                        (result.safe_cause.empty() ? std::string("no SAFE") : result.safe_cause)));
-      } else if (!result.safe_latency_ticks) {
-        result.failures.push_back(seed_failure(result, "the fault never became detectable"));
-      } else if (*result.safe_latency_ticks > expect.safe_within_ticks) {
-        result.failures.push_back(seed_failure(
-            result, "SAFE " + std::to_string(*result.safe_latency_ticks) +
-                        " ticks after the fault became detectable (allowed " +
-                        std::to_string(expect.safe_within_ticks) + ")"));
-      }
-    } else if (!result.safe_cause.empty()) {
-      result.failures.push_back(seed_failure(result, "went SAFE (" + result.safe_cause + ")"));
-    }
-    if (result.final_state == "ARMING" || (!expect.safe_cause && result.final_state != "RUN")) {
-      result.failures.push_back(seed_failure(result, "final state " + result.final_state));
-    }
-    outcome.max_command_nm = std::max(outcome.max_command_nm, result.counters.max_command_nm);
-    outcome.failures.insert(outcome.failures.end(), result.failures.begin(), result.failures.end());
+    judge_seed(result, scenario.expect);
     outcome.seeds.push_back(std::move(result));
   }
 
-  for (const SeedOutcome& result : outcome.seeds) {
-    outcome.distance_m += result.distance_m / double(outcome.seeds.size());
-    outcome.host_distance_m += result.host_distance_m / double(outcome.seeds.size());
-  }
-  const double torque_step = motor::value_step(motors[0].ranges.torque_nm, 12);
-  if (outcome.max_command_nm > outcome.torque_limit_nm + torque_step) {
-    outcome.failures.push_back("a command of " + std::to_string(outcome.max_command_nm) +
-                               " N m exceeded the actuator limit " +
-                               std::to_string(outcome.torque_limit_nm) + " N m");
-  }
-  const Expectation& expect = scenario.expect;
-  if (expect.min_distance_ratio &&
-      !(outcome.distance_m >= *expect.min_distance_ratio * outcome.host_distance_m)) {
-    outcome.failures.push_back("mean distance " + std::to_string(outcome.distance_m) +
-                               " m is below " + std::to_string(*expect.min_distance_ratio) +
-                               " x the host's " + std::to_string(outcome.host_distance_m) + " m");
-  }
-  if (expect.min_distance_m && !(outcome.distance_m >= *expect.min_distance_m)) {
-    outcome.failures.push_back("mean distance " + std::to_string(outcome.distance_m) +
-                               " m is below " + std::to_string(*expect.min_distance_m) + " m");
-  }
-  outcome.passed = outcome.failures.empty();
+  judge_run(outcome, scenario.expect, motor::value_step(motors[0].ranges.torque_nm, 12));
   return outcome;
 }
 
