@@ -95,8 +95,6 @@ void BusPlant::apply_faults() {
 
 void BusPlant::note_delivery(int motor, const FrameBytes& data, std::uint8_t size) {
   const std::size_t index = std::size_t(motor);
-  newest_reply_[index] = data;
-  newest_reply_size_[index] = size;
   last_delivery_tick_[index] = tick_;
   motor::MotorReply reply;
   motor::decode_reply(std::span(data).first(size), motors_[index].setup().ranges, reply);
@@ -128,7 +126,7 @@ void BusPlant::make_replies(const std::array<float, kMotorCount>& angle,
   }
 }
 
-void BusPlant::deliver_replies(TickRecord& record) {
+void BusPlant::deliver_replies() {
   std::size_t kept = 0;
   for (const PendingReply& reply : pending_) {
     if (reply.release_tick > tick_) {
@@ -144,8 +142,6 @@ void BusPlant::deliver_replies(TickRecord& record) {
     note_delivery(reply.motor, reply.data, reply.size);
   }
   pending_.resize(kept);
-  record.newest_reply = newest_reply_;
-  record.newest_reply_size = newest_reply_size_;
 }
 
 void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
@@ -192,7 +188,7 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
   if (!options_.lockstep) {
     // A real driver answers at once, from where the joint is now.
     make_replies(angle, velocity);
-    deliver_replies(record);
+    deliver_replies();
   }
 }
 
@@ -205,15 +201,11 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
   apply_faults();
   if (options_.lockstep) {
     make_replies(angle, velocity);  // answers to the last tick's frames, from the state now
-    deliver_replies(record);
-    if (!bus_silent_) {
-      const std::array<std::uint8_t, 0> empty{};
-      send(kSyncId, empty);
-      record.sync_sent = true;
-    }
+    deliver_replies();
+    if (!bus_silent_) send(kSyncId, std::span<const std::uint8_t>());
   } else {
     if (tick_ == 1) realtime_start_s_ = monotonic_s();
-    deliver_replies(record);  // the delayed ones now due
+    deliver_replies();  // the delayed ones now due
   }
 
   std::array<bool, kMotorCount> heard{};
@@ -254,7 +246,6 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
   }
   if (motion_seen) ever_ran_ = true;
   if (exit_seen && ever_ran_ && !safe_tick_) safe_tick_ = tick_ - 1;
-  record.episode_step = physics_started_ ? episode_step_ : -1;
   for (int index = 0; index < kMotorCount; ++index) {
     record.torque_nm[std::size_t(index)] = motors_[std::size_t(index)].joint_torque_nm(
         angle[std::size_t(index)], velocity[std::size_t(index)], tick_);

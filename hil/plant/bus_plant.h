@@ -50,14 +50,10 @@ struct PlantOptions {
 
 using FrameBytes = std::array<std::uint8_t, 8>;
 
-// What crossed the bus in one plant tick.
+// What the firmware sent in one plant tick, and what the motors did with it. (What the firmware
+// received is in the candump recording, which the bit-exact check reads.)
 struct TickRecord {
   std::uint64_t tick = 0;
-  int episode_step = -1;  // the control step it drove, -1 while arming
-  bool sync_sent = false;
-  // Newest reply of each motor the firmware has been sent by this tick's SYNC (cumulative).
-  std::array<std::optional<FrameBytes>, kMotorCount> newest_reply{};
-  std::array<std::uint8_t, kMotorCount> newest_reply_size{};
   // The frame the firmware sent each motor this tick, if any (the last one, if several), and
   // whether it was lost on the way to the driver.
   std::array<std::optional<FrameBytes>, kMotorCount> command{};
@@ -119,7 +115,7 @@ class BusPlant final : public CommandSource {
   bool lose_frame();
   void send(std::uint32_t id, std::span<const std::uint8_t> data);
   void make_replies(const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
-  void deliver_replies(TickRecord& record);
+  void deliver_replies();
   void receive_frame(const can::Frame& frame, TickRecord& record,
                      std::array<bool, kMotorCount>& heard, bool& exit_seen, bool& motion_seen,
                      const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
@@ -140,8 +136,6 @@ class BusPlant final : public CommandSource {
   int delay_ticks_ = 0;
   double loss_rate_ = 0;
   std::vector<PendingReply> pending_;
-  std::array<std::optional<FrameBytes>, kMotorCount> newest_reply_{};
-  std::array<std::uint8_t, kMotorCount> newest_reply_size_{};
   std::array<std::uint64_t, kMotorCount> last_delivery_tick_{};
   std::array<std::uint32_t, kMotorCount> stuck_deliveries_{};
   std::array<std::optional<float>, kMotorCount> last_delivered_position_{};
