@@ -29,6 +29,7 @@ add_library(ep_host STATIC
   export/scaled_design.cpp
   export/signing.cpp
   export/weights_c_header.cpp
+  export/weights_file_loading.cpp
   experiment/sweep_results.cpp
   experiment/sweep_runner.cpp
   optimize/cma_es.cpp

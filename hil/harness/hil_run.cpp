@@ -17,11 +17,10 @@
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
+#include "host/export/weights_file_loading.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_runner.h"
 #include "shared/fixed/scale_conversion.h"
-#include "shared/weights/weights_file.h"
-#include "shared/weights/weights_file_bytes.h"
 #ifdef EP_HAVE_DDS
 #include "host/telemetry/telemetry_subscriber.h"
 #endif
@@ -30,20 +29,6 @@ namespace ep::hil {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-fixed::ControllerWeights read_weights_file(const std::filesystem::path& path) {
-  std::vector<std::uint8_t> bytes;
-  std::string error;
-  if (!weights::read_weights_file_bytes(path, bytes, error)) throw InputError(error);
-  fixed::ControllerWeights weights;
-  const weights::ReadResult result = weights::read_weights(bytes, nullptr, weights);
-  if (!result.ok()) {
-    throw InputError("'" + path.string() + "' does not verify: " +
-                     weights::read_error_message(result.error) + " (byte " +
-                     std::to_string(result.offset) + ")");
-  }
-  return weights;
-}
 
 // The firmware and the plant must agree on the motors: the plant writes the actuators file the
 // firmware it starts reads, from the same values it emulates.
@@ -80,7 +65,7 @@ std::string actuators_file(const std::array<MotorSetup, kMotorCount>& motors,
 HilOutcome run_hil(const HilSetup& setup) {
   const Scenario& scenario = setup.scenario;
   const DesignFile design_file = load_design_file(setup.design_path);
-  const fixed::ControllerWeights weights = read_weights_file(setup.weights_path);
+  const fixed::ControllerWeights weights = load_weights_file(setup.weights_path).weights;
   RunConfig config = design_file.config;
   config.episode.muscles = MuscleRealization::physical;
   config.episode.control_steps = scenario.control_steps;

@@ -9,6 +9,7 @@
 #include "host/common/number_text.h"
 #include "host/export/design_export.h"
 #include "host/export/signing.h"
+#include "host/export/weights_file_loading.h"
 #include "shared/fixed/scale_conversion.h"
 #include "shared/util/sha256.h"
 #include "shared/weights/weights_file.h"
@@ -95,28 +96,15 @@ int run_inspect(std::span<const std::string> arguments) {
     throw InputError("ep inspect takes exactly one weights file (see 'ep inspect --help')");
   }
   const std::string& path = parsed.positional[0];
-  std::vector<std::uint8_t> bytes;
-  std::string error;
-  if (!weights::read_weights_file_bytes(path, bytes, error)) throw InputError(error);
   std::optional<PublicKey> key;
-  weights::SignatureVerifier verifier;
-  if (const std::string* key_path = parsed.value("key")) {
-    key = read_public_key(*key_path);
-    verifier = signature_verifier(*key);
-  }
-  fixed::ControllerWeights weights;
-  const weights::ReadResult result =
-      weights::read_weights(bytes, key ? &verifier : nullptr, weights);
-  if (!result.ok()) {
-    throw InputError("'" + path + "' does not verify: " +
-                     weights::read_error_message(result.error) + " (byte " +
-                     std::to_string(result.offset) + ")");
-  }
+  if (const std::string* key_path = parsed.value("key")) key = read_public_key(*key_path);
+  const LoadedWeights loaded = load_weights_file(path, key);
+  const fixed::ControllerWeights& weights = loaded.weights;
   std::printf("%s: valid weights file, format version %u, %zu bytes, CRC-32 ok, %s\n",
-              path.c_str(), unsigned(weights.format_version), bytes.size(),
-              result.signature_verified
+              path.c_str(), unsigned(weights.format_version), loaded.size_bytes,
+              loaded.result.signature_verified
                   ? ("signature verified with key " + key_fingerprint(*key).substr(0, 16)).c_str()
-                  : (result.signature_present ? "signed (not checked: no --key)" : "unsigned"));
+                  : (loaded.result.signature_present ? "signed (not checked: no --key)" : "unsigned"));
   print_weights(weights);
   return 0;
 }
