@@ -17,4 +17,4 @@ endif()
 target_link_libraries(ep_hil PUBLIC ep::host PRIVATE ep_warnings)
 
 add_executable(ep-hil ep_hil_main.cpp)
-target_link_libraries(ep-hil PRIVATE ep_hil ep_warnings)
+target_link_libraries(ep-hil PRIVATE ep_hil ep_command_line ep_warnings)

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hil/harness/hil_run.h"
+#include "host/cli/command_line.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 
@@ -28,17 +30,25 @@ constexpr const char* kUsage =
     "unless --firmware says otherwise) against it, walks the scenario's seeds, injects its\n"
     "faults, and checks: SAFE cause and latency, command limits, the firmware's commands\n"
     "against the fixed-point reference bit for bit (lockstep), its DDS telemetry against the\n"
-    "bus, and the distance walked against the host's run of the same design and seeds.\n\n"
-    "  --scenario FILE      hil/scenarios/*.json (default: a nominal 5000-step walk, seed 1000)\n"
-    "  --lockstep           the plant sends SYNC and steps one period per tick (default)\n"
-    "  --realtime           the firmware ticks on its timer; the plant runs in wall-clock time\n"
-    "  --out DIR            recordings (candump logs), firmware logs, report.json\n"
-    "                       (default hil-out/SCENARIO)\n"
-    "  --dds-domain N       the firmware's telemetry domain (default 0)\n"
-    "  --no-dds             no telemetry check (the firmware runs --no-dds)\n"
-    "  --frame-wait-ms N    lockstep: how long a tick waits for the firmware (default 500)\n"
-    "  --json               print one JSON object instead of the summary\n\n"
-    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n";
+    "bus, and the distance walked against the host's run of the same design and seeds.\n"
+    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n\n";
+
+constexpr ep::cli::OptionSpec kOptions[] = {
+    {"design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."},
+    {"weights", "FILE.epw", "The weights the firmware runs (ep export)."},
+    {"can", "IFACE", "The CAN interface to play the robot on (default vcan0)."},
+    {"scenario", "FILE",
+     "hil/scenarios/*.json (default: a nominal 5000-step walk from seed 1000)."},
+    {"lockstep", "", "The plant sends SYNC and steps one period per tick (the default)."},
+    {"realtime", "", "The firmware ticks on its timer; the plant runs in wall-clock time."},
+    {"firmware", "PATH", "The firmware program (default: ep-firmware beside this program)."},
+    {"firmware-elsewhere", "", "Do not start the firmware: it runs elsewhere on the same bus."},
+    {"out", "DIR", "Recordings, firmware logs, report.json (default hil-out/SCENARIO)."},
+    {"dds-domain", "N", "The firmware's telemetry domain (default 0)."},
+    {"no-dds", "", "No telemetry check (the firmware runs --no-dds)."},
+    {"frame-wait-ms", "N", "Lockstep: how long a tick waits for the firmware (default 500)."},
+    {"json", "", "Print one JSON object instead of the summary."},
+};
 
 std::filesystem::path default_firmware(const char* argv0) {
   std::error_code error;
@@ -47,12 +57,11 @@ std::filesystem::path default_firmware(const char* argv0) {
   return beside;
 }
 
-int integer_option(std::string_view option, const std::string& text, long low, long high) {
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || value < low || value > high) {
-    throw InputError(std::string(option) + " expects an integer from " + std::to_string(low) +
-                     " to " + std::to_string(high) + ", got '" + text + "'");
+int bounded_option(std::string_view option, const std::string& text, unsigned long long high) {
+  const unsigned long long value = ep::cli::parse_unsigned(option, text);
+  if (value > high) {
+    throw InputError("option '--" + std::string(option) + "' expects at most " +
+                     std::to_string(high) + ", got " + text);
   }
   return int(value);
 }
@@ -105,46 +114,37 @@ int main(int argc, char** argv) {
   std::optional<std::filesystem::path> out_dir;
   std::optional<std::string> scenario_path;
   try {
-    setup.firmware_path = default_firmware(argv[0]);
-    for (int index = 1; index < argc; ++index) {
-      const std::string_view argument = argv[index];
-      auto value = [&]() -> std::string {
-        if (index + 1 >= argc) throw InputError("option '" + std::string(argument) + "' needs a value");
-        return argv[++index];
-      };
-      if (argument == "--help" || argument == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else if (argument == "--design") {
-        setup.design_path = value();
-      } else if (argument == "--weights") {
-        setup.weights_path = value();
-      } else if (argument == "--can") {
-        setup.interface = value();
-      } else if (argument == "--scenario") {
-        scenario_path = value();
-      } else if (argument == "--lockstep") {
-        setup.lockstep = true;
-      } else if (argument == "--realtime") {
-        setup.lockstep = false;
-      } else if (argument == "--firmware") {
-        setup.firmware_path = value();
-      } else if (argument == "--firmware-elsewhere") {
-        firmware_elsewhere = true;
-      } else if (argument == "--out") {
-        out_dir = value();
-      } else if (argument == "--dds-domain") {
-        setup.dds_domain = integer_option(argument, value(), 0, 232);
-      } else if (argument == "--no-dds") {
-        setup.dds_domain = -1;
-      } else if (argument == "--frame-wait-ms") {
-        setup.frame_wait_ms = integer_option(argument, value(), 1, 60000);
-      } else if (argument == "--json") {
-        print_json = true;
-      } else {
-        throw InputError("unknown argument '" + std::string(argument) + "' (see --help)");
-      }
+    const std::vector<std::string> arguments(argv + 1, argv + argc);
+    const ep::cli::ParsedCommandLine parsed =
+        ep::cli::parse_command_line("hil", arguments, kOptions, false);
+    if (parsed.help) {
+      std::printf("%s%s", kUsage, ep::cli::options_help(kOptions, false).c_str());
+      return 0;
     }
+    if (!parsed.positional.empty()) {
+      throw InputError("ep hil takes no positional arguments (see 'ep hil --help')");
+    }
+    if (parsed.has_flag("lockstep") && parsed.has_flag("realtime")) {
+      throw InputError("--lockstep and --realtime exclude each other");
+    }
+    if (const std::string* value = parsed.value("design")) setup.design_path = *value;
+    if (const std::string* value = parsed.value("weights")) setup.weights_path = *value;
+    if (const std::string* value = parsed.value("can")) setup.interface = *value;
+    if (const std::string* value = parsed.value("scenario")) scenario_path = *value;
+    setup.lockstep = !parsed.has_flag("realtime");
+    setup.firmware_path = default_firmware(argv[0]);
+    if (const std::string* value = parsed.value("firmware")) setup.firmware_path = *value;
+    firmware_elsewhere = parsed.has_flag("firmware-elsewhere");
+    if (const std::string* value = parsed.value("out")) out_dir = *value;
+    if (const std::string* value = parsed.value("dds-domain")) {
+      setup.dds_domain = bounded_option("dds-domain", *value, 232);
+    }
+    if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
+    if (const std::string* value = parsed.value("frame-wait-ms")) {
+      setup.frame_wait_ms = bounded_option("frame-wait-ms", *value, 60000);
+      if (setup.frame_wait_ms < 1) throw InputError("option '--frame-wait-ms' expects at least 1");
+    }
+    print_json = parsed.has_flag("json");
     if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
     if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");
     if (firmware_elsewhere) setup.firmware_path.clear();

@@ -86,9 +86,12 @@ target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nl
                       Eigen3::Eigen tomlplusplus::tomlplusplus OpenGL::EGL
                       PRIVATE PkgConfig::SODIUM ep_warnings)
 
+# The option parser of the ep subcommands; ep-hil (`ep hil`) parses with it too.
+add_library(ep_command_line STATIC cli/command_line.cpp)
+target_link_libraries(ep_command_line PUBLIC ep::host PRIVATE ep_warnings)
+
 add_executable(ep
   cli/body_command.cpp
-  cli/command_line.cpp
   cli/config_options.cpp
   cli/default_model.cpp
   cli/ep_main.cpp
@@ -112,7 +115,7 @@ if(TARGET ep_telemetry_types)
   target_sources(ep PRIVATE cli/telemetry_command.cpp)
 endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(ep PRIVATE ep::host ep_warnings)
+target_link_libraries(ep PRIVATE ep::host ep_command_line ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models
         COMPONENT host)

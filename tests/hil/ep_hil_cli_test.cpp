@@ -42,9 +42,9 @@ TEST_F(EpHilCli, NamesWhatIsMissingOrMalformed) {
   expect_refused("hil --weights " + weights_ + " --can vcan0", "--design DESIGN.json is required");
   expect_refused("hil --design " + kDesign + " --can vcan0", "--weights FILE.epw is required");
   expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --speed 3",
-                 "unknown argument '--speed'");
+                 "unknown option '--speed'");
   expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --dds-domain 999",
-                 "--dds-domain expects an integer from 0 to 232");
+                 "option '--dds-domain' expects at most 232");
   const std::string scenario =
       directory_->write("bad.json", R"({"format": "ep-hil-scenario", "version": 1, "seeds": 3})")
           .string();
