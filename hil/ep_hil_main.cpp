@@ -31,7 +31,7 @@ constexpr const char* kUsage =
     "faults, and checks: SAFE cause and latency, command limits, the firmware's commands\n"
     "against the fixed-point reference bit for bit (lockstep), its DDS telemetry against the\n"
     "bus, and the distance walked against the host's run of the same design and seeds.\n"
-    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n\n";
+    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n";
 
 constexpr ep::cli::OptionSpec kOptions[] = {
     {"design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."},
@@ -49,6 +49,8 @@ constexpr ep::cli::OptionSpec kOptions[] = {
     {"frame-wait-ms", "N", "Lockstep: how long a tick waits for the firmware (default 500)."},
     {"json", "", "Print one JSON object instead of the summary."},
 };
+
+constexpr ep::cli::CommandSpec kCommand{"hil", kUsage, kOptions, false, 0};
 
 std::filesystem::path default_firmware(const char* argv0) {
   std::error_code error;
@@ -115,15 +117,10 @@ int main(int argc, char** argv) {
   std::optional<std::string> scenario_path;
   try {
     const std::vector<std::string> arguments(argv + 1, argv + argc);
-    const ep::cli::ParsedCommandLine parsed =
-        ep::cli::parse_command_line("hil", arguments, kOptions, false);
-    if (parsed.help) {
-      std::printf("%s%s", kUsage, ep::cli::options_help(kOptions, false).c_str());
-      return 0;
-    }
-    if (!parsed.positional.empty()) {
-      throw InputError("ep hil takes no positional arguments (see 'ep hil --help')");
-    }
+    const std::optional<ep::cli::ParsedCommandLine> command_line =
+        ep::cli::parse_command(kCommand, arguments);
+    if (!command_line) return 0;
+    const ep::cli::ParsedCommandLine& parsed = *command_line;
     if (parsed.has_flag("lockstep") && parsed.has_flag("realtime")) {
       throw InputError("--lockstep and --realtime exclude each other");
     }

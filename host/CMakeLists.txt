@@ -62,6 +62,7 @@ add_library(ep_host STATIC
   train/population_evaluator.cpp
   train/process_evaluator.cpp
   train/trainer.cpp
+  train/validated_selection.cpp
   train/training_run.cpp
 )
 add_library(ep::host ALIAS ep_host)

@@ -142,6 +142,7 @@ if(EP_BUILD_HOST)
               SOURCES host/optimize/cma_es_test.cpp
                       host/train/parameter_layout_test.cpp
                       host/train/checkpoint_file_test.cpp
+                      host/train/validated_selection_test.cpp
               LABELS unit
               LIBRARIES ep::host)
   ep_add_test(NAME shipped_designs_test

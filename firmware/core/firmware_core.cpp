@@ -58,7 +58,7 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights, const Firmwar
     enter_safe(SafeCause::config_rejected);
     return state_;
   }
-  scales_ = fixed::robot_scales(*weights);
+  use_weights(weights);
   state_ = State::arming;
   cause_ = SafeCause::none;
   return state_;
@@ -109,6 +109,18 @@ void FirmwareCore::enter_safe(SafeCause cause) {
   commanded_nm_ = {};
 }
 
+void FirmwareCore::use_weights(const fixed::ControllerWeights* weights) {
+  weights_ = weights;
+  scales_ = fixed::robot_scales(*weights);
+  const float radians_per_step = 1.0f / scales_.input_steps_per_unit;
+  const float margin = config_.joint_range_margin_rad;
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const fixed::JointActuator& actuator = weights->actuators[std::size_t(joint)];
+    joint_bounds_[std::size_t(joint)] = {float(actuator.position_min) * radians_per_step - margin,
+                                         float(actuator.position_max) * radians_per_step + margin};
+  }
+}
+
 SafeCause FirmwareCore::run_checks() const {
   for (int joint = 0; joint < kJointCount; ++joint) {
     const JointFeedback& feedback = feedback_[std::size_t(joint)];
@@ -117,11 +129,8 @@ SafeCause FirmwareCore::run_checks() const {
     if (!feedback.received || ticks_ - feedback.tick > config_.feedback_timeout_ticks) {
       return SafeCause::feedback_timeout;
     }
-    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
-    const float scale = 1.0f / scales_.input_steps_per_unit;
-    const float margin = config_.joint_range_margin_rad;
-    if (!(feedback.angle_rad >= float(actuator.position_min) * scale - margin &&
-          feedback.angle_rad <= float(actuator.position_max) * scale + margin)) {
+    const JointBounds& bounds = joint_bounds_[std::size_t(joint)];
+    if (!(feedback.angle_rad >= bounds.min_rad && feedback.angle_rad <= bounds.max_rad)) {
       return SafeCause::joint_out_of_range;
     }
   }
@@ -212,8 +221,7 @@ WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weig
       return WeightsReload::different_actuators;
     }
   }
-  weights_ = weights;
-  scales_ = fixed::robot_scales(*weights);
+  use_weights(weights);
   return WeightsReload::accepted;
 }
 

@@ -98,6 +98,8 @@ class FirmwareCore {
   std::uint32_t ignored_frames() const { return ignored_frames_; }
 
  private:
+  // Takes accepted weights: their scales and the joint bounds the checks use.
+  void use_weights(const fixed::ControllerWeights* weights);
   void enter_safe(SafeCause cause);
   void send(int joint, const motor::CommandFrame& data);
   SafeCause run_checks() const;
@@ -113,6 +115,13 @@ class FirmwareCore {
   std::uint64_t state_since_tick_ = 0;
   double bus_load_ = 0;
   fixed::RobotScales scales_{};
+  // Each joint's allowed angle [rad, joint frame]: its range in the weights, widened by
+  // config_.joint_range_margin_rad.
+  struct JointBounds {
+    float min_rad = 0;
+    float max_rad = 0;
+  };
+  std::array<JointBounds, kJointCount> joint_bounds_{};
   std::array<JointFeedback, kJointCount> feedback_{};
   std::array<float, kJointCount> commanded_nm_{};
   std::array<std::int16_t, fixed::kMaxInputs> observation_{};

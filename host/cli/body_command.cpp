@@ -19,21 +19,19 @@ constexpr OptionSpec kOptions[] = {
     {"latex", "", "Print R and K as LaTeX instead of a table."},
 };
 
+constexpr CommandSpec kCommand{
+    "body",
+    "Usage: ep body DESIGN.json [--svg FILE.svg] [--latex]\n\n"
+    "Prints an embodied design's body: the moment-arm matrix R (10 muscles x hip, knee,\n"
+    "ankle [m]) and K = diag(k), as the paper's Eq. (21), with each muscle's b.\n",
+    kOptions, false, 1, "one design file"};
+
 }  // namespace
 
 int run_body(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("body", arguments, kOptions, false);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep body DESIGN.json [--svg FILE.svg] [--latex]\n\n"
-        "Prints an embodied design's body: the moment-arm matrix R (10 muscles x hip, knee,\n"
-        "ankle [m]) and K = diag(k), as the paper's Eq. (21), with each muscle's b.\n\n%s",
-        options_help(kOptions, false).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep body takes exactly one design file (see 'ep body --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   const DesignFile file = load_design_file(parsed.positional[0]);
   if (!file.design.body) {
     throw InputError("'" + file.path.string() + "' is a " +

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
@@ -40,6 +41,16 @@ void append_wrapped(std::string& out, std::string_view text, std::size_t indent)
   out += '\n';
 }
 
+ParsedCommandLine parse_command_line(std::string_view command,
+                                     std::span<const std::string> arguments,
+                                     std::span<const OptionSpec> options, bool accepts_settings,
+                                     bool& help);
+std::string options_help(std::span<const OptionSpec> options, bool accepts_settings);
+
+std::string see_help(std::string_view command) {
+  return " (see 'ep " + std::string(command) + " --help')";
+}
+
 }  // namespace
 
 bool ParsedCommandLine::has_flag(std::string_view name) const {
@@ -51,15 +62,53 @@ const std::string* ParsedCommandLine::value(std::string_view name) const {
   return found == values.end() ? nullptr : &found->second;
 }
 
+const std::string& ParsedCommandLine::required(std::string_view name,
+                                               std::string_view value_name) const {
+  const std::string* found = value(name);
+  if (!found) {
+    throw InputError("ep " + command + " needs --" + std::string(name) + " " +
+                     std::string(value_name) + see_help(command));
+  }
+  return *found;
+}
+
+std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
+                                               std::span<const std::string> arguments) {
+  bool help = false;
+  ParsedCommandLine parsed = parse_command_line(command.name, arguments, command.options,
+                                                command.accepts_settings, help);
+  if (help) {
+    std::fputs(std::string(command.usage).c_str(), stdout);
+    std::fputs("\n", stdout);
+    std::fputs(options_help(command.options, command.accepts_settings).c_str(), stdout);
+    return std::nullopt;
+  }
+  const int count = int(parsed.positional.size());
+  if (count != command.positional_count) {
+    if (command.positional_count == 0) {
+      throw InputError("ep " + parsed.command + " takes no positional arguments, got '" +
+                       parsed.positional[0] + "'" + see_help(command.name));
+    }
+    throw InputError("ep " + parsed.command + " takes exactly " +
+                     std::string(command.positional_what) + ", got " + std::to_string(count) +
+                     see_help(command.name));
+  }
+  return parsed;
+}
+
+namespace {
+
 ParsedCommandLine parse_command_line(std::string_view command,
                                      std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options, bool accepts_settings) {
+                                     std::span<const OptionSpec> options, bool accepts_settings,
+                                     bool& help) {
   ParsedCommandLine parsed;
-  const std::string see_help = " (see 'ep " + std::string(command) + " --help')";
+  parsed.command = std::string(command);
+  const std::string see_help = cli::see_help(command);
   for (std::size_t index = 0; index < arguments.size(); ++index) {
     const std::string& argument = arguments[index];
     if (argument == "-h" || argument == "--help") {
-      parsed.help = true;
+      help = true;
       continue;
     }
     if (argument.size() < 3 || argument.compare(0, 2, "--") != 0) {
@@ -121,6 +170,8 @@ std::string options_help(std::span<const OptionSpec> options, bool accepts_setti
   }
   return out;
 }
+
+}  // namespace
 
 unsigned long long parse_unsigned(std::string_view option, std::string_view text) {
   unsigned long long value = 0;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -18,25 +19,36 @@ struct OptionSpec {
   std::string_view help;
 };
 
+// What a subcommand accepts and what its --help prints.
+struct CommandSpec {
+  std::string_view name;   // "eval": messages name "ep eval" and point at 'ep eval --help'
+  std::string_view usage;  // the usage lines and description; --help follows it with options
+  std::span<const OptionSpec> options;
+  bool accepts_settings = false;  // one flag per setting of the settings table
+  int positional_count = 0;       // exactly this many positional arguments
+  std::string_view positional_what = "";  // for the error, e.g. "one design file"
+};
+
 struct ParsedCommandLine {
+  std::string command;  // the subcommand's name
   std::vector<std::string> positional;
   std::map<std::string, std::string, std::less<>> values;     // options with a value
   std::vector<std::string> flags;                             // options without one
   std::vector<std::pair<std::string, std::string>> settings;  // in command-line order
-  bool help = false;
 
   bool has_flag(std::string_view name) const;
   const std::string* value(std::string_view name) const;
+  // The value of an option the command cannot do without; throws InputError naming it as
+  // "--name value_name" when it is missing.
+  const std::string& required(std::string_view name, std::string_view value_name) const;
 };
 
-// Parses `arguments` (after the subcommand name). Throws InputError for an unknown option or a
-// missing value, naming `command` so the message can point at its --help.
-ParsedCommandLine parse_command_line(std::string_view command,
-                                     std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options, bool accepts_settings);
-
-// Help text: the options, then (if accepted) every setting with unit, default and range.
-std::string options_help(std::span<const OptionSpec> options, bool accepts_settings);
+// Parses a subcommand's `arguments` (after its name). With -h or --help prints the usage and
+// the options (and settings, if accepted) and returns nothing: the command is done. Throws
+// InputError, naming the command and pointing at its --help, for an unknown option, a missing
+// value or a wrong number of positional arguments.
+std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
+                                               std::span<const std::string> arguments);
 
 // Parses a non-negative integer option value; throws InputError naming the option.
 unsigned long long parse_unsigned(std::string_view option, std::string_view text);

@@ -40,6 +40,21 @@ constexpr OptionSpec kOptions[] = {
      "CSV; one episode only."},
 };
 
+constexpr CommandSpec kCommand{
+    "eval",
+    "Usage: ep eval DESIGN.json [--json] [--seed S] [--episodes N] [--physics-step DT]\n"
+    "               [--threads N] [--record FILE.csv] [--SETTING VALUE...]\n\n"
+    "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
+    "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
+    "with several episodes their summary. With --json, one object: distance_m, reward,\n"
+    "energy_penalty, negative_penalty, l1_penalty, steps, fell, success (over several\n"
+    "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
+    "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
+    "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
+    "episode's own figures. A design that names the hash of its model is refused on any\n"
+    "other model.\n",
+    kOptions, true, 1, "one design file"};
+
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
                   unsigned long long seed, int substeps) {
   const EpisodeConfig& episode = config.episode;
@@ -150,26 +165,9 @@ std::string recording_csv(const EpisodeRecording& recording) {
 }  // namespace
 
 int run_eval(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("eval", arguments, kOptions, true);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep eval DESIGN.json [--json] [--seed S] [--episodes N] [--physics-step DT]\n"
-        "               [--threads N] [--record FILE.csv] [--SETTING VALUE...]\n\n"
-        "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
-        "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
-        "with several episodes their summary. With --json, one object: distance_m, reward,\n"
-        "energy_penalty, negative_penalty, l1_penalty, steps, fell, success (over several\n"
-        "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
-        "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
-        "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
-        "episode's own figures. A design that names the hash of its model is refused on any\n"
-        "other model.\n\n%s",
-        options_help(kOptions, true).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep eval takes exactly one design file (see 'ep eval --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   const unsigned long long seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
   const unsigned long long episode_count =

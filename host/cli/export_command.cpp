@@ -36,6 +36,25 @@ constexpr OptionSpec kOptions[] = {
      "positive (extension) direction (default all 1)."},
 };
 
+constexpr CommandSpec kCommand{
+    "export",
+    "Usage: ep export DESIGN.json --out DIR [--mode physical|emulated]\n"
+    "                 [--max-pulley-radius M] [--key KEY] [options]\n\n"
+    "Writes what leaves the workstation for a trained design:\n"
+    "  DIR/controller.epw   fixed-point controller weights for the firmware\n"
+    "                       (docs/weights-format.md), signed with --key\n"
+    "  DIR/controller.h     the same bytes as a C array, for targets that compile them in\n"
+    "  DIR/muscles.json, muscles.csv, muscles.md, muscles.svg   (embodied designs)\n"
+    "                       the muscles and pulleys to build: radii, sides, spring\n"
+    "                       coefficients, natural lengths, worst-case extension and force\n"
+    "The body is first scaled so its largest pulley has --max-pulley-radius (the\n"
+    "equivalence transform: R' = aR, K' = a^-3/2 K, b' = ab, f_a' = f_a/a). The integer\n"
+    "controller is calibrated on simulated walks and checked against the float design:\n"
+    "torques within 1% of each actuator's range on held-out walks, and at least 95% of the\n"
+    "float distance walked in closed loop. A missed target or a body that cannot be built\n"
+    "within the limits refuses the export (exit 2) and writes nothing.\n",
+    kOptions, false, 1, "one design file"};
+
 std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " mm"; }
 
 void print_export(const DesignExport& result, const DesignFile& file) {
@@ -68,32 +87,10 @@ void print_export(const DesignExport& result, const DesignFile& file) {
 }  // namespace
 
 int run_export(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("export", arguments, kOptions, false);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep export DESIGN.json --out DIR [--mode physical|emulated]\n"
-        "                 [--max-pulley-radius M] [--key KEY] [options]\n\n"
-        "Writes what leaves the workstation for a trained design:\n"
-        "  DIR/controller.epw   fixed-point controller weights for the firmware\n"
-        "                       (docs/weights-format.md), signed with --key\n"
-        "  DIR/controller.h     the same bytes as a C array, for targets that compile them in\n"
-        "  DIR/muscles.json, muscles.csv, muscles.md, muscles.svg   (embodied designs)\n"
-        "                       the muscles and pulleys to build: radii, sides, spring\n"
-        "                       coefficients, natural lengths, worst-case extension and force\n"
-        "The body is first scaled so its largest pulley has --max-pulley-radius (the\n"
-        "equivalence transform: R' = aR, K' = a^-3/2 K, b' = ab, f_a' = f_a/a). The integer\n"
-        "controller is calibrated on simulated walks and checked against the float design:\n"
-        "torques within 1%% of each actuator's range on held-out walks, and at least 95%% of the\n"
-        "float distance walked in closed loop. A missed target or a body that cannot be built\n"
-        "within the limits refuses the export (exit 2) and writes nothing.\n\n%s",
-        options_help(kOptions, false).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep export takes exactly one design file (see 'ep export --help')");
-  }
-  const std::string* out = parsed.value("out");
-  if (!out) throw InputError("ep export needs --out DIR (see 'ep export --help')");
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const std::string& out = parsed.required("out", "DIR");
   ExportOptions options;
   if (const std::string* mode = parsed.value("mode")) {
     if (*mode == "physical") {
@@ -136,7 +133,7 @@ int run_export(std::span<const std::string> arguments) {
   const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
   const DesignExport result = export_design(file, robot, options);
   print_export(result, file);
-  const ExportFiles files = write_design_export(result, file, robot, *out);
+  const ExportFiles files = write_design_export(result, file, robot, out);
   for (const std::filesystem::path& path : files.paths) {
     std::printf("wrote %s\n", path.string().c_str());
   }

@@ -24,6 +24,14 @@ constexpr OptionSpec kOptions[] = {
      "does when it has one."},
 };
 
+constexpr CommandSpec kCommand{
+    "inspect",
+    "Usage: ep inspect FILE.epw [--key KEY]\n\n"
+    "Checks a weights file as the firmware does (size, magic, version, CRC, every field and\n"
+    "shape, and with --key the Ed25519 signature) and prints what it holds. Exit 0 when it\n"
+    "verifies, 2 when it does not (the message names the problem and the byte).\n",
+    kOptions, false, 1, "one weights file"};
+
 std::string scale_text(const fixed::TensorScale& scale) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", fixed::scale_value(scale));
@@ -82,19 +90,9 @@ void print_weights(const fixed::ControllerWeights& weights) {
 }  // namespace
 
 int run_inspect(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("inspect", arguments, kOptions, false);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep inspect FILE.epw [--key KEY]\n\n"
-        "Checks a weights file as the firmware does (size, magic, version, CRC, every field and\n"
-        "shape, and with --key the Ed25519 signature) and prints what it holds. Exit 0 when it\n"
-        "verifies, 2 when it does not (the message names the problem and the byte).\n\n%s",
-        options_help(kOptions, false).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep inspect takes exactly one weights file (see 'ep inspect --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   const std::string& path = parsed.positional[0];
   std::optional<PublicKey> key;
   if (const std::string* key_path = parsed.value("key")) key = read_public_key(*key_path);

@@ -28,27 +28,24 @@ constexpr OptionSpec kOptions[] = {
     {"shadows", "", "Draw shadows and reflections (slower on a software renderer)."},
 };
 
+constexpr CommandSpec kCommand{
+    "render",
+    "Usage: ep render DESIGN.json --out FILE.{gif,mp4,png} [--seed N] [--width W] "
+    "[--height H]\n"
+    "                 [--fps N] [--start S] [--duration S] [--shadows] [--SETTING VALUE...]\n\n"
+    "Simulates one episode of the design and draws it with MuJoCo's renderer offscreen (EGL\n"
+    "on Mesa, no display), following the robot from the side; muscles are drawn between\n"
+    "their sites, orange by stiffness (darker = stiffer). Prints the rendering rate.\n",
+    kOptions, true, 1, "one design file"};
+
 }  // namespace
 
 int run_render(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("render", arguments, kOptions, true);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep render DESIGN.json --out FILE.{gif,mp4,png} [--seed N] [--width W] "
-        "[--height H]\n"
-        "                 [--fps N] [--start S] [--duration S] [--shadows] [--SETTING VALUE...]\n\n"
-        "Simulates one episode of the design and draws it with MuJoCo's renderer offscreen (EGL\n"
-        "on Mesa, no display), following the robot from the side; muscles are drawn between\n"
-        "their sites, orange by stiffness (darker = stiffer). Prints the rendering rate.\n\n%s",
-        options_help(kOptions, true).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep render takes exactly one design file (see 'ep render --help')");
-  }
-  const std::string* out = parsed.value("out");
-  if (!out) throw InputError("ep render needs --out FILE.gif, FILE.mp4 or FILE.png");
-  const bool snapshot = render::video_format_for(*out) == render::VideoFormat::png;
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const std::string& out = parsed.required("out", "FILE.gif, FILE.mp4 or FILE.png");
+  const bool snapshot = render::video_format_for(out) == render::VideoFormat::png;
 
   DesignFile file = load_design_file(parsed.positional[0]);
   RunConfig config = file.config;
@@ -75,8 +72,8 @@ int run_render(std::span<const std::string> arguments) {
 
   RobotModel robot = load_design_model(file, config.episode.physics_step_s);
   const render::ClipStatistics statistics =
-      render::render_episode_clip(robot, config, file.design, seed, *out, options);
-  std::printf("wrote %s: %d frame%s of %dx%d; episode seed %llu walked %.2f m%s\n", out->c_str(),
+      render::render_episode_clip(robot, config, file.design, seed, out, options);
+  std::printf("wrote %s: %d frame%s of %dx%d; episode seed %llu walked %.2f m%s\n", out.c_str(),
               statistics.frames, statistics.frames == 1 ? "" : "s", options.render.width,
               options.render.height, static_cast<unsigned long long>(seed), statistics.distance_m,
               statistics.fell ? " (fell)" : "");

@@ -26,6 +26,16 @@ constexpr OptionSpec kOptions[] = {
     {"no-gif", "", "Do not render the GIF of the best single-neuron design walking."},
 };
 
+constexpr CommandSpec kCommand{
+    "report",
+    "Usage: ep report DIR [--no-gif]\n\n"
+    "Writes DIR/report.html, one self-contained page, and its figures as SVG in\n"
+    "DIR/figures/: training curves per network size (the paper's Fig. 3 and 5), the size\n"
+    "summary, the best single-neuron design's R and K (Eq. 21), its leg drawing (Fig. 6)\n"
+    "and a GIF of it walking. DIR is a sweep folder (ep sweep --out) or a folder of "
+    "sweeps.\n",
+    kOptions, false, 1, "one folder"};
+
 std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& folder) {
   if (!std::filesystem::is_directory(folder)) {
     throw InputError("'" + folder.string() + "' is not a folder");
@@ -77,21 +87,9 @@ const experiment::RunResult* best_single_neuron(
 }  // namespace
 
 int run_report(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("report", arguments, kOptions, false);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep report DIR [--no-gif]\n\n"
-        "Writes DIR/report.html, one self-contained page, and its figures as SVG in\n"
-        "DIR/figures/: training curves per network size (the paper's Fig. 3 and 5), the size\n"
-        "summary, the best single-neuron design's R and K (Eq. 21), its leg drawing (Fig. 6)\n"
-        "and a GIF of it walking. DIR is a sweep folder (ep sweep --out) or a folder of "
-        "sweeps.\n\n%s",
-        options_help(kOptions, false).c_str());
-    return 0;
-  }
-  if (parsed.positional.size() != 1) {
-    throw InputError("ep report takes exactly one folder (see 'ep report --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   const std::filesystem::path folder = parsed.positional[0];
   report::ReportInput input;
   input.title = "Embodied Perceptron: experiments A, B and C";

@@ -30,8 +30,10 @@ constexpr OptionSpec kOptions[] = {
     {"out", "DIR", "Sweep folder; run the same command again to continue a stopped sweep."},
 };
 
-void print_usage() {
-  std::printf(
+// The usage text, with the evaluation seeds it names.
+std::string usage() {
+  char text[1024];
+  std::snprintf(text, sizeof text,
       "Usage: ep sweep --experiment A|C --protocol reduced|full [--seeds S] [--iterations I]\n"
       "                [--config FILE.toml] [--threads N] [--model FILE.xml]\n"
       "                [--SETTING VALUE...] --out DIR\n\n"
@@ -40,33 +42,27 @@ void print_usage() {
       "then judged on %d unseen initial-angle seeds (%llu..%llu) at the training physics step.\n"
       "DIR gets sweep.json and runs/NAME/ per run (log.jsonl, checkpoints, best_design.json,\n"
       "evaluation.json). Ctrl-C stops after the current generation; the same command\n"
-      "continues where it stopped. 'ep report DIR' turns a sweep into plots and a page.\n\n%s",
+      "continues where it stopped. 'ep report DIR' turns a sweep into plots and a page.\n",
       experiment::kEvaluationEpisodes,
       static_cast<unsigned long long>(experiment::kFirstEvaluationSeed),
       static_cast<unsigned long long>(experiment::kFirstEvaluationSeed +
-                                      experiment::kEvaluationEpisodes - 1),
-      options_help(kOptions, true).c_str());
+                                      experiment::kEvaluationEpisodes - 1));
+  return text;
 }
 
 }  // namespace
 
 int run_sweep(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("sweep", arguments, kOptions, true);
-  if (parsed.help) {
-    print_usage();
-    return 0;
-  }
-  if (!parsed.positional.empty()) {
-    throw InputError("ep sweep takes no positional arguments, got '" + parsed.positional[0] +
-                     "' (see 'ep sweep --help')");
-  }
-  for (std::string_view required : {"experiment", "protocol", "out"}) {
-    if (!parsed.value(required)) {
-      throw InputError("ep sweep needs --" + std::string(required) + " (see 'ep sweep --help')");
-    }
-  }
-  const experiment::Experiment kind = experiment::parse_experiment(*parsed.value("experiment"));
-  const experiment::Protocol protocol = experiment::parse_protocol(*parsed.value("protocol"));
+  const std::string usage_text = usage();
+  const CommandSpec command{"sweep", usage_text, kOptions, true, 0};
+  const std::optional<ParsedCommandLine> command_line = parse_command(command, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const experiment::Experiment kind =
+      experiment::parse_experiment(parsed.required("experiment", "A|C"));
+  const experiment::Protocol protocol =
+      experiment::parse_protocol(parsed.required("protocol", "reduced|full"));
+  const std::filesystem::path folder = parsed.required("out", "DIR");
   auto count = [&](std::string_view option, unsigned long long limit) {
     const std::string* text = parsed.value(option);
     if (!text) return 0;
@@ -84,7 +80,6 @@ int run_sweep(std::span<const std::string> arguments) {
   const RunConfig base = run_config_from_options(parsed, {});
   const std::filesystem::path model =
       parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
-  const std::filesystem::path folder = *parsed.value("out");
   const bool primary = train::is_primary_process();
 
   const experiment::SweepSetup setup = experiment::open_sweep(

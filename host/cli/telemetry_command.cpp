@@ -27,6 +27,17 @@ constexpr OptionSpec kOptions[] = {
      "Security)."},
 };
 
+constexpr CommandSpec kCommand{
+    "telemetry",
+    "Usage: ep telemetry [--domain N] [--csv FILE] [--count N] [--timeout S]\n"
+    "                    [--dds-profile FILE.xml]\n\n"
+    "Subscribes to the firmware's telemetry over DDS: ep_msgs/Telemetry on rt/ep/telemetry\n"
+    "(state, fault cause, overruns, jitter, neuron, joints, commanded torques) and\n"
+    "sensor_msgs/JointState on rt/ep/joint_states. Prints a line per sample, or with --csv\n"
+    "records them; a summary goes to stderr. Stops at --count, --timeout or Ctrl-C.\n"
+    "Exit status: 0 done, 2 bad input, 3 timed out before --count samples.\n",
+    kOptions, false, 0, ""};
+
 std::string csv_header() {
   std::string header =
       "stamp_ns,tick,state,safe_cause,overruns,jitter_ns,neuron_activation,saturated_joints,"
@@ -71,22 +82,9 @@ void print_record(const telemetry::TelemetryRecord& record) {
 }  // namespace
 
 int run_telemetry(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("telemetry", arguments, kOptions, false);
-  if (parsed.help) {
-    std::printf(
-        "Usage: ep telemetry [--domain N] [--csv FILE] [--count N] [--timeout S]\n"
-        "                    [--dds-profile FILE.xml]\n\n"
-        "Subscribes to the firmware's telemetry over DDS: ep_msgs/Telemetry on rt/ep/telemetry\n"
-        "(state, fault cause, overruns, jitter, neuron, joints, commanded torques) and\n"
-        "sensor_msgs/JointState on rt/ep/joint_states. Prints a line per sample, or with --csv\n"
-        "records them; a summary goes to stderr. Stops at --count, --timeout or Ctrl-C.\n"
-        "Exit status: 0 done, 2 bad input, 3 timed out before --count samples.\n\n%s",
-        options_help(kOptions, false).c_str());
-    return 0;
-  }
-  if (!parsed.positional.empty()) {
-    throw InputError("ep telemetry takes no positional arguments (see 'ep telemetry --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   telemetry::SubscriberOptions options;
   if (const std::string* domain = parsed.value("domain")) {
     const unsigned long long value = parse_unsigned("domain", *domain);

@@ -85,33 +85,26 @@ int train(train::TrainingRun run, int threads, bool primary) {
   return 0;
 }
 
-void print_usage() {
-  std::printf(
-      "Usage: ep train [--config FILE.toml] [--controller embodied|conventional] [--hidden N[,N]]\n"
-      "                [--seed N] [--iterations N] [--threads N] [--model FILE.xml]\n"
-      "                [--SETTING VALUE...] --out DIR\n"
-      "       ep train --resume DIR [--threads N]\n\n"
-      "Co-designs a controller and (for embodied controllers) its body with CMA-ES. Each\n"
-      "generation's candidates are scored by the mean reward of their episodes; the best\n"
-      "candidate is written to DIR/best_design.json (loadable by ep eval), one JSON object per\n"
-      "generation to DIR/log.jsonl, and DIR/checkpoint.json every train.checkpoint_every\n"
-      "generations. Ctrl-C stops after the current generation with a checkpoint. With no\n"
-      "--config it trains the shipped default: the single-neuron embodied controller.\n\n%s",
-      options_help(kOptions, true).c_str());
-}
+constexpr CommandSpec kCommand{
+    "train",
+    "Usage: ep train [--config FILE.toml] [--controller embodied|conventional] [--hidden N[,N]]\n"
+    "                [--seed N] [--iterations N] [--threads N] [--model FILE.xml]\n"
+    "                [--SETTING VALUE...] --out DIR\n"
+    "       ep train --resume DIR [--threads N]\n\n"
+    "Co-designs a controller and (for embodied controllers) its body with CMA-ES. Each\n"
+    "generation's candidates are scored by the mean reward of their episodes; the best\n"
+    "candidate is written to DIR/best_design.json (loadable by ep eval), one JSON object per\n"
+    "generation to DIR/log.jsonl, and DIR/checkpoint.json every train.checkpoint_every\n"
+    "generations. Ctrl-C stops after the current generation with a checkpoint. With no\n"
+    "--config it trains the shipped default: the single-neuron embodied controller.\n",
+    kOptions, true, 0};
 
 }  // namespace
 
 int run_train(std::span<const std::string> arguments) {
-  const ParsedCommandLine parsed = parse_command_line("train", arguments, kOptions, true);
-  if (parsed.help) {
-    print_usage();
-    return 0;
-  }
-  if (!parsed.positional.empty()) {
-    throw InputError("ep train takes no positional arguments, got '" + parsed.positional[0] +
-                     "' (see 'ep train --help')");
-  }
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
   const int threads =
       parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
   const bool primary = train::is_primary_process();
@@ -134,11 +127,10 @@ int run_train(std::span<const std::string> arguments) {
   const RunConfig config = run_config_from_options(parsed, kAliases);
   const std::uint64_t seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
-  const std::string* out = parsed.value("out");
-  if (!out) throw InputError("ep train needs --out DIR (or --resume DIR)");
+  const std::string& out = parsed.required("out", "DIR (or --resume DIR)");
   const std::filesystem::path model =
       parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
-  return train(train::TrainingRun::start(*out, config, model, seed, primary), threads, primary);
+  return train(train::TrainingRun::start(out, config, model, seed, primary), threads, primary);
 }
 
 }  // namespace ep::cli

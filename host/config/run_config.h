@@ -85,11 +85,12 @@ struct TrainConfig {
   int episodes_per_candidate;
   int checkpoint_every;
   // Selection of the run's best design: each generation's best candidate is re-run on this many
-  // fixed held-out initial-angle seeds at physics_step_s / validation_step_divisor, and the
-  // best design is the validated one that keeps the motors within rated torque with the best
-  // validation reward (0 episodes: the best training reward, which rewards candidates that
-  // exploit the coarse step or a lucky seed).
+  // fixed held-out initial-angle seeds at physics_step_s / validation_step_divisor; when it beats
+  // the best so far there, on confirmation_episodes more, and the best design is the validated
+  // one of the highest standing (host/train/validated_selection.h). 0 validation episodes: the
+  // best training reward, which rewards candidates that exploit the coarse step or a lucky seed.
   int validation_episodes;
+  int confirmation_episodes;
   int validation_step_divisor;
 };
 

@@ -62,7 +62,7 @@ struct SettingSpec {
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
-const std::array<SettingSpec, 38> kSettings = {{
+const std::array<SettingSpec, 39> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -193,11 +193,19 @@ const std::array<SettingSpec, 38> kSettings = {{
      IntegerField{[](RunConfig& c) -> int& { return c.train.checkpoint_every; }, 10, 1, 1'000'000}},
     {"train.validation_episodes", "",
      "Episodes on fixed held-out seeds, at a finer physics step, that each generation's best "
-     "candidate is re-run on; the run's best design is the best of these validations, those "
-     "within the motors' rated torque first. 0 keeps "
-     "the best training reward instead, which a candidate can win by exploiting the coarse "
-     "step or a lucky initial posture.",
+     "candidate is re-run on to screen it; the run's best design is the best validated one, "
+     "those that walk past reward.success_distance_m from every posture within the motors' "
+     "rated torque first, then those within rated torque. 0 keeps the best training reward "
+     "instead, which a candidate can win by exploiting the coarse step or a lucky posture.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.validation_episodes; }, 2, 0, 1000}},
+    {"train.confirmation_episodes", "",
+     "Further held-out episodes a candidate that beats the best design on the screening "
+     "episodes must also pass before it replaces it; against a best design that meets the "
+     "target they stop at its first failure. 28: thirty postures in all, so that a design "
+     "that fails from 15% of postures (and would pass ten with p = 0.20) gets through with "
+     "p = 0.008.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.confirmation_episodes; }, 28, 0,
+                  1000}},
     {"train.validation_step_divisor", "",
      "Validation episodes run at episode.physics_step_s divided by this (5: the finer step "
      "designs are judged at).",

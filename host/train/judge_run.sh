@@ -4,7 +4,9 @@
 # initial-angle seeds (1000..1009) at a 5x finer physics step; it passes when every episode
 # walks more than 15 m without falling and every joint's RMS motor torque is within its rated
 # torque. Prints one line per checkpoint and the first passing one, with the wall time the
-# run had spent by then (from log.jsonl).
+# run had spent by then (from log.jsonl). Ten postures are a small sample (a design that fails
+# from 15% of them passes ten with p = 0.20), so the run's final design is also run on 50
+# further unseen seeds (2000..2049) and its success rate there printed.
 #
 # usage: host/train/judge_run.sh EP_PROGRAM RUN_DIR [SEED_COUNT]
 set -euo pipefail
@@ -29,3 +31,5 @@ for design in "$run"/history/best_design_iteration_*.json; do
   if [ -z "$first" ] && [ "$pass" = true ]; then first="$iteration (wall ${wall%.*} s)"; fi
 done
 echo "first passing checkpoint: ${first:-none}"
+robustness=$("$ep" eval "$run/best_design.json" --episodes 50 --seed 2000 --physics-step "$fine" --json)
+jq -r '"final design on 50 further unseen seeds (2000..2049): success \(.success_rate * 50 | round)/50, min \(.min_distance_m * 100 | round / 100) m, mean \(.mean_distance_m * 100 | round / 100) m"' <<< "$robustness"

@@ -3,7 +3,10 @@
 //
 // Per generation: ask lambda candidates -> decode each into a design -> evaluate them all on the
 // generation's initial-angle seeds (shared by all candidates, new every generation) -> fitness
-// = -mean reward -> tell. The best candidate ever seen is kept as the run's result.
+// = -mean reward -> tell. With a validator, the generation's best candidate is then re-run on
+// held-out seeds at a finer step (train.validation_episodes to screen it, and when it wins the
+// screen train.confirmation_episodes more) and the run keeps the best validated design
+// (host/train/validated_selection.h); without one, the best training candidate.
 //
 // Deterministic: the run is a function of the config and the seed, whatever evaluates the
 // candidates (threads, processes). checkpoint() / the checkpoint constructor continue it
@@ -35,10 +38,14 @@ struct GenerationSummary {
   double best_mean_motor_power_w = 0;
   double best_success_rate = 0;  // of its episodes
   // Its validation (train.validation_episodes > 0 and a validator): mean reward and distance
-  // on the held-out seeds at the finer step; 0 without validation.
+  // on the held-out screening seeds at the finer step; 0 without validation.
   double validation_reward = 0;
   double validation_distance_m = 0;
   bool validation_within_rated_torque = false;  // every joint's RMS torque within rated
+  bool validation_meets_target = false;         // that, and every screening episode a success
+  // Confirmation episodes it ran: 0 when it lost the screen, fewer than
+  // train.confirmation_episodes when it lost on the way.
+  int confirmation_episodes = 0;
   double sigma = 0;
   long evaluations = 0;  // candidates evaluated so far (each on episodes_per_candidate seeds)
   long episodes = 0;     // episodes run so far
@@ -95,7 +102,8 @@ class Trainer {
   TrainerCheckpoint checkpoint() const;
 
  private:
-  optimize::CmaEsOptions optimizer_options() const;
+  // Validation seeds first .. first + count - 1 of the run.
+  std::vector<std::uint64_t> validation_seeds(int first, int count) const;
 
   RunConfig config_;
   std::uint64_t seed_;

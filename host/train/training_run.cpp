@@ -53,6 +53,8 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
           {"validation_reward", summary.validation_reward},
           {"validation_distance_m", summary.validation_distance_m},
           {"validation_within_rated_torque", summary.validation_within_rated_torque},
+          {"validation_meets_target", summary.validation_meets_target},
+          {"confirmation_episodes", summary.confirmation_episodes},
           {"validation_s", summary.validation_seconds},
           {"wall_s", wall_s}};
 }

@@ -35,13 +35,10 @@ inline RobotScales robot_scales(const ControllerWeights& weights) {
   return {float(1.0 / scale_value(weights.input_scale)), float(scale_value(weights.torque_scale))};
 }
 
-// A real value to the int16 observation format, saturating; NaN gives the lower bound, never a
-// random value.
+// A real value to the int16 observation format (value * steps_per_unit, in single precision as
+// the robot computes it), saturating.
 inline std::int16_t quantize_observation(float value, float steps_per_unit) {
-  const float steps = value * steps_per_unit;
-  if (!(steps > -32768.0f)) return -32768;
-  if (steps >= 32767.0f) return 32767;
-  return std::int16_t(std::lround(steps));
+  return round_to_int16(value * steps_per_unit);
 }
 
 // Mounting: a motor's reported position [rad] as the joint angle.

@@ -57,16 +57,24 @@ inline std::optional<Requantizer> requantizer_from_real(double multiplier) {
   return requantizer;
 }
 
-// round(value / scale), saturated to int16.
-inline std::int16_t quantize_int16(double value, const TensorScale& scale) {
-  const double steps = std::round(value / scale_value(scale));
-  if (!(steps > double(std::numeric_limits<std::int16_t>::min()))) {
+// A real number of quantization steps to int16: rounded to nearest (halves away from zero) and
+// saturated; NaN gives the lower bound, never a random value. `Real` is double on the host and
+// float on the robot; every int16 quantization goes through here.
+template <typename Real>
+inline std::int16_t round_to_int16(Real steps) {
+  // Saturate first: lround of a value beyond long's range is undefined.
+  if (!(steps > Real(std::numeric_limits<std::int16_t>::min()))) {
     return std::numeric_limits<std::int16_t>::min();
   }
-  if (steps > double(std::numeric_limits<std::int16_t>::max())) {
+  if (steps >= Real(std::numeric_limits<std::int16_t>::max())) {
     return std::numeric_limits<std::int16_t>::max();
   }
-  return std::int16_t(steps);
+  return std::int16_t(std::lround(steps));
+}
+
+// round(value / scale), saturated to int16.
+inline std::int16_t quantize_int16(double value, const TensorScale& scale) {
+  return round_to_int16(value / scale_value(scale));
 }
 
 inline double dequantize(std::int64_t value, const TensorScale& scale) {

@@ -2,6 +2,9 @@
 // checkpointed run that continues bit-identically, through the JSON checkpoint file too.
 #include "host/train/trainer.h"
 
+#include <algorithm>
+#include <bit>
+#include <functional>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -11,6 +14,7 @@
 #include "host/config/settings.h"
 #include "host/train/checkpoint_file.h"
 #include "host/train/process_evaluator.h"
+#include "host/train/validated_selection.h"
 #include "tests/support/paths.h"
 #include "tests/support/temporary_directory.h"
 
@@ -115,57 +119,155 @@ TEST(Trainer, ValidationSeedsAreNeverTrainingSeeds) {
   EXPECT_EQ(validation.size(), 100u);
 }
 
-// With a validator the run's best design is chosen by its episodes on the held-out seeds at
-// the finer step, those within rated torque first, and its recorded results are exactly those
-// episodes.
-void check_validated_selection(double rated_torque_nm, bool expect_feasible) {
-  RunConfig config = small_config();
-  config.actuator.rated_torque_nm.fill(rated_torque_nm);
-  config.train.iterations = 4;
-  config.train.validation_episodes = 3;
+// Records every call to the evaluator it wraps: the validator's screening and confirmation
+// episodes, in order. `alter`, if set, changes each result first (to script outcomes).
+class RecordingEvaluator final : public CandidateEvaluator {
+ public:
+  explicit RecordingEvaluator(CandidateEvaluator& inner) : inner_(inner) {}
+  struct Call {
+    std::vector<std::uint64_t> seeds;
+    std::vector<EpisodeResult> results;
+  };
+  std::vector<EpisodeResult> evaluate(std::span<const Design> designs,
+                                      std::span<const std::uint64_t> seeds) override {
+    std::vector<EpisodeResult> results = inner_.evaluate(designs, seeds);
+    if (alter) {
+      for (EpisodeResult& result : results) alter(result);
+    }
+    calls.push_back({{seeds.begin(), seeds.end()}, results});
+    return results;
+  }
+  std::vector<Call> calls;
+  std::function<void(EpisodeResult&)> alter;
+
+ private:
+  CandidateEvaluator& inner_;
+};
+
+std::vector<std::uint64_t> validation_seeds(int first, int count) {
+  std::vector<std::uint64_t> seeds;
+  for (int episode = first; episode < first + count; ++episode) {
+    seeds.push_back(validation_episode_seed(17, episode));
+  }
+  return seeds;
+}
+
+// With a validator each generation's best candidate is screened on the first validation seeds
+// at the finer step; only one that beats the best design there and meets the target on them
+// runs the confirmation seeds, four at a time, stopping when it fails an episode while the best
+// design meets the target; it replaces the best design when it is preferred on all it ran. Replays that rule from what
+// the validator was asked and answered, and checks the run's best and its recorded results.
+struct SelectionReplay {
+  int confirmations = 0;  // candidates that ran confirmation episodes
+  int early_stops = 0;    // of those, stopped before the last confirmation seed
+};
+
+void check_validated_selection(RunConfig config, SelectionReplay& replay,
+                               std::function<void(EpisodeResult&)> alter = {}) {
+  config.train.validation_episodes = 2;
   config.train.validation_step_divisor = 5;
+  const int total = 2 + config.train.confirmation_episodes;
   const RobotModel robot = load_robot(config);
   const RunConfig fine = validation_config(config);
   EXPECT_DOUBLE_EQ(fine.episode.physics_step_s, config.episode.physics_step_s / 5);
   RobotModel fine_robot = RobotModel::load(test::model_path());
   fine_robot.set_physics_step_s(fine.episode.physics_step_s);
   PopulationEvaluator evaluator(robot, config, 2);
-  PopulationEvaluator validator(fine_robot, fine, 2);
+  PopulationEvaluator fine_evaluator(fine_robot, fine, 2);
+  RecordingEvaluator validator(fine_evaluator);
+  validator.alter = std::move(alter);
   Trainer trainer(config, 17, evaluator, &validator);
-  double best_feasible = -1e300;
-  double best_any = -1e300;
-  while (!trainer.finished()) {
-    const GenerationSummary summary = trainer.step();
-    best_any = std::max(best_any, summary.validation_reward);
-    if (summary.validation_within_rated_torque) {
-      best_feasible = std::max(best_feasible, summary.validation_reward);
+  std::vector<GenerationSummary> summaries;
+  while (!trainer.finished()) summaries.push_back(trainer.step());
+
+  std::size_t call = 0;
+  std::vector<EpisodeResult> incumbent;
+  auto standing = [&](std::span<const EpisodeResult> results) {
+    return validation_standing(results, config.actuator);
+  };
+  for (const GenerationSummary& summary : summaries) {
+    ASSERT_LT(call, validator.calls.size());
+    ASSERT_EQ(validator.calls[call].seeds, validation_seeds(0, 2)) << summary.iteration;
+    std::vector<EpisodeResult> results = validator.calls[call++].results;
+    const bool wins_screen =
+        incumbent.empty() || is_preferred(standing(results), standing(std::span(incumbent).first(2)));
+    const bool incumbent_meets_target =
+        !incumbent.empty() && standing(incumbent).level == ValidationLevel::meets_target;
+    const bool confirms =
+        wins_screen && standing(results).level == ValidationLevel::meets_target;
+    bool lost = !wins_screen;
+    for (int first = 2; confirms && !lost && first < total; first += 4) {
+      ASSERT_LT(call, validator.calls.size());
+      ASSERT_EQ(validator.calls[call].seeds, validation_seeds(first, std::min(4, total - first)))
+          << summary.iteration;
+      const std::vector<EpisodeResult>& chunk = validator.calls[call++].results;
+      results.insert(results.end(), chunk.begin(), chunk.end());
+      lost = incumbent_meets_target &&
+             std::any_of(chunk.begin(), chunk.end(), [](const EpisodeResult& e) { return !e.success; });
+    }
+    EXPECT_EQ(summary.confirmation_episodes, int(results.size()) - 2) << summary.iteration;
+    replay.confirmations += confirms;
+    replay.early_stops += confirms && int(results.size()) < total;
+    if (!lost && (incumbent.empty() || is_preferred(standing(results), standing(incumbent)))) {
+      incumbent = results;
     }
   }
-  ASSERT_EQ(trainer.best_results().size(), 3u);
-  EXPECT_EQ(best_feasible > -1e300, expect_feasible);
-  EXPECT_EQ(trainer.best_reward(), best_feasible > -1e300 ? best_feasible : best_any);
+  EXPECT_EQ(call, validator.calls.size());
+  EXPECT_EQ(trainer.best_reward(), standing(incumbent).mean_reward);
+  ASSERT_EQ(trainer.best_results().size(), incumbent.size());
+  for (std::size_t episode = 0; episode < incumbent.size(); ++episode) {
+    EXPECT_EQ(trainer.best_results()[episode].distance_m, incumbent[episode].distance_m);
+  }
+
+  // The recorded results are the best design's own episodes on the validation seeds.
   const Design best = trainer.best_design();
-  const std::vector<std::uint64_t> seeds = {validation_episode_seed(17, 0),
-                                            validation_episode_seed(17, 1),
-                                            validation_episode_seed(17, 2)};
+  const int recorded = int(incumbent.size());
   const std::vector<EpisodeResult> again =
-      validator.evaluate(std::span<const Design>(&best, 1), seeds);
+      fine_evaluator.evaluate(std::span<const Design>(&best, 1), validation_seeds(0, recorded));
   double mean_reward = 0;
-  for (std::size_t episode = 0; episode < 3; ++episode) {
+  for (std::size_t episode = 0; episode < std::size_t(recorded); ++episode) {
     EXPECT_EQ(again[episode].distance_m, trainer.best_results()[episode].distance_m);
     EXPECT_EQ(again[episode].steps, trainer.best_results()[episode].steps);
-    mean_reward += again[episode].reward / 3;
+    mean_reward += again[episode].reward / recorded;
   }
   EXPECT_NEAR(mean_reward, trainer.best_reward(), 1e-12);
 }
 
-TEST(Trainer, ValidatedBestDesignIsTheBestWithinRatedTorque) {
-  check_validated_selection(6.0, true);
+// Short episodes walk nowhere near the target: every candidate is judged on the screen alone.
+TEST(Trainer, ValidatedBestDesignIsTheBestOnTheHeldOutScreen) {
+  RunConfig config = small_config();
+  config.train.iterations = 5;
+  config.train.confirmation_episodes = 6;
+  SelectionReplay replay;
+  check_validated_selection(config, replay);
+  EXPECT_EQ(replay.confirmations, 0);
 }
 
-// With a rated torque no candidate can keep to, the best validation reward decides.
-TEST(Trainer, ValidatedBestDesignFallsBackToTheBestRewardWhenNoneIsWithinRatedTorque) {
-  check_validated_selection(1e-3, false);
+// To reach the target in short episodes the outcome is scripted: an episode succeeds unless
+// its reward's low bits (a function of design and seed) say otherwise, one in ten. Candidates
+// that meet the target on the screen then run the confirmation seeds, and against a best design
+// that meets the target they stop at their first failure.
+TEST(Trainer, ConfirmationStopsAtTheFirstFailureAgainstABestThatMeetsTheTarget) {
+  RunConfig config = small_config();
+  config.train.iterations = 8;
+  config.train.confirmation_episodes = 10;
+  SelectionReplay replay;
+  check_validated_selection(config, replay, [](EpisodeResult& result) {
+    result.success = (std::bit_cast<std::uint64_t>(result.reward) >> 8) % 10 != 0;
+  });
+  EXPECT_GE(replay.confirmations, 2);
+  EXPECT_GE(replay.early_stops, 1);
+}
+
+// With a rated torque no candidate can keep to, every candidate stands at the lowest level and
+// the validation reward alone decides, on the screen.
+TEST(Trainer, ValidatedSelectionFallsBackToTheRewardWhenNoneIsWithinRatedTorque) {
+  RunConfig config = small_config();
+  config.actuator.rated_torque_nm.fill(1e-3);
+  config.train.iterations = 5;
+  SelectionReplay replay;
+  check_validated_selection(config, replay, [](EpisodeResult& result) { result.success = true; });
+  EXPECT_EQ(replay.confirmations, 0);
 }
 
 // The initial mean has no active force (the robot stands on its springs); within eight

@@ -90,5 +90,25 @@ TEST(ScaleConversion, QuantizesWithRoundingAndSaturation) {
   EXPECT_DOUBLE_EQ(dequantize(512, millis), 0.5);
 }
 
+// The host (double) and the robot (float) round and saturate the same way.
+template <typename Real>
+void check_round_to_int16() {
+  EXPECT_EQ(round_to_int16(Real(2.5)), 3);
+  EXPECT_EQ(round_to_int16(Real(-2.5)), -3);
+  EXPECT_EQ(round_to_int16(Real(-2.49)), -2);
+  EXPECT_EQ(round_to_int16(Real(32766.6)), 32767);
+  EXPECT_EQ(round_to_int16(Real(32767.5)), 32767);
+  EXPECT_EQ(round_to_int16(Real(-32768.4)), -32768);
+  EXPECT_EQ(round_to_int16(Real(-1e30)), -32768);
+  EXPECT_EQ(round_to_int16(Real(1e30)), 32767);
+  EXPECT_EQ(round_to_int16(std::numeric_limits<Real>::infinity()), 32767);
+  EXPECT_EQ(round_to_int16(std::numeric_limits<Real>::quiet_NaN()), -32768);
+}
+
+TEST(ScaleConversion, RoundsHalvesAwayFromZeroAndSaturatesNaNLow) {
+  check_round_to_int16<double>();
+  check_round_to_int16<float>();
+}
+
 }  // namespace
 }  // namespace ep::fixed
