@@ -81,6 +81,9 @@ struct TrainConfig {
   double initial_sigma;
   CovarianceKind covariance;
   int restarts;  // IPOP restarts; 0: plain CMA-ES
+  // Generations without a new best design after which an IPOP restart starts (0: only when
+  // CMA-ES converges).
+  int stagnation_generations;
   ConstraintMode constraints;
   int episodes_per_candidate;
   int checkpoint_every;

@@ -62,7 +62,7 @@ struct SettingSpec {
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
 // The table. Defaults and their reasons live here and nowhere else.
-const std::array<SettingSpec, 39> kSettings = {{
+const std::array<SettingSpec, 40> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -176,6 +176,13 @@ const std::array<SettingSpec, 39> kSettings = {{
     {"train.restarts", "",
      "IPOP restarts with doubled population when CMA-ES converges before train.iterations.",
      IntegerField{[](RunConfig& c) -> int& { return c.train.restarts; }, 0, 0, 20}},
+    {"train.stagnation_generations", "",
+     "Also restart (while train.restarts remain) when the run's best design has not changed "
+     "for this many generations of the current CMA-ES run: with new postures every "
+     "generation its step size need not shrink, so a stalled search may never converge. 0: "
+     "restart on convergence only.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.stagnation_generations; }, 0, 0,
+                  1'000'000}},
     {"train.constraints", "",
      "hard: moment arms and stiffnesses are exp() of the search coordinates, always positive, "
      "so every trained body can be built; soft: they may go negative and pay P_neg (the "

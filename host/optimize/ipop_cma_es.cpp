@@ -58,13 +58,17 @@ void IpopCmaEs::tell(std::span<const double> fitness) {
     best_fitness_ = current_->best_fitness();
     best_x_ = current_->best_x();
   }
-  if (is_restartable(current_->termination()) && restarts_ < max_restarts_) {
-    evaluations_before_ += current_->evaluations();
-    generations_before_ += current_->generation();
-    ++restarts_;
-    current_.emplace(initial_mean_, initial_sigma_, options_for_run(restarts_),
-                     seed_for_run(restarts_));
-  }
+  if (is_restartable(current_->termination())) restart();
+}
+
+bool IpopCmaEs::restart() {
+  if (restarts_ >= max_restarts_) return false;
+  evaluations_before_ += current_->evaluations();
+  generations_before_ += current_->generation();
+  ++restarts_;
+  current_.emplace(initial_mean_, initial_sigma_, options_for_run(restarts_),
+                   seed_for_run(restarts_));
+  return true;
 }
 
 Termination IpopCmaEs::termination() const { return current_->termination(); }

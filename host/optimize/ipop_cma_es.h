@@ -37,12 +37,17 @@ class IpopCmaEs {
   const Eigen::MatrixXd& ask() { return current_->ask(); }
   // Tells the current run, then restarts it if it converged and restarts remain.
   void tell(std::span<const double> fitness);
+  // Ends the current run and starts the next one (doubled population) if restarts remain,
+  // for a caller that sees it stalled by a measure of its own; returns whether it did.
+  bool restart();
   Termination termination() const;
 
   const CmaEs& current() const { return *current_; }
   int restarts() const { return restarts_; }
   long evaluations() const { return evaluations_before_ + current_->evaluations(); }
   int generation() const { return generations_before_ + current_->generation(); }
+  // Generations of the runs before the current one: when the current run started.
+  int generations_before() const { return generations_before_; }
   const Eigen::VectorXd& best_x() const { return best_x_; }
   double best_fitness() const { return best_fitness_; }
   IpopState state() const;

@@ -184,6 +184,15 @@ GenerationSummary Trainer::step() {
                          results.begin() + (best + 1) * episodes);
   }
 
+  // A search that has not improved the run's best design for train.stagnation_generations
+  // (since it found it, or since this CMA-ES run started) has stalled, though its step size
+  // may be far from converged in a landscape this noisy: start the next IPOP run.
+  const int stagnation = config_.train.stagnation_generations;
+  if (stagnation > 0 &&
+      iteration_ - std::max(best_iteration_, optimizer_.generations_before()) >= stagnation) {
+    optimizer_.restart();
+  }
+
   summary.iteration = iteration_;
   summary.best_distance_m = distance[std::size_t(best)];
   summary.best_reward = reward[std::size_t(best)];

@@ -270,6 +270,33 @@ TEST(Trainer, ValidatedSelectionFallsBackToTheRewardWhenNoneIsWithinRatedTorque)
   EXPECT_EQ(replay.confirmations, 0);
 }
 
+// A run whose best design stops improving restarts (IPOP, doubled population) after
+// train.stagnation_generations, counted from its best or from the start of the current
+// CMA-ES run, while restarts remain.
+TEST(Trainer, StalledRunRestartsWithTwiceThePopulation) {
+  RunConfig config = small_config();
+  config.train.iterations = 10;
+  config.train.restarts = 1;
+  config.train.stagnation_generations = 2;
+  const RobotModel robot = load_robot(config);
+  PopulationEvaluator evaluator(robot, config, 2);
+  Trainer trainer(config, 17, evaluator);
+  const int population = trainer.optimizer().current().population_size();
+  int restarts = 0;
+  int run_start = 0;
+  while (!trainer.finished()) {
+    const GenerationSummary summary = trainer.step();
+    if (restarts < 1 && summary.iteration - std::max(summary.best_ever_iteration, run_start) >= 2) {
+      ++restarts;
+      run_start = summary.iteration;
+    }
+    EXPECT_EQ(summary.restarts, restarts) << summary.iteration;
+  }
+  ASSERT_EQ(restarts, 1);
+  EXPECT_EQ(trainer.optimizer().current().population_size(), 2 * population);
+  EXPECT_EQ(trainer.optimizer().generations_before(), run_start);
+}
+
 // The initial mean has no active force (the robot stands on its springs); within eight
 // generations of 12.5 s episodes the search finds candidates that walk.
 TEST(Trainer, SingleNeuronImprovesOnItsStartingDesign) {
