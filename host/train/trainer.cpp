@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 
 #include "host/common/random.h"
 #include "host/sim/episode_summary.h"
@@ -126,56 +127,9 @@ GenerationSummary Trainer::step() {
   GenerationSummary summary;
   const int validation_episodes = validator_ ? config_.train.validation_episodes : 0;
   if (validation_episodes > 0) {
-    const Clock::time_point validation_start = Clock::now();
-    const std::span<const Design> candidate(&designs[std::size_t(best)], 1);
-    std::vector<EpisodeResult> validation =
-        validator_->evaluate(candidate, validation_seeds(0, validation_episodes));
-    for (const EpisodeResult& result : validation) {
-      summary.validation_reward += result.reward / validation_episodes;
-      summary.validation_distance_m += result.distance_m / validation_episodes;
-    }
-    const ValidationStanding screened = validation_standing(validation, config_.actuator);
-    summary.validation_within_rated_torque = screened.level >= ValidationLevel::within_rated_torque;
-    summary.validation_meets_target = screened.level == ValidationLevel::meets_target;
-    // The screen compares like with like: the incumbent's episodes on the same seeds. A
-    // candidate that wins there and meets the target on it must meet it again on the
-    // confirmation seeds before it can replace the incumbent; the others are judged on the
-    // screen, as confirming designs that do not walk would cost much and decide little. The
-    // optimizer never sees these episodes: they cost time but do not change the search.
-    const std::span<const EpisodeResult> incumbent(best_results_);
-    const bool wins_screen =
-        best_results_.empty() ||
-        is_preferred(screened, validation_standing(incumbent.first(std::size_t(validation_episodes)),
-                                                   config_.actuator));
-    // Against an incumbent that meets the target, a candidate that fails one episode has lost:
-    // confirmation runs in chunks and stops there, so designs that fall from some postures
-    // cost little.
-    const bool incumbent_meets_target =
-        !best_results_.empty() &&
-        validation_standing(best_results_, config_.actuator).level == ValidationLevel::meets_target;
-    bool lost = !wins_screen;
-    if (wins_screen && screened.level == ValidationLevel::meets_target) {
-      const int confirmation_end = validation_episodes + config_.train.confirmation_episodes;
-      for (int first = validation_episodes; !lost && first < confirmation_end;
-           first += kConfirmationChunk) {
-        const std::vector<EpisodeResult> chunk = validator_->evaluate(
-            candidate,
-            validation_seeds(first, std::min(kConfirmationChunk, confirmation_end - first)));
-        validation.insert(validation.end(), chunk.begin(), chunk.end());
-        summary.confirmation_episodes += int(chunk.size());
-        lost = incumbent_meets_target && !summarize_episodes(chunk, config_.actuator).all_succeeded;
-      }
-    }
-    summary.validation_seconds = seconds_since(validation_start);
-    const ValidationStanding standing = validation_standing(validation, config_.actuator);
-    if (!lost &&
-        (best_results_.empty() ||
-         is_preferred(standing, validation_standing(best_results_, config_.actuator)))) {
-      best_reward_ = standing.mean_reward;
-      best_iteration_ = iteration_;
-      best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());
-      best_results_ = std::move(validation);
-    }
+    validate(designs[std::size_t(best)],
+             std::span<const double>(candidates.col(best).data(), std::size_t(candidates.rows())),
+             summary);
   } else if (reward[std::size_t(best)] > best_reward_) {
     best_reward_ = reward[std::size_t(best)];
     best_iteration_ = iteration_;
@@ -221,6 +175,60 @@ GenerationSummary Trainer::step() {
   summary.optimizer_seconds = optimizer_seconds;
   summary.evaluation_seconds = evaluation_seconds;
   return summary;
+}
+
+void Trainer::validate(const Design& design, std::span<const double> x,
+                       GenerationSummary& summary) {
+  const int validation_episodes = config_.train.validation_episodes;
+  const Clock::time_point validation_start = Clock::now();
+  const std::span<const Design> candidate(&design, 1);
+  std::vector<EpisodeResult> validation =
+      validator_->evaluate(candidate, validation_seeds(0, validation_episodes));
+  for (const EpisodeResult& result : validation) {
+    summary.validation_reward += result.reward / validation_episodes;
+    summary.validation_distance_m += result.distance_m / validation_episodes;
+  }
+  const ValidationStanding screened = validation_standing(validation, config_.actuator);
+  summary.validation_within_rated_torque = screened.level >= ValidationLevel::within_rated_torque;
+  summary.validation_meets_target = screened.level == ValidationLevel::meets_target;
+  // The screen compares like with like: the incumbent's episodes on the same seeds. A
+  // candidate that wins there and meets the target on it must meet it again on the
+  // confirmation seeds before it can replace the incumbent; the others are judged on the
+  // screen, as confirming designs that do not walk would cost much and decide little. The
+  // optimizer never sees these episodes: they cost time but do not change the search.
+  const std::span<const EpisodeResult> incumbent(best_results_);
+  const bool wins_screen =
+      best_results_.empty() ||
+      is_preferred(screened, validation_standing(incumbent.first(std::size_t(validation_episodes)),
+                                                 config_.actuator));
+  // Against an incumbent that meets the target, a candidate that fails one episode has lost:
+  // confirmation runs in chunks and stops there, so designs that fall from some postures
+  // cost little.
+  std::optional<ValidationStanding> incumbent_standing;
+  if (!best_results_.empty()) incumbent_standing = validation_standing(best_results_, config_.actuator);
+  const bool incumbent_meets_target =
+      incumbent_standing && incumbent_standing->level == ValidationLevel::meets_target;
+  bool lost = !wins_screen;
+  if (wins_screen && screened.level == ValidationLevel::meets_target) {
+    const int confirmation_end = validation_episodes + config_.train.confirmation_episodes;
+    for (int first = validation_episodes; !lost && first < confirmation_end;
+         first += kConfirmationChunk) {
+      const std::vector<EpisodeResult> chunk = validator_->evaluate(
+          candidate,
+          validation_seeds(first, std::min(kConfirmationChunk, confirmation_end - first)));
+      validation.insert(validation.end(), chunk.begin(), chunk.end());
+      summary.confirmation_episodes += int(chunk.size());
+      lost = incumbent_meets_target && !summarize_episodes(chunk, config_.actuator).all_succeeded;
+    }
+  }
+  summary.validation_seconds = seconds_since(validation_start);
+  const ValidationStanding standing = validation_standing(validation, config_.actuator);
+  if (!lost && (!incumbent_standing || is_preferred(standing, *incumbent_standing))) {
+    best_reward_ = standing.mean_reward;
+    best_iteration_ = iteration_;
+    best_x_.assign(x.begin(), x.end());
+    best_results_ = std::move(validation);
+  }
 }
 
 std::vector<std::uint64_t> Trainer::validation_seeds(int first, int count) const {

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "host/config/run_config.h"
@@ -102,6 +103,9 @@ class Trainer {
   TrainerCheckpoint checkpoint() const;
 
  private:
+  // Runs the generation's best candidate (`design`, search vector `x`) on the validation seeds
+  // and keeps it as the run's best when it is preferred (host/train/validated_selection.h).
+  void validate(const Design& design, std::span<const double> x, GenerationSummary& summary);
   // Validation seeds first .. first + count - 1 of the run.
   std::vector<std::uint64_t> validation_seeds(int first, int count) const;
 
