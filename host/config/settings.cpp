@@ -158,8 +158,10 @@ const std::array<SettingSpec, 40> kSettings = {{
                       1,
                       1024,
                       8}},
-    {"train.iterations", "", "CMA-ES generations to run.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.iterations; }, 100, 1, 1'000'000}},
+    {"train.iterations", "",
+     "CMA-ES generations to run, over all restarts (150: room for the two restarts one seed "
+     "in five needs, docs/training-targets.md).",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.iterations; }, 150, 1, 1'000'000}},
     {"train.population", "",
      "CMA-ES population lambda; 0 takes the default 4 + floor(3 ln n) (17 for the single "
      "neuron's 87 parameters).",
@@ -174,14 +176,16 @@ const std::array<SettingSpec, 40> kSettings = {{
                  [](RunConfig& c, int index) { c.train.covariance = CovarianceKind(index); },
                  kCovarianceChoices, 0}},
     {"train.restarts", "",
-     "IPOP restarts with doubled population when CMA-ES converges before train.iterations.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.restarts; }, 0, 0, 20}},
+     "IPOP restarts with doubled population when CMA-ES converges or stalls before "
+     "train.iterations; 0: plain CMA-ES.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.restarts; }, 2, 0, 20}},
     {"train.stagnation_generations", "",
      "Also restart (while train.restarts remain) when the run's best design has not changed "
-     "for this many generations of the current CMA-ES run: with new postures every "
-     "generation its step size need not shrink, so a stalled search may never converge. 0: "
-     "restart on convergence only.",
-     IntegerField{[](RunConfig& c) -> int& { return c.train.stagnation_generations; }, 0, 0,
+     "for this many generations of the current CMA-ES run and does not meet the walking "
+     "target on its validation episodes: with new postures every generation the step size "
+     "need not shrink, so a stalled search may never converge. 0: restart on convergence "
+     "only.",
+     IntegerField{[](RunConfig& c) -> int& { return c.train.stagnation_generations; }, 20, 0,
                   1'000'000}},
     {"train.constraints", "",
      "hard: moment arms and stiffnesses are exp() of the search coordinates, always positive, "

@@ -140,9 +140,11 @@ GenerationSummary Trainer::step() {
 
   // A search that has not improved the run's best design for train.stagnation_generations
   // (since it found it, or since this CMA-ES run started) has stalled, though its step size
-  // may be far from converged in a landscape this noisy: start the next IPOP run.
+  // may be far from converged in a landscape this noisy: start the next IPOP run. Once the
+  // best design meets the walking target there is no basin to escape, and a restart would
+  // double the cost of every generation left, so the search goes on refining.
   const int stagnation = config_.train.stagnation_generations;
-  if (stagnation > 0 &&
+  if (stagnation > 0 && !best_meets_target() &&
       iteration_ - std::max(best_iteration_, optimizer_.generations_before()) >= stagnation) {
     optimizer_.restart();
   }
@@ -229,6 +231,12 @@ void Trainer::validate(const Design& design, std::span<const double> x,
     best_x_.assign(x.begin(), x.end());
     best_results_ = std::move(validation);
   }
+}
+
+bool Trainer::best_meets_target() const {
+  return validator_ && config_.train.validation_episodes > 0 && !best_results_.empty() &&
+         validation_standing(best_results_, config_.actuator).level ==
+             ValidationLevel::meets_target;
 }
 
 std::vector<std::uint64_t> Trainer::validation_seeds(int first, int count) const {

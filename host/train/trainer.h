@@ -100,6 +100,9 @@ class Trainer {
   double best_reward() const { return best_reward_; }
   int best_iteration() const { return best_iteration_; }
   const std::vector<EpisodeResult>& best_results() const { return best_results_; }
+  // True when the run validates and its best design meets the walking target on every
+  // validation episode it ran (ValidationLevel::meets_target).
+  bool best_meets_target() const;
   TrainerCheckpoint checkpoint() const;
 
  private:

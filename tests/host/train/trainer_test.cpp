@@ -297,6 +297,45 @@ TEST(Trainer, StalledRunRestartsWithTwiceThePopulation) {
   EXPECT_EQ(trainer.optimizer().generations_before(), run_start);
 }
 
+// Restarts on stagnation are for a search stuck short of the target: once the best design
+// meets it on its validation episodes (scripted: every episode succeeds), a stall no
+// longer restarts, while the same run scripted to fail every episode does restart.
+TEST(Trainer, StalledRunKeepsItsPopulationOnceItsBestMeetsTheTarget) {
+  RunConfig config = small_config();
+  config.train.iterations = 10;
+  config.train.restarts = 1;
+  config.train.stagnation_generations = 2;
+  config.train.validation_episodes = 2;
+  config.train.confirmation_episodes = 2;
+  // Torques are clipped at the peak, so with it as the rated torque every episode is within.
+  config.actuator.rated_torque_nm = config.actuator.peak_torque_nm;
+  const RobotModel robot = load_robot(config);
+  const RunConfig fine = validation_config(config);
+  RobotModel fine_robot = RobotModel::load(test::model_path());
+  fine_robot.set_physics_step_s(fine.episode.physics_step_s);
+  for (const bool success : {true, false}) {
+    PopulationEvaluator evaluator(robot, config, 2);
+    PopulationEvaluator fine_evaluator(fine_robot, fine, 2);
+    RecordingEvaluator validator(fine_evaluator);
+    validator.alter = [success](EpisodeResult& result) { result.success = success; };
+    Trainer trainer(config, 17, evaluator, &validator);
+    int stalled_generations = 0;
+    int restarts = 0;
+    while (!trainer.finished()) {
+      const GenerationSummary summary = trainer.step();
+      stalled_generations += summary.iteration - summary.best_ever_iteration >= 2;
+      restarts = summary.restarts;
+    }
+    EXPECT_EQ(trainer.best_meets_target(), success);
+    if (success) {
+      ASSERT_GE(stalled_generations, 1) << "the best design never stalled: nothing was tested";
+      EXPECT_EQ(restarts, 0);
+    } else {
+      EXPECT_EQ(restarts, 1);
+    }
+  }
+}
+
 // The initial mean has no active force (the robot stands on its springs); within eight
 // generations of 12.5 s episodes the search finds candidates that walk.
 TEST(Trainer, SingleNeuronImprovesOnItsStartingDesign) {
