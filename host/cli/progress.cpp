@@ -44,6 +44,12 @@ void Progress::update(const ProgressLine& line) {
   std::fflush(stream_);
 }
 
+void Progress::note(const std::string& text) {
+  finish();
+  std::fprintf(stream_, "%s\n", text.c_str());
+  std::fflush(stream_);
+}
+
 void Progress::finish() {
   if (drawn_) std::fputc('\n', stream_);
   drawn_ = false;

@@ -22,6 +22,8 @@ class Progress {
  public:
   explicit Progress(std::FILE* stream);
   void update(const ProgressLine& line);
+  // Prints `text` as a line of its own (an event such as a restart), below a redrawn bar.
+  void note(const std::string& text);
   // Ends a redrawn line so later output starts on a fresh one.
   void finish();
   // Whether the stream is a terminal (lines are redrawn in place).

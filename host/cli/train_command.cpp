@@ -52,9 +52,20 @@ int train(train::TrainingRun run, int threads, bool primary) {
   Progress progress(stdout);
   const int first_iteration = trainer.iteration();
   const double wall_before_s = run.wall_before_s();
+  int restarts = trainer.optimizer().restarts();
   const bool finished =
       run.train(trainer, evaluator.training(), stop_requested,
                 [&](const train::GenerationSummary& summary, double wall_s) {
+                  if (summary.restarts > restarts) {
+                    restarts = summary.restarts;
+                    progress.note(
+                        "IPOP restart " + std::to_string(restarts) + " of " +
+                        std::to_string(run.config().train.restarts) + " after iteration " +
+                        std::to_string(summary.iteration) + ": population " +
+                        std::to_string(trainer.optimizer().current().population_size()) +
+                        ", best design still iteration " +
+                        std::to_string(summary.best_ever_iteration) + "'s");
+                  }
                   const double per_iteration_s =
                       (wall_s - wall_before_s) / std::max(1, summary.iteration - first_iteration);
                   progress.update({summary.iteration, iterations, summary.best_distance_m,

@@ -1,4 +1,5 @@
 // `ep train` as users run it: outputs, the log, resume after a kill, refusals of bad input.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -65,6 +66,28 @@ TEST(EpTrainCli, WritesBestDesignLogAndCheckpoint) {
   const nlohmann::json design = nlohmann::json::parse(test::read_file(out / "best_design.json"));
   EXPECT_EQ(design["model_sha256"].get<std::string>().size(), 64u);
   EXPECT_EQ(design["training"]["seed"], 3);
+}
+
+// A restart changes the population, and so the cost of every generation after it: the
+// progress output says when it happened, as the log records.
+TEST(EpTrainCli, AnnouncesAnIpopRestartWhenTheLogRecordsIt) {
+  test::TemporaryDirectory directory;
+  const auto out = directory.path() / "run";
+  const ProgramRun run = run_ep("train --seed 3 --out " + out.string() + kSmallRun +
+                                " --train.restarts 1 --train.stagnation_generations 2");
+  ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
+  const std::vector<nlohmann::json> log = read_log(out / "log.jsonl");
+  const auto restarted = std::find_if(log.begin(), log.end(), [](const nlohmann::json& line) {
+    return line["restarts"] == 1;
+  });
+  ASSERT_NE(restarted, log.end()) << "no restart in the log: nothing was tested";
+  const std::string expected = "IPOP restart 1 of 1 after iteration " +
+                               std::to_string((*restarted)["iteration"].get<int>()) +
+                               ": population 34, best design still iteration " +
+                               std::to_string((*restarted)["best_ever_iteration"].get<int>()) +
+                               "'s\n";
+  EXPECT_NE(run.out.find(expected), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("IPOP restart", run.out.find(expected) + 1), std::string::npos);
 }
 
 TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
