@@ -50,12 +50,29 @@ int train(train::TrainingRun run, int threads, bool primary) {
   }
   const std::atomic<bool>& stop_requested = install_stop_handlers();
   Progress progress(stdout);
-  const int first_iteration = trainer.iteration();
+  const long first_episodes = trainer.checkpoint().episodes;
   const double wall_before_s = run.wall_before_s();
   int restarts = trainer.optimizer().restarts();
+  long episodes_before = first_episodes;
   const bool finished =
       run.train(trainer, evaluator.training(), stop_requested,
                 [&](const train::GenerationSummary& summary, double wall_s) {
+                  const long generation_episodes = summary.episodes - episodes_before;
+                  episodes_before = summary.episodes;
+                  // The time left scales with the episodes left: a restart doubles the
+                  // episodes of every later generation.
+                  const double per_episode_s =
+                      (wall_s - wall_before_s) /
+                      double(std::max(1L, summary.episodes - first_episodes));
+                  const long episodes_left =
+                      long(trainer.optimizer().current().population_size()) *
+                      run.config().train.episodes_per_candidate *
+                      (iterations - summary.iteration);
+                  progress.update({summary.iteration, iterations, summary.best_distance_m,
+                                   summary.mean_distance_m, summary.best_ever_reward, summary.sigma,
+                                   double(generation_episodes) /
+                                       std::max(1e-9, summary.evaluation_seconds),
+                                   per_episode_s * double(episodes_left)});
                   if (summary.restarts > restarts) {
                     restarts = summary.restarts;
                     progress.note(
@@ -66,14 +83,6 @@ int train(train::TrainingRun run, int threads, bool primary) {
                         ", best design still iteration " +
                         std::to_string(summary.best_ever_iteration) + "'s");
                   }
-                  const double per_iteration_s =
-                      (wall_s - wall_before_s) / std::max(1, summary.iteration - first_iteration);
-                  progress.update({summary.iteration, iterations, summary.best_distance_m,
-                                   summary.mean_distance_m, summary.best_ever_reward, summary.sigma,
-                                   double(trainer.optimizer().current().population_size() *
-                                          run.config().train.episodes_per_candidate) /
-                                       std::max(1e-9, summary.evaluation_seconds),
-                                   per_iteration_s * (iterations - summary.iteration)});
                 });
   progress.finish();
   if (!primary) return finished ? 0 : 130;
