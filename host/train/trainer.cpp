@@ -174,6 +174,7 @@ GenerationSummary Trainer::step() {
   summary.restarts = optimizer_.restarts();
   summary.best_ever_reward = best_reward_;
   summary.best_ever_iteration = best_iteration_;
+  summary.best_ever_meets_target = best_meets_target();
   summary.optimizer_seconds = optimizer_seconds;
   summary.evaluation_seconds = evaluation_seconds;
   return summary;

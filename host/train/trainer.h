@@ -53,6 +53,9 @@ struct GenerationSummary {
   int restarts = 0;
   double best_ever_reward = 0;
   int best_ever_iteration = 0;
+  // Whether the run's best design meets the walking target on its validation episodes (then
+  // a stall no longer restarts CMA-ES).
+  bool best_ever_meets_target = false;
   double optimizer_seconds = 0;   // CMA-ES's own time this generation (ask + tell)
   double evaluation_seconds = 0;  // episodes' wall time this generation
   double validation_seconds = 0;  // validation episodes' wall time this generation

@@ -48,6 +48,7 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
           {"restarts", summary.restarts},
           {"best_ever_reward", summary.best_ever_reward},
           {"best_ever_iteration", summary.best_ever_iteration},
+          {"best_ever_meets_target", summary.best_ever_meets_target},
           {"optimizer_s", summary.optimizer_seconds},
           {"evaluation_s", summary.evaluation_seconds},
           {"validation_reward", summary.validation_reward},

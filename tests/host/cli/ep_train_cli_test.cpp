@@ -53,7 +53,8 @@ TEST(EpTrainCli, WritesBestDesignLogAndCheckpoint) {
     EXPECT_EQ(log[index]["iteration"], index + 1);
     for (const char* key :
          {"best_distance_m", "mean_distance_m", "median_distance_m", "sigma", "evaluations",
-          "wall_s", "best_energy_penalty", "best_negative_penalty", "best_l1_penalty"}) {
+          "wall_s", "best_energy_penalty", "best_negative_penalty", "best_l1_penalty",
+          "best_ever_meets_target"}) {
       EXPECT_TRUE(log[index].contains(key)) << key;
     }
   }

@@ -324,6 +324,7 @@ TEST(Trainer, StalledRunKeepsItsPopulationOnceItsBestMeetsTheTarget) {
     while (!trainer.finished()) {
       const GenerationSummary summary = trainer.step();
       stalled_generations += summary.iteration - summary.best_ever_iteration >= 2;
+      EXPECT_EQ(summary.best_ever_meets_target, success) << summary.iteration;
       restarts = summary.restarts;
     }
     EXPECT_EQ(trainer.best_meets_target(), success);
