@@ -50,7 +50,7 @@ int train(train::TrainingRun run, int threads, bool primary) {
   }
   const std::atomic<bool>& stop_requested = install_stop_handlers();
   Progress progress(stdout);
-  const long first_episodes = trainer.checkpoint().episodes;
+  const long first_episodes = trainer.episodes();
   const double wall_before_s = run.wall_before_s();
   int restarts = trainer.optimizer().restarts();
   long episodes_before = first_episodes;

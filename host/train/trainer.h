@@ -94,6 +94,7 @@ class Trainer {
   bool finished() const;
 
   int iteration() const { return iteration_; }
+  long episodes() const { return episodes_; }  // training episodes run so far
   const ParameterLayout& layout() const { return layout_; }
   const optimize::IpopCmaEs& optimizer() const { return optimizer_; }
   // The best candidate so far, its reward and per-episode results (of its validation when
