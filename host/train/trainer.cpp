@@ -209,8 +209,7 @@ void Trainer::validate(const Design& design, std::span<const double> x,
   // cost little.
   std::optional<ValidationStanding> incumbent_standing;
   if (!best_results_.empty()) incumbent_standing = validation_standing(best_results_, config_.actuator);
-  const bool incumbent_meets_target =
-      incumbent_standing && incumbent_standing->level == ValidationLevel::meets_target;
+  const bool incumbent_meets_target = best_meets_target();
   bool lost = !wins_screen;
   if (wins_screen && screened.level == ValidationLevel::meets_target) {
     const int confirmation_end = validation_episodes + config_.train.confirmation_episodes;
