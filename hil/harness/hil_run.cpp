@@ -1,11 +1,14 @@
 #include "hil/harness/hil_run.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -60,26 +63,21 @@ std::string actuators_file(const std::array<MotorSetup, kMotorCount>& motors,
   return document.dump(2) + "\n";
 }
 
-}  // namespace
-
-HilOutcome run_hil(const HilSetup& setup) {
-  const Scenario& scenario = setup.scenario;
-  const DesignFile design_file = load_design_file(setup.design_path);
-  const fixed::ControllerWeights weights = load_weights_file(setup.weights_path).weights;
-  RunConfig config = design_file.config;
-  config.episode.muscles = MuscleRealization::physical;
-  config.episode.control_steps = scenario.control_steps;
-  const double period_s = double(weights.control_period_us) * 1e-6;
-  if (std::abs(period_s - config.episode.control_period_s) > 1e-9) {
-    throw InputError("the weights run at " + std::to_string(weights.control_period_us) +
-                     " us but the design's control period is " +
-                     std::to_string(config.episode.control_period_s) + " s: not the same design");
-  }
-  validate_run_config(config);
-  const RobotModel robot = load_design_model(design_file, config.episode.physics_step_s);
-
+// What every seed's run shares: the motors the plant emulates, the plant's options, the
+// actuators file that tells the firmware the same values, and the fixed-point weights the
+// bit-exact check replays.
+struct Bench {
   std::array<MotorSetup, kMotorCount> motors{};
-  HilOutcome outcome;
+  PlantOptions options;
+  std::filesystem::path actuators_path;
+  fixed::ControllerWeights weights;
+  fixed::JointFloats no_load_speed_rad_s{};
+  double period_s = 0;
+};
+
+std::array<MotorSetup, kMotorCount> emulated_motors(const fixed::ControllerWeights& weights,
+                                                    const Scenario& scenario) {
+  std::array<MotorSetup, kMotorCount> motors{};
   for (int joint = 0; joint < kMotorCount; ++joint) {
     const fixed::JointActuator& actuator = weights.actuators[std::size_t(joint)];
     MotorSetup& motor = motors[std::size_t(joint)];
@@ -87,9 +85,19 @@ HilOutcome run_hil(const HilSetup& setup) {
     motor.direction = actuator.direction;
     motor.reply_bytes = std::size_t(scenario.reply_bytes);
     motor.timeout_ticks = scenario.driver_timeout_ticks;
-    outcome.torque_limit_nm = std::max(
-        outcome.torque_limit_nm, fixed::dequantize(actuator.torque_limit, weights.torque_scale));
   }
+  return motors;
+}
+
+double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
+  double limit_nm = 0;
+  for (const fixed::JointActuator& actuator : weights.actuators) {
+    limit_nm = std::max(limit_nm, fixed::dequantize(actuator.torque_limit, weights.torque_scale));
+  }
+  return limit_nm;
+}
+
+PlantOptions plant_options(const HilSetup& setup, double period_s) {
   PlantOptions options;
   options.lockstep = setup.lockstep;
   options.control_period_s = period_s;
@@ -103,134 +111,217 @@ HilOutcome run_hil(const HilSetup& setup) {
     options.feedback_timeout_ticks = 40;
     options.encoder_stuck_replies = 40;
   }
-  std::filesystem::create_directories(setup.out_dir);
-  const std::filesystem::path actuators_path = setup.out_dir / "actuators.json";
-  write_file_atomically(actuators_path,
-                        actuators_file(motors, config.actuator.no_load_speed_rad_s, options));
-  fixed::JointFloats no_load{};
-  for (int joint = 0; joint < kMotorCount; ++joint) {
-    no_load[std::size_t(joint)] = float(config.actuator.no_load_speed_rad_s[std::size_t(joint)]);
+  return options;
+}
+
+// The firmware under test, started against the bench; null when it runs elsewhere.
+std::unique_ptr<FirmwareProcess> start_firmware(const HilSetup& setup, const Bench& bench,
+                                                const std::filesystem::path& log_path) {
+  if (setup.firmware_path.empty()) return nullptr;
+  std::vector<std::string> arguments = {
+      "--weights", setup.weights_path.string(),       "--can",       setup.interface,
+      "--tick",    setup.lockstep ? "sync" : "timer", "--actuators", bench.actuators_path.string()};
+  if (setup.dds_domain >= 0) {
+    arguments.insert(arguments.end(), {"--dds-domain", std::to_string(setup.dds_domain)});
+  } else {
+    arguments.push_back("--no-dds");
+  }
+  return std::make_unique<FirmwareProcess>(setup.firmware_path, arguments, log_path);
+}
+
+// One seed's telemetry subscription: none in a build without DDS or with dds_domain < 0.
+class SeedTelemetry {
+ public:
+  explicit SeedTelemetry([[maybe_unused]] int dds_domain) {
+#ifdef EP_HAVE_DDS
+    if (dds_domain >= 0) {
+      telemetry::SubscriberOptions options;
+      options.domain = dds_domain;
+      subscriber_ = std::make_unique<telemetry::TelemetrySubscriber>(options);
+    }
+#endif
   }
 
+  // Whether the firmware's writer has been discovered (always, without a subscription).
+  bool discovered() const {
+#ifdef EP_HAVE_DDS
+    return subscriber_ ? subscriber_->matched_writers() > 0 : true;
+#else
+    return true;
+#endif
+  }
+
+  // Everything the firmware published, checked against what the plant saw; nullopt without a
+  // subscription.
+  std::optional<TelemetryCheck> check(
+      [[maybe_unused]] const BusPlant& plant,
+      [[maybe_unused]] const std::array<MotorSetup, kMotorCount>& motors,
+      [[maybe_unused]] bool lockstep, [[maybe_unused]] bool firmware_started) {
+#ifdef EP_HAVE_DDS
+    if (!subscriber_) return std::nullopt;
+    std::vector<telemetry::TelemetryRecord> records;
+    // The firmware waits for acknowledgments before exiting; what is left arrives quickly.
+    while (std::optional<telemetry::TelemetryRecord> record =
+               subscriber_->next(std::chrono::milliseconds(firmware_started ? 300 : 1000))) {
+      records.push_back(std::move(*record));
+    }
+    return check_telemetry(records, plant, motors, lockstep);
+#else
+    return std::nullopt;
+#endif
+  }
+
+ private:
+#ifdef EP_HAVE_DDS
+  std::unique_ptr<telemetry::TelemetrySubscriber> subscriber_;
+#endif
+};
+
+// Gives the firmware time to open its bus and, with DDS, to be discovered.
+void wait_until_ready(FirmwareProcess* firmware, const SeedTelemetry& telemetry,
+                      const std::filesystem::path& firmware_log_path) {
+  const Clock::time_point ready_by = Clock::now() + std::chrono::seconds(20);
+  bool ready = false;
+  while (!ready && Clock::now() < ready_by) {
+    if (firmware && firmware->poll()) {
+      throw InputError("the firmware exited with status " + std::to_string(*firmware->poll()) +
+                       " before the run; its output is in " + firmware_log_path.string());
+    }
+    ready = telemetry.discovered();
+    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (firmware && !ready) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+}
+
+// The firmware's final state, its SAFE cause and how many ticks after the fault became
+// detectable it went SAFE: from its telemetry when there is some (a SAFE on the harness's own
+// stop request does not count), else from what the plant saw on the bus.
+void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
+  std::optional<std::uint64_t> safe_tick = plant.safe_tick();  // plant ticks
+  std::string safe_cause;
+  if (result.telemetry) {
+    const TelemetryCheck& check = *result.telemetry;
+    const bool safe_on_its_own =
+        check.first_safe_tick && check.first_safe_cause != "stop_requested";
+    if (safe_on_its_own) {
+      safe_cause = check.first_safe_cause;
+      if (check.tick_offset) {
+        safe_tick = std::uint64_t(std::int64_t(*check.first_safe_tick) - *check.tick_offset);
+      }
+    }
+    // The state it was in when the harness stopped it: its last sample before the stop.
+    result.final_state =
+        safe_on_its_own ? "SAFE" : (check.first_safe_tick ? "RUN" : check.last_state);
+    if (!check.passed)
+      result.failures.push_back(seed_failure(result, "telemetry check: " + check.problem));
+  } else {
+    result.final_state = safe_tick ? "SAFE" : (plant.armed() ? "RUN" : "ARMING");
+    if (safe_tick) safe_cause = "unknown (no telemetry)";
+  }
+  result.safe_cause = safe_cause;
+  if (safe_tick && result.detectable_tick) {
+    result.safe_latency_ticks = std::int64_t(*safe_tick) - std::int64_t(*result.detectable_tick);
+  }
+}
+
+// Lockstep only: every tick's commands in the recording against the fixed-point reference.
+void check_recording(SeedOutcome& result, const Bench& bench) {
+  result.bit_exact = check_bit_exact(read_candump_file(result.candump_path), bench.weights,
+                                     bench.motors, bench.no_load_speed_rad_s);
+  if (!result.bit_exact->passed()) {
+    result.failures.push_back(seed_failure(
+        result,
+        "bit-exact check: " +
+            std::to_string(result.bit_exact->ticks_checked - result.bit_exact->ticks_matching) +
+            " of " + std::to_string(result.bit_exact->ticks_checked) +
+            " ticks differ from the fixed-point reference"));
+  }
+}
+
+// One seed: the plant on the bus, the firmware started against it, the episode walked, the
+// firmware stopped, its telemetry and the recording checked, and the host's own run beside it.
+SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& bench,
+                     const Design& design, EpisodeRunner& runner) {
+  SeedOutcome result;
+  result.seed = seed;
+  const std::string stem = "seed-" + std::to_string(seed);
+  result.candump_path = setup.out_dir / (stem + ".log");
+  result.firmware_log_path = setup.out_dir / (stem + "-firmware.log");
+
+  can::CanSocket socket;
+  std::string error;
+  if (!socket.open(setup.interface, {}, 8 << 20, error)) throw InputError(error);
+  SeedTelemetry telemetry(setup.dds_domain);
+  std::unique_ptr<FirmwareProcess> firmware =
+      start_firmware(setup, bench, result.firmware_log_path);
+  wait_until_ready(firmware.get(), telemetry, result.firmware_log_path);
+
+  CandumpLog log(result.candump_path, setup.interface);
+  PlantOptions options = bench.options;
+  options.random_seed = seed * 0x9E3779B97F4A7C15ull + 1;
+  BusPlant plant(socket, bench.motors, setup.scenario, options, &log);
+  const Clock::time_point start = Clock::now();
+  const EpisodeResult episode = runner.run(design, seed, nullptr, &plant);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  result.distance_m = episode.distance_m;
+  result.fell = episode.fell;
+  result.control_steps = episode.steps;
+  result.simulated_s = double(episode.steps) * bench.period_s;
+  result.ticks = plant.tick_count();
+  result.counters = plant.counters();
+  result.detectable_tick = plant.detectable_tick();
+  if (firmware) {
+    result.firmware_exit_status = firmware->stop(std::chrono::milliseconds(5000));
+  }
+  log.finish();
+
+  result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr);
+  record_safe_state(result, plant);
+  if (setup.lockstep) check_recording(result, bench);
+  // The host's own run of the same design and seed: what the HIL is measured against.
+  result.host_distance_m = runner.run(design, seed).distance_m;
+  judge_seed(result, setup.scenario.expect);
+  return result;
+}
+
+}  // namespace
+
+HilOutcome run_hil(const HilSetup& setup) {
+  const Scenario& scenario = setup.scenario;
+  const DesignFile design_file = load_design_file(setup.design_path);
+  Bench bench;
+  bench.weights = load_weights_file(setup.weights_path).weights;
+  RunConfig config = design_file.config;
+  config.episode.muscles = MuscleRealization::physical;
+  config.episode.control_steps = scenario.control_steps;
+  bench.period_s = double(bench.weights.control_period_us) * 1e-6;
+  if (std::abs(bench.period_s - config.episode.control_period_s) > 1e-9) {
+    throw InputError("the weights run at " + std::to_string(bench.weights.control_period_us) +
+                     " us but the design's control period is " +
+                     std::to_string(config.episode.control_period_s) + " s: not the same design");
+  }
+  validate_run_config(config);
+  const RobotModel robot = load_design_model(design_file, config.episode.physics_step_s);
+
+  bench.motors = emulated_motors(bench.weights, scenario);
+  bench.options = plant_options(setup, bench.period_s);
+  for (int joint = 0; joint < kMotorCount; ++joint) {
+    bench.no_load_speed_rad_s[std::size_t(joint)] =
+        float(config.actuator.no_load_speed_rad_s[std::size_t(joint)]);
+  }
+  std::filesystem::create_directories(setup.out_dir);
+  bench.actuators_path = setup.out_dir / "actuators.json";
+  write_file_atomically(
+      bench.actuators_path,
+      actuators_file(bench.motors, config.actuator.no_load_speed_rad_s, bench.options));
+
+  HilOutcome outcome;
+  outcome.torque_limit_nm = largest_torque_limit_nm(bench.weights);
   EpisodeRunner runner(robot, config);
   for (const std::uint64_t seed : scenario.seeds) {
-    SeedOutcome result;
-    result.seed = seed;
-    const std::string stem = "seed-" + std::to_string(seed);
-    result.candump_path = setup.out_dir / (stem + ".log");
-    result.firmware_log_path = setup.out_dir / (stem + "-firmware.log");
-
-    can::CanSocket socket;
-    std::string error;
-    if (!socket.open(setup.interface, {}, 8 << 20, error)) throw InputError(error);
-#ifdef EP_HAVE_DDS
-    std::unique_ptr<telemetry::TelemetrySubscriber> subscriber;
-    if (setup.dds_domain >= 0) {
-      telemetry::SubscriberOptions subscriber_options;
-      subscriber_options.domain = setup.dds_domain;
-      subscriber = std::make_unique<telemetry::TelemetrySubscriber>(subscriber_options);
-    }
-#endif
-    std::unique_ptr<FirmwareProcess> firmware;
-    if (!setup.firmware_path.empty()) {
-      std::vector<std::string> arguments = {
-          "--weights", setup.weights_path.string(), "--can", setup.interface,
-          "--tick", setup.lockstep ? "sync" : "timer", "--actuators", actuators_path.string()};
-      if (setup.dds_domain >= 0) {
-        arguments.insert(arguments.end(), {"--dds-domain", std::to_string(setup.dds_domain)});
-      } else {
-        arguments.push_back("--no-dds");
-      }
-      firmware = std::make_unique<FirmwareProcess>(setup.firmware_path, arguments,
-                                                   result.firmware_log_path);
-    }
-    // Give the firmware time to open its bus and, with DDS, to be discovered.
-    const Clock::time_point ready_by = Clock::now() + std::chrono::seconds(20);
-    bool ready = false;
-    while (!ready && Clock::now() < ready_by) {
-      if (firmware && firmware->poll()) {
-        throw InputError("the firmware exited with status " + std::to_string(*firmware->poll()) +
-                         " before the run; its output is in " + result.firmware_log_path.string());
-      }
-#ifdef EP_HAVE_DDS
-      ready = subscriber ? subscriber->matched_writers() > 0 : true;
-#else
-      ready = true;
-#endif
-      if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (firmware && !ready) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-
-    CandumpLog log(result.candump_path, setup.interface);
-    options.random_seed = seed * 0x9E3779B97F4A7C15ull + 1;
-    BusPlant plant(socket, motors, scenario, options, &log);
-    const Clock::time_point start = Clock::now();
-    const EpisodeResult episode = runner.run(design_file.design, seed, nullptr, &plant);
-    result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-    result.distance_m = episode.distance_m;
-    result.fell = episode.fell;
-    result.control_steps = episode.steps;
-    result.simulated_s = double(episode.steps) * period_s;
-    result.ticks = plant.tick_count();
-    result.counters = plant.counters();
-    result.detectable_tick = plant.detectable_tick();
-    if (firmware) {
-      result.firmware_exit_status = firmware->stop(std::chrono::milliseconds(5000));
-    }
-    log.finish();
-
-    std::optional<std::uint64_t> safe_tick = plant.safe_tick();  // plant ticks
-    std::string safe_cause;
-#ifdef EP_HAVE_DDS
-    if (subscriber) {
-      std::vector<telemetry::TelemetryRecord> records;
-      // The firmware waits for acknowledgments before exiting; what is left arrives quickly.
-      while (std::optional<telemetry::TelemetryRecord> record =
-                 subscriber->next(std::chrono::milliseconds(firmware ? 300 : 1000))) {
-        records.push_back(std::move(*record));
-      }
-      result.telemetry = check_telemetry(records, plant, motors, setup.lockstep);
-      const TelemetryCheck& check = *result.telemetry;
-      if (check.first_safe_tick && check.first_safe_cause != "stop_requested") {
-        safe_cause = check.first_safe_cause;
-        if (check.tick_offset) {
-          safe_tick = std::uint64_t(std::int64_t(*check.first_safe_tick) - *check.tick_offset);
-        }
-      }
-      // The state it was in when the harness stopped it: its last sample before the stop.
-      result.final_state = check.first_safe_tick && check.first_safe_cause != "stop_requested"
-                               ? "SAFE"
-                               : (check.first_safe_tick ? "RUN" : check.last_state);
-      if (!check.passed) result.failures.push_back(seed_failure(result, "telemetry check: " + check.problem));
-    }
-#endif
-    if (!result.telemetry) {
-      result.final_state = safe_tick ? "SAFE" : (plant.armed() ? "RUN" : "ARMING");
-      if (safe_tick) safe_cause = "unknown (no telemetry)";
-    }
-    result.safe_cause = safe_cause;
-    if (safe_tick && result.detectable_tick) {
-      result.safe_latency_ticks = std::int64_t(*safe_tick) - std::int64_t(*result.detectable_tick);
-    }
-
-    if (setup.lockstep) {
-      result.bit_exact = check_bit_exact(read_candump_file(result.candump_path), weights, motors, no_load);
-      if (!result.bit_exact->passed()) {
-        result.failures.push_back(seed_failure(
-            result, "bit-exact check: " + std::to_string(result.bit_exact->ticks_checked -
-                                                         result.bit_exact->ticks_matching) +
-                        " of " + std::to_string(result.bit_exact->ticks_checked) +
-                        " ticks differ from the fixed-point reference"));
-      }
-    }
-    // The host's own run of the same design and seed: what the HIL is measured against.
-    result.host_distance_m = runner.run(design_file.design, seed).distance_m;
-
-    judge_seed(result, scenario.expect);
-    outcome.seeds.push_back(std::move(result));
+    outcome.seeds.push_back(run_seed(seed, setup, bench, design_file.design, runner));
   }
-
-  judge_run(outcome, scenario.expect, motor::value_step(motors[0].ranges.torque_nm, 12));
+  judge_run(outcome, scenario.expect, motor::value_step(bench.motors[0].ranges.torque_nm, 12));
   return outcome;
 }
 
