@@ -143,8 +143,9 @@ GenerationSummary Trainer::step() {
   // may be far from converged in a landscape this noisy: start the next IPOP run. Once the
   // best design meets the walking target there is no basin to escape, and a restart would
   // double the cost of every generation left, so the search goes on refining.
+  const bool best_meets = best_meets_target();
   const int stagnation = config_.train.stagnation_generations;
-  if (stagnation > 0 && !best_meets_target() &&
+  if (stagnation > 0 && !best_meets &&
       iteration_ - std::max(best_iteration_, optimizer_.generations_before()) >= stagnation) {
     optimizer_.restart();
   }
@@ -174,7 +175,7 @@ GenerationSummary Trainer::step() {
   summary.restarts = optimizer_.restarts();
   summary.best_ever_reward = best_reward_;
   summary.best_ever_iteration = best_iteration_;
-  summary.best_ever_meets_target = best_meets_target();
+  summary.best_ever_meets_target = best_meets;
   summary.optimizer_seconds = optimizer_seconds;
   summary.evaluation_seconds = evaluation_seconds;
   return summary;
