@@ -3,6 +3,8 @@
 add_library(ep_hil STATIC
   check/bit_exact_check.cpp
   check/candump_file.cpp
+  check/release_check.cpp
+  harness/bench_drivers.cpp
   harness/firmware_process.cpp
   harness/hil_judgement.cpp
   harness/hil_run.cpp

@@ -23,6 +23,7 @@ using nlohmann::json;
 
 constexpr const char* kUsage =
     "Usage: ep hil --design DESIGN.json --weights FILE.epw --can IFACE [--scenario FILE]\n"
+    "              [--actuators FILE.json]\n"
     "              [--lockstep|--realtime] [--firmware PATH | --firmware-elsewhere]\n"
     "              [--out DIR] [--dds-domain N | --no-dds] [--frame-wait-ms N] [--json]\n\n"
     "Plays the robot on IFACE: MuJoCo with the design's physical muscle network behind six\n"
@@ -36,6 +37,9 @@ constexpr const char* kUsage =
 constexpr ep::cli::OptionSpec kOptions[] = {
     {"design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."},
     {"weights", "FILE.epw", "The weights the firmware runs (ep export)."},
+    {"actuators", "FILE.json",
+     "The drivers fitted to the robot (firmware/linux/deploy/actuators.json's format): the "
+     "plant emulates them and the firmware is given the same (default: AK80-6 class)."},
     {"can", "IFACE", "The CAN interface to play the robot on (default vcan0)."},
     {"scenario", "FILE",
      "hil/scenarios/*.json (default: a nominal 5000-step walk from seed 1000)."},
@@ -98,6 +102,9 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                          {"max_torque_difference_nm", seed.bit_exact->max_torque_difference_nm},
                          {"passed", seed.bit_exact->passed()}};
   }
+  if (seed.release) {
+    item["release"] = {{"passed", seed.release->passed()}, {"problem", seed.release->problem}};
+  }
   if (seed.telemetry) {
     item["telemetry"] = {{"samples", seed.telemetry->samples},
                          {"run_samples_compared", seed.telemetry->run_samples_compared},
@@ -126,6 +133,7 @@ int main(int argc, char** argv) {
     }
     if (const std::string* value = parsed.value("design")) setup.design_path = *value;
     if (const std::string* value = parsed.value("weights")) setup.weights_path = *value;
+    if (const std::string* value = parsed.value("actuators")) setup.actuators_path = *value;
     if (const std::string* value = parsed.value("can")) setup.interface = *value;
     if (const std::string* value = parsed.value("scenario")) scenario_path = *value;
     setup.lockstep = !parsed.has_flag("realtime");

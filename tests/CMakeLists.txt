@@ -23,7 +23,8 @@ ep_add_test(NAME shared_test
                     shared/fixed/tanh_table_test.cpp shared/fixed/fixed_controller_test.cpp
                     shared/weights/weights_file_test.cpp shared/weights/key_file_test.cpp
                     shared/motor/torque_speed_envelope_test.cpp
-                    shared/motor/mit_protocol_test.cpp
+                    shared/motor/mit_protocol_test.cpp shared/motor/actuators_file_test.cpp
+                    shared/fixed/actuators_fit_test.cpp shared/util/json_reader_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 
@@ -33,9 +34,17 @@ ep_add_test(NAME firmware_core_test
             LIBRARIES ep::firmware_core)
 if(TARGET ep_firmware_linux)
   ep_add_test(NAME firmware_linux_test
-              SOURCES firmware/linux/control_loop_test.cpp firmware/linux/actuators_file_test.cpp
+              SOURCES firmware/linux/control_loop_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
+  # The built ep-firmware program's refusals (no CAN needed: they come before the bus).
+  ep_add_test(NAME ep_firmware_cli_test
+              SOURCES firmware/linux/ep_firmware_cli_test.cpp
+              LABELS integration
+              LIBRARIES ep::shared)
+  target_compile_definitions(ep_firmware_cli_test PRIVATE
+                             EP_FIRMWARE_PROGRAM="$<TARGET_FILE:ep-firmware>")
+  add_dependencies(ep_firmware_cli_test ep-firmware)
   if(TARGET ep_telemetry_types AND EP_BUILD_HOST)
     # The firmware's DDS publisher against the host's subscriber, plain and with DDS Security.
     ep_add_test(NAME dds_telemetry_test
@@ -72,9 +81,10 @@ endif()
 if(EP_BUILD_HOST)
   # The HIL harness's parts that need no CAN bus: drivers, scenarios, recordings, checks.
   ep_add_test(NAME hil_unit_test
-              SOURCES hil/emulated_motor_test.cpp hil/scenario_test.cpp
-                      hil/candump_file_test.cpp hil/bit_exact_check_test.cpp
-                      hil/dbc_file_test.cpp hil/hil_judgement_test.cpp
+              SOURCES hil/plant/emulated_motor_test.cpp hil/scenario/scenario_test.cpp
+                      hil/check/candump_file_test.cpp hil/check/bit_exact_check_test.cpp
+                      hil/check/release_check_test.cpp hil/dbc/dbc_file_test.cpp
+                      hil/harness/hil_judgement_test.cpp hil/harness/bench_drivers_test.cpp
               LABELS unit
               LIBRARIES ep_hil)
 endif()
@@ -180,11 +190,14 @@ if(EP_BUILD_HOST)
     ep_add_cli_test(ep_hil_cli_test hil/ep_hil_cli_test.cpp)
     add_dependencies(ep_hil_cli_test ep-hil)
   endif()
-  # The weights-file reader under libFuzzer for a bounded time (clang, see the script).
-  add_test(NAME fuzz.weights_reader
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_weights_reader_fuzz.sh
-                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ep> ${CMAKE_CURRENT_BINARY_DIR}/fuzz 30)
-  set_tests_properties(fuzz.weights_reader PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The weights-file reader and the firmware core's CAN path under libFuzzer, 30 s each
+  # (clang, see the script).
+  foreach(_ep_fuzz_target weights_reader firmware_core)
+    add_test(NAME fuzz.${_ep_fuzz_target}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${_ep_fuzz_target}
+                     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ep> ${CMAKE_CURRENT_BINARY_DIR}/fuzz 30)
+    set_tests_properties(fuzz.${_ep_fuzz_target} PROPERTIES LABELS fuzz TIMEOUT 300)
+  endforeach()
   # With MPI: a 2-rank run on localhost equals the threaded run.
   find_program(EP_MPIRUN mpirun)
   get_property(ep_have_mpi GLOBAL PROPERTY EP_HAVE_MPI)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "shared/fixed/actuators_fit.h"
 #include "shared/fixed/scale_conversion.h"
 #include "shared/motor/bus_load.h"
 
@@ -31,7 +32,8 @@ SafeCause check_weights(const fixed::ControllerWeights& weights) {
   return SafeCause::none;
 }
 
-State FirmwareCore::start(const fixed::ControllerWeights* weights, const FirmwareConfig& config) {
+State FirmwareCore::start(const fixed::ControllerWeights* weights,
+                          const motor::ActuatorsConfig& config) {
   config_ = config;
   weights_ = weights;
   ticks_ = 0;
@@ -54,7 +56,8 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights, const Firmwar
   }
   bus_load_ = motor::bus_load(busiest, rate_hz, config.reply_bytes, config.bitrate_bps);
   if (!(bus_load_ <= config.max_bus_load) ||
-      (config.reply_bytes != motor::kReplySize && config.reply_bytes != motor::kReplyWithStatusSize)) {
+      (config.reply_bytes != motor::kReplySize && config.reply_bytes != motor::kReplyWithStatusSize) ||
+      !fixed::check_actuators_fit(*weights, config).fits()) {
     enter_safe(SafeCause::config_rejected);
     return state_;
   }
@@ -143,8 +146,8 @@ void FirmwareCore::run_controller_step() {
     angle[std::size_t(joint)] = feedback_[std::size_t(joint)].angle_rad;
     velocity[std::size_t(joint)] = feedback_[std::size_t(joint)].velocity_rad_s;
   }
-  fixed::robot_controller_step(*weights_, scales_, angle, velocity, config_.no_load_speed_rad_s,
-                               observation_, step_, commanded_nm_);
+  fixed::robot_controller_step(*weights_, scales_, angle, velocity, observation_, step_,
+                               commanded_nm_);
   for (int joint = 0; joint < kJointCount; ++joint) {
     motor::MotorCommand command;
     command.torque_nm =
@@ -191,7 +194,7 @@ const TickFrames& FirmwareCore::tick() {
     // First a tick of zero torque (motors in motor mode hold nothing), then exit motor mode.
     const std::uint64_t since = ticks_ - state_since_tick_;
     const bool zero_torque = motors_armed_ && since == 0;
-    if (zero_torque || since <= config_.exit_frames_ticks) {
+    if (zero_torque || since <= kExitMotorModeTicks) {
       frames_.count = 0;
       for (int joint = 0; joint < kJointCount; ++joint) {
         send(joint, zero_torque ? motor::encode_command(motor::MotorCommand{}, config_.ranges)
@@ -217,7 +220,8 @@ WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weig
     const double now_limit = now.torque_limit * fixed::scale_value(weights_->torque_scale);
     const double next_limit = next.torque_limit * fixed::scale_value(weights->torque_scale);
     if (now.can_id != next.can_id || now.direction != next.direction ||
-        std::abs(now_limit - next_limit) > 1e-3 * now_limit) {
+        std::abs(now_limit - next_limit) > 1e-3 * now_limit ||
+        now.no_load_speed_rad_s != next.no_load_speed_rad_s) {
       return WeightsReload::different_actuators;
     }
   }

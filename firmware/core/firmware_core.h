@@ -13,16 +13,18 @@
 #include <cstdint>
 #include <span>
 
-#include "firmware/core/firmware_config.h"
 #include "firmware/core/safety.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/fixed_controller.h"
 #include "shared/fixed/robot_controller_step.h"
+#include "shared/motor/actuators_config.h"
 #include "shared/motor/mit_protocol.h"
 
 namespace ep::firmware {
 
 inline constexpr int kJointCount = robot::kActuatedJointCount;
+// Ticks of "exit motor mode" frames sent in SAFE, after the tick of zero torque.
+inline constexpr std::uint32_t kExitMotorModeTicks = 3;
 
 struct OutgoingFrame {
   std::uint8_t joint = 0;  // actuated order, for the bus the motor is on
@@ -60,15 +62,22 @@ enum class WeightsReload : std::uint8_t {
 
 const char* weights_reload_name(WeightsReload result);
 
-// Whether this firmware can run `weights`: 12 inputs (angles and velocities; format 1 carries
-// no phase clock frequency). SafeCause::none when it can.
+// Whether this firmware can run `weights`: 12 inputs (angles and velocities; the weights file
+// carries no phase clock frequency). SafeCause::none when it can.
 SafeCause check_weights(const fixed::ControllerWeights& weights);
 
+// One core drives one robot: copying it would give two owners of the same motors, so it is
+// neither copyable nor movable (the program keeps its one core in static storage).
 class FirmwareCore {
  public:
-  // BOOT -> ARMING, or SAFE (weights_rejected, config_rejected). `weights` (already verified
-  // by the reader) must outlive the core.
-  State start(const fixed::ControllerWeights* weights, const FirmwareConfig& config);
+  FirmwareCore() = default;
+  FirmwareCore(const FirmwareCore&) = delete;
+  FirmwareCore& operator=(const FirmwareCore&) = delete;
+
+  // BOOT -> ARMING, or SAFE (weights_rejected; config_rejected: a bus load above the limit, or
+  // drivers that cannot carry the weights' limits, fixed::check_actuators_fit). `weights`
+  // (already verified by the reader) must outlive the core.
+  State start(const fixed::ControllerWeights* weights, const motor::ActuatorsConfig& config);
 
   // A frame received from the bus. Replies are matched to joints by the motor id in their first
   // byte; returns false for anything else (wrong size, unknown id), which is ignored.
@@ -90,7 +99,7 @@ class FirmwareCore {
   std::uint64_t ticks() const { return ticks_; }
   double bus_load() const { return bus_load_; }
   const fixed::ControllerWeights* weights() const { return weights_; }
-  const FirmwareConfig& config() const { return config_; }
+  const motor::ActuatorsConfig& config() const { return config_; }
   const std::array<JointFeedback, kJointCount>& feedback() const { return feedback_; }
   // The torques commanded this tick [N m], joint frame (0 outside RUN).
   const std::array<float, kJointCount>& commanded_torque_nm() const { return commanded_nm_; }
@@ -106,7 +115,7 @@ class FirmwareCore {
   void run_controller_step();
 
   const fixed::ControllerWeights* weights_ = nullptr;
-  FirmwareConfig config_{};
+  motor::ActuatorsConfig config_{};
   State state_ = State::boot;
   SafeCause cause_ = SafeCause::none;
   SafeCause pending_cause_ = SafeCause::none;

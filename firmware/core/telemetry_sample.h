@@ -23,6 +23,9 @@ struct TelemetrySample {
   std::array<float, kJointCount> commanded_torque_nm{};
   float neuron_activation = 0;  // the first hidden neuron, in [-1, 1]
   std::uint8_t saturated_joints = 0;
+  // Bit j set: joint j's angle, velocity and torque are a measurement, its motor's newest reply
+  // no older than the watchdog allows. Clear: never replied, or silent; its values say nothing.
+  std::uint8_t measured_joints = 0;
 };
 
 // The core's view of this tick; timing fields are the caller's.
@@ -37,6 +40,9 @@ inline TelemetrySample telemetry_sample(const FirmwareCore& core) {
     sample.velocity_rad_s[std::size_t(joint)] = feedback.velocity_rad_s;
     sample.measured_torque_nm[std::size_t(joint)] = feedback.torque_nm;
     sample.commanded_torque_nm[std::size_t(joint)] = core.commanded_torque_nm()[std::size_t(joint)];
+    if (feedback.received && core.ticks() - feedback.tick <= core.config().feedback_timeout_ticks) {
+      sample.measured_joints = std::uint8_t(sample.measured_joints | (1u << joint));
+    }
   }
   const fixed::ControllerWeights* weights = core.weights();
   if (weights != nullptr && weights->layer_count > 1 &&

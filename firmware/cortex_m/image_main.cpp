@@ -25,7 +25,7 @@ volatile std::uint32_t g_frames_out = 0;
 int main() {
   const ep::weights::ReadResult result =
       ep::weights::read_weights(kPlaceholderWeights, nullptr, g_weights);
-  g_core.start(result.ok() ? &g_weights : nullptr, ep::firmware::FirmwareConfig{});
+  g_core.start(result.ok() ? &g_weights : nullptr, ep::motor::ActuatorsConfig{});
   for (int tick = 0; tick < 1000; ++tick) {
     const ep::firmware::TickFrames& frames = g_core.tick();
     g_frames_out = g_frames_out + std::uint32_t(frames.count);

@@ -1,6 +1,7 @@
 #include "firmware/linux/can_buses.h"
 
 #include "firmware/linux/firmware_error.h"
+#include "shared/motor/actuator_description.h"
 
 namespace ep::firmware {
 namespace {
@@ -10,7 +11,7 @@ constexpr int kReceiveBufferBytes = 1 << 20;
 }  // namespace
 
 CanBuses::CanBuses(const std::vector<std::string>& interfaces, std::uint32_t reply_can_id) {
-  const std::array<can::IdFilter, 2> filters = {can::IdFilter{kSyncFrameId, 0x7FF},
+  const std::array<can::IdFilter, 2> filters = {can::IdFilter{motor::kSyncCanId, 0x7FF},
                                                 can::IdFilter{reply_can_id, 0x7FF}};
   for (const std::string& interface : interfaces) {
     can::CanSocket socket;

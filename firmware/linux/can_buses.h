@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "firmware/linux/control_loop.h"
+#include "firmware/core/frame_bus.h"
 #include "shared/can/can_socket.h"
 
 namespace ep::firmware {

@@ -51,7 +51,7 @@ void run_control_loop(FirmwareCore& core, FrameBus& bus, TelemetryQueue& telemet
       bool synced = false;
       while (!synced && !control.stop.load(std::memory_order_relaxed)) {
         while (bus.receive(frame)) {
-          if (frame.id == kSyncFrameId) {
+          if (frame.id == motor::kSyncCanId) {
             synced = true;
             break;
           }
@@ -70,7 +70,7 @@ void run_control_loop(FirmwareCore& core, FrameBus& bus, TelemetryQueue& telemet
       statistics.jitter.record(0);
     }
     while (bus.receive(frame)) {
-      if (frame.id != kSyncFrameId) core.on_frame(frame.bytes());
+      if (frame.id != motor::kSyncCanId) core.on_frame(frame.bytes());
     }
     if (control.stop.load(std::memory_order_relaxed) && !stop_passed) {
       core.request_stop();
@@ -106,7 +106,7 @@ void run_control_loop(FirmwareCore& core, FrameBus& bus, TelemetryQueue& telemet
       if (safe_since_ticks == 0) safe_since_ticks = statistics.ticks;
       // Done once the stop was asked for and the zero-torque and exit frames have gone out.
       if (stop_passed &&
-          statistics.ticks - safe_since_ticks > core.config().exit_frames_ticks) {
+          statistics.ticks - safe_since_ticks > kExitMotorModeTicks) {
         break;
       }
     }

@@ -2,33 +2,19 @@
 // tick (absolute-deadline timer, or a SYNC frame from the bus), take the newest motor replies,
 // run the core, send one frame per motor, hand a telemetry sample to the SPSC queue. No
 // allocation, lock or logging on this thread once run() has started; the bus is behind an
-// interface so tests and benchmarks can run the loop without CAN.
+// interface (firmware/core/frame_bus.h) so tests and benchmarks can run the loop without CAN.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 
 #include "firmware/core/firmware_core.h"
+#include "firmware/core/frame_bus.h"
 #include "firmware/core/spsc_queue.h"
 #include "firmware/core/telemetry_sample.h"
 #include "firmware/linux/jitter_histogram.h"
-#include "shared/can/can_socket.h"
 
 namespace ep::firmware {
-
-inline constexpr std::uint32_t kSyncFrameId = 0x080;  // CANopen SYNC: one tick in lockstep
-
-// The buses the loop talks to. Implementations: CanBuses (SocketCAN), test and benchmark doubles.
-class FrameBus {
- public:
-  virtual ~FrameBus() = default;
-  // Queues `frame` on bus `bus`; false when it could not (a bus error).
-  virtual bool send(int bus, const can::Frame& frame) = 0;
-  // The next received frame of any bus, without waiting; false when there is none.
-  virtual bool receive(can::Frame& frame) = 0;
-  // Waits until a frame may be readable or `timeout_ns` passed.
-  virtual void wait_readable(std::int64_t timeout_ns) = 0;
-};
 
 enum class TickSource { timer, sync };
 

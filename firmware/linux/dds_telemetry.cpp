@@ -56,6 +56,27 @@ dds::DataWriterQos writer_qos(const dds::Publisher& publisher) {
   return qos;
 }
 
+// The measured joints of `sample` into `joint_state`; false when there are none.
+bool fill_joint_state(const TelemetrySample& sample, const builtin_interfaces::msg::Time& stamp,
+                      sensor_msgs::msg::JointState& joint_state) {
+  // Only measured joints: ROS 2's JointState may name any subset of a robot's joints, and a
+  // joint that is absent is "not known" to every consumer, where a 0 would read as 0 rad.
+  if (sample.measured_joints == 0) return false;
+  joint_state.header().stamp(stamp);
+  joint_state.name().clear();
+  joint_state.position().clear();
+  joint_state.velocity().clear();
+  joint_state.effort().clear();
+  for (std::size_t joint = 0; joint < std::size_t(kJointCount); ++joint) {
+    if ((sample.measured_joints & (1u << joint)) == 0) continue;
+    joint_state.name().emplace_back(robot::kActuatedJointNames[joint]);
+    joint_state.position().push_back(double(sample.angle_rad[joint]));
+    joint_state.velocity().push_back(double(sample.velocity_rad_s[joint]));
+    joint_state.effort().push_back(double(sample.measured_torque_nm[joint]));
+  }
+  return true;
+}
+
 }  // namespace
 
 DdsTelemetry::DdsTelemetry(const DdsOptions& options) : participant_(new Participant) {
@@ -102,14 +123,13 @@ DdsTelemetry::DdsTelemetry(const DdsOptions& options) : participant_(new Partici
     throw FirmwareError("DDS refused the telemetry writers (check the permissions file)");
   }
 
-  // The parts that never change are filled once.
+  // Room for every joint once, so that publishing reuses it (this is not the loop's thread,
+  // but there is no reason to allocate per tick).
   sensor_msgs::msg::JointState& joint_state = participant_->joint_state;
-  for (const std::string_view name : robot::kActuatedJointNames) {
-    joint_state.name().emplace_back(name);
-  }
-  joint_state.position().resize(kJointCount);
-  joint_state.velocity().resize(kJointCount);
-  joint_state.effort().resize(kJointCount);
+  joint_state.name().reserve(kJointCount);
+  joint_state.position().reserve(kJointCount);
+  joint_state.velocity().reserve(kJointCount);
+  joint_state.effort().reserve(kJointCount);
 }
 
 DdsTelemetry::~DdsTelemetry() = default;
@@ -117,8 +137,6 @@ DdsTelemetry::~DdsTelemetry() = default;
 void DdsTelemetry::publish(const TelemetrySample& sample, std::int64_t wall_time_ns,
                            std::uint64_t dropped) {
   const builtin_interfaces::msg::Time stamp = stamp_of(wall_time_ns);
-  sensor_msgs::msg::JointState& joint_state = participant_->joint_state;
-  joint_state.header().stamp(stamp);
   ep_msgs::msg::Telemetry& telemetry = participant_->telemetry;
   telemetry.stamp(stamp);
   telemetry.tick(sample.tick);
@@ -132,15 +150,14 @@ void DdsTelemetry::publish(const TelemetrySample& sample, std::int64_t wall_time
   telemetry.saturated_joints(sample.saturated_joints);
   telemetry.telemetry_dropped(dropped);
   for (std::size_t joint = 0; joint < std::size_t(kJointCount); ++joint) {
-    joint_state.position()[joint] = double(sample.angle_rad[joint]);
-    joint_state.velocity()[joint] = double(sample.velocity_rad_s[joint]);
-    joint_state.effort()[joint] = double(sample.measured_torque_nm[joint]);
     telemetry.angle_rad()[joint] = sample.angle_rad[joint];
     telemetry.velocity_rad_s()[joint] = sample.velocity_rad_s[joint];
     telemetry.measured_torque_nm()[joint] = sample.measured_torque_nm[joint];
     telemetry.commanded_torque_nm()[joint] = sample.commanded_torque_nm[joint];
   }
-  participant_->joint_writer->write(&joint_state);
+  if (fill_joint_state(sample, stamp, participant_->joint_state)) {
+    participant_->joint_writer->write(&participant_->joint_state);
+  }
   participant_->telemetry_writer->write(&telemetry);
 }
 

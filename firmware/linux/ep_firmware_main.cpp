@@ -5,6 +5,7 @@
 // lock-free queue, publishes them over DDS and prints a status line now and then.
 #include <signal.h>
 
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cstdio>
@@ -26,6 +27,7 @@
 #include "firmware/linux/firmware_error.h"
 #include "firmware/linux/realtime.h"
 #include "firmware/linux/weights_loader.h"
+#include "shared/fixed/actuators_fit.h"
 
 namespace {
 
@@ -45,8 +47,10 @@ constexpr const char* kUsage =
     "                       bus_of_joint says which motor is on which)\n"
     "  --tick timer|sync    absolute-deadline timer (default), or one tick per SYNC frame\n"
     "                       (id 0x080) from the bus, for a plant in lockstep\n"
-    "  --actuators FILE     motor ranges, mounting and safety thresholds (JSON; see\n"
-    "                       firmware/linux/actuators_file.h); default AK80-6-class\n"
+    "  --actuators FILE     how the motors are fitted: buses, mounting, the drivers' MIT\n"
+    "                       ranges and timing (JSON; see shared/motor/actuators_file.h);\n"
+    "                       default AK80-6-class. Its ranges must carry the weights' peak\n"
+    "                       torque, no-load speed and joint ranges, or the program exits 2\n"
     "  --dds-domain N       publish telemetry on DDS domain N (default 0): JointState on\n"
     "                       rt/ep/joint_states, ep_msgs/Telemetry on rt/ep/telemetry\n"
     "  --dds-profile FILE   Fast DDS XML profiles; the participant profile \"ep_firmware\"\n"
@@ -181,7 +185,7 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   Options options;
-  FirmwareConfig config;
+  ep::motor::ActuatorsConfig config;
   std::optional<PublicKey> key;
   try {
     options = parse_options(argc, argv);
@@ -193,6 +197,13 @@ int main(int argc, char** argv) {
         throw FirmwareError("the actuators file puts a motor on bus " + std::to_string(bus) +
                             " but --can names " + std::to_string(options.interfaces.size()));
       }
+    }
+    // A design runs only within the envelope it was trained for.
+    if (const ep::fixed::ActuatorsFit fit = ep::fixed::check_actuators_fit(g_weights[0], config);
+        !fit.fits()) {
+      std::array<char, 200> problem{};
+      ep::fixed::describe_actuators_fit(fit, problem);
+      throw FirmwareError("refusing to start: the actuators file's " + std::string(problem.data()));
     }
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());

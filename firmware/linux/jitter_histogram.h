@@ -22,14 +22,20 @@ class JitterHistogram {
   }
   std::uint64_t count() const { return count_; }
   std::int64_t max_ns() const { return max_ns_; }
-  // The upper edge of the bin holding the given quantile (0..1) [ns].
+  // An upper bound of the given quantile (0..1) [ns]: the upper edge of the bin that holds it,
+  // but never more than the largest lateness recorded, so that p50 <= p99 <= max always holds
+  // in what is printed (a bin edge alone could exceed the maximum).
   std::int64_t quantile_ns(double quantile) const {
     if (count_ == 0) return 0;
     const auto target = std::uint64_t(quantile * double(count_ - 1)) + 1;
     std::uint64_t seen = 0;
     for (std::size_t bin = 0; bin < kBins; ++bin) {
       seen += bins_[bin];
-      if (seen >= target) return std::int64_t(bin + 1) * kBinNs;
+      if (seen >= target) {
+        // The last bin also holds everything later: only the maximum bounds it.
+        const std::int64_t upper_edge_ns = std::int64_t(bin + 1) * kBinNs;
+        return bin + 1 < kBins && upper_edge_ns < max_ns_ ? upper_edge_ns : max_ns_;
+      }
     }
     return max_ns_;
   }

@@ -26,10 +26,10 @@ struct BitExactResult {
 };
 
 // `frames`: a lockstep recording (SYNC frames mark the ticks). `motors`: mounting and ranges
-// of each joint's motor; `no_load_speed_rad_s`: the firmware's actuators file.
+// of each joint's motor, as the firmware's actuators file says. The torque-speed envelope is
+// the weights' own.
 BitExactResult check_bit_exact(const std::vector<LoggedFrame>& frames,
                                const fixed::ControllerWeights& weights,
-                               const std::array<MotorSetup, 6>& motors,
-                               const fixed::JointFloats& no_load_speed_rad_s);
+                               const std::array<MotorSetup, 6>& motors);
 
 }  // namespace ep::hil

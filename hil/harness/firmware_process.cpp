@@ -65,9 +65,13 @@ std::optional<int> FirmwareProcess::poll() {
   return status_;
 }
 
+void FirmwareProcess::request_stop() {
+  if (!poll() && pid_ > 0) ::kill(pid_, SIGTERM);
+}
+
 int FirmwareProcess::stop(std::chrono::milliseconds grace) {
   if (poll()) return *status_;
-  ::kill(pid_, SIGTERM);
+  request_stop();
   const auto give_up = std::chrono::steady_clock::now() + grace;
   while (!poll() && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

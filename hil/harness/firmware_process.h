@@ -25,6 +25,8 @@ class FirmwareProcess {
 
   // The exit status once it has exited (nullopt while it runs); a signal gives 128 + signal.
   std::optional<int> poll();
+  // SIGTERM, without waiting (a service manager's stop); nothing once it has exited.
+  void request_stop();
   // SIGTERM, then waits up to `grace`; SIGKILL after that. Returns the exit status.
   int stop(std::chrono::milliseconds grace);
   // The command line, for reports.

@@ -10,8 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "hil/harness/bench_drivers.h"
 #include "hil/harness/firmware_process.h"
 #include "hil/harness/hil_judgement.h"
 #include "hil/plant/bus_plant.h"
@@ -23,6 +22,7 @@
 #include "host/export/weights_file_loading.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_runner.h"
+#include "shared/fixed/actuators_fit.h"
 #include "shared/fixed/scale_conversion.h"
 #ifdef EP_HAVE_DDS
 #include "host/telemetry/telemetry_subscriber.h"
@@ -33,61 +33,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The firmware and the plant must agree on the motors: the plant writes the actuators file the
-// firmware it starts reads, from the same values it emulates.
-std::string actuators_file(const std::array<MotorSetup, kMotorCount>& motors,
-                           const JointArray& no_load_speed_rad_s, const PlantOptions& options) {
-  const motor::ActuatorRanges& ranges = motors[0].ranges;
-  nlohmann::json document = {
-      {"format", "ep-actuators"},
-      {"version", 1},
-      {"ranges",
-       {{"position_rad", {ranges.position_rad.min, ranges.position_rad.max}},
-        {"velocity_rad_s", {ranges.velocity_rad_s.min, ranges.velocity_rad_s.max}},
-        {"kp", {ranges.kp.min, ranges.kp.max}},
-        {"kd", {ranges.kd.min, ranges.kd.max}},
-        {"torque_nm", {ranges.torque_nm.min, ranges.torque_nm.max}}}},
-      {"reply_bytes", motors[0].reply_bytes},
-      {"reply_can_id", kReplyId},
-      {"bus_of_joint", {0, 0, 0, 0, 0, 0}},
-      {"feedback_timeout_ticks", options.feedback_timeout_ticks},
-      {"encoder_stuck_replies", options.encoder_stuck_replies},
-      {"encoder_stuck_velocity_rad_s", options.encoder_stuck_velocity_rad_s}};
-  nlohmann::json zero = nlohmann::json::array(), speed = nlohmann::json::array();
-  for (int joint = 0; joint < kMotorCount; ++joint) {
-    zero.push_back(motors[std::size_t(joint)].zero_offset_rad);
-    speed.push_back(float(no_load_speed_rad_s[std::size_t(joint)]));
-  }
-  document["zero_offset_rad"] = zero;
-  document["no_load_speed_rad_s"] = speed;
-  return document.dump(2) + "\n";
-}
-
 // What every seed's run shares: the motors the plant emulates, the plant's options, the
-// actuators file that tells the firmware the same values, and the fixed-point weights the
+// actuators file that tells the firmware the same drivers, and the fixed-point weights the
 // bit-exact check replays.
 struct Bench {
   std::array<MotorSetup, kMotorCount> motors{};
   PlantOptions options;
   std::filesystem::path actuators_path;
   fixed::ControllerWeights weights;
-  fixed::JointFloats no_load_speed_rad_s{};
   double period_s = 0;
 };
-
-std::array<MotorSetup, kMotorCount> emulated_motors(const fixed::ControllerWeights& weights,
-                                                    const Scenario& scenario) {
-  std::array<MotorSetup, kMotorCount> motors{};
-  for (int joint = 0; joint < kMotorCount; ++joint) {
-    const fixed::JointActuator& actuator = weights.actuators[std::size_t(joint)];
-    MotorSetup& motor = motors[std::size_t(joint)];
-    motor.can_id = actuator.can_id;
-    motor.direction = actuator.direction;
-    motor.reply_bytes = std::size_t(scenario.reply_bytes);
-    motor.timeout_ticks = scenario.driver_timeout_ticks;
-  }
-  return motors;
-}
 
 double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
   double limit_nm = 0;
@@ -97,20 +52,42 @@ double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
   return limit_nm;
 }
 
-PlantOptions plant_options(const HilSetup& setup, double period_s) {
+// The drivers of the bench: the user's actuators file or the defaults, with the scenario's
+// reply size. In real time the plant is not a real-time system: its state changes once per its
+// own period, unsynchronized with the firmware's ticks, and on a general-purpose host (more so
+// under qemu) it stalls for tens of ms now and then. The firmware it starts is told so: its
+// watchdog and stuck-encoder checks get 40 ticks (200 ms at 200 Hz) instead of the ones meant
+// for real drivers, which answer within a millisecond. Lockstep keeps the real ones.
+motor::ActuatorsConfig bench_actuators(const HilSetup& setup,
+                                       const fixed::ControllerWeights& weights) {
+  motor::ActuatorsConfig actuators =
+      setup.actuators_path ? read_actuators_file(*setup.actuators_path) : motor::ActuatorsConfig{};
+  if (setup.scenario.reply_bytes) actuators.reply_bytes = std::size_t(*setup.scenario.reply_bytes);
+  if (!setup.lockstep) {
+    actuators.feedback_timeout_ticks = 40;
+    actuators.encoder_stuck_replies = 40;
+  }
+  for (const int bus : actuators.bus_of_joint) {
+    if (bus != 0) {
+      throw InputError("the HIL plays the robot on one bus: every bus_of_joint entry of the "
+                       "actuators file must be 0");
+    }
+  }
+  if (const fixed::ActuatorsFit fit = fixed::check_actuators_fit(weights, actuators); !fit.fits()) {
+    std::array<char, 200> problem{};
+    fixed::describe_actuators_fit(fit, problem);
+    throw InputError(std::string("the actuators file's ") + problem.data());
+  }
+  return actuators;
+}
+
+PlantOptions plant_options(const HilSetup& setup, double period_s,
+                           const motor::ActuatorsConfig& actuators) {
   PlantOptions options;
   options.lockstep = setup.lockstep;
   options.control_period_s = period_s;
   options.frame_wait_ms = setup.frame_wait_ms;
-  // In real time the plant is not a real-time system: its state changes once per its own
-  // period, unsynchronized with the firmware's ticks, and on a general-purpose host (more so
-  // under qemu) it stalls for tens of ms now and then. The firmware it starts is told so: its
-  // watchdog and stuck-encoder checks get 40 ticks (200 ms at 200 Hz) instead of the 5 and 3
-  // meant for real drivers, which answer within a millisecond. Lockstep keeps the real ones.
-  if (!setup.lockstep) {
-    options.feedback_timeout_ticks = 40;
-    options.encoder_stuck_replies = 40;
-  }
+  options.actuators = actuators;
   return options;
 }
 
@@ -225,9 +202,9 @@ void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
 }
 
 // Lockstep only: every tick's commands in the recording against the fixed-point reference.
-void check_recording(SeedOutcome& result, const Bench& bench) {
-  result.bit_exact = check_bit_exact(read_candump_file(result.candump_path), bench.weights,
-                                     bench.motors, bench.no_load_speed_rad_s);
+void check_recording(SeedOutcome& result, const Bench& bench,
+                     const std::vector<LoggedFrame>& recording) {
+  result.bit_exact = check_bit_exact(recording, bench.weights, bench.motors);
   if (!result.bit_exact->passed()) {
     result.failures.push_back(seed_failure(
         result,
@@ -235,6 +212,15 @@ void check_recording(SeedOutcome& result, const Bench& bench) {
             std::to_string(result.bit_exact->ticks_checked - result.bit_exact->ticks_matching) +
             " of " + std::to_string(result.bit_exact->ticks_checked) +
             " ticks differ from the fixed-point reference"));
+  }
+}
+
+// The recording must end with every motor released (zero torque, then exit motor mode).
+void check_release_of_motors(SeedOutcome& result, const Bench& bench,
+                             const std::vector<LoggedFrame>& recording) {
+  result.release = check_release(recording, bench.motors);
+  if (!result.release->passed()) {
+    result.failures.push_back(seed_failure(result, "release check: " + result.release->problem));
   }
 }
 
@@ -271,13 +257,18 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   result.counters = plant.counters();
   result.detectable_tick = plant.detectable_tick();
   if (firmware) {
+    // Stopped as a service manager stops it; its stop sequence goes into the recording too.
+    firmware->request_stop();
+    plant.record_until_stopped([&] { return firmware->poll().has_value(); }, 0.05, 5.0);
     result.firmware_exit_status = firmware->stop(std::chrono::milliseconds(5000));
   }
   log.finish();
+  const std::vector<LoggedFrame> recording = read_candump_file(result.candump_path);
+  if (firmware) check_release_of_motors(result, bench, recording);
 
   result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr);
   record_safe_state(result, plant);
-  if (setup.lockstep) check_recording(result, bench);
+  if (setup.lockstep) check_recording(result, bench, recording);
   // The host's own run of the same design and seed: what the HIL is measured against.
   result.host_distance_m = runner.run(design, seed).distance_m;
   judge_seed(result, setup.scenario.expect);
@@ -303,17 +294,12 @@ HilOutcome run_hil(const HilSetup& setup) {
   validate_run_config(config);
   const RobotModel robot = load_design_model(design_file, config.episode.physics_step_s);
 
-  bench.motors = emulated_motors(bench.weights, scenario);
-  bench.options = plant_options(setup, bench.period_s);
-  for (int joint = 0; joint < kMotorCount; ++joint) {
-    bench.no_load_speed_rad_s[std::size_t(joint)] =
-        float(config.actuator.no_load_speed_rad_s[std::size_t(joint)]);
-  }
+  const motor::ActuatorsConfig actuators = bench_actuators(setup, bench.weights);
+  bench.motors = emulated_motors(bench.weights, actuators, scenario);
+  bench.options = plant_options(setup, bench.period_s, actuators);
   std::filesystem::create_directories(setup.out_dir);
   bench.actuators_path = setup.out_dir / "actuators.json";
-  write_file_atomically(
-      bench.actuators_path,
-      actuators_file(bench.motors, config.actuator.no_load_speed_rad_s, bench.options));
+  write_file_atomically(bench.actuators_path, actuators_file_text(actuators));
 
   HilOutcome outcome;
   outcome.torque_limit_nm = largest_torque_limit_nm(bench.weights);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hil/check/bit_exact_check.h"
+#include "hil/check/release_check.h"
 #include "hil/check/telemetry_check.h"
 #include "hil/scenario/scenario.h"
 
@@ -25,6 +26,8 @@ struct HilSetup {
   std::filesystem::path firmware_path;
   int dds_domain = 0;       // telemetry; -1: do not subscribe (and start the firmware --no-dds)
   std::filesystem::path out_dir;  // per-seed recordings, logs and the actuators file
+  // The drivers fitted to the robot (an actuators file); none: the AK80-6-class defaults.
+  std::optional<std::filesystem::path> actuators_path;
   Scenario scenario;
   int frame_wait_ms = 500;
 };
@@ -44,6 +47,7 @@ struct SeedOutcome {
   int firmware_exit_status = -1;
   std::optional<BitExactResult> bit_exact;         // lockstep only
   std::optional<TelemetryCheck> telemetry;         // with DDS
+  std::optional<ReleaseCheck> release;             // when the harness stopped the firmware
   double wall_s = 0;
   double simulated_s = 0;
   std::filesystem::path candump_path;

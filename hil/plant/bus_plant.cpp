@@ -38,6 +38,11 @@ BusPlant::BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCo
   ticks_.reserve(std::size_t(scenario.control_steps) + 64);
 }
 
+void BusPlant::log_frame(std::uint32_t id, std::span<const std::uint8_t> data) {
+  if (log_) log_->frame(now_s(), id, data);
+  ++frames_this_tick_;
+}
+
 double BusPlant::now_s() const {
   if (!options_.lockstep) return wall_clock_s();
   return double(tick_) * options_.control_period_s + 1e-6 * double(frames_this_tick_);
@@ -53,8 +58,7 @@ void BusPlant::send(std::uint32_t id, std::span<const std::uint8_t> data) {
   frame.id = id;
   frame.size = std::uint8_t(data.size());
   std::copy(data.begin(), data.end(), frame.data.begin());
-  if (log_) log_->frame(now_s(), id, data);
-  ++frames_this_tick_;
+  log_frame(id, data);
   if (socket_.send(frame)) ++counters_.frames_sent;
 }
 
@@ -73,7 +77,7 @@ void BusPlant::apply_faults() {
           // Its last reply reached the firmware at last_delivery_tick_; the watchdog fires once
           // more than feedback_timeout_ticks ticks have passed since.
           detectable_tick_ = last_delivery_tick_[std::size_t(fault.joint)] +
-                             options_.feedback_timeout_ticks;
+                             options_.actuators.feedback_timeout_ticks;
         }
         motors_[std::size_t(fault.joint)].faults().silent = true;
         break;
@@ -98,7 +102,7 @@ void BusPlant::note_delivery(int motor, const FrameBytes& data, std::uint8_t siz
   last_delivery_tick_[index] = tick_;
   motor::MotorReply reply;
   motor::decode_reply(std::span(data).first(size), motors_[index].setup().ranges, reply);
-  const bool moving = std::abs(reply.velocity_rad_s) >= options_.encoder_stuck_velocity_rad_s;
+  const bool moving = std::abs(reply.velocity_rad_s) >= options_.actuators.encoder_stuck_velocity_rad_s;
   stuck_deliveries_[index] =
       moving && last_delivered_position_[index] == reply.position_rad ? stuck_deliveries_[index] + 1 : 0;
   last_delivered_position_[index] = reply.position_rad;
@@ -107,7 +111,7 @@ void BusPlant::note_delivery(int motor, const FrameBytes& data, std::uint8_t siz
     if (!active(fault) || fault.joint != motor) continue;
     if (fault.type == FaultType::motor_error && reply.error_code != 0) detectable_tick_ = tick_;
     if (fault.type == FaultType::stuck_encoder &&
-        stuck_deliveries_[index] >= options_.encoder_stuck_replies) {
+        stuck_deliveries_[index] >= options_.actuators.encoder_stuck_replies) {
       detectable_tick_ = tick_;
     }
   }
@@ -138,7 +142,7 @@ void BusPlant::deliver_replies() {
       ++counters_.frames_lost;
       continue;
     }
-    send(kReplyId, std::span(reply.data).first(reply.size));
+    send(options_.actuators.reply_can_id, std::span(reply.data).first(reply.size));
     note_delivery(reply.motor, reply.data, reply.size);
   }
   pending_.resize(kept);
@@ -148,8 +152,7 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
                              std::array<bool, kMotorCount>& heard, bool& exit_seen,
                              bool& motion_seen, const std::array<float, kMotorCount>& angle,
                              const std::array<float, kMotorCount>& velocity) {
-  if (log_) log_->frame(now_s(), frame.id, frame.bytes());
-  ++frames_this_tick_;
+  log_frame(frame.id, frame.bytes());
   ++counters_.frames_received;
   int motor_index = -1;
   for (int index = 0; index < kMotorCount; ++index) {
@@ -202,7 +205,7 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
   if (options_.lockstep) {
     make_replies(angle, velocity);  // answers to the last tick's frames, from the state now
     deliver_replies();
-    if (!bus_silent_) send(kSyncId, std::span<const std::uint8_t>());
+    if (!bus_silent_) send(motor::kSyncCanId, std::span<const std::uint8_t>());
   } else {
     if (tick_ == 1) realtime_start_s_ = monotonic_s();
     deliver_replies();  // the delayed ones now due
@@ -275,6 +278,21 @@ void BusPlant::command(std::span<const double> observation, JointArray& commande
     commanded_torque_nm[std::size_t(index)] = physics_started_ ? double(last.torque_nm[std::size_t(index)]) : 0.0;
   }
   active_force_n = {};
+}
+
+void BusPlant::record_until_stopped(const std::function<bool()>& stopped, double quiet_s,
+                                    double timeout_s) {
+  const double give_up_s = monotonic_s() + timeout_s;
+  double last_frame_s = monotonic_s();
+  can::Frame frame;
+  while (monotonic_s() < give_up_s) {
+    while (socket_.receive(frame) == can::ReceiveStatus::frame) {
+      log_frame(frame.id, frame.bytes());
+      last_frame_s = monotonic_s();
+    }
+    if (stopped() && monotonic_s() - last_frame_s >= quiet_s) break;
+    socket_.wait_readable(5);
+  }
 }
 
 bool BusPlant::finished() const {

@@ -4,7 +4,8 @@
 // steps MuJoCo with the physical muscle network and asks this plant, once per control period,
 // what torques the motors produce; the plant gets them from the firmware over the bus.
 //
-// Lockstep (deterministic): per tick the plant delivers the replies due, sends SYNC (id 0x080),
+// Lockstep (deterministic): per tick the plant delivers the replies due, sends SYNC (an empty
+// frame on motor::kSyncCanId),
 // waits for the firmware's frames, then the runner advances one control period. Replies are
 // generated at the start of the tick after the command they answer, from the state there, so
 // the firmware's tick k sees the robot at the start of period k, as the host's controller does.
@@ -16,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <random>
 #include <vector>
@@ -25,13 +27,12 @@
 #include "hil/scenario/scenario.h"
 #include "host/sim/command_source.h"
 #include "shared/can/can_socket.h"
+#include "shared/motor/actuators_config.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep::hil {
 
 inline constexpr int kMotorCount = robot::kActuatedJointCount;
-inline constexpr std::uint32_t kSyncId = 0x080;  // CANopen SYNC, as the firmware expects
-inline constexpr std::uint32_t kReplyId = 0x000;  // drivers answer to the host's id (bgkatz: 0)
 
 struct PlantOptions {
   bool lockstep = true;
@@ -40,11 +41,9 @@ struct PlantOptions {
   int frame_wait_ms = 500;
   // Ticks the firmware may take to arm before the plant gives up on it.
   std::uint64_t arming_tick_limit = 2000;
-  // The firmware's watchdog and stuck-encoder thresholds (the actuators file the plant writes
-  // for it), to know when a fault became detectable.
-  std::uint32_t feedback_timeout_ticks = 5;
-  std::uint32_t encoder_stuck_replies = 3;
-  float encoder_stuck_velocity_rad_s = 0.5f;
+  // The actuators file the firmware runs with: the id the drivers answer on, and the watchdog
+  // and stuck-encoder thresholds, to know when a fault became detectable.
+  motor::ActuatorsConfig actuators{};
   std::uint64_t random_seed = 1;
 };
 
@@ -90,6 +89,12 @@ class BusPlant final : public CommandSource {
                body::RobotMuscleVector<double>& active_force_n) override;
   bool finished() const override;
 
+  // After the episode: records what is still sent on the bus (the firmware's stop sequence:
+  // zero torque, then exit motor mode) until `stopped()` holds and the bus has been quiet for
+  // `quiet_s`, or `timeout_s` passed. The drivers no longer act on it.
+  void record_until_stopped(const std::function<bool()>& stopped, double quiet_s,
+                            double timeout_s);
+
   const std::vector<TickRecord>& ticks() const { return ticks_; }
   const PlantCounters& counters() const { return counters_; }
   // The first tick in which the firmware's SAFE sequence was seen on the bus: its zero-torque
@@ -120,6 +125,7 @@ class BusPlant final : public CommandSource {
                      std::array<bool, kMotorCount>& heard, bool& exit_seen, bool& motion_seen,
                      const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
   void note_delivery(int motor, const FrameBytes& data, std::uint8_t size);
+  void log_frame(std::uint32_t id, std::span<const std::uint8_t> data);
   double now_s() const;
 
   can::CanSocket& socket_;

@@ -148,7 +148,7 @@ Scenario read_scenario_file(const std::filesystem::path& path) {
   }
   if (document.contains("reply_bytes")) {
     scenario.reply_bytes = int(integer(document["reply_bytes"], path, "reply_bytes", 6, 8));
-    if (scenario.reply_bytes == 7) refuse(path, "reply_bytes must be 6 or 8");
+    if (*scenario.reply_bytes == 7) refuse(path, "reply_bytes must be 6 or 8");
   }
   if (document.contains("driver_timeout_ticks")) {
     scenario.driver_timeout_ticks =

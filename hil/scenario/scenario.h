@@ -7,8 +7,10 @@
 //     "description": "the left knee's driver stops answering mid-walk",
 //     "control_steps": 5000,          episode length once the motors are armed
 //     "seeds": [1000, 1001],          initial-posture seeds, one firmware run each
-//     "reply_bytes": 6,               6, or 8 (replies with temperature and error code)
+//     "reply_bytes": 8,               6, or 8 (replies with temperature and error code); overrides
+//                                     the actuators file's for this scenario (default: its own)
 //     "driver_timeout_ticks": 20,     a driver zeroes its torque after this long without commands
+//                                     (default: motor::kDriverTimeout)
 //     "after_safe_ticks": 10,         ticks the plant keeps running once the firmware is SAFE
 //     "faults": [
 //       {"type": "frame_loss", "start_step": 0, "rate": 0.01},
@@ -35,6 +37,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "shared/motor/actuator_description.h"
 
 namespace ep::hil {
 
@@ -63,8 +67,8 @@ struct Scenario {
   std::string description;
   int control_steps = 5000;
   std::vector<std::uint64_t> seeds{1000};
-  int reply_bytes = 6;
-  std::uint32_t driver_timeout_ticks = 20;
+  std::optional<int> reply_bytes;  // none: the actuators file's
+  std::uint32_t driver_timeout_ticks = std::uint32_t(motor::kDriverTimeout.default_value);
   std::uint32_t after_safe_ticks = 10;
   std::vector<Fault> faults;
   Expectation expect;

@@ -13,7 +13,6 @@
 #include "shared/fixed/scale_conversion.h"
 #include "shared/util/sha256.h"
 #include "shared/weights/weights_file.h"
-#include "shared/weights/weights_file_bytes.h"
 
 namespace ep::cli {
 namespace {
@@ -75,13 +74,15 @@ void print_weights(const fixed::ControllerWeights& weights) {
     }
     std::printf("\n");
   }
-  std::printf("actuators:  joint     CAN id  direction  torque limit [N m]  range [rad]\n");
+  std::printf("actuators:  joint     CAN id  direction  peak torque [N m]  no-load speed [rad/s]"
+              "  range [rad]\n");
   for (std::size_t joint = 0; joint < weights.actuators.size(); ++joint) {
     const fixed::JointActuator& actuator = weights.actuators[joint];
-    std::printf("            %-8s  %6d  %9d  %18s  %s .. %s\n",
+    std::printf("            %-8s  %6d  %9d  %17s  %21s  %s .. %s\n",
                 std::string(robot::kActuatedJointNames[joint]).c_str(), actuator.can_id,
                 actuator.direction,
                 fixed_text(fixed::dequantize(actuator.torque_limit, weights.torque_scale), 2).c_str(),
+                fixed_text(double(actuator.no_load_speed_rad_s), 2).c_str(),
                 fixed_text(fixed::dequantize(actuator.position_min, weights.input_scale), 3).c_str(),
                 fixed_text(fixed::dequantize(actuator.position_max, weights.input_scale), 3).c_str());
   }

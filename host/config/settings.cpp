@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/common/input_error.h"
+#include "shared/motor/actuator_description.h"
 
 namespace ep {
 namespace {
@@ -61,7 +62,17 @@ struct SettingSpec {
 
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
 
-// The table. Defaults and their reasons live here and nowhere else.
+// A per-joint setting "actuator.KEY" from the actuator's declaration.
+template <const motor::ActuatorParameter& parameter>
+SettingSpec actuator_setting(JointArray& (*access)(RunConfig&)) {
+  static const std::string key = "actuator." + std::string(parameter.key);
+  return {key, parameter.unit, parameter.description,
+          JointRealField{access, all_joints(parameter.default_value), parameter.min,
+                         parameter.max}};
+}
+
+// The table. Defaults and their reasons live here and nowhere else (the actuator's: in
+// shared/motor/actuator_description.h).
 const std::array<SettingSpec, 40> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
@@ -104,19 +115,14 @@ const std::array<SettingSpec, 40> kSettings = {{
      "out (observation = 6 joint angles and 6 velocities, as the motor drivers report).",
      RealField{[](RunConfig& c) -> double& { return c.observation.phase_clock_hz; }, 0.0, 0.0,
                50.0}},
-    {"actuator.peak_torque_nm", "N m", "Peak motor torque at rest (AK80-6 class: 12 N m).",
-     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.peak_torque_nm; },
-                    all_joints(12.0), 0.0, 1000.0}},
-    {"actuator.rated_torque_nm", "N m",
-     "Rated (continuous, thermal) motor torque, compared with each joint's RMS torque "
-     "(AK80-6 class: 6 N m).",
-     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.rated_torque_nm; },
-                    all_joints(6.0), 0.0, 1000.0}},
-    {"actuator.no_load_speed_rad_s", "rad/s",
-     "Joint speed at which the available motoring torque reaches zero (AK80-6 class at 24 V: "
-     "38 rad/s).",
-     JointRealField{[](RunConfig& c) -> JointArray& { return c.actuator.no_load_speed_rad_s; },
-                    all_joints(38.0), 0.1, 10000.0}},
+    // The motor's envelope: declared with the firmware's and the plant's view of the same
+    // actuator in shared/motor/actuator_description.h.
+    actuator_setting<motor::kPeakTorque>(
+        [](RunConfig& c) -> JointArray& { return c.actuator.peak_torque_nm; }),
+    actuator_setting<motor::kRatedTorque>(
+        [](RunConfig& c) -> JointArray& { return c.actuator.rated_torque_nm; }),
+    actuator_setting<motor::kNoLoadSpeed>(
+        [](RunConfig& c) -> JointArray& { return c.actuator.no_load_speed_rad_s; }),
     {"reward.alpha", "1/W",
      "Energy penalty weight: P_E = alpha/T * sum_t sum_i |tau_i v_i| (paper Eq. 12). 0.01 as "
      "in the prototype; 0.1 made standing still a trap (DESIGN.md 3a).",

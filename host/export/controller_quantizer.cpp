@@ -121,7 +121,8 @@ fixed::ControllerWeights quantize_controller(const QuantizationRequest& request)
         std::uint8_t(can_id), std::int8_t(direction),
         fixed::quantize_int16(config.actuator.peak_torque_nm[index], weights.torque_scale),
         fixed::quantize_int16(binding.range_min_rad, weights.input_scale),
-        fixed::quantize_int16(binding.range_max_rad, weights.input_scale)};
+        fixed::quantize_int16(binding.range_max_rad, weights.input_scale),
+        float(config.actuator.no_load_speed_rad_s[index])};
   }
 
   // The force scale (f_a', p, f_a' - p) is the last layer's output scale in the body modes.

@@ -1,7 +1,9 @@
-// The fixed-point controller (shared/fixed/fixed_controller.h) as the command source of a
-// simulated episode, with the conversions the firmware makes at its edges: observation [rad,
-// rad/s] -> int16 at the input scale; int16 torque -> N m. Lets the plant judge the exact
-// integer controller the robot will run.
+// The fixed-point controller as the command source of a simulated episode, computed exactly as
+// the robot computes it: shared/fixed/robot_controller_step.h, the firmware's own arithmetic
+// from joint states to motor torques (observation quantized in single precision, the integer
+// controller, the weights' torque-speed envelope at the observed velocity). Lets the plant
+// judge the exact controller the robot will run, and the exporter's parity figures be the
+// firmware's.
 #pragma once
 
 #include <array>
@@ -9,13 +11,15 @@
 #include "host/sim/command_source.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/fixed_controller.h"
+#include "shared/fixed/robot_controller_step.h"
 
 namespace ep {
 
 class FixedPointCommand final : public CommandSource {
  public:
-  // `weights` must outlive this.
-  explicit FixedPointCommand(const fixed::ControllerWeights& weights) : weights_(weights) {}
+  // `weights` must outlive this. Throws InputError unless they take the robot's 12 inputs
+  // (joint angles and velocities), as the firmware requires.
+  explicit FixedPointCommand(const fixed::ControllerWeights& weights);
 
   void command(std::span<const double> observation, JointArray& commanded_torque_nm,
                body::RobotMuscleVector<double>& active_force_n) override;
@@ -24,6 +28,7 @@ class FixedPointCommand final : public CommandSource {
 
  private:
   const fixed::ControllerWeights& weights_;
+  fixed::RobotScales scales_{};
   std::array<std::int16_t, fixed::kMaxInputs> input_{};
   fixed::ControllerStep step_{};
 };

@@ -7,6 +7,7 @@
 #include "host/export/fixed_point_command.h"
 #include "host/sim/design_command.h"
 #include "host/sim/episode_runner.h"
+#include "shared/motor/torque_speed_envelope.h"
 
 namespace ep {
 
@@ -23,10 +24,16 @@ TorqueParity torque_parity(const Design& design, MuscleRealization muscles,
   for (std::size_t row = 0; row < observations.rows(); ++row) {
     float_command.command(observations.row(row), float_torque, active);
     fixed_command.command(observations.row(row), fixed_torque, active);
+    // Both as the motors would deliver them: the float torque within the design's envelope at
+    // the observed velocity; the fixed one is already (robot_controller_step).
+    const std::span<const double> velocity =
+        observations.row(row).subspan(float_torque.size(), float_torque.size());
     for (std::size_t joint = 0; joint < float_torque.size(); ++joint) {
-      const double peak = actuator.peak_torque_nm[joint];
-      const double error = std::abs(std::clamp(float_torque[joint], -peak, peak) -
-                                    std::clamp(fixed_torque[joint], -peak, peak));
+      const motor::TorqueSpeedLimits<double> limits{actuator.peak_torque_nm[joint],
+                                                    actuator.no_load_speed_rad_s[joint]};
+      const double error = std::abs(
+          motor::deliverable_torque_nm(limits, float_torque[joint], velocity[joint]) -
+          fixed_torque[joint]);
       parity.largest_error_nm[joint] = std::max(parity.largest_error_nm[joint], error);
     }
   }

@@ -15,14 +15,15 @@ namespace ep {
 
 struct TorqueParity {
   std::size_t observations = 0;
-  JointArray largest_error_nm{};  // max |tau_fixed - tau_float| per joint, both within limits
+  JointArray largest_error_nm{};  // max |tau_fixed - tau_float| per joint, both deliverable
   // The same over each actuator's range, 2 x its peak torque.
   JointArray largest_error_of_range{};
   double worst_error_of_range = 0;  // max over joints
 };
 
 // `design`: the float design as trained; `weights`: its fixed-point export. Both torques are
-// clamped to the actuators' peak torques, as the motors would.
+// compared as the motors would deliver them: within the actuators' torque-speed envelope at
+// the observation's velocities.
 TorqueParity torque_parity(const Design& design, MuscleRealization muscles,
                            const fixed::ControllerWeights& weights, const ActuatorConfig& actuator,
                            const ObservationSet& observations);

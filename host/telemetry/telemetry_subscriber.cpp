@@ -69,6 +69,7 @@ struct TelemetrySubscriber::Participant : dds::DataReaderListener {
   std::condition_variable arrived;
   std::deque<TelemetryRecord> queue;
   std::uint64_t joint_states = 0;
+  std::vector<std::string> last_joint_names;
 
   ~Participant() override {
     if (participant == nullptr) return;
@@ -95,6 +96,7 @@ struct TelemetrySubscriber::Participant : dds::DataReaderListener {
         if (!info.valid_data) continue;
         const std::lock_guard lock(mutex);
         ++joint_states;
+        last_joint_names = message.name();
       }
     }
   }
@@ -155,6 +157,11 @@ std::optional<TelemetryRecord> TelemetrySubscriber::next(std::chrono::millisecon
   TelemetryRecord record = std::move(participant_->queue.front());
   participant_->queue.pop_front();
   return record;
+}
+
+std::vector<std::string> TelemetrySubscriber::last_joint_state_names() const {
+  const std::lock_guard lock(participant_->mutex);
+  return participant_->last_joint_names;
 }
 
 std::uint64_t TelemetrySubscriber::joint_states_received() const {

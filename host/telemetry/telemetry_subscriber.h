@@ -1,5 +1,6 @@
 // Reads the firmware's DDS telemetry (DESIGN.md section 5): the ep_msgs/Telemetry samples on
-// rt/ep/telemetry, and a count of the sensor_msgs/JointState samples on rt/ep/joint_states.
+// rt/ep/telemetry, and a count and the joint names of the sensor_msgs/JointState samples on
+// rt/ep/joint_states.
 // Used by `ep telemetry` and by the HIL harness to check what the firmware says it did. The
 // DDS types stay behind this interface.
 #pragma once
@@ -10,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ep::telemetry {
 
@@ -52,6 +54,9 @@ class TelemetrySubscriber {
   std::optional<TelemetryRecord> next(std::chrono::milliseconds timeout);
 
   std::uint64_t joint_states_received() const;
+  // The joint names of the newest JointState received (the joints it had measured), in order;
+  // empty before the first.
+  std::vector<std::string> last_joint_state_names() const;
   // Writers matched on the telemetry topic so far (a firmware discovered and accepted).
   int matched_writers() const;
 

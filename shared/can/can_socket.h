@@ -18,20 +18,9 @@
 #include <span>
 #include <string>
 
+#include "shared/can/can_frame.h"
+
 namespace ep::can {
-
-struct Frame {
-  std::uint32_t id = 0;  // 11-bit standard id
-  std::uint8_t size = 0;
-  std::array<std::uint8_t, 8> data{};
-  std::span<const std::uint8_t> bytes() const { return std::span(data).first(size); }
-};
-
-// Accept frames whose id & mask == id & mask (the kernel filters them).
-struct IdFilter {
-  std::uint32_t id;
-  std::uint32_t mask;
-};
 
 enum class ReceiveStatus { frame, none, error };
 

@@ -64,13 +64,15 @@ struct QuantizedBody {
   Requantizer torque{};     // R'^T f (moment_arm * force) -> torque_scale
 };
 
-// One joint's motor: where it is on the bus and what it may do.
+// One joint's motor: where it is on the bus and the torque-speed envelope the host trained
+// within (shared/motor/torque_speed_envelope.h), which the firmware limits it to.
 struct JointActuator {
   std::uint8_t can_id = 0;           // motor driver id on the bus, 1..127
   std::int8_t direction = 0;         // +1: motor and joint angles agree; -1: mirrored (0: unset)
   std::int16_t torque_limit = 0;     // peak |tau| at torque_scale, > 0
   std::int16_t position_min = 0;     // joint range at input_scale [rad]
   std::int16_t position_max = 0;
+  float no_load_speed_rad_s = 0;     // where the motoring torque reaches zero, > 0 (format 2)
 };
 
 struct ControllerWeights {

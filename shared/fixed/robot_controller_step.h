@@ -1,11 +1,12 @@
 // The controller step as the robot computes it, from motor feedback to motor torques: the
 // firmware's per-tick arithmetic at the edges of the integer controller (DESIGN.md section 5),
-// in one place so that the firmware and the HIL harness's reference compute the same bits from
-// the same replies (the HIL issue's bit-exact check).
+// in one place so that the firmware, the HIL harness's bit-exact reference and the exporter's
+// parity check (host/export) compute the same bits from the same joint states.
 //
 //   reply (motor frame) -> joint = direction * (p - zero offset), v = direction * v_motor
 //   -> int16 observation at the input scale -> run_controller -> int16 torque -> N m
-//   -> torque-speed envelope at the reported velocity -> motor frame: direction * torque
+//   -> torque-speed envelope (the weights' peak torque and no-load speed) at the reported
+//   velocity -> motor frame: direction * torque
 //
 // Single precision, no heap, no exceptions; with -ffp-contract=off (the top-level CMake) every
 // target rounds the same way.
@@ -48,9 +49,9 @@ inline float joint_angle_from_motor(int direction, float zero_offset_rad, float 
 
 // One step: joint angles and velocities (joint frame) in, the torques to command [N m, joint
 // frame, within the torque-speed envelope] out. `step` keeps the integer controller's values.
+// The weights take 12 inputs (angles, velocities), as the firmware checks.
 inline void robot_controller_step(const ControllerWeights& weights, const RobotScales& scales,
                                   const JointFloats& angle_rad, const JointFloats& velocity_rad_s,
-                                  const JointFloats& no_load_speed_rad_s,
                                   std::array<std::int16_t, kMaxInputs>& observation,
                                   ControllerStep& step, JointFloats& torque_nm) {
   constexpr int joints = robot::kActuatedJointCount;
@@ -65,7 +66,7 @@ inline void robot_controller_step(const ControllerWeights& weights, const RobotS
     const JointActuator& actuator = weights.actuators[std::size_t(joint)];
     const motor::TorqueSpeedLimits<float> limits{
         float(actuator.torque_limit) * scales.torque_nm_per_step,
-        no_load_speed_rad_s[std::size_t(joint)]};
+        actuator.no_load_speed_rad_s};
     torque_nm[std::size_t(joint)] = motor::deliverable_torque_nm(
         limits, float(step.torque[std::size_t(joint)]) * scales.torque_nm_per_step,
         velocity_rad_s[std::size_t(joint)]);

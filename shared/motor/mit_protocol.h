@@ -10,9 +10,9 @@
 //                                         ... FD exit motor mode, ... FE set position zero
 //
 // The ranges differ between actuator models and firmware versions, so they are configuration
-// (ActuatorRanges), never constants; the defaults are an AK80-6-class set matching the training
-// actuator model (12 N m peak, 38 rad/s no-load). Encoding clamps out-of-range values to the
-// range; decoding checks the frame size. No heap, no exceptions: usable on the firmware core.
+// (ActuatorRanges, declared with their AK80-6-class defaults in shared/motor/actuator_description.h),
+// never constants. Encoding clamps out-of-range values to the range; decoding checks the frame
+// size. No heap, no exceptions: usable on the firmware core.
 #pragma once
 
 #include <array>
@@ -21,20 +21,9 @@
 #include <cstdint>
 #include <span>
 
+#include "shared/motor/actuator_description.h"
+
 namespace ep::motor {
-
-struct ValueRange {
-  float min;
-  float max;
-};
-
-struct ActuatorRanges {
-  ValueRange position_rad{-12.5f, 12.5f};
-  ValueRange velocity_rad_s{-50.0f, 50.0f};
-  ValueRange kp{0.0f, 500.0f};           // [N m / rad]
-  ValueRange kd{0.0f, 5.0f};             // [N m s / rad]
-  ValueRange torque_nm{-12.0f, 12.0f};   // command feed-forward and reply torque
-};
 
 inline constexpr std::size_t kCommandSize = 8;
 inline constexpr std::size_t kReplySize = 6;

@@ -4,14 +4,14 @@
 //
 // Layout, little-endian, offsets in bytes:
 //   0   magic 89 45 50 57 0D 0A 1A 0A ("\x89EPW\r\n\x1a\n": catches text-mode transfers)
-//   8   u16 format version (1)          10  u16 flags (bit 0: signed)
+//   8   u16 format version (2)          10  u16 flags (bit 0: signed)
 //   12  u32 file size, bytes            16  u8 mode (0 physical, 1 emulated, 2 direct)
 //   17  u8 layer count (1..4)           18  u8 input count (12..16)   19  u8 joint count (6)
 //   20  u32 control period [us]         24  model SHA-256 (32)        56  config SHA-256 (32)
 //   88  input scale                     96  torque scale              (scale: i32 significand,
 //   104 6 x actuator: u8 CAN id, i8 direction, i16 torque limit,        i32 exponent)
-//       i16 position min, i16 position max
-//   152 layers, each: u16 inputs, u16 outputs, u8 activation, 3 zero bytes, weight scale,
+//       i16 position min, i16 position max, f32 no-load speed [rad/s]
+//   176 layers, each: u16 inputs, u16 outputs, u8 activation, 3 zero bytes, weight scale,
 //       output scale, requantizer (i32 multiplier, i32 shift), i16 weights[outputs x inputs],
 //       i32 bias[outputs]
 //   then, modes physical and emulated: body: scales of moment arm, stiffness, extension,
@@ -28,8 +28,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <span>
 
 #include "shared/fixed/controller_weights.h"
@@ -40,11 +42,13 @@ namespace ep::weights {
 
 inline constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'E', 'P', 'W', '\r', '\n', 0x1A,
                                                        '\n'};
-inline constexpr std::uint16_t kFormatVersion = 1;
+// 2: the actuators carry the no-load speed (format 1 files are refused: re-export them).
+inline constexpr std::uint16_t kFormatVersion = 2;
 inline constexpr std::uint16_t kFlagSigned = 1;
 inline constexpr std::size_t kSignatureSize = 64;
 inline constexpr std::size_t kCrcSize = 4;
-inline constexpr std::size_t kHeaderSize = 152;
+inline constexpr std::size_t kActuatorSize = 12;
+inline constexpr std::size_t kHeaderSize = 104 + robot::kActuatedJointCount * kActuatorSize;
 inline constexpr std::size_t kLayerHeaderSize = 32;
 inline constexpr std::size_t kBodySize = 5 * 8 + 2 * body::kMomentArmCount +
                                          2 * body::kMusclesPerLeg + 4 * body::kMusclesPerLeg +
@@ -74,7 +78,7 @@ enum class ReadError : std::uint8_t {
   bad_activation,
   bad_scale,            // a tensor scale outside its normalized range
   bad_requantizer,
-  bad_actuator,         // CAN id, direction, torque limit or joint range
+  bad_actuator,         // CAN id, direction, torque limit, joint range or no-load speed
   bad_control_period,
   bad_layout,           // reserved bytes set, or the fields do not end at the CRC
 };
@@ -96,7 +100,8 @@ constexpr const char* read_error_message(ReadError error) {
     case ReadError::bad_activation: return "unknown activation";
     case ReadError::bad_scale: return "tensor scale out of range";
     case ReadError::bad_requantizer: return "requantizer out of range";
-    case ReadError::bad_actuator: return "bad actuator map (CAN id, direction, limit or range)";
+    case ReadError::bad_actuator:
+      return "bad actuator map (CAN id, direction, torque limit, range or no-load speed)";
     case ReadError::bad_control_period: return "control period out of range";
     case ReadError::bad_layout: return "fields do not match the layout";
   }
@@ -106,10 +111,26 @@ constexpr const char* read_error_message(ReadError error) {
 struct ReadResult {
   ReadError error = ReadError::none;
   std::uint32_t offset = 0;  // byte where the problem was found
+  std::uint16_t version = 0;  // the file's format version, once the magic matched
   bool signature_present = false;
   bool signature_verified = false;
   constexpr bool ok() const { return error == ReadError::none; }
 };
+
+// The problem in words into `out` (NUL-terminated): the error, the byte, and for another format
+// version the one found and the one this reader reads.
+inline void describe_read_result(const ReadResult& result, std::span<char> out) {
+  if (out.empty()) return;
+  if (result.error == ReadError::unsupported_version) {
+    std::snprintf(out.data(), out.size(),
+                  "unsupported format version %u (this program reads version %u: export the "
+                  "design again with ep export)",
+                  unsigned(result.version), unsigned(kFormatVersion));
+  } else {
+    std::snprintf(out.data(), out.size(), "%s (byte %u)", read_error_message(result.error),
+                  unsigned(result.offset));
+  }
+}
 
 // Checks an Ed25519 signature with a key it holds; the platform supplies it (the host and
 // the Linux firmware use libsodium), so this header needs no crypto library.
@@ -190,6 +211,7 @@ inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool i
     writer.put(actuator.torque_limit);
     writer.put(actuator.position_min);
     writer.put(actuator.position_max);
+    writer.put(std::bit_cast<std::uint32_t>(actuator.no_load_speed_rad_s));
   }
   for (int index = 0; index < weights.layer_count; ++index) {
     const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
@@ -250,6 +272,7 @@ inline ReadResult read_weights(std::span<const std::uint8_t> file,
   header.get_bytes(magic);
   if (magic != kMagic) return fail(ReadError::bad_magic, 0);
   const auto version = header.get<std::uint16_t>();
+  result.version = version;
   if (version != kFormatVersion) return fail(ReadError::unsupported_version, 8);
   const auto flags = header.get<std::uint16_t>();
   if ((flags & ~kFlagSigned) != 0) return fail(ReadError::unknown_flags, 10);
@@ -315,13 +338,15 @@ inline ReadResult read_weights(std::span<const std::uint8_t> file,
     actuator.torque_limit = reader.get<std::int16_t>();
     actuator.position_min = reader.get<std::int16_t>();
     actuator.position_max = reader.get<std::int16_t>();
+    actuator.no_load_speed_rad_s = std::bit_cast<float>(reader.get<std::uint32_t>());
     bool duplicate = false;
     for (std::size_t other = 0; other < joint; ++other) {
       duplicate = duplicate || weights.actuators[other].can_id == actuator.can_id;
     }
     if (actuator.can_id < 1 || actuator.can_id > 127 || duplicate ||
         (actuator.direction != 1 && actuator.direction != -1) || actuator.torque_limit <= 0 ||
-        actuator.position_min >= actuator.position_max) {
+        actuator.position_min >= actuator.position_max ||
+        !(actuator.no_load_speed_rad_s > 0.0f && actuator.no_load_speed_rad_s < 1e6f)) {
       return fail(ReadError::bad_actuator, offset);
     }
   }

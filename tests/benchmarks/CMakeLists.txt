@@ -1,6 +1,6 @@
 # Benchmarks print figures; they never assert on time (the machines are shared and noisy). Each
 # has a short smoke run under ctest (label benchmark) that keeps it building and running; its
-# figure is printed, not judged.
+# figure is printed, not judged, but a benchmark that reports an error fails.
 find_package(benchmark REQUIRED)
 
 # ep_add_benchmark(NAME <target> SOURCE <file> LIBRARIES <targets...> SMOKE <arguments...>)
@@ -12,7 +12,10 @@ function(ep_add_benchmark)
   target_compile_definitions(${BENCH_NAME} PRIVATE EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   string(REPLACE "_benchmark" "" short_name ${BENCH_NAME})
   add_test(NAME benchmark.${short_name}.smoke COMMAND ${BENCH_NAME} ${BENCH_SMOKE})
-  set_tests_properties(benchmark.${short_name}.smoke PROPERTIES LABELS benchmark)
+  # Google Benchmark prints "ERROR OCCURRED" for a benchmark that reported an error and still
+  # exits 0: such a run must fail, or a broken benchmark would keep printing a figure.
+  set_tests_properties(benchmark.${short_name}.smoke PROPERTIES LABELS benchmark
+                       FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
 endfunction()
 
 ep_add_benchmark(NAME episode_overhead_benchmark SOURCE episode_overhead_benchmark.cpp

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   const double rate_hz = argc > 2 ? std::atof(argv[2]) : 200.0;
   static ep::fixed::ControllerWeights weights = ep::test::constant_torque_weights(1.0f);
   weights.control_period_us = std::uint32_t(1e6 / rate_hz);
-  FirmwareConfig config;
+  ep::motor::ActuatorsConfig config;
   config.max_bus_load = 1.0;
   static FirmwareCore core;
   if (core.start(&weights, config) != State::arming) {

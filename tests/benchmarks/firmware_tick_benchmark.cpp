@@ -1,8 +1,12 @@
-// One tick of the firmware core in RUN (issue 6 target: the controller step under 1 us): the
+// One tick of the firmware core in RUN (target: the controller step under 1 us): the
 // motors' replies decoded, the checks, the fixed-point single-neuron controller of the shipped
 // trained design as `ep export` writes it, the envelope and six command frames encoded.
-// Prints the time per tick; asserts nothing.
+// Prints the time per tick; reports an error (which fails its smoke test) if the core leaves RUN.
 #include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
 
 #include "firmware/core/firmware_core.h"
 #include "host/design/design_file.h"
@@ -20,20 +24,31 @@ void BM_FirmwareCoreTick(benchmark::State& state) {
   options.mode = state.range(0) == 0 ? ep::fixed::ControllerMode::physical
                                      : ep::fixed::ControllerMode::emulated;
   const ep::DesignExport exported = ep::export_design(file, robot, options);
-  ep::firmware::FirmwareConfig config;
+  ep::motor::ActuatorsConfig config;
   ep::firmware::FirmwareCore core;
   core.start(&exported.weights, config);
-  // Replies of all six motors, at a walking posture.
-  std::array<std::array<std::uint8_t, 8>, 6> replies{};
-  for (int joint = 0; joint < 6; ++joint) {
-    ep::motor::MotorReply reply;
-    reply.motor_id = std::uint8_t(joint + 1);
-    reply.position_rad = 0.1f * float(joint - 3);
-    reply.velocity_rad_s = 1.5f;
-    ep::motor::encode_reply(reply, config.ranges, replies[std::size_t(joint)]);
+  // A moving robot: each joint swings 0.3 rad at 1.5 Hz, so every reply has a new position that
+  // its velocity explains (a robot held still while reporting motion is a stuck encoder, and
+  // the core would rightly leave RUN). One second of replies, replayed in a loop.
+  constexpr int kTicksPerCycle = 200;  // 1 s at the 5 ms control period
+  constexpr float kPeriodS = 0.005f;
+  constexpr float kAmplitudeRad = 0.3f;
+  constexpr float kAngularFrequency = 2.0f * 3.14159265f * 1.5f;
+  std::vector<std::array<std::array<std::uint8_t, 8>, 6>> cycle(kTicksPerCycle);
+  for (int tick = 0; tick < kTicksPerCycle; ++tick) {
+    for (int joint = 0; joint < 6; ++joint) {
+      const float phase = kAngularFrequency * kPeriodS * float(tick) + 0.7f * float(joint);
+      ep::motor::MotorReply reply;
+      reply.motor_id = exported.weights.actuators[std::size_t(joint)].can_id;
+      reply.position_rad = kAmplitudeRad * std::sin(phase);
+      reply.velocity_rad_s = kAmplitudeRad * kAngularFrequency * std::cos(phase);
+      ep::motor::encode_reply(reply, config.ranges, cycle[std::size_t(tick)][std::size_t(joint)]);
+    }
   }
+  std::size_t next = 0;
   auto feed = [&] {
-    for (const auto& reply : replies) core.on_frame(std::span(reply).first(ep::motor::kReplySize));
+    for (const auto& reply : cycle[next]) core.on_frame(std::span(reply).first(ep::motor::kReplySize));
+    next = (next + 1) % cycle.size();
   };
   feed();
   core.tick();  // ARMING -> RUN

@@ -1,5 +1,5 @@
 // libFuzzer target for the weights-file reader (shared/weights/weights_file.h), built with
-// clang's -fsanitize=fuzzer,address,undefined by tests/fuzz/run_weights_reader_fuzz.sh.
+// clang's -fsanitize=fuzzer,address,undefined by tests/fuzz/run_fuzz.sh.
 //
 // Each input is read twice: as it is (mostly refused early: magic, size, CRC), and with its
 // declared size and CRC repaired so that the field checks behind the CRC see the mutations too.

@@ -6,6 +6,8 @@
 
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/scale_conversion.h"
+#include "shared/motor/actuator_description.h"
+#include "shared/weights/weights_file.h"
 
 namespace ep::test {
 
@@ -15,7 +17,7 @@ inline constexpr fixed::Requantizer kIdentity{1 << 14, 14};
 // layer), at a torque scale of 1/1024 N m and an input scale of 1/1024 rad.
 inline fixed::ControllerWeights constant_torque_weights(float torque_nm) {
   fixed::ControllerWeights weights;
-  weights.format_version = 1;
+  weights.format_version = weights::kFormatVersion;
   weights.mode = fixed::ControllerMode::direct;
   weights.layer_count = 1;
   weights.input_count = 12;
@@ -26,11 +28,13 @@ inline fixed::ControllerWeights constant_torque_weights(float torque_nm) {
   layer.inputs = 12;
   layer.outputs = 6;
   layer.requantizer = kIdentity;
+  layer.weight_scale = weights.input_scale;  // all weights 0: any valid scale (so it can be written)
   layer.output_scale = weights.torque_scale;
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
     layer.bias[std::size_t(joint)] = std::int32_t(std::lround(torque_nm * 1024.0f));
-    weights.actuators[std::size_t(joint)] = {std::uint8_t(joint + 1), 1, std::int16_t(12 * 1024),
-                                             std::int16_t(-1024), std::int16_t(1024)};
+    weights.actuators[std::size_t(joint)] = {
+        std::uint8_t(joint + 1), 1, std::int16_t(12 * 1024), std::int16_t(-1024),
+        std::int16_t(1024), float(motor::kNoLoadSpeed.default_value)};
   }
   return weights;
 }

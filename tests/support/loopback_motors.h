@@ -67,7 +67,7 @@ class LoopbackMotors final : public firmware::FrameBus {
     if (sync_every_wait && (sync_frame_limit == 0 || sync_frames_sent < sync_frame_limit)) {
       ++sync_frames_sent;
       can::Frame sync;
-      sync.id = firmware::kSyncFrameId;
+      sync.id = motor::kSyncCanId;
       push(sync);
     }
   }

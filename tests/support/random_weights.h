@@ -45,6 +45,7 @@ inline fixed::ControllerWeights random_weights(std::mt19937_64& random, fixed::C
     actuator.torque_limit = std::int16_t(20000 + joint);
     actuator.position_min = std::int16_t(-1000 - joint);
     actuator.position_max = std::int16_t(900 + joint);
+    actuator.no_load_speed_rad_s = 30.0f + float(joint);
   }
   std::vector<int> widths(hidden);
   widths.push_back(weights.output_count());

@@ -1,5 +1,5 @@
-// Runs the built `ep` program for CLI tests, capturing stdout, stderr and the exit code.
-// EP_PROGRAM (the path of the built binary) comes from the build.
+// Runs a built program for CLI tests, capturing stdout, stderr and the exit code. EP_PROGRAM
+// (the path of the built `ep`) comes from the build for run_ep().
 #pragma once
 
 #include <cstdio>
@@ -16,12 +16,11 @@ struct ProgramRun {
   std::string error;
 };
 
-// Runs `ep ARGUMENTS` through the shell.
-inline ProgramRun run_ep(const std::string& arguments) {
+// Runs `PROGRAM ARGUMENTS` through the shell.
+inline ProgramRun run_program(const std::string& program, const std::string& arguments) {
   TemporaryDirectory directory;
   const auto error_path = directory.path() / "stderr";
-  const std::string command =
-      std::string(EP_PROGRAM) + " " + arguments + " 2>" + error_path.string();
+  const std::string command = program + " " + arguments + " 2>" + error_path.string();
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return {-1, "", "popen failed"};
   std::string out;
@@ -30,5 +29,10 @@ inline ProgramRun run_ep(const std::string& arguments) {
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, read_file(error_path)};
 }
+
+#ifdef EP_PROGRAM
+// Runs `ep ARGUMENTS` through the shell.
+inline ProgramRun run_ep(const std::string& arguments) { return run_program(EP_PROGRAM, arguments); }
+#endif
 
 }  // namespace ep::test

@@ -3,6 +3,7 @@
 // weights reloads. Weights are built here from shared/ alone, so these tests also run on the
 // cross-built target under qemu.
 #include "firmware/core/firmware_core.h"
+#include "firmware/core/telemetry_sample.h"
 
 #include <gtest/gtest.h>
 
@@ -58,7 +59,7 @@ class FirmwareCoreTest : public ::testing::Test {
       EXPECT_NEAR(decoded(first.frames[index], config_.ranges).torque_nm, 0.0f,
                   motor::value_step(config_.ranges.torque_nm, 12));
     }
-    for (std::uint32_t tick = 0; tick < config_.exit_frames_ticks; ++tick) {
+    for (std::uint32_t tick = 0; tick < kExitMotorModeTicks; ++tick) {
       const TickFrames& frames = core_.tick();
       ASSERT_EQ(frames.count, std::size_t(kJointCount));
       for (std::size_t index = 0; index < frames.count; ++index) {
@@ -71,7 +72,7 @@ class FirmwareCoreTest : public ::testing::Test {
   }
 
   fixed::ControllerWeights weights_ = constant_torque_weights(3.0f);
-  FirmwareConfig config_{};
+  motor::ActuatorsConfig config_{};
   FirmwareCore core_{};
 };
 
@@ -112,6 +113,27 @@ TEST_F(FirmwareCoreTest, RefusesMissingOrUnrunnableWeights) {
   const TickFrames& frames = core_.tick();
   ASSERT_EQ(frames.count, std::size_t(kJointCount));
   EXPECT_EQ(frames.frames[0].data, motor::kExitMotorMode);
+}
+
+TEST_F(FirmwareCoreTest, RefusesDriversThatCannotCarryTheWeightsLimits) {
+  config_.ranges.torque_nm = {-6.0f, 6.0f};  // the weights' peak torque is 12 N m
+  EXPECT_EQ(core_.start(&weights_, config_), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::config_rejected);
+}
+
+TEST_F(FirmwareCoreTest, TelemetryMarksOnlyJointsWithFreshRepliesAsMeasured) {
+  ASSERT_EQ(core_.start(&weights_, config_), State::arming);
+  EXPECT_EQ(telemetry_sample(core_).measured_joints, 0);  // nobody has replied
+  core_.tick();
+  reply(0);
+  reply(3);
+  EXPECT_EQ(telemetry_sample(core_).measured_joints, 0b001001);
+  // Joint 3 goes silent: once its reply is older than the watchdog allows, it is not measured.
+  for (std::uint32_t tick = 0; tick <= config_.feedback_timeout_ticks; ++tick) {
+    core_.tick();
+    reply(0);
+  }
+  EXPECT_EQ(telemetry_sample(core_).measured_joints, 0b000001);
 }
 
 TEST_F(FirmwareCoreTest, RefusesABusLoadTheBusesCannotCarry) {

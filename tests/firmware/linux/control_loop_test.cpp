@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <random>
+#include <vector>
 
 #include "tests/support/constant_torque_weights.h"
 #include "tests/support/loopback_motors.h"
@@ -50,7 +53,7 @@ class ControlLoopTest : public ::testing::Test {
     options_.period_ns = 2500000;
   }
   fixed::ControllerWeights weights_;
-  FirmwareConfig config_{};
+  motor::ActuatorsConfig config_{};
   FirmwareCore core_;
   test::LoopbackMotors motors_{config_.ranges};
   TelemetryQueue telemetry_;
@@ -93,7 +96,7 @@ TEST_F(ControlLoopTest, StopsWithZeroTorqueThenExitFramesThenReturns) {
     EXPECT_FALSE(motors_.armed[std::size_t(motor)]);
     EXPECT_NEAR(motors_.last_torque_nm[std::size_t(motor)], 0.0f, 0.01f);
   }
-  EXPECT_EQ(motors_.exit_frames, 6u * config_.exit_frames_ticks);
+  EXPECT_EQ(motors_.exit_frames, 6u * kExitMotorModeTicks);
 }
 
 TEST_F(ControlLoopTest, FollowsSyncFramesInLockstep) {
@@ -182,6 +185,34 @@ TEST(JitterHistogram, GivesQuantilesAndMaximum) {
   histogram.record(-5);  // early counts as on time
   histogram.record(1000000000);  // past the last bin: in it, and the maximum
   EXPECT_EQ(histogram.max_ns(), 1000000000);
+}
+
+// Property: whatever was recorded, p50 <= p99 <= max, and each is an upper bound of its
+// quantile; a lateness below one bin (the case that printed "p99 1 us, max 0 us") included.
+TEST(JitterHistogram, QuantilesNeverContradictTheMaximum) {
+  JitterHistogram sub_microsecond;
+  for (int sample = 0; sample < 50; ++sample) sub_microsecond.record(400);
+  EXPECT_LE(sub_microsecond.quantile_ns(0.99), sub_microsecond.max_ns());
+  EXPECT_EQ(sub_microsecond.quantile_ns(0.99) / 1000, sub_microsecond.max_ns() / 1000);
+
+  std::mt19937_64 random(20261215);
+  std::uniform_int_distribution<std::int64_t> lateness(-2000, 30000000);
+  for (int trial = 0; trial < 200; ++trial) {
+    JitterHistogram histogram;
+    std::vector<std::int64_t> samples(1 + random() % 300);
+    for (std::int64_t& sample : samples) {
+      sample = trial % 2 ? lateness(random) : lateness(random) % 3000;
+      histogram.record(sample);
+      sample = std::max<std::int64_t>(sample, 0);
+    }
+    std::sort(samples.begin(), samples.end());
+    const std::int64_t p50 = histogram.quantile_ns(0.5);
+    const std::int64_t p99 = histogram.quantile_ns(0.99);
+    EXPECT_LE(p50, p99);
+    EXPECT_LE(p99, histogram.max_ns());
+    EXPECT_EQ(histogram.max_ns(), samples.back());
+    EXPECT_GE(p99, samples[std::size_t(0.99 * double(samples.size() - 1))]);
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 #include <unistd.h>
 
 #include "firmware/linux/dds_telemetry.h"
@@ -33,6 +34,7 @@ TelemetrySample sample_for_tick(std::uint64_t tick) {
   sample.jitter_ns = -1234;
   sample.neuron_activation = -0.625f;
   sample.saturated_joints = 0b100001;
+  sample.measured_joints = 0b111111;
   for (int joint = 0; joint < kJointCount; ++joint) {
     sample.angle_rad[std::size_t(joint)] = 0.1f * float(joint) - 0.2f;
     sample.velocity_rad_s[std::size_t(joint)] = 1.5f * float(joint);
@@ -88,6 +90,36 @@ TEST(DdsTelemetry, EveryFieldOfASampleArrivesUnchanged) {
     reader.next(milliseconds(10));
   }
   EXPECT_GT(reader.joint_states_received(), 0u);
+}
+
+TEST(DdsTelemetry, JointStateNamesOnlyTheMeasuredJoints) {
+  const int domain = test_domain(2);
+  DdsTelemetry publisher(DdsOptions{domain, std::nullopt});
+  telemetry::SubscriberOptions options;
+  options.domain = domain;
+  telemetry::TelemetrySubscriber reader(options);
+  // No joint measured: the telemetry goes out, no JointState does.
+  TelemetrySample unmeasured = sample_for_tick(1);
+  unmeasured.measured_joints = 0;
+  auto give_up = std::chrono::steady_clock::now() + milliseconds(10000);
+  std::optional<telemetry::TelemetryRecord> record;
+  while (!record && std::chrono::steady_clock::now() < give_up) {
+    publisher.publish(unmeasured, 0, 0);
+    record = reader.next(milliseconds(10));
+  }
+  ASSERT_TRUE(record.has_value()) << "no sample within 10 s on domain " << domain;
+  EXPECT_EQ(reader.joint_states_received(), 0u);
+  // Three joints measured: a JointState of those three, by name.
+  TelemetrySample partial = sample_for_tick(2);
+  partial.measured_joints = 0b100101;
+  give_up = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (reader.joint_states_received() == 0 && std::chrono::steady_clock::now() < give_up) {
+    publisher.publish(partial, 0, 0);
+    reader.next(milliseconds(10));
+  }
+  ASSERT_GT(reader.joint_states_received(), 0u);
+  EXPECT_EQ(reader.last_joint_state_names(),
+            (std::vector<std::string>{"hip_l", "ankle_l", "ankle_r"}));
 }
 
 TEST(DdsTelemetry, ReaderThatJoinsLateStillGetsTheFirstSamples) {

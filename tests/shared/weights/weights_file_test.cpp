@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "tests/support/random_weights.h"
@@ -48,6 +51,7 @@ TEST(WeightsFile, ReadsBackWhatWasWrittenForEveryModeAndShape) {
       expect_same(written, read_back);
       EXPECT_EQ(read_back.layers[0].weights, written.layers[0].weights);
       EXPECT_EQ(read_back.actuators[3].direction, written.actuators[3].direction);
+      EXPECT_EQ(read_back.actuators[4].no_load_speed_rad_s, written.actuators[4].no_load_speed_rad_s);
     }
   }
 }
@@ -88,7 +92,7 @@ TEST(WeightsFile, NamesTheProblemOfABadHeader) {
     return read(bytes, nullptr, weights).error;
   };
   EXPECT_EQ(error_after([](auto& b) { b[1] = 'X'; }), ReadError::bad_magic);
-  EXPECT_EQ(error_after([](auto& b) { b[8] = 2; reseal(b); }), ReadError::unsupported_version);
+  EXPECT_EQ(error_after([](auto& b) { b[8] = 3; reseal(b); }), ReadError::unsupported_version);
   EXPECT_EQ(error_after([](auto& b) { b[10] = 0x04; reseal(b); }), ReadError::unknown_flags);
   EXPECT_EQ(error_after([](auto& b) { b.push_back(0); }), ReadError::trailing_bytes);
   EXPECT_EQ(error_after([](auto& b) { b[200] ^= 0xFF; }), ReadError::bad_crc);
@@ -99,9 +103,31 @@ TEST(WeightsFile, NamesTheProblemOfABadHeader) {
   EXPECT_EQ(error_after([](auto& b) { b[20] = 1; b[21] = 0; b[22] = 0; b[23] = 0; reseal(b); }),
             ReadError::bad_control_period);
   EXPECT_EQ(error_after([](auto& b) { b[88] = 0; b[89] = 0; reseal(b); }), ReadError::bad_scale);
-  EXPECT_EQ(error_after([](auto& b) { b[104 + 8] = b[104]; reseal(b); }),  // duplicate CAN id
-            ReadError::bad_actuator);
+  EXPECT_EQ(error_after([](auto& b) { b[104 + kActuatorSize] = b[104]; reseal(b); }),
+            ReadError::bad_actuator);  // duplicate CAN id
   EXPECT_EQ(error_after([](auto& b) { b[105] = 0; reseal(b); }), ReadError::bad_actuator);
+  // The no-load speed (f32 at byte 8 of an actuator): zero, negative or NaN is refused.
+  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0); reseal(b); }),
+            ReadError::bad_actuator);
+  EXPECT_EQ(error_after([](auto& b) { b[115] |= 0x80; reseal(b); }), ReadError::bad_actuator);
+  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0xFF); reseal(b); }),
+            ReadError::bad_actuator);
+}
+
+TEST(WeightsFile, AFormatOneFileIsRefusedWithItsVersionNamed) {
+  std::mt19937_64 random(4);
+  std::vector<std::uint8_t> bytes =
+      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+  bytes[8] = 1;
+  reseal(bytes);
+  ControllerWeights weights;
+  const ReadResult result = read(bytes, nullptr, weights);
+  EXPECT_EQ(result.error, ReadError::unsupported_version);
+  EXPECT_EQ(result.version, 1u);
+  std::array<char, 160> text{};
+  describe_read_result(result, text);
+  EXPECT_NE(std::string(text.data()).find("format version 1"), std::string::npos) << text.data();
+  EXPECT_NE(std::string(text.data()).find("version 2"), std::string::npos) << text.data();
 }
 
 TEST(WeightsFile, NamesTheProblemOfABadLayer) {

@@ -25,7 +25,6 @@ class BitExactCheckTest : public ::testing::Test {
       motors_[std::size_t(joint)].can_id = weights_.actuators[std::size_t(joint)].can_id;
       motors_[std::size_t(joint)].direction = weights_.actuators[std::size_t(joint)].direction;
       motors_[std::size_t(joint)].zero_offset_rad = 0.1f * float(joint);
-      no_load_[std::size_t(joint)] = 38.0f;
     }
   }
 
@@ -54,11 +53,11 @@ class BitExactCheckTest : public ::testing::Test {
               fixed::joint_angle_from_motor(setup.direction, setup.zero_offset_rad, decoded.position_rad);
           joint_velocity[std::size_t(joint)] = float(setup.direction) * decoded.velocity_rad_s;
         }
-        log.frame(tick, kSyncId, std::span<const std::uint8_t>());
+        log.frame(tick, motor::kSyncCanId, std::span<const std::uint8_t>());
         std::array<std::int16_t, fixed::kMaxInputs> observation{};
         fixed::ControllerStep step{};
-        fixed::robot_controller_step(weights_, scales, joint_angle, joint_velocity, no_load_,
-                                     observation, step, torque);
+        fixed::robot_controller_step(weights_, scales, joint_angle, joint_velocity, observation,
+                                     step, torque);
         for (int joint = 0; joint < kMotorCount; ++joint) {
           const MotorSetup& setup = motors_[std::size_t(joint)];
           motor::MotorCommand command;
@@ -78,11 +77,10 @@ class BitExactCheckTest : public ::testing::Test {
   test::TemporaryDirectory directory_;
   fixed::ControllerWeights weights_;
   std::array<MotorSetup, kMotorCount> motors_{};
-  fixed::JointFloats no_load_{};
 };
 
 TEST_F(BitExactCheckTest, CommandsFromTheReferencePass) {
-  const BitExactResult result = check_bit_exact(record(200), weights_, motors_, no_load_);
+  const BitExactResult result = check_bit_exact(record(200), weights_, motors_);
   EXPECT_EQ(result.ticks_checked, 200u);
   EXPECT_TRUE(result.passed());
   EXPECT_EQ(result.max_torque_difference_nm, 0.0);
@@ -94,7 +92,7 @@ TEST_F(BitExactCheckTest, OneChangedBitIsFoundAtItsTick) {
   std::size_t index = 16 * 13 + 7 + 3;
   ASSERT_EQ(frames[index].frame.id, motors_[3].can_id);
   frames[index].frame.data[7] ^= 0x01;
-  const BitExactResult result = check_bit_exact(frames, weights_, motors_, no_load_);
+  const BitExactResult result = check_bit_exact(frames, weights_, motors_);
   EXPECT_FALSE(result.passed());
   EXPECT_EQ(result.ticks_checked, 50u);
   EXPECT_EQ(result.ticks_matching, 49u);
@@ -102,8 +100,26 @@ TEST_F(BitExactCheckTest, OneChangedBitIsFoundAtItsTick) {
   EXPECT_GT(result.max_torque_difference_nm, 0.0);
 }
 
+TEST_F(BitExactCheckTest, TheStopSequenceAfterTheLastSyncDoesNotReplaceThatTicksCommands) {
+  std::vector<LoggedFrame> frames = record(40);
+  // The harness stops the firmware after the last SYNC: zero torque, then exit motor mode,
+  // with no SYNC between them.
+  for (const motor::CommandFrame& data :
+       {motor::encode_command({}, motors_[0].ranges), motor::kExitMotorMode}) {
+    for (const MotorSetup& setup : motors_) {
+      LoggedFrame logged = frames.back();
+      logged.frame.id = setup.can_id;
+      std::copy(data.begin(), data.end(), logged.frame.data.begin());
+      frames.push_back(logged);
+    }
+  }
+  const BitExactResult result = check_bit_exact(frames, weights_, motors_);
+  EXPECT_EQ(result.ticks_checked, 40u);
+  EXPECT_TRUE(result.passed());
+}
+
 TEST_F(BitExactCheckTest, SafeZeroTorqueTickIsNotAControllerStep) {
-  const BitExactResult result = check_bit_exact(record(30, 21), weights_, motors_, no_load_);
+  const BitExactResult result = check_bit_exact(record(30, 21), weights_, motors_);
   EXPECT_EQ(result.ticks_checked, 20u);
   EXPECT_TRUE(result.passed());
 }

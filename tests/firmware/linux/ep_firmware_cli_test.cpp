@@ -1,0 +1,89 @@
+// ep-firmware refuses, before it touches a bus, what it must not run: an actuators file whose
+// drivers cannot carry the weights' limits, a weights or actuators file of an older format.
+// Each gets exit status 2 and a message that names the field or the version.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "shared/weights/weights_file.h"
+#include "tests/support/constant_torque_weights.h"
+#include "tests/support/run_ep.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep::firmware {
+namespace {
+
+class EpFirmwareCli : public ::testing::Test {
+ protected:
+  EpFirmwareCli() {
+    const fixed::ControllerWeights weights = test::constant_torque_weights(1.0f);  // 12 N m peak
+    std::vector<std::uint8_t> bytes(weights::kMaxFileSize);
+    bytes.resize(weights::write_weights(weights, false, bytes));
+    weights_bytes_ = bytes;
+    weights_path_ = write_weights(bytes);
+  }
+
+  std::string write_weights(const std::vector<std::uint8_t>& bytes) {
+    return directory_.write("controller.epw", std::string(bytes.begin(), bytes.end())).string();
+  }
+
+  // ep-firmware with these weights and actuators file on an interface that does not exist: a
+  // run that got past the checks would fail on the bus instead, with another message.
+  test::ProgramRun run(const std::string& actuators_json) {
+    const auto actuators = directory_.write("actuators.json", actuators_json);
+    return test::run_program(EP_FIRMWARE_PROGRAM, "--weights " + weights_path_ +
+                                                      " --actuators " + actuators.string() +
+                                                      " --can ep-no-such-can --no-dds");
+  }
+
+  test::TemporaryDirectory directory_;
+  std::vector<std::uint8_t> weights_bytes_;
+  std::string weights_path_;
+};
+
+constexpr const char* kHeader = R"({"format": "ep-actuators", "version": 2)";
+
+TEST_F(EpFirmwareCli, RefusesDriversWhoseTorqueRangeCannotCarryThePeakTorque) {
+  const test::ProgramRun result = run(std::string(kHeader) + R"(, "ranges": {"torque_nm": [-8, 8]}})");
+  EXPECT_EQ(result.exit_code, 2) << result.error;
+  EXPECT_NE(result.error.find("ranges.torque_nm"), std::string::npos) << result.error;
+  EXPECT_NE(result.error.find("refusing to start"), std::string::npos) << result.error;
+}
+
+TEST_F(EpFirmwareCli, RefusesDriversThatCannotReportTheNoLoadSpeed) {
+  const test::ProgramRun result =
+      run(std::string(kHeader) + R"(, "ranges": {"velocity_rad_s": [-20, 20]}})");
+  EXPECT_EQ(result.exit_code, 2) << result.error;
+  EXPECT_NE(result.error.find("ranges.velocity_rad_s"), std::string::npos) << result.error;
+}
+
+TEST_F(EpFirmwareCli, DriversThatFitGetPastTheChecksToTheBus) {
+  const test::ProgramRun result = run(std::string(kHeader) + "}");
+  EXPECT_EQ(result.exit_code, 2) << result.error;
+  EXPECT_EQ(result.error.find("refusing"), std::string::npos) << result.error;
+  // The bus is what stops it: the missing interface, or a kernel without SocketCAN.
+  EXPECT_TRUE(result.error.find("ep-no-such-can") != std::string::npos ||
+              result.error.find("SocketCAN") != std::string::npos)
+      << result.error;
+}
+
+TEST_F(EpFirmwareCli, RefusesAVersionOneActuatorsFileAndSaysWhy) {
+  const test::ProgramRun result =
+      run(R"({"format": "ep-actuators", "version": 1, "no_load_speed_rad_s": [38, 38, 38, 38, 38, 38]})");
+  EXPECT_EQ(result.exit_code, 2) << result.error;
+  EXPECT_NE(result.error.find("weights file"), std::string::npos) << result.error;
+}
+
+TEST_F(EpFirmwareCli, RefusesAFormatOneWeightsFileNamingTheVersion) {
+  std::vector<std::uint8_t> old = weights_bytes_;
+  old[8] = 1;  // the version field; the CRC then fails too, but the version is checked first
+  weights_path_ = write_weights(old);
+  const test::ProgramRun result = run(std::string(kHeader) + "}");
+  EXPECT_EQ(result.exit_code, 2) << result.error;
+  EXPECT_NE(result.error.find("format version 1"), std::string::npos) << result.error;
+}
+
+}  // namespace
+}  // namespace ep::firmware
