@@ -292,7 +292,7 @@ HilOutcome run_hil(const HilSetup& setup) {
                      std::to_string(config.episode.control_period_s) + " s: not the same design");
   }
   validate_run_config(config);
-  const RobotModel robot = load_design_model(design_file, config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(design_file, config);
 
   const motor::ActuatorsConfig actuators = bench_actuators(setup, bench.weights);
   bench.motors = emulated_motors(bench.weights, actuators, scenario);

@@ -55,7 +55,7 @@ int run_body(std::span<const std::string> arguments) {
     }
   }
   if (const std::string* svg = parsed.value("svg")) {
-    const RobotModel robot = RobotModel::load(file.model_path);
+    const RobotModel robot = RobotModel::load(file.model_path, file.config);
     const std::string title = file.name.empty() ? "Trained body" : file.name;
     write_file_atomically(*svg, report::leg_drawing_svg(leg_geometry(robot, 0), design, title));
     if (!parsed.has_flag("latex")) std::printf("drawing: %s\n", svg->c_str());

@@ -190,7 +190,7 @@ int run_eval(std::span<const std::string> arguments) {
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
 
-  RobotModel robot = load_design_model(file, config.episode.physics_step_s);
+  RobotModel robot = load_design_model(file, config);
   std::vector<EpisodeResult> results;
   EpisodeRecording recording;
   int substeps = 0;

@@ -130,7 +130,7 @@ int run_export(std::span<const std::string> arguments) {
   if (const std::string* key = parsed.value("key")) options.secret_key = read_secret_key(*key);
 
   const DesignFile file = load_design_file(parsed.positional[0]);
-  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(file, file.config);
   const DesignExport result = export_design(file, robot, options);
   print_export(result, file);
   const ExportFiles files = write_design_export(result, file, robot, out);

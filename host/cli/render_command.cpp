@@ -70,7 +70,7 @@ int run_render(std::span<const std::string> arguments) {
   const std::uint64_t seed =
       parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 1000;
 
-  RobotModel robot = load_design_model(file, config.episode.physics_step_s);
+  RobotModel robot = load_design_model(file, config);
   const render::ClipStatistics statistics =
       render::render_episode_clip(robot, config, file.design, seed, out, options);
   std::printf("wrote %s: %d frame%s of %dx%d; episode seed %llu walked %.2f m%s\n", out.c_str(),

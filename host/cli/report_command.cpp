@@ -137,7 +137,7 @@ int run_report(std::span<const std::string> arguments) {
       body.mean_distance_m = best->evaluation->mean_distance_m;
       body.success_rate = best->evaluation->success_rate;
       body.matrices_text = report::body_matrices_text(*design.design.body);
-      RobotModel robot = RobotModel::load(design.model_path);
+      RobotModel robot = RobotModel::load(design.model_path, design.config);
       body.leg_svg = report::leg_drawing_svg(leg_geometry(robot, 0), *design.design.body,
                                              "Single-neuron co-design: " + body.design_label);
       write_file_atomically(figures / "leg_single_neuron.svg", body.leg_svg);
@@ -147,7 +147,6 @@ int run_report(std::span<const std::string> arguments) {
         clip.render.height = 240;
         clip.frames_per_s = 12.5;
         clip.duration_s = 10;
-        robot.set_physics_step_s(design.config.episode.physics_step_s);
         const std::filesystem::path gif = figures / "single_neuron_walking.gif";
         // Without a GIF the page is still worth having; say why it is missing.
         try {

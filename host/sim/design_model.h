@@ -1,5 +1,5 @@
-// The robot model a design file names, checked against the hash the design was trained on and
-// set to the physics step it will be run at.
+// The robot model a design file names, checked against the hash the design was trained on, at
+// the physics step of the config it will be run with.
 #pragma once
 
 #include "host/design/design_file.h"
@@ -8,6 +8,6 @@
 namespace ep {
 
 // Throws InputError when the model cannot be loaded or its SHA-256 differs from the design's.
-RobotModel load_design_model(const DesignFile& file, double physics_step_s);
+RobotModel load_design_model(const DesignFile& file, const RunConfig& config);
 
 }  // namespace ep

@@ -40,8 +40,10 @@ EpisodeRunner::EpisodeRunner(const RobotModel& robot, const RunConfig& config)
   check_initial_angle_ranges(robot_, config_.episode);
   if (std::abs(robot_.physics_step_s() - config_.episode.physics_step_s) >
       1e-12 * config_.episode.physics_step_s) {
-    throw InputError("model '" + robot_.path().string() + "' is set to a physics step of " +
-                     std::to_string(robot_.physics_step_s()) + " s but the config asks for " +
+    // A programming error, not bad input: RobotModel::load takes the step from the config, so
+    // only a model loaded for another config can get here.
+    throw InputError("model '" + robot_.path().string() + "' was loaded for a physics step of " +
+                     std::to_string(robot_.physics_step_s()) + " s but this runner's config asks for " +
                      std::to_string(config_.episode.physics_step_s) + " s");
   }
   substeps_ = int(std::lround(config_.episode.control_period_s / config_.episode.physics_step_s));

@@ -56,7 +56,7 @@ class Binder {
 
 }  // namespace
 
-RobotModel RobotModel::load(const std::filesystem::path& path) {
+RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& config) {
   install_mujoco_message_handlers();
   std::error_code error_code;
   if (!std::filesystem::is_regular_file(path, error_code)) {
@@ -68,6 +68,7 @@ RobotModel RobotModel::load(const std::filesystem::path& path) {
 
   RobotModel robot;
   robot.path_ = path;
+  model->opt.timestep = config.episode.physics_step_s;
   const mjModel& m = *model;
   const Binder binder(m, path);
 

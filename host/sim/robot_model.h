@@ -26,8 +26,10 @@ using MuscleLengths = std::array<double, body::kMusclesPerLeg>;  // (10) [m], ro
 
 class RobotModel {
  public:
-  // Loads and binds the MJCF at `path`; throws InputError naming the problem.
-  static RobotModel load(const std::filesystem::path& path);
+  // Loads and binds the MJCF at `path`, at the physics step of `config`: the one place
+  // MuJoCo's time step is set, so a model and the config it runs with cannot disagree. Throws
+  // InputError naming the problem.
+  static RobotModel load(const std::filesystem::path& path, const RunConfig& config);
 
   RobotModel(RobotModel&&) = default;
   RobotModel& operator=(RobotModel&&) = default;
@@ -37,8 +39,7 @@ class RobotModel {
   const mjModel& model() const { return *model_; }
   const std::filesystem::path& path() const { return path_; }
 
-  // Sets MuJoCo's time step [s]. Call before runners are made: they share the model.
-  void set_physics_step_s(double step_s) { model_->opt.timestep = step_s; }
+  // MuJoCo's time step [s]: the config's episode.physics_step_s it was loaded with.
   double physics_step_s() const { return model_->opt.timestep; }
 
   // The 6 actuated joints in actuated order (hip_l knee_l ankle_l hip_r knee_r ankle_r).

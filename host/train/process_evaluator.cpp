@@ -32,13 +32,11 @@ RunConfig validation_config(const RunConfig& config) {
 
 RunEvaluators::RunEvaluators(const std::filesystem::path& model_path, const RunConfig& config,
                              int threads)
-    : robot_(std::make_unique<RobotModel>(RobotModel::load(model_path))) {
-  robot_->set_physics_step_s(config.episode.physics_step_s);
+    : robot_(std::make_unique<RobotModel>(RobotModel::load(model_path, config))) {
   training_ = std::make_unique<ProcessEvaluator>(*robot_, config, threads);
   if (config.train.validation_episodes > 0) {
     const RunConfig fine = validation_config(config);
-    fine_robot_ = std::make_unique<RobotModel>(RobotModel::load(model_path));
-    fine_robot_->set_physics_step_s(fine.episode.physics_step_s);
+    fine_robot_ = std::make_unique<RobotModel>(RobotModel::load(model_path, fine));
     validation_ = std::make_unique<ProcessEvaluator>(*fine_robot_, fine, threads);
   }
 }

@@ -28,13 +28,12 @@ namespace {
 
 struct Fixture {
   ep::RunConfig config = ep::default_run_config();
-  ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path());
+  ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path(), config);
   ep::Design design = ep::load_design_file(ep::test::hand_made_design_path()).design;
   ep::EpisodeRecording recording;
   ep::EpisodeResult result;
 
   Fixture() {
-    robot.set_physics_step_s(config.episode.physics_step_s);
     ep::EpisodeRunner runner(robot, config);
     result = runner.run(design, 0, &recording);
   }

@@ -19,7 +19,7 @@ namespace {
 
 void BM_FirmwareCoreTick(benchmark::State& state) {
   const ep::DesignFile file = ep::load_design_file(ep::test::trained_design_path());
-  const ep::RobotModel robot = ep::load_design_model(file, file.config.episode.physics_step_s);
+  const ep::RobotModel robot = ep::load_design_model(file, file.config);
   ep::ExportOptions options;
   options.mode = state.range(0) == 0 ? ep::fixed::ControllerMode::physical
                                      : ep::fixed::ControllerMode::emulated;

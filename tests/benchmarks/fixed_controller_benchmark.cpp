@@ -18,7 +18,7 @@ namespace {
 
 struct Fixture {
   ep::DesignFile file = ep::load_design_file(ep::test::trained_design_path());
-  ep::RobotModel robot = ep::load_design_model(file, file.config.episode.physics_step_s);
+  ep::RobotModel robot = ep::load_design_model(file, file.config);
   ep::DesignExport exported;
   ep::ObservationSet observations;
   std::vector<std::int16_t> quantized;  // observations at the input scale, row-major

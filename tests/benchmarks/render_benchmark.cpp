@@ -18,8 +18,7 @@ namespace {
 void BM_RenderFrame(benchmark::State& state) {
   const ep::DesignFile file = ep::load_design_file(ep::test::source_dir() / "models" / "designs" /
                                                    "trained_single_neuron.json");
-  ep::RobotModel robot = ep::RobotModel::load(file.model_path);
-  robot.set_physics_step_s(file.config.episode.physics_step_s);
+  ep::RobotModel robot = ep::RobotModel::load(file.model_path, file.config);
   ep::RunConfig config = file.config;
   config.episode.control_steps = 1000;
   ep::EpisodeRecording recording;

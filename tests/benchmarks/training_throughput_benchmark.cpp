@@ -39,8 +39,7 @@ int main(int argc, char** argv) {
   }
   ep::RunConfig config = ep::default_run_config();
   config.train.episodes_per_candidate = 1;
-  ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path());
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path(), config);
   const ep::train::ParameterLayout layout(config);
 
   // Candidates: the first generations CMA-ES would sample, fixed so both measurements run the

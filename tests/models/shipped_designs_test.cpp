@@ -32,8 +32,7 @@ TEST(ShippedDesigns, TrainedSingleNeuronWalksOnUnseenSeedsAtAFinerStepWithinRate
       load_design_file(test::source_dir() / "models" / "designs" / "trained_single_neuron.json");
   RunConfig config = file.config;
   config.episode.physics_step_s /= 5.0;
-  RobotModel robot = RobotModel::load(file.model_path);
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  RobotModel robot = RobotModel::load(file.model_path, config);
   train::PopulationEvaluator evaluator(robot, config, 0);
   std::vector<std::uint64_t> seeds;
   for (std::uint64_t seed = 1000; seed < 1010; ++seed) seeds.push_back(seed);

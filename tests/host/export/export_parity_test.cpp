@@ -35,7 +35,7 @@ class ExportParity : public ::testing::TestWithParam<fixed::ControllerMode> {};
 
 TEST_P(ExportParity, FixedPointTorquesAndDistanceMatchTheFloatDesign) {
   const DesignFile file = load_design_file(test::trained_design_path());
-  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(file, file.config);
   ExportOptions options;
   options.mode = GetParam();
   const DesignExport result = export_design(file, robot, options);
@@ -124,7 +124,7 @@ TEST(ConventionalExport, DrivesTheJointsDirectlyWithinTheParityTarget) {
   DesignFile file = load_design_file(test::trained_design_path());
   file.design = test::random_conventional_design(3, 16, 4.0);
   file.config.episode.control_steps = 400;  // random weights: a short, falling walk suffices
-  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(file, file.config);
   const ObservationSet calibration =
       simulated_observations(robot, file.config, file.design, seed_range(3000, 4));
   const TensorRanges ranges =
@@ -144,14 +144,14 @@ TEST(ConventionalExport, DrivesTheJointsDirectlyWithinTheParityTarget) {
 
 TEST(DesignExport, RefusesADesignWithAPhaseClock) {
   DesignFile file = load_design_file(test::trained_design_path());
-  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(file, file.config);
   file.config.observation.phase_clock_hz = 1.5;
   EXPECT_THROW(export_design(file, robot, ExportOptions{}), InputError);
 }
 
 TEST(ControllerQuantizer, RefusesWhatTheFirmwareCannotRun) {
   DesignFile file = load_design_file(test::trained_design_path());
-  const RobotModel robot = load_design_model(file, file.config.episode.physics_step_s);
+  const RobotModel robot = load_design_model(file, file.config);
   const Design wide = test::random_conventional_design(4, fixed::kMaxLayerWidth + 1, 1.0);
   TensorRanges ranges;
   ranges.observation = 10.0;

@@ -1,24 +1,25 @@
 // The manufacturing spec (host/export/muscle_spec.h): lengths, pulleys and worst-case springs
 // follow from the scaled body and the model, and a body that cannot be built is refused with a
 // reason that names the muscle.
+#include "host/config/settings.h"
+#include "host/design/design_file.h"
 #include "host/export/muscle_spec.h"
+#include "host/export/muscle_spec_files.h"
+#include "host/export/scaled_design.h"
+#include "shared/body/equivalence_transform.h"
+#include "tests/support/paths.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "host/design/design_file.h"
-#include "host/export/muscle_spec_files.h"
-#include "host/export/scaled_design.h"
-#include "shared/body/equivalence_transform.h"
-#include "tests/support/paths.h"
 
 namespace ep {
 namespace {
 
 class MuscleSpecTest : public ::testing::Test {
  protected:
-  RobotModel robot_ = RobotModel::load(test::model_path());
+  RobotModel robot_ = RobotModel::load(test::model_path(), default_run_config());
   body::BodyDesign<double> body_ = *load_design_file(test::trained_design_path()).design.body;
   double scale_ = pulley_scale_for_radius(body_, 0.03);
   body::BodyDesign<double> scaled_ = body::scale_body_design(body_, scale_);

@@ -25,8 +25,7 @@ RunConfig short_config(int control_steps) {
 }
 
 RobotModel load_robot(const RunConfig& config) {
-  RobotModel robot = RobotModel::load(test::model_path());
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  RobotModel robot = RobotModel::load(test::model_path(), config);
   return robot;
 }
 
@@ -289,8 +288,9 @@ TEST(EpisodeRunner, RejectsADesignThatDoesNotFitTheObservation) {
 
 TEST(EpisodeRunner, RejectsAModelSetToAnotherPhysicsStep) {
   const RunConfig config = short_config(10);
-  RobotModel robot = RobotModel::load(test::model_path());
-  robot.set_physics_step_s(0.001);
+  RunConfig other_step = config;
+  other_step.episode.physics_step_s = 0.001;
+  const RobotModel robot = RobotModel::load(test::model_path(), other_step);
   EXPECT_THROW(EpisodeRunner(robot, config), InputError);
 }
 

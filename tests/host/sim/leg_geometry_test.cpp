@@ -3,13 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include "host/config/settings.h"
 #include "tests/support/paths.h"
 
 namespace ep {
 namespace {
 
 TEST(LegGeometry, StartsAtTheHipAndFollowsEveryMuscleThroughItsSites) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     const LegGeometry geometry = leg_geometry(robot, leg);
     EXPECT_DOUBLE_EQ(geometry.chain[0].x_m, 0.0);

@@ -26,8 +26,9 @@ struct SettledState {
 
 // Drops the robot from its drawn posture with zero torque and lets it settle for `duration_s`.
 SettledState settle(double physics_step_s, double duration_s) {
-  RobotModel robot = RobotModel::load(test::model_path());
-  robot.set_physics_step_s(physics_step_s);
+  RunConfig config = default_run_config();
+  config.episode.physics_step_s = physics_step_s;
+  const RobotModel robot = RobotModel::load(test::model_path(), config);
   const mjModel& model = robot.model();
   DataHandle data(mj_makeData(&model));
   const int steps = int(std::lround(duration_s / physics_step_s));
@@ -52,7 +53,7 @@ TEST(ModelStability, PassiveRobotComesToRestWithoutWarnings) {
   EXPECT_EQ(state.warnings, 0);
   EXPECT_LT(state.speed, 1e-3) << "still moving after 10 s";
   EXPECT_GT(state.torso_height_m, 0.15) << "the folded robot rests on its wheels and feet";
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   EXPECT_LT(state.most_contacts, robot.model().nconmax / 2);
   EXPECT_LT(state.most_constraints, robot.model().njmax / 2);
 }
@@ -69,12 +70,11 @@ TEST(ModelStability, RestingPostureAgreesWithAFiveTimesFinerStep) {
 }
 
 TEST(ModelStability, RandomBoundedTorquesNeverDivergeOrOverflow) {
-  RobotModel robot = RobotModel::load(test::model_path());
   RunConfig config = default_run_config();
   config.episode.control_steps = 2000;
   config.episode.fall_torso_height_m = 0.0;  // keep going after falls: tumbling is the stress
   config.episode.fall_tilt_rad = 3.15;
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  const RobotModel robot = RobotModel::load(test::model_path(), config);
   EpisodeRunner runner(robot, config);
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const EpisodeResult result = runner.run(test::random_conventional_design(seed, 8, 12.0), seed);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
+#include "host/config/settings.h"
 #include "tests/support/paths.h"
 #include "tests/support/temporary_directory.h"
 
@@ -28,7 +29,7 @@ std::string load_error(const std::string& xml) {
   test::TemporaryDirectory directory;
   const auto path = directory.write("robot.xml", xml);
   try {
-    RobotModel::load(path);
+    RobotModel::load(path, default_run_config());
   } catch (const InputError& error) {
     return error.what();
   }
@@ -37,7 +38,7 @@ std::string load_error(const std::string& xml) {
 }
 
 TEST(RobotModel, BindsTheSixActuatedJointsInOrder) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   std::set<int> addresses;
   for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
     const JointBinding& binding = robot.joints()[std::size_t(joint)];
@@ -53,7 +54,7 @@ TEST(RobotModel, BindsTheSixActuatedJointsInOrder) {
 }
 
 TEST(RobotModel, RouteLengthsArePositiveAndBothLegsAgree) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
     EXPECT_GT(robot.route_length_at_zero_m(0)[std::size_t(muscle)], 0.02) << muscle;
     EXPECT_NEAR(robot.route_length_at_zero_m(0)[std::size_t(muscle)],
@@ -63,20 +64,20 @@ TEST(RobotModel, RouteLengthsArePositiveAndBothLegsAgree) {
 }
 
 TEST(RobotModel, WeighsAboutAsMuchAsASmallDog) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   EXPECT_GT(mj_getTotalmass(&robot.model()), 5.0);
   EXPECT_LT(mj_getTotalmass(&robot.model()), 10.0);
 }
 
 TEST(RobotModel, DataStaysAroundOneMegabyte) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   DataHandle data(mj_makeData(&robot.model()));
   const double bytes = double(data->nbuffer) + double(data->nstack) * sizeof(mjtNum);
   EXPECT_LT(bytes, 1.2e6);
 }
 
 TEST(RobotModel, MissingFileIsNamed) {
-  EXPECT_THROW(RobotModel::load("/nonexistent/robot.xml"), InputError);
+  EXPECT_THROW(RobotModel::load("/nonexistent/robot.xml", default_run_config()), InputError);
 }
 
 TEST(RobotModel, MalformedXmlCarriesMujocosMessage) {
@@ -138,7 +139,7 @@ TEST(RobotModel, MissingTopologyUserDataIsNamed) {
 }
 
 TEST(RobotModel, InitialAngleRangeOutsideTheJointRangeIsNamed) {
-  const RobotModel robot = RobotModel::load(test::model_path());
+  const RobotModel robot = RobotModel::load(test::model_path(), default_run_config());
   EpisodeConfig episode{};
   episode.initial_angle_min_rad.fill(-0.1);
   episode.initial_angle_max_rad.fill(0.1);

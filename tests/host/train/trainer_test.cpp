@@ -30,8 +30,7 @@ RunConfig small_config() {
 }
 
 RobotModel load_robot(const RunConfig& config) {
-  RobotModel robot = RobotModel::load(test::model_path());
-  robot.set_physics_step_s(config.episode.physics_step_s);
+  RobotModel robot = RobotModel::load(test::model_path(), config);
   return robot;
 }
 
@@ -170,8 +169,7 @@ void check_validated_selection(RunConfig config, SelectionReplay& replay,
   const RobotModel robot = load_robot(config);
   const RunConfig fine = validation_config(config);
   EXPECT_DOUBLE_EQ(fine.episode.physics_step_s, config.episode.physics_step_s / 5);
-  RobotModel fine_robot = RobotModel::load(test::model_path());
-  fine_robot.set_physics_step_s(fine.episode.physics_step_s);
+  RobotModel fine_robot = RobotModel::load(test::model_path(), fine);
   PopulationEvaluator evaluator(robot, config, 2);
   PopulationEvaluator fine_evaluator(fine_robot, fine, 2);
   RecordingEvaluator validator(fine_evaluator);
@@ -311,8 +309,7 @@ TEST(Trainer, StalledRunKeepsItsPopulationOnceItsBestMeetsTheTarget) {
   config.actuator.rated_torque_nm = config.actuator.peak_torque_nm;
   const RobotModel robot = load_robot(config);
   const RunConfig fine = validation_config(config);
-  RobotModel fine_robot = RobotModel::load(test::model_path());
-  fine_robot.set_physics_step_s(fine.episode.physics_step_s);
+  RobotModel fine_robot = RobotModel::load(test::model_path(), fine);
   for (const bool success : {true, false}) {
     PopulationEvaluator evaluator(robot, config, 2);
     PopulationEvaluator fine_evaluator(fine_robot, fine, 2);
