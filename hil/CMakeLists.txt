@@ -1,5 +1,6 @@
 # hil/: the hardware-in-the-loop harness (DESIGN.md section 6). Uses shared/ and the host's
-# simulation; runs the firmware as a separate program and never links it.
+# simulation (with its configuration and the host's weights-file reader and telemetry reader);
+# runs the firmware as a separate program and never links it.
 add_library(ep_hil STATIC
   check/bit_exact_check.cpp
   check/candump_file.cpp
@@ -16,7 +17,11 @@ add_library(ep_hil STATIC
 if(TARGET ep_telemetry_types)
   target_sources(ep_hil PRIVATE check/telemetry_check.cpp)
 endif()
-target_link_libraries(ep_hil PUBLIC ep::host PRIVATE ep_warnings)
+# The host's simulation, configuration and weights-file reader; its telemetry reader with DDS.
+target_link_libraries(ep_hil PUBLIC ep::host_sim ep::host_weights PRIVATE ep_warnings)
+if(TARGET ep_host_telemetry)
+  target_link_libraries(ep_hil PUBLIC ep::host_telemetry)
+endif()
 
 add_executable(ep-hil ep_hil_main.cpp)
-target_link_libraries(ep-hil PRIVATE ep_hil ep_command_line ep_warnings)
+target_link_libraries(ep-hil PRIVATE ep_hil ep_warnings)

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hil/harness/hil_run.h"
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 

@@ -9,63 +9,63 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
-add_library(ep_host STATIC
-  common/atomic_file.cpp
-  common/file_hash.cpp
-  common/json_file.cpp
-  common/number_text.cpp
-  config/settings.cpp
-  config/toml_config.cpp
-  control/mlp_controller.cpp
-  design/design_file.cpp
-  experiment/sweep_plan.cpp
-  export/calibration.cpp
-  export/controller_quantizer.cpp
-  export/design_export.cpp
-  export/fixed_point_command.cpp
-  export/muscle_spec.cpp
-  export/muscle_spec_files.cpp
-  export/parity_check.cpp
-  export/scaled_design.cpp
-  export/signing.cpp
-  export/weights_c_header.cpp
-  export/weights_file_loading.cpp
-  experiment/sweep_results.cpp
-  experiment/sweep_runner.cpp
-  optimize/cma_es.cpp
-  optimize/ipop_cma_es.cpp
-  render/episode_video.cpp
-  render/headless_gl_context.cpp
-  render/scene_renderer.cpp
-  render/video_writer.cpp
-  report/base64.cpp
-  report/body_matrices.cpp
-  report/chart_axes.cpp
-  report/html_report.cpp
-  report/leg_drawing.cpp
-  report/markdown_report.cpp
-  report/muscle_color.cpp
-  report/report_tables.cpp
-  report/svg_document.cpp
-  report/sweep_figures.cpp
-  sim/design_command.cpp
-  sim/design_model.cpp
-  sim/episode_result_json.cpp
-  sim/episode_runner.cpp
-  sim/episode_summary.cpp
-  sim/leg_geometry.cpp
-  sim/mujoco_handles.cpp
-  sim/robot_model.cpp
-  train/checkpoint_file.cpp
-  train/mpi_session.cpp
-  train/parameter_layout.cpp
-  train/population_evaluator.cpp
-  train/process_evaluator.cpp
-  train/trainer.cpp
-  train/validated_selection.cpp
-  train/training_run.cpp
-)
-add_library(ep::host ALIAS ep_host)
+# One library per folder, each linking what it uses, so that the build enforces the layering
+# (tests/architecture/check_dependency_rule.sh checks the same on the #include lines):
+#   common <- config <- control <- design <- sim <- train <- experiment <- report <- export
+#   common <- optimize <- train;  common <- weights <- export;  sim, report <- render
+#   common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
+# ep_host_add(NAME <folder> SOURCES <files...> PUBLIC <targets...> PRIVATE <targets...>)
+function(ep_host_add)
+  cmake_parse_arguments(LIBRARY "" "NAME" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(ep_host_${LIBRARY_NAME} STATIC ${LIBRARY_SOURCES})
+  add_library(ep::host_${LIBRARY_NAME} ALIAS ep_host_${LIBRARY_NAME})
+  target_include_directories(ep_host_${LIBRARY_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ep_host_${LIBRARY_NAME} PUBLIC ep::shared ${LIBRARY_PUBLIC}
+                        PRIVATE ${LIBRARY_PRIVATE} ep_warnings)
+endfunction()
+
+ep_host_add(NAME common
+  SOURCES common/atomic_file.cpp common/file_hash.cpp common/json_file.cpp
+          common/number_text.cpp
+  PUBLIC nlohmann_json::nlohmann_json)
+ep_host_add(NAME config
+  SOURCES config/command_line.cpp config/settings.cpp config/toml_config.cpp
+  PUBLIC ep::host_common tomlplusplus::tomlplusplus)
+ep_host_add(NAME control SOURCES control/mlp_controller.cpp PUBLIC ep::host_config)
+ep_host_add(NAME design SOURCES design/design_file.cpp PUBLIC ep::host_control)
+ep_host_add(NAME sim
+  SOURCES sim/design_command_source.cpp sim/design_model.cpp sim/episode_result_json.cpp
+          sim/episode_runner.cpp sim/episode_summary.cpp sim/leg_geometry.cpp
+          sim/mujoco_handles.cpp sim/robot_model.cpp
+  PUBLIC ep::host_design mujoco::mujoco)
+ep_host_add(NAME optimize SOURCES optimize/cma_es.cpp optimize/ipop_cma_es.cpp
+  PUBLIC ep::host_common Eigen3::Eigen)
+ep_host_add(NAME train
+  SOURCES train/checkpoint_file.cpp train/mpi_session.cpp train/parameter_layout.cpp
+          train/population_evaluator.cpp train/process_evaluator.cpp train/trainer.cpp
+          train/validated_selection.cpp train/training_run.cpp
+  PUBLIC ep::host_sim ep::host_optimize)
+ep_host_add(NAME experiment
+  SOURCES experiment/sweep_plan.cpp experiment/sweep_results.cpp experiment/sweep_runner.cpp
+  PUBLIC ep::host_train)
+ep_host_add(NAME report
+  SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
+          report/html_report.cpp report/leg_drawing.cpp report/markdown_report.cpp
+          report/muscle_color.cpp report/report_tables.cpp report/svg_document.cpp
+          report/sweep_figures.cpp
+  PUBLIC ep::host_experiment)
+ep_host_add(NAME weights SOURCES weights/signing.cpp weights/weights_file_reader.cpp
+  PUBLIC ep::host_common PRIVATE PkgConfig::SODIUM)
+ep_host_add(NAME export
+  SOURCES export/calibration.cpp export/controller_quantizer.cpp export/design_export.cpp
+          export/fixed_point_command_source.cpp export/muscle_spec.cpp
+          export/muscle_spec_files.cpp export/parity_check.cpp export/scaled_design.cpp
+          export/weights_c_header.cpp
+  PUBLIC ep::host_sim ep::host_weights PRIVATE ep::host_report)
+ep_host_add(NAME render
+  SOURCES render/episode_video.cpp render/headless_gl_context.cpp render/scene_renderer.cpp
+          render/video_writer.cpp
+  PUBLIC ep::host_sim PRIVATE ep::host_report OpenGL::EGL)
 
 # MPI is optional: with Debian's libopenmpi-dev, `mpirun -n N ep train` spreads each
 # generation over N ranks; without it everything else builds and runs the same.
@@ -74,22 +74,21 @@ if(EP_WITH_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
 if(MPI_CXX_FOUND)
-  target_sources(ep_host PRIVATE train/mpi_evaluator.cpp)
-  target_compile_definitions(ep_host PUBLIC EP_HAVE_MPI)
-  target_link_libraries(ep_host PUBLIC MPI::MPI_CXX)
+  target_sources(ep_host_train PRIVATE train/mpi_evaluator.cpp)
+  target_compile_definitions(ep_host_train PUBLIC EP_HAVE_MPI)
+  target_link_libraries(ep_host_train PUBLIC MPI::MPI_CXX)
   set_property(GLOBAL PROPERTY EP_HAVE_MPI ON)
   message(STATUS "ep: MPI scale-out enabled (${MPI_CXX_LIBRARIES})")
 else()
   message(STATUS "ep: MPI not found; building without MPI scale-out")
 endif()
-target_include_directories(ep_host PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ep_host PUBLIC ep::shared mujoco::mujoco nlohmann_json::nlohmann_json
-                      Eigen3::Eigen tomlplusplus::tomlplusplus OpenGL::EGL
-                      PRIVATE PkgConfig::SODIUM ep_warnings)
 
-# The option parser of the ep subcommands; ep-hil (`ep hil`) parses with it too.
-add_library(ep_command_line STATIC cli/command_line.cpp)
-target_link_libraries(ep_command_line PUBLIC ep::host PRIVATE ep_warnings)
+# ep telemetry (and the HIL harness's telemetry check) read the firmware's DDS topics.
+if(TARGET ep_telemetry_types)
+  ep_host_add(NAME telemetry SOURCES telemetry/telemetry_subscriber.cpp
+    PUBLIC ep::host_common PRIVATE ep::telemetry_types)
+  target_compile_definitions(ep_host_telemetry PUBLIC EP_HAVE_DDS)
+endif()
 
 add_executable(ep
   cli/body_command.cpp
@@ -108,15 +107,12 @@ add_executable(ep
   cli/sweep_command.cpp
   cli/train_command.cpp
 )
-# ep telemetry (and the HIL harness's telemetry check) read the firmware's DDS topics.
-if(TARGET ep_telemetry_types)
-  target_sources(ep_host PRIVATE telemetry/telemetry_subscriber.cpp)
-  target_link_libraries(ep_host PUBLIC ep::telemetry_types)
-  target_compile_definitions(ep_host PUBLIC EP_HAVE_DDS)
+if(TARGET ep_host_telemetry)
   target_sources(ep PRIVATE cli/telemetry_command.cpp)
+  target_link_libraries(ep PRIVATE ep::host_telemetry)
 endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(ep PRIVATE ep::host ep_command_line ep_warnings)
+target_link_libraries(ep PRIVATE ep::host_export ep::host_render ep::host_report ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models
         COMPONENT host)

@@ -50,7 +50,7 @@ if(TARGET ep_firmware_linux)
     ep_add_test(NAME dds_telemetry_test
                 SOURCES firmware/linux/dds_telemetry_test.cpp
                 LABELS integration
-                LIBRARIES ep_firmware_linux ep::host)
+                LIBRARIES ep_firmware_linux ep::host_telemetry)
   endif()
   if(NOT CMAKE_CROSSCOMPILING)
     # The Debian package of ep-firmware: program, systemd unit, conffiles (it runs the program).
@@ -136,6 +136,11 @@ add_test(NAME architecture.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule.sh
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.dependency_rule PROPERTIES LABELS unit)
+# ... and that check on made-up trees: each kind of forbidden include is caught.
+add_test(NAME architecture.dependency_rule_catches_violations
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule_test.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.dependency_rule_catches_violations PROPERTIES LABELS unit)
 
 if(EP_BUILD_HOST)
   ep_add_test(NAME host_unit_test
@@ -147,38 +152,38 @@ if(EP_BUILD_HOST)
                       host/common/atomic_file_test.cpp
                       host/report/figures_test.cpp
               LABELS unit
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_report)
   ep_add_test(NAME host_optimize_test
               SOURCES host/optimize/cma_es_test.cpp
                       host/train/parameter_layout_test.cpp
                       host/train/checkpoint_file_test.cpp
                       host/train/validated_selection_test.cpp
               LABELS unit
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_train)
   ep_add_test(NAME shipped_designs_test
               SOURCES models/shipped_designs_test.cpp
               LABELS integration
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_train)
   ep_add_test(NAME host_train_test
               SOURCES host/train/trainer_test.cpp
                       host/experiment/sweep_test.cpp
               LABELS integration
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_experiment)
   ep_add_test(NAME host_export_test
               SOURCES host/export/export_parity_test.cpp
                       host/export/muscle_spec_test.cpp
               LABELS integration
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_export)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp
                       host/sim/episode_runner_test.cpp
                       host/sim/leg_geometry_test.cpp
               LABELS integration
-              LIBRARIES ep::host)
+              LIBRARIES ep::host_sim)
   # Tests that run the built `ep` program (tests/support/run_ep.h).
   function(ep_add_cli_test name source)
-    ep_add_test(NAME ${name} SOURCES ${source} LABELS integration LIBRARIES ep::host)
+    ep_add_test(NAME ${name} SOURCES ${source} LABELS integration LIBRARIES ep::host_experiment)
     target_compile_definitions(${name} PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
     add_dependencies(${name} ep)
   endfunction()

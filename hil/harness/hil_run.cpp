@@ -19,7 +19,7 @@
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
-#include "host/export/weights_file_loading.h"
+#include "host/weights/weights_file_reader.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_runner.h"
 #include "shared/fixed/actuators_fit.h"
@@ -281,7 +281,7 @@ HilOutcome run_hil(const HilSetup& setup) {
   const Scenario& scenario = setup.scenario;
   const DesignFile design_file = load_design_file(setup.design_path);
   Bench bench;
-  bench.weights = load_weights_file(setup.weights_path).weights;
+  bench.weights = read_weights_file(setup.weights_path).weights;
   RunConfig config = design_file.config;
   config.episode.muscles = MuscleRealization::physical;
   config.episode.control_steps = scenario.control_steps;

@@ -2,7 +2,7 @@
 // Eq. (21), and with --svg the leg drawing of Fig. 6.
 #include <cstdio>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"

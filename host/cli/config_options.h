@@ -6,7 +6,7 @@
 #include <span>
 #include <string_view>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/config/run_config.h"
 
 namespace ep::cli {

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"

@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/design/design_file.h"
 #include "host/export/design_export.h"
 #include "host/export/scaled_design.h"
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 #include "host/sim/design_model.h"
 
 namespace ep::cli {

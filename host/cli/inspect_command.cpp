@@ -3,13 +3,13 @@
 #include <optional>
 #include <vector>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/export/design_export.h"
-#include "host/export/signing.h"
-#include "host/export/weights_file_loading.h"
+#include "host/weights/signing.h"
+#include "host/weights/weights_file_reader.h"
 #include "shared/fixed/scale_conversion.h"
 #include "shared/util/sha256.h"
 #include "shared/weights/weights_file.h"
@@ -97,7 +97,7 @@ int run_inspect(std::span<const std::string> arguments) {
   const std::string& path = parsed.positional[0];
   std::optional<PublicKey> key;
   if (const std::string* key_path = parsed.value("key")) key = read_public_key(*key_path);
-  const LoadedWeights loaded = load_weights_file(path, key);
+  const WeightsFileContents loaded = read_weights_file(path, key);
   const fixed::ControllerWeights& weights = loaded.weights;
   std::printf("%s: valid weights file, format version %u, %zu bytes, CRC-32 ok, %s\n",
               path.c_str(), unsigned(weights.format_version), loaded.size_bytes,

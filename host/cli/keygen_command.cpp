@@ -2,10 +2,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 
 namespace ep::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"

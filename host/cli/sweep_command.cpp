@@ -3,7 +3,7 @@
 #include <atomic>
 #include <cstdio>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/stop_signal.h"
 #include "host/common/atomic_file.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "host/control/observation.h"
-#include "host/sim/design_command.h"
+#include "host/sim/design_command_source.h"
 #include "host/sim/episode_runner.h"
 
 namespace ep {
@@ -38,7 +38,7 @@ TensorRanges measure_tensor_ranges(const Design& design, MuscleRealization muscl
   const std::vector<DenseLayer>& layers = design.controller.layers();
   TensorRanges ranges;
   ranges.layer_output.assign(layers.size(), 0.0);
-  DesignCommand command(design, muscles);
+  DesignCommandSource command(design, muscles);
   const bool embodied = design.kind == ControllerKind::embodied;
   const body::LegBody<double> leg_body =
       embodied ? body::make_leg_body(*design.body) : body::LegBody<double>{};

@@ -9,7 +9,7 @@
 #include "host/config/settings.h"
 #include "host/export/muscle_spec_files.h"
 #include "host/export/scaled_design.h"
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 #include "host/export/weights_c_header.h"
 #include "host/report/leg_drawing.h"
 #include "host/sim/leg_geometry.h"

@@ -18,7 +18,7 @@
 #include "host/export/controller_quantizer.h"
 #include "host/export/muscle_spec.h"
 #include "host/export/parity_check.h"
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 #include "host/sim/robot_model.h"
 
 namespace ep {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "host/export/fixed_point_command.h"
-#include "host/sim/design_command.h"
+#include "host/export/fixed_point_command_source.h"
+#include "host/sim/design_command_source.h"
 #include "host/sim/episode_runner.h"
 #include "shared/motor/torque_speed_envelope.h"
 
@@ -14,8 +14,8 @@ namespace ep {
 TorqueParity torque_parity(const Design& design, MuscleRealization muscles,
                            const fixed::ControllerWeights& weights, const ActuatorConfig& actuator,
                            const ObservationSet& observations) {
-  DesignCommand float_command(design, muscles);
-  FixedPointCommand fixed_command(weights);
+  DesignCommandSource float_command(design, muscles);
+  FixedPointCommandSource fixed_command(weights);
   TorqueParity parity;
   parity.observations = observations.rows();
   JointArray float_torque{};
@@ -51,7 +51,7 @@ ClosedLoopParity closed_loop_parity(const RobotModel& robot, const RunConfig& co
                                     const fixed::ControllerWeights& weights,
                                     const std::vector<std::uint64_t>& seeds) {
   EpisodeRunner runner(robot, config);
-  FixedPointCommand fixed_command(weights);
+  FixedPointCommandSource fixed_command(weights);
   ClosedLoopParity parity;
   parity.seeds = seeds;
   parity.worst_ratio = std::numeric_limits<double>::infinity();

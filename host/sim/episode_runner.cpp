@@ -8,7 +8,7 @@
 #include "host/common/random.h"
 #include "host/config/settings.h"
 #include "host/control/observation.h"
-#include "host/sim/design_command.h"
+#include "host/sim/design_command_source.h"
 #include "host/sim/reward.h"
 #include "shared/body/two_legs.h"
 #include "shared/motor/torque_speed_envelope.h"
@@ -96,7 +96,7 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   mjData& data = *data_;
   const EpisodeConfig& episode = config_.episode;
   const bool physical_muscles = episode.muscles == MuscleRealization::physical;
-  DesignCommand design_command(design, episode.muscles);
+  DesignCommandSource design_command(design, episode.muscles);
   if (!command_source) command_source = &design_command;
   const LegBody<double> leg_body = embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
   std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};

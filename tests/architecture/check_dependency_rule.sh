@@ -2,7 +2,8 @@
 # Checks DESIGN.md section 4's dependency rule on every project #include:
 #   shared <- host, shared <- firmware/core <- firmware/linux, shared + host's simulation <- hil.
 # shared/ includes only shared/ (and system headers); firmware/ never includes host/ or hil/;
-# host/ never includes firmware/ or hil/; firmware/core never includes firmware/linux.
+# host/ never includes firmware/ or hil/; firmware/core never includes firmware/linux; host/
+# folders include only the folders below them; hil/ includes only the host's simulation.
 set -u
 root=${1:?usage: check_dependency_rule.sh SOURCE_DIR}
 cd "$root" || exit 2
@@ -26,6 +27,50 @@ check firmware 'host/|hil/' "firmware never depends on the host or the HIL harne
 check firmware/core 'firmware/linux/' "firmware/core is portable: no Linux target code"
 check host 'firmware/|hil/' "host/ depends on shared/ only"
 check hil 'firmware/' "hil/ plays the robot; it runs the firmware as a program, never links it"
+
+# Between host/ folders: each may include only the folders below it (host/CMakeLists.txt links
+# the same way), and hil/ only the host's simulation and what it stands on, the weights-file
+# reader and the telemetry reader.
+declare -A allowed=(
+  [common]=""
+  [config]="common"
+  [control]="common config"
+  [design]="common config control"
+  [sim]="common config control design"
+  [optimize]="common"
+  [train]="common config control design sim optimize"
+  [experiment]="common config control design sim optimize train"
+  [report]="common config control design sim optimize train experiment"
+  [weights]="common"
+  [export]="common config control design sim optimize train experiment report weights"
+  [render]="common config control design sim optimize train experiment report"
+  [telemetry]="common"
+  [cli]="common config control design sim optimize train experiment report weights export render telemetry"
+)
+check_folders() {  # check_folders DIR ALLOWED_FOLDERS WHO
+  local dir=$1 permitted=" $2 " who=$3 line file target
+  [ -d "$dir" ] || return 0
+  while IFS= read -r line; do
+    file=${line%%:*}
+    target=$(sed -E 's|.*#[[:space:]]*include[[:space:]]*"host/([a-z_]+)/.*|\1|' <<< "$line")
+    if [[ "$permitted" != *" $target "* ]]; then
+      echo "dependency rule broken: $who may not include host/$target/ ($file)"
+      echo "$line"
+      status=1
+    fi
+  done < <(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"host/' "$dir" \
+             --include='*.h' --include='*.hpp' --include='*.cpp' --include='*.cc' || true)
+}
+for folder in host/*/; do
+  folder=$(basename "$folder")
+  if [ -z "${allowed[$folder]+set}" ]; then
+    echo "dependency rule broken: host/$folder/ has no place in the layering (add it to $0)"
+    status=1
+    continue
+  fi
+  check_folders "host/$folder" "$folder ${allowed[$folder]}" "host/$folder/"
+done
+check_folders hil "common config control design sim weights telemetry" "hil/"
 
 # shared/ and firmware/core must not reach for MuJoCo, Eigen, JSON or OS headers.
 hits=$(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(mujoco|Eigen|nlohmann|fastdds|fastrtps|unistd|pthread|sys/)' \

@@ -8,7 +8,7 @@
 #include "host/design/design_file.h"
 #include "host/export/calibration.h"
 #include "host/export/design_export.h"
-#include "host/sim/design_command.h"
+#include "host/sim/design_command_source.h"
 #include "host/sim/design_model.h"
 #include "shared/fixed/fixed_controller.h"
 #include "shared/fixed/scale_conversion.h"
@@ -57,7 +57,7 @@ BENCHMARK(BM_FixedPointControllerStep)->Arg(0)->Arg(1);
 
 void BM_FloatDesignStep(benchmark::State& state) {
   static Fixture physical(ep::fixed::ControllerMode::physical);
-  ep::DesignCommand command(physical.file.design, ep::MuscleRealization::physical);
+  ep::DesignCommandSource command(physical.file.design, ep::MuscleRealization::physical);
   ep::JointArray torque{};
   ep::body::RobotMuscleVector<double> force{};
   std::size_t row = 0;

@@ -13,9 +13,9 @@
 #include "host/design/design_file.h"
 #include "host/export/calibration.h"
 #include "host/export/design_export.h"
-#include "host/export/fixed_point_command.h"
+#include "host/export/fixed_point_command_source.h"
 #include "host/export/scaled_design.h"
-#include "host/sim/design_command.h"
+#include "host/sim/design_command_source.h"
 #include "host/sim/design_model.h"
 #include "tests/support/designs.h"
 #include "tests/support/paths.h"
@@ -91,8 +91,8 @@ TEST(ScaledDesign, KeepsEveryTorqueForRandomStatesInBothMuscleModes) {
     for (int trial = 0; trial < 200; ++trial) {
       const double a = scale(random);
       const Design scaled = scaled_design(design, a);
-      DesignCommand original(design, muscles);
-      DesignCommand transformed(scaled, muscles);
+      DesignCommandSource original(design, muscles);
+      DesignCommandSource transformed(scaled, muscles);
       std::vector<double> observation(12);
       for (int joint = 0; joint < 6; ++joint) {
         observation[std::size_t(joint)] = angle(random);

@@ -11,10 +11,10 @@
 
 namespace ep {
 
-class DesignCommand final : public CommandSource {
+class DesignCommandSource final : public CommandSource {
  public:
   // `design` must outlive this. Throws InputError for an embodied design without a body.
-  DesignCommand(const Design& design, MuscleRealization muscles);
+  DesignCommandSource(const Design& design, MuscleRealization muscles);
 
   // embodied:     f_a (20) -> per leg R^T f_a (physical muscles) or the whole body network
   //               R^T(-ReLU2(K(R theta + b)) + f_a) at the observed angles (emulated)

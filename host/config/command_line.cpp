@@ -1,4 +1,4 @@
-#include "host/cli/command_line.h"
+#include "host/config/command_line.h"
 
 #include <algorithm>
 #include <charconv>

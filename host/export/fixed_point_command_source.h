@@ -15,11 +15,11 @@
 
 namespace ep {
 
-class FixedPointCommand final : public CommandSource {
+class FixedPointCommandSource final : public CommandSource {
  public:
   // `weights` must outlive this. Throws InputError unless they take the robot's 12 inputs
   // (joint angles and velocities), as the firmware requires.
-  explicit FixedPointCommand(const fixed::ControllerWeights& weights);
+  explicit FixedPointCommandSource(const fixed::ControllerWeights& weights);
 
   void command(std::span<const double> observation, JointArray& commanded_torque_nm,
                body::RobotMuscleVector<double>& active_force_n) override;

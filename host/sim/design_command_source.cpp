@@ -1,4 +1,4 @@
-#include "host/sim/design_command.h"
+#include "host/sim/design_command_source.h"
 
 #include <algorithm>
 
@@ -6,7 +6,7 @@
 
 namespace ep {
 
-DesignCommand::DesignCommand(const Design& design, MuscleRealization muscles)
+DesignCommandSource::DesignCommandSource(const Design& design, MuscleRealization muscles)
     : design_(design),
       physical_muscles_(muscles == MuscleRealization::physical),
       output_(std::size_t(design.controller.output_size())),
@@ -17,7 +17,7 @@ DesignCommand::DesignCommand(const Design& design, MuscleRealization muscles)
   }
 }
 
-void DesignCommand::command(std::span<const double> observation, JointArray& commanded_torque_nm,
+void DesignCommandSource::command(std::span<const double> observation, JointArray& commanded_torque_nm,
                             body::RobotMuscleVector<double>& active_force_n) {
   design_.controller.evaluate(observation, output_, scratch_);
   if (design_.kind != ControllerKind::embodied) {

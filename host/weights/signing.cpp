@@ -1,4 +1,4 @@
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 
 #include <sodium.h>
 

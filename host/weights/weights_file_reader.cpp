@@ -1,4 +1,4 @@
-#include "host/export/weights_file_loading.h"
+#include "host/weights/weights_file_reader.h"
 
 #include <array>
 #include <fstream>
@@ -27,12 +27,12 @@ std::vector<std::uint8_t> read_bounded(const std::filesystem::path& path) {
 
 }  // namespace
 
-LoadedWeights load_weights_file(const std::filesystem::path& path,
-                                const std::optional<PublicKey>& key) {
+WeightsFileContents read_weights_file(const std::filesystem::path& path,
+                                      const std::optional<PublicKey>& key) {
   const std::vector<std::uint8_t> bytes = read_bounded(path);
   weights::SignatureVerifier verifier;
   if (key) verifier = signature_verifier(*key);
-  LoadedWeights loaded;
+  WeightsFileContents loaded;
   loaded.size_bytes = bytes.size();
   loaded.result = weights::read_weights(bytes, key ? &verifier : nullptr, loaded.weights);
   if (!loaded.result.ok()) {

@@ -7,20 +7,20 @@
 #include <filesystem>
 #include <optional>
 
-#include "host/export/signing.h"
+#include "host/weights/signing.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/weights/weights_file.h"
 
 namespace ep {
 
-struct LoadedWeights {
+struct WeightsFileContents {
   fixed::ControllerWeights weights;
   weights::ReadResult result;  // signature present / verified
   std::size_t size_bytes = 0;
 };
 
 // With `key`, the file must be signed by it. Throws InputError naming the file and the problem.
-LoadedWeights load_weights_file(const std::filesystem::path& path,
-                                const std::optional<PublicKey>& key = std::nullopt);
+WeightsFileContents read_weights_file(const std::filesystem::path& path,
+                                      const std::optional<PublicKey>& key = std::nullopt);
 
 }  // namespace ep

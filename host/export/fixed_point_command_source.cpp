@@ -1,4 +1,4 @@
-#include "host/export/fixed_point_command.h"
+#include "host/export/fixed_point_command_source.h"
 
 #include <string>
 
@@ -7,7 +7,7 @@
 
 namespace ep {
 
-FixedPointCommand::FixedPointCommand(const fixed::ControllerWeights& weights)
+FixedPointCommandSource::FixedPointCommandSource(const fixed::ControllerWeights& weights)
     : weights_(weights), scales_(fixed::robot_scales(weights)) {
   if (weights.input_count != 2 * robot::kActuatedJointCount) {
     throw InputError("the robot's controller takes 12 inputs (joint angles and velocities); "
@@ -15,7 +15,7 @@ FixedPointCommand::FixedPointCommand(const fixed::ControllerWeights& weights)
   }
 }
 
-void FixedPointCommand::command(std::span<const double> observation,
+void FixedPointCommandSource::command(std::span<const double> observation,
                                 JointArray& commanded_torque_nm,
                                 body::RobotMuscleVector<double>& active_force_n) {
   // The observation is angles then velocities (host/control/observation.h), joint frame: the
