@@ -18,9 +18,6 @@ namespace {
 
 constexpr double kLiftClearanceM = 1e-3;  // gap left under the lowest contact after reset
 
-using body::LegBody;
-using body::MuscleVector;
-
 int divergence_warnings(const mjData& data) {
   return data.warning[mjWARN_BADQPOS].number + data.warning[mjWARN_BADQVEL].number +
          data.warning[mjWARN_BADQACC].number;
@@ -73,8 +70,7 @@ void EpisodeRunner::reset(std::uint64_t seed) {
   }
 }
 
-EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
-                                 EpisodeRecording* recording, CommandSource* command_source) {
+void EpisodeRunner::check_design(const Design& design) const {
   const bool embodied = design.kind == ControllerKind::embodied;
   if (design.controller.input_size() != int(observation_.size())) {
     throw InputError("controller takes " + std::to_string(design.controller.input_size()) +
@@ -91,153 +87,130 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     throw InputError(embodied ? "an embodied design needs a body"
                               : "a conventional design has no body");
   }
+}
 
-  const mjModel& model = robot_.model();
+EpisodeRunner::EpisodeSetup EpisodeRunner::set_up(const Design& design) const {
+  EpisodeSetup setup;
+  setup.springs = design.kind == ControllerKind::embodied &&
+                  config_.episode.muscles == MuscleRealization::physical;
+  if (setup.springs) setup.leg_body = body::make_leg_body(*design.body);
+  for (std::size_t joint = 0; joint < setup.limits.size(); ++joint) {
+    setup.limits[joint] = {config_.actuator.peak_torque_nm[joint],
+                           config_.actuator.no_load_speed_rad_s[joint]};
+  }
+  return setup;
+}
+
+void EpisodeRunner::start_recording(EpisodeRecording& recording) const {
+  const mjData& data = *data_;
+  recording.initial_qpos.assign(data.qpos, data.qpos + robot_.model().nq);
+  recording.steps.clear();
+  recording.steps.reserve(std::size_t(config_.episode.control_steps));
+  recording.applied_torque_nm.clear();
+  recording.applied_torque_nm.reserve(std::size_t(config_.episode.control_steps) *
+                                      std::size_t(substeps_));
+}
+
+void EpisodeRunner::sense(JointState& joints) const {
+  const mjData& data = *data_;
+  const auto& bindings = robot_.joints();
+  for (std::size_t joint = 0; joint < bindings.size(); ++joint) {
+    joints.angle_rad[joint] = data.qpos[bindings[joint].qpos_address];
+    joints.velocity_rad_s[joint] = data.qvel[bindings[joint].dof_address];
+  }
+}
+
+void EpisodeRunner::act(const EpisodeSetup& setup, const JointState& joints,
+                        const JointArray& commanded_torque_nm, EpisodeTotals& totals,
+                        PhysicsStepTorques& torques) {
+  torques.passive_nm = {};
+  if (setup.springs) {
+    for (int leg = 0; leg < robot::kLegCount; ++leg) {
+      body::set_leg_joints(torques.passive_nm, leg,
+                           body::passive_joint_torque_nm(setup.leg_body,
+                                                         body::leg_joints(joints.angle_rad, leg)));
+    }
+  }
   mjData& data = *data_;
-  const EpisodeConfig& episode = config_.episode;
-  const bool physical_muscles = episode.muscles == MuscleRealization::physical;
-  DesignCommandSource design_command(design, episode.muscles);
-  if (!command_source) command_source = &design_command;
-  const LegBody<double> leg_body = embodied ? body::make_leg_body(*design.body) : LegBody<double>{};
-  std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};
-  for (std::size_t joint = 0; joint < limits.size(); ++joint) {
-    limits[joint] = {config_.actuator.peak_torque_nm[joint],
-                     config_.actuator.no_load_speed_rad_s[joint]};
+  const auto& bindings = robot_.joints();
+  double joint_power_w = 0.0;
+  double motor_power_w = 0.0;
+  for (std::size_t joint = 0; joint < bindings.size(); ++joint) {
+    const double velocity = joints.velocity_rad_s[joint];
+    torques.motor_nm[joint] =
+        motor::deliverable_torque_nm(setup.limits[joint], commanded_torque_nm[joint], velocity);
+    torques.applied_nm[joint] = torques.motor_nm[joint] + torques.passive_nm[joint];
+    data.qfrc_applied[bindings[joint].dof_address] = torques.applied_nm[joint];
+    joint_power_w += std::abs(torques.applied_nm[joint] * velocity);
+    motor_power_w += std::abs(torques.motor_nm[joint] * velocity);
+    totals.motor_torque_squared_sum[joint] += torques.motor_nm[joint] * torques.motor_nm[joint];
   }
-  const auto& joints = robot_.joints();
-  const int root = robot_.root_qpos_address();
+  const double physics_step_s = config_.episode.physics_step_s;
+  totals.joint_energy_j += joint_power_w * physics_step_s;
+  totals.motor_energy_j += motor_power_w * physics_step_s;
+  totals.peak_motor_power_w = std::max(totals.peak_motor_power_w, motor_power_w);
+}
+
+void EpisodeRunner::record_step(int step, const JointState& joints,
+                                const JointArray& commanded_torque_nm,
+                                const body::RobotMuscleVector<double>& active_force_n,
+                                const PhysicsStepTorques& torques, EpisodeRecording& recording) const {
+  const mjData& data = *data_;
   const int torso = robot_.torso_body();
+  StepRecord record{};
+  record.step = step;
+  record.time_s = data.time;
+  record.angle_rad = joints.angle_rad;
+  record.velocity_rad_s = joints.velocity_rad_s;
+  record.commanded_torque_nm = commanded_torque_nm;
+  record.motor_torque_nm = torques.motor_nm;
+  record.passive_torque_nm = torques.passive_nm;
+  record.active_force_n = active_force_n;
+  std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
+  record.qpos.assign(data.qpos, data.qpos + robot_.model().nq);
+  recording.steps.push_back(record);
+}
 
-  reset(seed);
-  const int warnings_at_start = all_warnings(data);
-  const int divergence_at_start = divergence_warnings(data);
-  if (recording) {
-    recording->initial_qpos.assign(data.qpos, data.qpos + model.nq);
-    recording->steps.clear();
-    recording->steps.reserve(std::size_t(episode.control_steps));
-    recording->applied_torque_nm.clear();
-    recording->applied_torque_nm.reserve(std::size_t(episode.control_steps) *
-                                         std::size_t(substeps_));
+bool EpisodeRunner::fell(EpisodeResult& result) const {
+  const mjData& data = *data_;
+  const int torso = robot_.torso_body();
+  const double torso_height_m = data.xpos[3 * torso + 2];
+  const double torso_up_z = data.xmat[9 * torso + 8];  // world z of the torso's z axis
+  const double tilt_rad = std::acos(std::clamp(torso_up_z, -1.0, 1.0));  // 0 upright, pi on its back
+  if (torso_height_m < config_.episode.fall_torso_height_m ||
+      tilt_rad > config_.episode.fall_tilt_rad) {
+    result.fell = true;
   }
+  return result.fell;
+}
 
-  const double start_x = data.qpos[root];
-  const double start_y = data.qpos[root + 1];
-  double last_x = start_x;
-  double last_y = start_y;
-  EpisodeResult result;
-  double joint_energy_j = 0.0;  // integral of sum_i |tau_i v_i| dt
-  double motor_energy_j = 0.0;
-  JointArray motor_torque_squared_sum{};
-  long physics_steps = 0;
-  const double physics_step_s = episode.physics_step_s;
-
-  JointArray angle{};
-  JointArray velocity{};
-  auto read_joints = [&] {
-    for (std::size_t joint = 0; joint < joints.size(); ++joint) {
-      angle[joint] = data.qpos[joints[joint].qpos_address];
-      velocity[joint] = data.qvel[joints[joint].dof_address];
-    }
-  };
-
-  for (int step = 0; step < episode.control_steps; ++step) {
-    if (command_source->finished()) break;
-    // Sense and decide, once per control period.
-    read_joints();
-    build_observation(config_.observation, angle, velocity, data.time, observation_);
-    JointArray commanded{};
-    body::RobotMuscleVector<double> active_force{};  // f_a (20), embodied designs only
-    command_source->command(observation_, commanded, active_force);
-
-    // Act: hold the command over the period's physics steps.
-    for (int substep = 0; substep < substeps_; ++substep) {
-      if (substep > 0) read_joints();
-      JointArray passive{};
-      if (embodied && physical_muscles) {
-        for (int leg = 0; leg < robot::kLegCount; ++leg) {
-          body::set_leg_joints(
-              passive, leg, body::passive_joint_torque_nm(leg_body, body::leg_joints(angle, leg)));
-        }
-      }
-      JointArray applied{};
-      JointArray motor_torque{};
-      double joint_power_w = 0.0;
-      double motor_power_w = 0.0;
-      for (std::size_t joint = 0; joint < joints.size(); ++joint) {
-        motor_torque[joint] =
-            motor::deliverable_torque_nm(limits[joint], commanded[joint], velocity[joint]);
-        applied[joint] = motor_torque[joint] + passive[joint];
-        data.qfrc_applied[joints[joint].dof_address] = applied[joint];
-        joint_power_w += std::abs(applied[joint] * velocity[joint]);
-        motor_power_w += std::abs(motor_torque[joint] * velocity[joint]);
-        motor_torque_squared_sum[joint] += motor_torque[joint] * motor_torque[joint];
-      }
-      joint_energy_j += joint_power_w * physics_step_s;
-      motor_energy_j += motor_power_w * physics_step_s;
-      result.peak_motor_power_w = std::max(result.peak_motor_power_w, motor_power_w);
-      if (recording) {
-        recording->applied_torque_nm.push_back(applied);
-        if (substep == 0) {
-          StepRecord record{};
-          record.step = step;
-          record.time_s = data.time;
-          record.angle_rad = angle;
-          record.velocity_rad_s = velocity;
-          record.commanded_torque_nm = commanded;
-          record.motor_torque_nm = motor_torque;
-          record.passive_torque_nm = passive;
-          record.active_force_n = active_force;
-          std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
-          record.qpos.assign(data.qpos, data.qpos + model.nq);
-          recording->steps.push_back(record);
-        }
-      }
-      mj_step(&model, &data);
-      ++physics_steps;
-    }
-
-    if (divergence_warnings(data) != divergence_at_start) {
-      // MuJoCo has reset the state; the last good position is where the episode ended.
-      result.diverged = true;
-      result.fell = true;
-      result.steps = step + 1;
-      break;
-    }
-    last_x = data.qpos[root];
-    last_y = data.qpos[root + 1];
-    result.steps = step + 1;
-    const double torso_height_m = data.xpos[3 * torso + 2];
-    const double torso_up_z = data.xmat[9 * torso + 8];  // world z of the torso's z axis
-    const double tilt_rad =
-        std::acos(std::clamp(torso_up_z, -1.0, 1.0));  // 0 upright, pi on its back
-    if (torso_height_m < episode.fall_torso_height_m || tilt_rad > episode.fall_tilt_rad) {
-      result.fell = true;
-      break;
-    }
-  }
-
-  const double duration_s = double(physics_steps) * physics_step_s;
-  result.distance_m = last_x - start_x;
-  result.lateral_drift_m = last_y - start_y;
-  result.mean_joint_power_w = duration_s > 0 ? joint_energy_j / duration_s : 0.0;
-  result.mean_motor_power_w = duration_s > 0 ? motor_energy_j / duration_s : 0.0;
-  for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+void EpisodeRunner::score(const Design& design, const EpisodeTotals& totals,
+                          EpisodeResult& result) const {
+  const mjData& data = *data_;
+  const EpisodeConfig& episode = config_.episode;
+  const double duration_s = double(totals.physics_steps) * episode.physics_step_s;
+  result.distance_m = totals.last_x_m - totals.start_x_m;
+  result.lateral_drift_m = totals.last_y_m - totals.start_y_m;
+  result.mean_joint_power_w = duration_s > 0 ? totals.joint_energy_j / duration_s : 0.0;
+  result.mean_motor_power_w = duration_s > 0 ? totals.motor_energy_j / duration_s : 0.0;
+  result.peak_motor_power_w = totals.peak_motor_power_w;
+  for (std::size_t joint = 0; joint < result.rms_motor_torque_nm.size(); ++joint) {
     result.rms_motor_torque_nm[joint] =
-        physics_steps > 0 ? std::sqrt(motor_torque_squared_sum[joint] / double(physics_steps))
-                          : 0.0;
+        totals.physics_steps > 0
+            ? std::sqrt(totals.motor_torque_squared_sum[joint] / double(totals.physics_steps))
+            : 0.0;
   }
   // Paper Eq. (12): alpha/T times the sum over control steps of the (period-mean) absolute
   // power; T is the configured length, so an early fall does not raise the average.
-  const double control_period_s = episode.control_period_s;
-  result.energy_penalty =
-      config_.reward.alpha * (joint_energy_j / control_period_s) / double(episode.control_steps);
-  if (embodied) {
+  result.energy_penalty = config_.reward.alpha * (totals.joint_energy_j / episode.control_period_s) /
+                          double(episode.control_steps);
+  if (design.kind == ControllerKind::embodied) {
     const BodyPenalties penalties = body_penalties(*design.body, config_.reward);
     result.negative_penalty = penalties.negative_penalty;
     result.l1_penalty = penalties.l1_penalty;
   }
   // Optional thermal term (not in the paper): RMS motor torque above the rated torque.
-  for (std::size_t joint = 0; joint < joints.size(); ++joint) {
+  for (std::size_t joint = 0; joint < result.rms_motor_torque_nm.size(); ++joint) {
     result.torque_penalty +=
         config_.reward.torque_weight *
         std::max(0.0, result.rms_motor_torque_nm[joint] - config_.actuator.rated_torque_nm[joint]);
@@ -245,7 +218,64 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   result.reward = result.distance_m - (result.energy_penalty + result.negative_penalty +
                                        result.l1_penalty + result.torque_penalty);
   result.success = !result.fell && result.distance_m > config_.reward.success_distance_m;
-  result.simulation_warnings = all_warnings(data) - warnings_at_start;
+  result.simulation_warnings = all_warnings(data) - totals.warnings_at_start;
+}
+
+EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
+                                 EpisodeRecording* recording, CommandSource* command_source) {
+  check_design(design);
+  const mjModel& model = robot_.model();
+  mjData& data = *data_;
+  DesignCommandSource design_command(design, config_.episode.muscles);
+  if (!command_source) command_source = &design_command;
+  const EpisodeSetup setup = set_up(design);
+  const int root = robot_.root_qpos_address();
+
+  reset(seed);
+  EpisodeTotals totals;
+  totals.warnings_at_start = all_warnings(data);
+  const int divergence_at_start = divergence_warnings(data);
+  if (recording) start_recording(*recording);
+  totals.start_x_m = totals.last_x_m = data.qpos[root];
+  totals.start_y_m = totals.last_y_m = data.qpos[root + 1];
+
+  EpisodeResult result;
+  JointState joints;
+  PhysicsStepTorques torques;
+  for (int step = 0; step < config_.episode.control_steps; ++step) {
+    if (command_source->finished()) break;
+    // Sense and decide, once per control period.
+    sense(joints);
+    build_observation(config_.observation, joints.angle_rad, joints.velocity_rad_s, data.time,
+                      observation_);
+    JointArray commanded{};
+    body::RobotMuscleVector<double> active_force{};  // f_a (20), embodied designs only
+    command_source->command(observation_, commanded, active_force);
+
+    // Act: hold the command over the period's physics steps.
+    for (int substep = 0; substep < substeps_; ++substep) {
+      if (substep > 0) sense(joints);
+      act(setup, joints, commanded, totals, torques);
+      if (recording) {
+        recording->applied_torque_nm.push_back(torques.applied_nm);
+        if (substep == 0) record_step(step, joints, commanded, active_force, torques, *recording);
+      }
+      mj_step(&model, &data);
+      ++totals.physics_steps;
+    }
+
+    result.steps = step + 1;
+    if (divergence_warnings(data) != divergence_at_start) {
+      // MuJoCo has reset the state; the last good position is where the episode ended.
+      result.diverged = true;
+      result.fell = true;
+      break;
+    }
+    totals.last_x_m = data.qpos[root];
+    totals.last_y_m = data.qpos[root + 1];
+    if (fell(result)) break;
+  }
+  score(design, totals, result);
   return result;
 }
 

@@ -27,6 +27,7 @@
 #include "host/sim/mujoco_handles.h"
 #include "host/sim/robot_model.h"
 #include "shared/body/two_legs.h"
+#include "shared/motor/torque_speed_envelope.h"
 
 namespace ep {
 
@@ -89,7 +90,60 @@ class EpisodeRunner {
   int physics_steps_per_control_step() const { return substeps_; }
 
  private:
+  // What an episode of one design keeps fixed: its springs and the motors' envelope.
+  struct EpisodeSetup {
+    bool springs = false;                // embodied design, physical muscles
+    body::LegBody<double> leg_body{};    // the springs' body (both legs share it)
+    std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};
+  };
+  // The leg joints as the controller senses them.
+  struct JointState {
+    JointArray angle_rad{};
+    JointArray velocity_rad_s{};
+  };
+  // One physics step's torques [N m] per joint.
+  struct PhysicsStepTorques {
+    JointArray motor_nm{};    // what the motors deliver: the command within the envelope
+    JointArray passive_nm{};  // the built springs (physical muscles), else 0
+    JointArray applied_nm{};  // their sum, into qfrc_applied
+  };
+  // What the episode sums up as it goes, for the result.
+  struct EpisodeTotals {
+    double joint_energy_j = 0;  // integral of sum_i |tau_i v_i| dt, all joint torques
+    double motor_energy_j = 0;  // the same for the motor torques alone
+    double peak_motor_power_w = 0;
+    JointArray motor_torque_squared_sum{};  // [N^2 m^2], over physics steps
+    long physics_steps = 0;
+    double start_x_m = 0, start_y_m = 0;  // torso at the start [m, world]
+    double last_x_m = 0, last_y_m = 0;    // and at the end of the last good control step
+    int warnings_at_start = 0;
+  };
+
+  // The stages of run(), in order. Each is where a robot variation hooks in: reset (the
+  // initial state), sense (what the drivers report), act (what the motors deliver).
+  // design -> InputError unless it fits the config (observation, outputs, body).
+  void check_design(const Design& design) const;
+  // design, config -> the springs' body and each motor's envelope.
+  EpisodeSetup set_up(const Design& design) const;
+  // seed -> mjData: reset, seeded initial joint angles, lifted to just above the floor.
   void reset(std::uint64_t seed);
+  // mjData (the reset state) -> recording: initial qpos, room for every step.
+  void start_recording(EpisodeRecording& recording) const;
+  // mjData.qpos, qvel of the 6 leg joints -> joints.
+  void sense(JointState& joints) const;
+  // commanded torque, joints -> envelope -> motor torque (+ springs) -> mjData.qfrc_applied;
+  // the step's power into totals.
+  void act(const EpisodeSetup& setup, const JointState& joints,
+           const JointArray& commanded_torque_nm, EpisodeTotals& totals,
+           PhysicsStepTorques& torques);
+  // The control step as it started (first physics step of the period) -> recording.
+  void record_step(int step, const JointState& joints, const JointArray& commanded_torque_nm,
+                   const body::RobotMuscleVector<double>& active_force_n,
+                   const PhysicsStepTorques& torques, EpisodeRecording& recording) const;
+  // mjData torso height and tilt -> result.fell; true when it fell.
+  bool fell(EpisodeResult& result) const;
+  // totals, design -> distance, power, RMS torques, every reward term.
+  void score(const Design& design, const EpisodeTotals& totals, EpisodeResult& result) const;
 
   const RobotModel& robot_;
   RunConfig config_;
