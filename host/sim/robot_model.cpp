@@ -54,9 +54,7 @@ class Binder {
   const std::filesystem::path& path_;
 };
 
-}  // namespace
-
-RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& config) {
+ModelHandle load_mjcf(const std::filesystem::path& path) {
   install_mujoco_message_handlers();
   std::error_code error_code;
   if (!std::filesystem::is_regular_file(path, error_code)) {
@@ -65,31 +63,103 @@ RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& 
   char error[1024] = "";
   ModelHandle model(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   if (!model) throw InputError("cannot load model '" + path.string() + "': " + error);
+  return model;
+}
 
-  RobotModel robot;
-  robot.path_ = path;
-  model->opt.timestep = config.episode.physics_step_s;
-  const mjModel& m = *model;
-  const Binder binder(m, path);
-
-  robot.torso_body_ = binder.require(mjOBJ_BODY, "torso", "body");
-  const int root_joint = m.body_jntadr[robot.torso_body_];
+// The torso's free joint: the address of its qpos (x y z, then the quaternion).
+int bind_root(const mjModel& m, const Binder& binder, int torso_body) {
+  const int root_joint = m.body_jntadr[torso_body];
   if (root_joint < 0 || m.jnt_type[root_joint] != mjJNT_FREE) {
     binder.fail("body 'torso' must have a free joint as its first joint");
   }
-  robot.root_qpos_address_ = m.jnt_qposadr[root_joint];
+  return m.jnt_qposadr[root_joint];
+}
 
+// The six leg hinges in actuated order, each with its range; the two wheel hinges exist.
+std::array<JointBinding, robot::kActuatedJointCount> bind_joints(const mjModel& m,
+                                                                 const Binder& binder) {
+  std::array<JointBinding, robot::kActuatedJointCount> joints{};
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
       const std::string name = joint_name(leg, joint);
       const int id = binder.require_hinge(name);
       if (!m.jnt_limited[id]) binder.fail("joint '" + name + "' has no range (limits)");
-      robot.joints_[robot::actuated_joint_index(leg, joint)] = {
+      joints[std::size_t(robot::actuated_joint_index(leg, joint))] = {
           m.jnt_qposadr[id], m.jnt_dofadr[id], m.jnt_range[2 * id], m.jnt_range[2 * id + 1]};
     }
   }
   for (const char* wheel : {"wheel_l", "wheel_r"}) binder.require_hinge(wheel);
+  return joints;
+}
 
+// A muscle's tendon: a spatial tendon through sites only, from NAME_origin to NAME_insertion.
+int bind_muscle_route(const mjModel& m, const Binder& binder, const std::string& name) {
+  const int tendon = binder.require(mjOBJ_TENDON, name, "muscle tendon");
+  const int first = m.tendon_adr[tendon];
+  const int count = m.tendon_num[tendon];
+  for (int wrap = first; wrap < first + count; ++wrap) {
+    if (m.wrap_type[wrap] != mjWRAP_SITE) {
+      binder.fail("muscle tendon '" + name + "' must be a spatial tendon through sites only");
+    }
+  }
+  const std::string origin = name + "_origin";
+  const std::string insertion = name + "_insertion";
+  binder.require(mjOBJ_SITE, origin, "site");
+  binder.require(mjOBJ_SITE, insertion, "site");
+  if (count < 2 || m.wrap_objid[first] != mj_name2id(&m, mjOBJ_SITE, origin.c_str()) ||
+      m.wrap_objid[first + count - 1] != mj_name2id(&m, mjOBJ_SITE, insertion.c_str())) {
+    binder.fail("muscle tendon '" + name + "' must run from site '" + origin + "' to site '" +
+                insertion + "'");
+  }
+  return tendon;
+}
+
+// The tendon's user values (its row of R and the signs of that row) against the topology of
+// DESIGN.md section 2, and its moment arms at the zero posture (`data` after mj_fwdPosition)
+// against those signs: at least 1 mm where it spans a joint, none where it does not.
+void check_muscle_topology(const mjModel& m, const mjData& data, const Binder& binder,
+                           const std::array<JointBinding, robot::kActuatedJointCount>& joints,
+                           int leg, int muscle, int tendon) {
+  const std::string name = muscle_name(leg, muscle);
+  const mjtNum* user = m.tendon_user + tendon * m.nuser_tendon;
+  if (int(user[0]) != muscle || user[0] != std::floor(user[0])) {
+    binder.fail("muscle tendon '" + name + "' says it is row " + describe(user[0]) +
+                " of R; the topology has it as row " + std::to_string(muscle));
+  }
+  for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
+    const int expected = body::moment_arm_sign(muscle, joint);
+    if (user[1 + joint] != expected) {
+      binder.fail("muscle tendon '" + name + "' gives sign " + describe(user[1 + joint]) +
+                  " for " + joint_name(leg, joint) + "; the topology (DESIGN.md section 2) has " +
+                  std::to_string(expected));
+    }
+    const int dof = joints[std::size_t(robot::actuated_joint_index(leg, joint))].dof_address;
+    const double moment_arm = data.ten_J[tendon * m.nv + dof];
+    const bool spans = expected != 0;
+    if (spans && !(moment_arm * expected >= kMinimumMomentArmM)) {
+      binder.fail("muscle tendon '" + name + "' has moment arm " + describe(moment_arm) +
+                  " m about " + joint_name(leg, joint) + " at the zero posture; its sign " +
+                  "must be " + std::to_string(expected) + " and its size at least 1 mm");
+    }
+    if (!spans && std::abs(moment_arm) > kNotSpannedMomentArmM) {
+      binder.fail("muscle tendon '" + name + "' changes length with " + joint_name(leg, joint) +
+                  ", which it does not span");
+    }
+  }
+}
+
+}  // namespace
+
+RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& config) {
+  ModelHandle model = load_mjcf(path);
+  model->opt.timestep = config.episode.physics_step_s;
+  const mjModel& m = *model;
+  const Binder binder(m, path);
+  RobotModel robot;
+  robot.path_ = path;
+  robot.torso_body_ = binder.require(mjOBJ_BODY, "torso", "body");
+  robot.root_qpos_address_ = bind_root(m, binder, robot.torso_body_);
+  robot.joints_ = bind_joints(m, binder);
   if (m.nuser_tendon < kTendonUserValues) {
     binder.fail("tendons carry " + std::to_string(m.nuser_tendon) +
                 " user values; the muscle topology needs " + std::to_string(kTendonUserValues) +
@@ -99,55 +169,10 @@ RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& 
   // Geometry at the zero posture: tendon lengths l(0) and their Jacobian (the moment arms).
   DataHandle data(mj_makeData(&m));
   mj_fwdPosition(&m, data.get());
-
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
-      const std::string name = muscle_name(leg, muscle);
-      const int tendon = binder.require(mjOBJ_TENDON, name, "muscle tendon");
-      const int first = m.tendon_adr[tendon];
-      const int count = m.tendon_num[tendon];
-      for (int wrap = first; wrap < first + count; ++wrap) {
-        if (m.wrap_type[wrap] != mjWRAP_SITE) {
-          binder.fail("muscle tendon '" + name + "' must be a spatial tendon through sites only");
-        }
-      }
-      const std::string origin = name + "_origin";
-      const std::string insertion = name + "_insertion";
-      binder.require(mjOBJ_SITE, origin, "site");
-      binder.require(mjOBJ_SITE, insertion, "site");
-      if (count < 2 || m.wrap_objid[first] != mj_name2id(&m, mjOBJ_SITE, origin.c_str()) ||
-          m.wrap_objid[first + count - 1] != mj_name2id(&m, mjOBJ_SITE, insertion.c_str())) {
-        binder.fail("muscle tendon '" + name + "' must run from site '" + origin + "' to site '" +
-                    insertion + "'");
-      }
-
-      const mjtNum* user = m.tendon_user + tendon * m.nuser_tendon;
-      if (int(user[0]) != muscle || user[0] != std::floor(user[0])) {
-        binder.fail("muscle tendon '" + name + "' says it is row " + describe(user[0]) +
-                    " of R; the topology has it as row " + std::to_string(muscle));
-      }
-      for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
-        const int expected = body::moment_arm_sign(muscle, joint);
-        if (user[1 + joint] != expected) {
-          binder.fail("muscle tendon '" + name + "' gives sign " + describe(user[1 + joint]) +
-                      " for " + joint_name(leg, joint) +
-                      "; the topology (DESIGN.md section 2) "
-                      "has " +
-                      std::to_string(expected));
-        }
-        const int dof = robot.joints_[robot::actuated_joint_index(leg, joint)].dof_address;
-        const double moment_arm = data->ten_J[tendon * m.nv + dof];
-        const bool spans = expected != 0;
-        if (spans && !(moment_arm * expected >= kMinimumMomentArmM)) {
-          binder.fail("muscle tendon '" + name + "' has moment arm " + describe(moment_arm) +
-                      " m about " + joint_name(leg, joint) + " at the zero posture; its sign " +
-                      "must be " + std::to_string(expected) + " and its size at least 1 mm");
-        }
-        if (!spans && std::abs(moment_arm) > kNotSpannedMomentArmM) {
-          binder.fail("muscle tendon '" + name + "' changes length with " + joint_name(leg, joint) +
-                      ", which it does not span");
-        }
-      }
+      const int tendon = bind_muscle_route(m, binder, muscle_name(leg, muscle));
+      check_muscle_topology(m, *data, binder, robot.joints_, leg, muscle, tendon);
       robot.muscle_tendons_[leg][muscle] = tendon;
       robot.route_length_m_[leg][muscle] = data->ten_length[tendon];
     }
