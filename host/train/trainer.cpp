@@ -84,84 +84,105 @@ bool Trainer::finished() const {
          !(optimize::is_restartable(termination) && optimizer_.restarts() < config_.train.restarts);
 }
 
-GenerationSummary Trainer::step() {
+Trainer::Generation Trainer::ask() {
+  Generation generation;
   const Clock::time_point ask_start = Clock::now();
-  const Eigen::MatrixXd candidates = optimizer_.ask();
-  const int population = int(candidates.cols());
-  std::vector<Design> designs;
-  designs.reserve(std::size_t(population));
+  generation.candidates = optimizer_.ask();
+  const int population = int(generation.candidates.cols());
+  generation.designs.reserve(std::size_t(population));
   for (int k = 0; k < population; ++k) {
-    designs.push_back(layout_.decode(
-        std::span<const double>(candidates.col(k).data(), std::size_t(candidates.rows()))));
+    generation.designs.push_back(layout_.decode(candidate_x(generation, k)));
   }
-  double optimizer_seconds = seconds_since(ask_start);
+  generation.optimizer_seconds = seconds_since(ask_start);
+  return generation;
+}
 
+std::span<const double> Trainer::candidate_x(const Generation& generation, int candidate) {
+  return std::span<const double>(generation.candidates.col(candidate).data(),
+                                 std::size_t(generation.candidates.rows()));
+}
+
+void Trainer::evaluate(Generation& generation) {
   const int episodes = config_.train.episodes_per_candidate;
   std::vector<std::uint64_t> seeds;
   for (int episode = 0; episode < episodes; ++episode) {
     seeds.push_back(generation_episode_seed(seed_, iteration_, episode));
   }
   const Clock::time_point evaluation_start = Clock::now();
-  const std::vector<EpisodeResult> results = evaluator_.evaluate(designs, seeds);
-  const double evaluation_seconds = seconds_since(evaluation_start);
+  generation.results = evaluator_.evaluate(generation.designs, seeds);
+  generation.evaluation_seconds = seconds_since(evaluation_start);
 
-  std::vector<double> reward(std::size_t(population), 0.0);
-  std::vector<double> distance(std::size_t(population), 0.0);
-  std::vector<double> fitness(static_cast<std::size_t>(population));
-  for (int k = 0; k < population; ++k) {
+  const std::size_t population = generation.designs.size();
+  generation.reward.assign(population, 0.0);
+  generation.distance.assign(population, 0.0);
+  for (std::size_t k = 0; k < population; ++k) {
     for (int episode = 0; episode < episodes; ++episode) {
-      const EpisodeResult& result = results[std::size_t(k * episodes + episode)];
-      reward[std::size_t(k)] += result.reward / episodes;
-      distance[std::size_t(k)] += result.distance_m / episodes;
+      const EpisodeResult& result =
+          generation.results[k * std::size_t(episodes) + std::size_t(episode)];
+      generation.reward[k] += result.reward / episodes;
+      generation.distance[k] += result.distance_m / episodes;
     }
-    fitness[std::size_t(k)] = -reward[std::size_t(k)];
   }
+  generation.best = int(std::max_element(generation.reward.begin(), generation.reward.end()) -
+                        generation.reward.begin());
+}
 
+void Trainer::tell(Generation& generation) {
+  std::vector<double> fitness(generation.reward.size());
+  for (std::size_t k = 0; k < fitness.size(); ++k) fitness[k] = -generation.reward[k];
   const Clock::time_point tell_start = Clock::now();
   optimizer_.tell(fitness);
-  optimizer_seconds += seconds_since(tell_start);
-
+  generation.optimizer_seconds += seconds_since(tell_start);
   ++iteration_;
-  episodes_ += long(population) * episodes;
-  const int best = int(std::max_element(reward.begin(), reward.end()) - reward.begin());
-  GenerationSummary summary;
+  episodes_ += long(generation.designs.size()) * config_.train.episodes_per_candidate;
+}
+
+void Trainer::keep_best(const Generation& generation, GenerationSummary& summary) {
+  const int best = generation.best;
+  const int episodes = config_.train.episodes_per_candidate;
   const int validation_episodes = validator_ ? config_.train.validation_episodes : 0;
   if (validation_episodes > 0) {
-    validate(designs[std::size_t(best)],
-             std::span<const double>(candidates.col(best).data(), std::size_t(candidates.rows())),
-             summary);
-  } else if (reward[std::size_t(best)] > best_reward_) {
-    best_reward_ = reward[std::size_t(best)];
+    validate(generation.designs[std::size_t(best)], candidate_x(generation, best), summary);
+  } else if (generation.reward[std::size_t(best)] > best_reward_) {
+    best_reward_ = generation.reward[std::size_t(best)];
     best_iteration_ = iteration_;
-    best_x_.assign(candidates.col(best).data(), candidates.col(best).data() + candidates.rows());
-    best_results_.assign(results.begin() + best * episodes,
-                         results.begin() + (best + 1) * episodes);
+    const std::span<const double> x = candidate_x(generation, best);
+    best_x_.assign(x.begin(), x.end());
+    best_results_.assign(generation.results.begin() + best * episodes,
+                         generation.results.begin() + (best + 1) * episodes);
   }
+}
 
+void Trainer::restart_if_stalled(bool best_meets_target) {
   // A search that has not improved the run's best design for train.stagnation_generations
   // (since it found it, or since this CMA-ES run started) has stalled, though its step size
   // may be far from converged in a landscape this noisy: start the next IPOP run. Once the
   // best design meets the walking target there is no basin to escape, and a restart would
   // double the cost of every generation left, so the search goes on refining.
-  const bool best_meets = best_meets_target();
   const int stagnation = config_.train.stagnation_generations;
-  if (stagnation > 0 && !best_meets &&
+  if (stagnation > 0 && !best_meets_target &&
       iteration_ - std::max(best_iteration_, optimizer_.generations_before()) >= stagnation) {
     optimizer_.restart();
   }
+}
 
+void Trainer::summarize(const Generation& generation, bool best_meets_target,
+                        GenerationSummary& summary) const {
+  const int best = generation.best;
+  const int episodes = config_.train.episodes_per_candidate;
+  const int population = int(generation.designs.size());
   summary.iteration = iteration_;
-  summary.best_distance_m = distance[std::size_t(best)];
-  summary.best_reward = reward[std::size_t(best)];
-  std::vector<double> sorted = distance;
+  summary.best_distance_m = generation.distance[std::size_t(best)];
+  summary.best_reward = generation.reward[std::size_t(best)];
+  std::vector<double> sorted = generation.distance;
   std::sort(sorted.begin(), sorted.end());
   summary.median_distance_m = sorted[sorted.size() / 2];
   for (int k = 0; k < population; ++k) {
-    summary.mean_distance_m += distance[std::size_t(k)] / population;
-    summary.mean_reward += reward[std::size_t(k)] / population;
+    summary.mean_distance_m += generation.distance[std::size_t(k)] / population;
+    summary.mean_reward += generation.reward[std::size_t(k)] / population;
   }
   for (int episode = 0; episode < episodes; ++episode) {
-    const EpisodeResult& result = results[std::size_t(best * episodes + episode)];
+    const EpisodeResult& result = generation.results[std::size_t(best * episodes + episode)];
     summary.best_energy_penalty += result.energy_penalty / episodes;
     summary.best_negative_penalty += result.negative_penalty / episodes;
     summary.best_l1_penalty += result.l1_penalty / episodes;
@@ -175,9 +196,20 @@ GenerationSummary Trainer::step() {
   summary.restarts = optimizer_.restarts();
   summary.best_ever_reward = best_reward_;
   summary.best_ever_iteration = best_iteration_;
-  summary.best_ever_meets_target = best_meets;
-  summary.optimizer_seconds = optimizer_seconds;
-  summary.evaluation_seconds = evaluation_seconds;
+  summary.best_ever_meets_target = best_meets_target;
+  summary.optimizer_seconds = generation.optimizer_seconds;
+  summary.evaluation_seconds = generation.evaluation_seconds;
+}
+
+GenerationSummary Trainer::step() {
+  Generation generation = ask();
+  evaluate(generation);
+  tell(generation);
+  GenerationSummary summary;
+  keep_best(generation, summary);
+  const bool best_meets = best_meets_target();
+  restart_if_stalled(best_meets);
+  summarize(generation, best_meets, summary);
   return summary;
 }
 

@@ -110,6 +110,34 @@ class Trainer {
   TrainerCheckpoint checkpoint() const;
 
  private:
+  // One generation as step() goes through it.
+  struct Generation {
+    Eigen::MatrixXd candidates;            // (parameters x population) search vectors
+    std::vector<Design> designs;           // decoded, one per candidate
+    std::vector<EpisodeResult> results;    // (population x episodes_per_candidate), row-major
+    std::vector<double> reward;            // mean over each candidate's episodes
+    std::vector<double> distance;          // [m], the same
+    int best = 0;                          // the candidate of the highest mean reward
+    double optimizer_seconds = 0;          // ask and tell
+    double evaluation_seconds = 0;
+  };
+  // The stages of step(), in order.
+  // optimizer -> candidates and their designs.
+  Generation ask();
+  // designs, the generation's episode seeds -> results, mean reward and distance, best.
+  void evaluate(Generation& generation);
+  // rewards -> optimizer (fitness = -reward); the generation and episode counts.
+  void tell(Generation& generation);
+  // The generation's best -> the run's best: by validation when the run validates, else by
+  // training reward.
+  void keep_best(const Generation& generation, GenerationSummary& summary);
+  // An IPOP restart when the best design has stalled (train.stagnation_generations).
+  void restart_if_stalled(bool best_meets_target);
+  // The generation and the run's state -> the log row.
+  void summarize(const Generation& generation, bool best_meets_target,
+                 GenerationSummary& summary) const;
+  static std::span<const double> candidate_x(const Generation& generation, int candidate);
+
   // Runs the generation's best candidate (`design`, search vector `x`) on the validation seeds
   // and keeps it as the run's best when it is preferred (host/train/validated_selection.h).
   void validate(const Design& design, std::span<const double> x, GenerationSummary& summary);
