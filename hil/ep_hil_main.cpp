@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -114,103 +115,126 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
   return item;
 }
 
+// What the command line asks for.
+struct Request {
+  ep::hil::HilSetup setup;
+  bool print_json = false;
+};
+
+// The command line -> the run's setup; nullopt after --help. Throws InputError.
+std::optional<Request> parse_request(int argc, char** argv) {
+  const std::vector<std::string> arguments(argv + 1, argv + argc);
+  const std::optional<ep::cli::ParsedCommandLine> command_line =
+      ep::cli::parse_command(kCommand, arguments);
+  if (!command_line) return std::nullopt;
+  const ep::cli::ParsedCommandLine& parsed = *command_line;
+  if (parsed.has_flag("lockstep") && parsed.has_flag("realtime")) {
+    throw InputError("--lockstep and --realtime exclude each other");
+  }
+  Request request;
+  ep::hil::HilSetup& setup = request.setup;
+  std::optional<std::filesystem::path> out_dir;
+  std::optional<std::string> scenario_path;
+  if (const std::string* value = parsed.value("design")) setup.design_path = *value;
+  if (const std::string* value = parsed.value("weights")) setup.weights_path = *value;
+  if (const std::string* value = parsed.value("actuators")) setup.actuators_path = *value;
+  if (const std::string* value = parsed.value("can")) setup.interface = *value;
+  if (const std::string* value = parsed.value("scenario")) scenario_path = *value;
+  setup.lockstep = !parsed.has_flag("realtime");
+  setup.firmware_path = default_firmware(argv[0]);
+  if (const std::string* value = parsed.value("firmware")) setup.firmware_path = *value;
+  if (parsed.has_flag("firmware-elsewhere")) setup.firmware_path.clear();
+  if (const std::string* value = parsed.value("out")) out_dir = *value;
+  if (const std::string* value = parsed.value("dds-domain")) {
+    setup.dds_domain = bounded_option("dds-domain", *value, 232);
+  }
+  if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
+  if (const std::string* value = parsed.value("frame-wait-ms")) {
+    setup.frame_wait_ms = bounded_option("frame-wait-ms", *value, 60000);
+    if (setup.frame_wait_ms < 1) throw InputError("option '--frame-wait-ms' expects at least 1");
+  }
+  request.print_json = parsed.has_flag("json");
+  if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
+  if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");
+#ifndef EP_HAVE_DDS
+  setup.dds_domain = -1;
+#endif
+  setup.scenario = scenario_path ? ep::hil::read_scenario_file(*scenario_path)
+                                 : ep::hil::nominal_scenario();
+  setup.out_dir = out_dir ? *out_dir : std::filesystem::path("hil-out") / setup.scenario.name;
+  return request;
+}
+
+// The whole run as report.json holds it.
+json report_json(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& outcome) {
+  json report = {{"scenario", setup.scenario.name},
+                 {"mode", setup.lockstep ? "lockstep" : "realtime"},
+                 {"design", setup.design_path.string()},
+                 {"weights", setup.weights_path.string()},
+                 {"interface", setup.interface},
+                 {"distance_m", outcome.distance_m},
+                 {"host_distance_m", outcome.host_distance_m},
+                 {"max_command_nm", outcome.max_command_nm},
+                 {"torque_limit_nm", outcome.torque_limit_nm},
+                 {"passed", outcome.passed},
+                 {"failures", outcome.failures},
+                 {"out_dir", setup.out_dir.string()}};
+  // The fixed fields, from the last seed (one seed: that run), plus the totals.
+  const ep::hil::SeedOutcome& last = outcome.seeds.back();
+  report["final_state"] = last.final_state;
+  report["safe_cause"] = last.safe_cause.empty() ? json(nullptr) : json(last.safe_cause);
+  std::uint64_t ticks = 0, sent = 0, lost = 0;
+  json seeds = json::array();
+  for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
+    ticks += seed.ticks;
+    sent += seed.counters.frames_sent;
+    lost += seed.counters.frames_lost;
+    seeds.push_back(seed_json(seed));
+  }
+  report["ticks"] = ticks;
+  report["frames_sent"] = sent;
+  report["frames_lost"] = lost;
+  report["seeds"] = seeds;
+  return report;
+}
+
+void print_summary(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& outcome) {
+  std::printf("scenario %s (%s) on %s, %zu seed(s)\n", setup.scenario.name.c_str(),
+              setup.lockstep ? "lockstep" : "realtime", setup.interface.c_str(),
+              outcome.seeds.size());
+  for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
+    std::printf("  seed %llu: walked %.3f m (host %.3f m) in %d steps, final %s%s%s, %llu "
+                "ticks, %.1fx real time%s\n",
+                (unsigned long long)seed.seed, seed.distance_m, seed.host_distance_m,
+                seed.control_steps, seed.final_state.c_str(),
+                seed.safe_cause.empty() ? "" : " cause ", seed.safe_cause.c_str(),
+                (unsigned long long)seed.ticks,
+                seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
+                seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact")
+                               : "");
+  }
+  std::printf("mean %.3f m (host %.3f m); max command %.2f N m (limit %.2f); %s\n",
+              outcome.distance_m, outcome.host_distance_m, outcome.max_command_nm,
+              outcome.torque_limit_nm, outcome.passed ? "PASSED" : "FAILED");
+  for (const std::string& failure : outcome.failures) std::printf("  %s\n", failure.c_str());
+  std::printf("artifacts in %s (report.json, candump logs, firmware logs)\n",
+              setup.out_dir.string().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  ep::hil::HilSetup setup;
-  bool print_json = false;
-  bool firmware_elsewhere = false;
-  std::optional<std::filesystem::path> out_dir;
-  std::optional<std::string> scenario_path;
   try {
-    const std::vector<std::string> arguments(argv + 1, argv + argc);
-    const std::optional<ep::cli::ParsedCommandLine> command_line =
-        ep::cli::parse_command(kCommand, arguments);
-    if (!command_line) return 0;
-    const ep::cli::ParsedCommandLine& parsed = *command_line;
-    if (parsed.has_flag("lockstep") && parsed.has_flag("realtime")) {
-      throw InputError("--lockstep and --realtime exclude each other");
-    }
-    if (const std::string* value = parsed.value("design")) setup.design_path = *value;
-    if (const std::string* value = parsed.value("weights")) setup.weights_path = *value;
-    if (const std::string* value = parsed.value("actuators")) setup.actuators_path = *value;
-    if (const std::string* value = parsed.value("can")) setup.interface = *value;
-    if (const std::string* value = parsed.value("scenario")) scenario_path = *value;
-    setup.lockstep = !parsed.has_flag("realtime");
-    setup.firmware_path = default_firmware(argv[0]);
-    if (const std::string* value = parsed.value("firmware")) setup.firmware_path = *value;
-    firmware_elsewhere = parsed.has_flag("firmware-elsewhere");
-    if (const std::string* value = parsed.value("out")) out_dir = *value;
-    if (const std::string* value = parsed.value("dds-domain")) {
-      setup.dds_domain = bounded_option("dds-domain", *value, 232);
-    }
-    if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
-    if (const std::string* value = parsed.value("frame-wait-ms")) {
-      setup.frame_wait_ms = bounded_option("frame-wait-ms", *value, 60000);
-      if (setup.frame_wait_ms < 1) throw InputError("option '--frame-wait-ms' expects at least 1");
-    }
-    print_json = parsed.has_flag("json");
-    if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
-    if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");
-    if (firmware_elsewhere) setup.firmware_path.clear();
-#ifndef EP_HAVE_DDS
-    setup.dds_domain = -1;
-#endif
-    setup.scenario = scenario_path ? ep::hil::read_scenario_file(*scenario_path)
-                                   : ep::hil::nominal_scenario();
-    setup.out_dir = out_dir ? *out_dir : std::filesystem::path("hil-out") / setup.scenario.name;
+    const std::optional<Request> request = parse_request(argc, argv);
+    if (!request) return 0;
+    const ep::hil::HilSetup& setup = request->setup;
     const ep::hil::HilOutcome outcome = ep::hil::run_hil(setup);
-
-    json report = {{"scenario", setup.scenario.name},
-                   {"mode", setup.lockstep ? "lockstep" : "realtime"},
-                   {"design", setup.design_path.string()},
-                   {"weights", setup.weights_path.string()},
-                   {"interface", setup.interface},
-                   {"distance_m", outcome.distance_m},
-                   {"host_distance_m", outcome.host_distance_m},
-                   {"max_command_nm", outcome.max_command_nm},
-                   {"torque_limit_nm", outcome.torque_limit_nm},
-                   {"passed", outcome.passed},
-                   {"failures", outcome.failures},
-                   {"out_dir", setup.out_dir.string()}};
-    // The fixed fields, from the last seed (one seed: that run), plus the totals.
-    const ep::hil::SeedOutcome& last = outcome.seeds.back();
-    report["final_state"] = last.final_state;
-    report["safe_cause"] = last.safe_cause.empty() ? json(nullptr) : json(last.safe_cause);
-    std::uint64_t ticks = 0, sent = 0, lost = 0;
-    json seeds = json::array();
-    for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
-      ticks += seed.ticks;
-      sent += seed.counters.frames_sent;
-      lost += seed.counters.frames_lost;
-      seeds.push_back(seed_json(seed));
-    }
-    report["ticks"] = ticks;
-    report["frames_sent"] = sent;
-    report["frames_lost"] = lost;
-    report["seeds"] = seeds;
+    const json report = report_json(setup, outcome);
     ep::write_file_atomically(setup.out_dir / "report.json", report.dump(2) + "\n");
-    if (print_json) {
+    if (request->print_json) {
       std::printf("%s\n", report.dump().c_str());
     } else {
-      std::printf("scenario %s (%s) on %s, %zu seed(s)\n", setup.scenario.name.c_str(),
-                  setup.lockstep ? "lockstep" : "realtime", setup.interface.c_str(),
-                  outcome.seeds.size());
-      for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
-        std::printf("  seed %llu: walked %.3f m (host %.3f m) in %d steps, final %s%s%s, %llu "
-                    "ticks, %.1fx real time%s\n",
-                    (unsigned long long)seed.seed, seed.distance_m, seed.host_distance_m,
-                    seed.control_steps, seed.final_state.c_str(),
-                    seed.safe_cause.empty() ? "" : " cause ", seed.safe_cause.c_str(),
-                    (unsigned long long)seed.ticks, seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
-                    seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact") : "");
-      }
-      std::printf("mean %.3f m (host %.3f m); max command %.2f N m (limit %.2f); %s\n",
-                  outcome.distance_m, outcome.host_distance_m, outcome.max_command_nm,
-                  outcome.torque_limit_nm, outcome.passed ? "PASSED" : "FAILED");
-      for (const std::string& failure : outcome.failures) std::printf("  %s\n", failure.c_str());
-      std::printf("artifacts in %s (report.json, candump logs, firmware logs)\n",
-                  setup.out_dir.string().c_str());
+      print_summary(setup, outcome);
     }
     return outcome.passed ? 0 : 1;
   } catch (const InputError& error) {
