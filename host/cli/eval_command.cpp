@@ -162,94 +162,122 @@ std::string recording_csv(const EpisodeRecording& recording) {
   return out.str();
 }
 
-}  // namespace
+// What the command line asks ep eval for.
+struct EvalRequest {
+  unsigned long long seed = 0;
+  unsigned long long episode_count = 1;
+  int threads = 0;  // 0: every hardware thread
+  const std::string* record_path = nullptr;
+  bool json = false;
+};
 
-int run_eval(std::span<const std::string> arguments) {
-  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
-  if (!command_line) return 0;
-  const ParsedCommandLine& parsed = *command_line;
-  const unsigned long long seed =
-      parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
-  const unsigned long long episode_count =
+EvalRequest eval_request(const ParsedCommandLine& parsed) {
+  EvalRequest request;
+  request.seed = parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
+  request.episode_count =
       parsed.value("episodes") ? parse_unsigned("episodes", *parsed.value("episodes")) : 1;
-  if (episode_count < 1 || episode_count > 100000) {
+  if (request.episode_count < 1 || request.episode_count > 100000) {
     throw InputError("option '--episodes' expects a count from 1 to 100000");
   }
-  const int threads =
+  request.threads =
       parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
-  const std::string* record_path = parsed.value("record");
-  if (record_path && episode_count > 1) {
+  request.record_path = parsed.value("record");
+  if (request.record_path && request.episode_count > 1) {
     throw InputError("option '--record' records one episode; drop --episodes");
   }
+  request.json = parsed.has_flag("json");
+  return request;
+}
 
-  DesignFile file = load_design_file(parsed.positional[0]);
+// The design's config with --physics-step and the setting overrides applied.
+RunConfig eval_config(const DesignFile& file, const ParsedCommandLine& parsed) {
   RunConfig config = file.config;
   if (const std::string* step = parsed.value("physics-step")) {
     apply_setting_text(config, "episode.physics_step_s", *step);
   }
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
+  return config;
+}
 
-  RobotModel robot = load_design_model(file, config);
-  std::vector<EpisodeResult> results;
-  EpisodeRecording recording;
-  int substeps = 0;
-  {
+// One episode (recorded when asked) on this thread, or several on a thread pool.
+std::vector<EpisodeResult> run_episodes(const EvalRequest& request, const DesignFile& file,
+                                        const RobotModel& robot, const RunConfig& config,
+                                        EpisodeRecording& recording) {
+  if (request.episode_count == 1) {
     EpisodeRunner runner(robot, config);
-    substeps = runner.physics_steps_per_control_step();
-    if (episode_count == 1)
-      results.push_back(runner.run(file.design, seed, record_path ? &recording : nullptr));
+    return {runner.run(file.design, request.seed, request.record_path ? &recording : nullptr)};
   }
-  if (episode_count > 1) {
-    std::vector<std::uint64_t> seeds;
-    for (unsigned long long index = 0; index < episode_count; ++index)
-      seeds.push_back(seed + index);
-    train::PopulationEvaluator evaluator(
-        robot, config,
-        std::min<int>(
-            threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency())),
-            int(episode_count)));
-    results = evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
+  std::vector<std::uint64_t> seeds;
+  for (unsigned long long index = 0; index < request.episode_count; ++index) {
+    seeds.push_back(request.seed + index);
   }
-  if (record_path) write_file_atomically(*record_path, recording_csv(recording));
-  const EpisodeSummary summary = summarize_episodes(results, config.actuator);
+  const int hardware_threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  train::PopulationEvaluator evaluator(
+      robot, config,
+      std::min<int>(request.threads > 0 ? request.threads : hardware_threads,
+                    int(request.episode_count)));
+  return evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
+}
 
-  if (parsed.has_flag("json")) {
-    nlohmann::json output = {{"design", file.path.string()},
-                             {"model", file.model_path.string()},
-                             {"controller", controller_kind_name(file.design.kind)},
-                             {"hidden_sizes", file.design.controller.hidden_sizes()},
-                             {"seed", seed},
-                             {"episode_count", episode_count},
-                             {"physics_step_s", config.episode.physics_step_s}};
-    if (results.size() == 1) {
-      output.update(episode_result_json(results.front()));
-    } else {
-      output.update({{"distance_m", summary.mean_distance_m},
-                     {"reward", summary.mean_reward},
-                     {"energy_penalty", summary.mean_energy_penalty},
-                     {"negative_penalty", results.front().negative_penalty},
-                     {"l1_penalty", results.front().l1_penalty},
-                     {"torque_penalty", summary.mean_torque_penalty},
-                     {"steps", summary.mean_steps},
-                     {"fell", summary.any_fell},
-                     {"success", summary.all_succeeded}});
-    }
-    output.update(episode_summary_json(summary));
-    nlohmann::json distances = nlohmann::json::array();
-    nlohmann::json episodes = nlohmann::json::array();
-    for (std::size_t index = 0; index < results.size(); ++index) {
-      distances.push_back(results[index].distance_m);
-      nlohmann::json episode = {{"seed", seed + index}};
-      episode.update(episode_result_json(results[index]));
-      episodes.push_back(episode);
-    }
-    output["distances_m"] = distances;
-    output["episodes"] = episodes;
-    std::printf("%s\n", output.dump().c_str());
+nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
+                         const RunConfig& config, const std::vector<EpisodeResult>& results,
+                         const EpisodeSummary& summary) {
+  nlohmann::json output = {{"design", file.path.string()},
+                           {"model", file.model_path.string()},
+                           {"controller", controller_kind_name(file.design.kind)},
+                           {"hidden_sizes", file.design.controller.hidden_sizes()},
+                           {"seed", request.seed},
+                           {"episode_count", request.episode_count},
+                           {"physics_step_s", config.episode.physics_step_s}};
+  if (results.size() == 1) {
+    output.update(episode_result_json(results.front()));
   } else {
-    print_report(file, config, results.front(), seed, substeps);
-    if (results.size() > 1) print_episode_table(results, seed, summary, config);
+    output.update({{"distance_m", summary.mean_distance_m},
+                   {"reward", summary.mean_reward},
+                   {"energy_penalty", summary.mean_energy_penalty},
+                   {"negative_penalty", results.front().negative_penalty},
+                   {"l1_penalty", results.front().l1_penalty},
+                   {"torque_penalty", summary.mean_torque_penalty},
+                   {"steps", summary.mean_steps},
+                   {"fell", summary.any_fell},
+                   {"success", summary.all_succeeded}});
+  }
+  output.update(episode_summary_json(summary));
+  nlohmann::json distances = nlohmann::json::array();
+  nlohmann::json episodes = nlohmann::json::array();
+  for (std::size_t index = 0; index < results.size(); ++index) {
+    distances.push_back(results[index].distance_m);
+    nlohmann::json episode = {{"seed", request.seed + index}};
+    episode.update(episode_result_json(results[index]));
+    episodes.push_back(episode);
+  }
+  output["distances_m"] = distances;
+  output["episodes"] = episodes;
+  return output;
+}
+
+}  // namespace
+
+int run_eval(std::span<const std::string> arguments) {
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const EvalRequest request = eval_request(parsed);
+  const DesignFile file = load_design_file(parsed.positional[0]);
+  const RunConfig config = eval_config(file, parsed);
+  const RobotModel robot = load_design_model(file, config);
+  EpisodeRecording recording;
+  const std::vector<EpisodeResult> results =
+      run_episodes(request, file, robot, config, recording);
+  if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
+  const EpisodeSummary summary = summarize_episodes(results, config.actuator);
+  if (request.json) {
+    std::printf("%s\n", eval_json(request, file, config, results, summary).dump().c_str());
+  } else {
+    const int substeps = EpisodeRunner(robot, config).physics_steps_per_control_step();
+    print_report(file, config, results.front(), request.seed, substeps);
+    if (results.size() > 1) print_episode_table(results, request.seed, summary, config);
   }
   return 0;
 }
