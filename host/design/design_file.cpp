@@ -127,11 +127,7 @@ json parse_json_file(const std::filesystem::path& path) {
   return document;
 }
 
-}  // namespace
-
-DesignFile load_design_file(const std::filesystem::path& path) {
-  const json document = parse_json_file(path);
-  const Reader reader(path);
+void check_header(const json& document, const Reader& reader) {
   reader.require_keys(document, "top level", {"format", "version", "model", "controller"},
                       {"name", "description", "config", "body", "model_sha256", "training"});
   if (reader.string_at(document, "format", "top level") != "ep-design") {
@@ -142,21 +138,26 @@ DesignFile load_design_file(const std::filesystem::path& path) {
     reader.fail("version", "this program reads version " + std::to_string(kDesignFormatVersion) +
                                ", the file has " + document.at("version").dump());
   }
+}
 
-  std::string name;
-  if (document.contains("name")) name = reader.string_at(document, "name", "top level");
-  std::string description;
-  if (document.contains("description")) {
-    description = reader.string_at(document, "description", "top level");
+// An optional top-level string; "" when absent.
+std::string optional_string(const json& document, const Reader& reader, const char* key) {
+  return document.contains(key) ? reader.string_at(document, key, "top level") : std::string();
+}
+
+std::string read_model_sha256(const json& document, const Reader& reader) {
+  const std::string model_sha256 = optional_string(document, reader, "model_sha256");
+  const bool hex = model_sha256.size() == 64 &&
+                   model_sha256.find_first_not_of("0123456789abcdef") == std::string::npos;
+  if (document.contains("model_sha256") && !hex) {
+    reader.fail("model_sha256", "expected 64 lower-case hex digits");
   }
-  std::string model_sha256;
-  if (document.contains("model_sha256")) {
-    model_sha256 = reader.string_at(document, "model_sha256", "top level");
-    const bool hex = model_sha256.size() == 64 &&
-                     model_sha256.find_first_not_of("0123456789abcdef") == std::string::npos;
-    if (!hex) reader.fail("model_sha256", "expected 64 lower-case hex digits");
-  }
-  const json training = document.contains("training") ? document.at("training") : json();
+  return model_sha256;
+}
+
+// The defaults with the file's "config" applied, validated.
+RunConfig read_config(const json& document, const Reader& reader,
+                      const std::filesystem::path& path) {
   RunConfig config = default_run_config();
   if (document.contains("config")) {
     apply_config_json(config, document.at("config"), "design '" + path.string() + "': config");
@@ -166,10 +167,10 @@ DesignFile load_design_file(const std::filesystem::path& path) {
       reader.fail("config", error.what());
     }
   }
+  return config;
+}
 
-  const json& controller = document.at("controller");
-  reader.require_keys(controller, "controller", {"kind", "layers"}, {});
-  const ControllerKind kind = reader.kind(controller);
+MlpController read_controller(const json& controller, const Reader& reader, ControllerKind kind) {
   const json& layers = controller.at("layers");
   if (!layers.is_array() || layers.empty()) {
     reader.fail("controller.layers", "expected a non-empty array of layers");
@@ -191,22 +192,44 @@ DesignFile load_design_file(const std::filesystem::path& path) {
                     std::to_string(controller_output_size(kind)) + " outputs, this one in " +
                     std::to_string(mlp->output_size()));
   }
+  return std::move(*mlp);
+}
 
-  std::optional<body::BodyDesign<double>> body;
-  if (kind == ControllerKind::embodied) {
-    if (!document.contains("body")) reader.fail("top level", "an embodied design needs \"body\"");
-    const json& body_json = document.at("body");
-    reader.require_keys(body_json, "body", {"moment_arm_m", "stiffness", "bias_m"}, {});
-    body.emplace();
-    body->moment_arm_m = reader.fixed_numbers<body::kMomentArmCount>(body_json.at("moment_arm_m"),
-                                                                     "body.moment_arm_m");
-    body->stiffness =
-        reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("stiffness"), "body.stiffness");
-    body->bias_m =
-        reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("bias_m"), "body.bias_m");
-  } else if (document.contains("body")) {
-    reader.fail("body", "a conventional design has no body");
+// An embodied design's body; none for a conventional one (which must not have one).
+std::optional<body::BodyDesign<double>> read_body(const json& document, const Reader& reader,
+                                                  ControllerKind kind) {
+  if (kind != ControllerKind::embodied) {
+    if (document.contains("body")) reader.fail("body", "a conventional design has no body");
+    return std::nullopt;
   }
+  if (!document.contains("body")) reader.fail("top level", "an embodied design needs \"body\"");
+  const json& body_json = document.at("body");
+  reader.require_keys(body_json, "body", {"moment_arm_m", "stiffness", "bias_m"}, {});
+  body::BodyDesign<double> body;
+  body.moment_arm_m = reader.fixed_numbers<body::kMomentArmCount>(body_json.at("moment_arm_m"),
+                                                                  "body.moment_arm_m");
+  body.stiffness =
+      reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("stiffness"), "body.stiffness");
+  body.bias_m = reader.fixed_numbers<body::kMusclesPerLeg>(body_json.at("bias_m"), "body.bias_m");
+  return body;
+}
+
+}  // namespace
+
+DesignFile load_design_file(const std::filesystem::path& path) {
+  const json document = parse_json_file(path);
+  const Reader reader(path);
+  check_header(document, reader);
+  std::string name = optional_string(document, reader, "name");
+  std::string description = optional_string(document, reader, "description");
+  const std::string model_sha256 = read_model_sha256(document, reader);
+  const json training = document.contains("training") ? document.at("training") : json();
+  const RunConfig config = read_config(document, reader, path);
+  const json& controller = document.at("controller");
+  reader.require_keys(controller, "controller", {"kind", "layers"}, {});
+  const ControllerKind kind = reader.kind(controller);
+  MlpController mlp = read_controller(controller, reader, kind);
+  std::optional<body::BodyDesign<double>> body = read_body(document, reader, kind);
   return DesignFile{
       path,
       std::move(name),
@@ -214,7 +237,7 @@ DesignFile load_design_file(const std::filesystem::path& path) {
       (path.parent_path() / reader.string_at(document, "model", "top level")).lexically_normal(),
       model_sha256,
       config,
-      Design{kind, std::move(*mlp), body},
+      Design{kind, std::move(mlp), std::move(body)},
       training};
 }
 
