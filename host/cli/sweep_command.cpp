@@ -50,52 +50,51 @@ std::string usage() {
   return text;
 }
 
-}  // namespace
-
-int run_sweep(std::span<const std::string> arguments) {
-  const std::string usage_text = usage();
-  const CommandSpec command{"sweep", usage_text, kOptions, true, 0};
-  const std::optional<ParsedCommandLine> command_line = parse_command(command, arguments);
-  if (!command_line) return 0;
-  const ParsedCommandLine& parsed = *command_line;
-  const experiment::Experiment kind =
-      experiment::parse_experiment(parsed.required("experiment", "A|C"));
-  const experiment::Protocol protocol =
-      experiment::parse_protocol(parsed.required("protocol", "reduced|full"));
-  const std::filesystem::path folder = parsed.required("out", "DIR");
-  auto count = [&](std::string_view option, unsigned long long limit) {
-    const std::string* text = parsed.value(option);
-    if (!text) return 0;
-    const unsigned long long value = parse_unsigned(option, *text);
-    if (value < 1 || value > limit) {
-      throw InputError("option '--" + std::string(option) + "' expects 1 to " +
-                       std::to_string(limit));
-    }
-    return int(value);
-  };
-  const int seeds = count("seeds", 1000);
-  const int iterations = count("iterations", 1'000'000);
-  const int threads =
-      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
-  const RunConfig base = run_config_from_options(parsed, {});
-  const std::filesystem::path model =
-      parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
-  const bool primary = train::is_primary_process();
-
-  const experiment::SweepSetup setup = experiment::open_sweep(
-      folder, experiment::make_sweep_plan(kind, protocol, seeds, iterations), base, model, primary);
-  const experiment::SweepPlan& plan = setup.plan;
-  if (primary) {
-    std::printf("sweep: experiment %s, %s protocol, %zu sizes x %d seeds x %d iterations -> %s\n",
-                std::string(experiment::experiment_letter(plan.experiment)).c_str(),
-                std::string(experiment::protocol_name(plan.protocol)).c_str(), plan.groups.size(),
-                plan.seeds, plan.iterations, folder.string().c_str());
+// An optional count option from 1 to `limit`; 0 when not given.
+int count_option(const ParsedCommandLine& parsed, std::string_view option,
+                 unsigned long long limit) {
+  const std::string* text = parsed.value(option);
+  if (!text) return 0;
+  const unsigned long long value = parse_unsigned(option, *text);
+  if (value < 1 || value > limit) {
+    throw InputError("option '--" + std::string(option) + "' expects 1 to " +
+                     std::to_string(limit));
   }
-  const std::atomic<bool>& stop_requested = install_stop_handlers();
-  Progress progress(stdout);
-  std::size_t current = 0;
+  return int(value);
+}
+
+// The sweep the command line asks for (options read in the order --help lists them).
+struct SweepRequest {
+  experiment::Experiment kind;
+  experiment::Protocol protocol;
+  std::filesystem::path folder;
+  int seeds = 0;       // 0: the protocol's
+  int iterations = 0;  // 0: the protocol's
+  int threads = 0;     // 0: every hardware thread
+  RunConfig base;
+  std::filesystem::path model;
+};
+
+SweepRequest sweep_request(const ParsedCommandLine& parsed) {
+  SweepRequest request{experiment::parse_experiment(parsed.required("experiment", "A|C")),
+                       experiment::parse_protocol(parsed.required("protocol", "reduced|full")),
+                       parsed.required("out", "DIR")};
+  request.seeds = count_option(parsed, "seeds", 1000);
+  request.iterations = count_option(parsed, "iterations", 1'000'000);
+  request.threads =
+      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
+  request.base = run_config_from_options(parsed, {});
+  request.model =
+      parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
+  return request;
+}
+
+// What the terminal shows while the sweep runs: each run's start, a progress line per
+// generation (on a terminal), each run's judgement. `current`: the run in progress.
+experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Progress& progress,
+                                         std::size_t& current) {
   experiment::SweepObserver observer;
-  observer.run_started = [&](std::size_t index, bool resumed) {
+  observer.run_started = [&plan, &current](std::size_t index, bool resumed) {
     current = index;
     std::printf("run %zu/%zu %s%s\n", index + 1, plan.runs.size(), plan.runs[index].name.c_str(),
                 resumed ? " (resumed)" : "");
@@ -105,8 +104,8 @@ int run_sweep(std::span<const std::string> arguments) {
     // Rates from consecutive generations of the run in progress.
     long last_episodes = -1;
     double last_wall_s = 0;
-    observer.generation = [&, last_episodes, last_wall_s](const train::GenerationSummary& summary,
-                                                          double wall_s) mutable {
+    observer.generation = [&plan, &progress, last_episodes, last_wall_s](
+                              const train::GenerationSummary& summary, double wall_s) mutable {
       const double elapsed_s = wall_s - last_wall_s;
       const bool known = last_episodes >= 0 && summary.episodes > last_episodes && elapsed_s > 0;
       const double rate = known ? double(summary.episodes - last_episodes) / elapsed_s : 0.0;
@@ -117,7 +116,7 @@ int run_sweep(std::span<const std::string> arguments) {
       last_wall_s = wall_s;
     };
   }
-  observer.run_finished = [&](std::size_t, const nlohmann::json& evaluation) {
+  observer.run_finished = [&progress](std::size_t, const nlohmann::json& evaluation) {
     progress.finish();
     std::printf("  done in %s: unseen seeds mean %.2f m, min %.2f m, success %.0f%%, fell %.0f%%\n",
                 format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
@@ -127,8 +126,37 @@ int run_sweep(std::span<const std::string> arguments) {
                 100.0 * evaluation.at("fall_rate").get<double>());
     std::fflush(stdout);
   };
+  return observer;
+}
+
+}  // namespace
+
+int run_sweep(std::span<const std::string> arguments) {
+  const std::string usage_text = usage();
+  const CommandSpec command{"sweep", usage_text, kOptions, true, 0};
+  const std::optional<ParsedCommandLine> command_line = parse_command(command, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const SweepRequest request = sweep_request(parsed);
+  const std::filesystem::path& folder = request.folder;
+  const bool primary = train::is_primary_process();
+  const experiment::SweepSetup setup = experiment::open_sweep(
+      folder,
+      experiment::make_sweep_plan(request.kind, request.protocol, request.seeds, request.iterations),
+      request.base, request.model, primary);
+  const experiment::SweepPlan& plan = setup.plan;
+  if (primary) {
+    std::printf("sweep: experiment %s, %s protocol, %zu sizes x %d seeds x %d iterations -> %s\n",
+                std::string(experiment::experiment_letter(plan.experiment)).c_str(),
+                std::string(experiment::protocol_name(plan.protocol)).c_str(), plan.groups.size(),
+                plan.seeds, plan.iterations, folder.string().c_str());
+  }
+  const std::atomic<bool>& stop_requested = install_stop_handlers();
+  Progress progress(stdout);
+  std::size_t current = 0;
+  const experiment::SweepObserver observer = sweep_observer(plan, progress, current);
   const experiment::SweepProgress result =
-      experiment::run_sweep(folder, setup, threads, primary, stop_requested, observer);
+      experiment::run_sweep(folder, setup, request.threads, primary, stop_requested, observer);
   progress.finish();
   if (!primary) return result.finished ? 0 : 130;
   if (!result.finished) {
