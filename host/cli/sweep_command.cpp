@@ -78,7 +78,7 @@ struct SweepRequest {
 SweepRequest sweep_request(const ParsedCommandLine& parsed) {
   SweepRequest request{experiment::parse_experiment(parsed.required("experiment", "A|C")),
                        experiment::parse_protocol(parsed.required("protocol", "reduced|full")),
-                       parsed.required("out", "DIR")};
+                       parsed.required("out", "DIR"), 0, 0, 0, {}, {}};
   request.seeds = count_option(parsed, "seeds", 1000);
   request.iterations = count_option(parsed, "iterations", 1'000'000);
   request.threads =
