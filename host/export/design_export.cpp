@@ -39,49 +39,58 @@ std::string_view controller_mode_name(fixed::ControllerMode mode) {
   return "unknown";
 }
 
-DesignExport export_design(const DesignFile& file, const RobotModel& robot,
-                           const ExportOptions& options) {
-  const Design& design = file.design;
-  const bool embodied = design.kind == ControllerKind::embodied;
-  if (file.config.observation.phase_clock_hz > 0.0) {
-    throw InputError("weights format 1 carries no phase clock frequency: a design with "
-                     "observation.phase_clock_hz > 0 cannot be exported for the firmware");
-  }
-  RunConfig config = file.config;
+namespace {
+
+// The design as the robot will run it: the mode, the pulley scale a, and the config with the
+// muscles the mode says. Refuses what the firmware cannot run.
+struct RobotSide {
   fixed::ControllerMode mode = fixed::ControllerMode::direct;
   double scale = 1.0;
-  if (embodied) {
+  RunConfig config;
+};
+
+RobotSide robot_side(const DesignFile& file, const ExportOptions& options) {
+  const Design& design = file.design;
+  if (file.config.observation.phase_clock_hz > 0.0) {
+    throw InputError("the weights file carries no phase clock frequency: a design with "
+                     "observation.phase_clock_hz > 0 cannot be exported for the firmware");
+  }
+  RobotSide side{fixed::ControllerMode::direct, 1.0, file.config};
+  if (design.kind == ControllerKind::embodied) {
     if (options.mode == fixed::ControllerMode::direct) {
       throw InputError("an embodied design is exported in mode physical or emulated");
     }
-    mode = options.mode;
-    config.episode.muscles = mode == fixed::ControllerMode::physical ? MuscleRealization::physical
-                                                                     : MuscleRealization::emulated;
-    scale = pulley_scale_for_radius(*design.body, options.limits.max_pulley_radius_m);
+    side.mode = options.mode;
+    side.config.episode.muscles = side.mode == fixed::ControllerMode::physical
+                                      ? MuscleRealization::physical
+                                      : MuscleRealization::emulated;
+    side.scale = pulley_scale_for_radius(*design.body, options.limits.max_pulley_radius_m);
   }
-  DesignExport result{.scale = scale,
-                      .robot_design = embodied ? scaled_design(design, scale) : design,
-                      .config = config,
-                      .weights = {},
-                      .weights_file = {},
-                      .is_signed = false,
-                      .torque_parity = {},
-                      .closed_loop = {},
-                      .spec = std::nullopt};
+  return side;
+}
 
-  const ObservationSet calibration = simulated_observations(
-      robot, result.config, result.robot_design, options.calibration_seeds);
+// The fixed-point weights of the scaled design, calibrated on `calibration`'s walks and tied
+// to the model and settings it was trained on.
+fixed::ControllerWeights quantize_design(const DesignFile& file, const RobotModel& robot,
+                                         const ExportOptions& options, const RobotSide& side,
+                                         const DesignExport& result,
+                                         const ObservationSet& calibration) {
   const TensorRanges ranges =
       measure_tensor_ranges(result.robot_design, result.config.episode.muscles, calibration);
-  QuantizationRequest request{&result.robot_design, mode,  &ranges, &result.config,
+  QuantizationRequest request{&result.robot_design, side.mode,  &ranges, &result.config,
                               &robot,               options.actuators, {}, {}};
   request.model_sha256 = sha256_file_digest(file.model_path);
   util::Sha256 config_hash;
   config_hash.update(run_config_to_json(file.config).dump());
   request.config_sha256 = config_hash.finish();
-  result.weights = quantize_controller(request);
+  return quantize_controller(request);
+}
 
-  // Open loop on walks the calibration did not see; closed loop in the plant.
+// Open loop on walks the calibration did not see, closed loop in the plant; refuses weights
+// that miss either target.
+void check_parity(const DesignFile& file, const RobotModel& robot, const ExportOptions& options,
+                  DesignExport& result) {
+  const Design& design = file.design;
   const ObservationSet held_out =
       simulated_observations(robot, result.config, design, options.parity_seeds);
   result.torque_parity = torque_parity(design, result.config.episode.muscles, result.weights,
@@ -99,7 +108,46 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
                      " of the float distance on its worst seed (target at least " +
                      percent(kDistanceParityTarget) + ")");
   }
+}
 
+// The weights file's bytes, signed when a key was given, and read back with the firmware's
+// checks.
+void encode_weights_file(const ExportOptions& options, DesignExport& result) {
+  result.is_signed = options.secret_key.has_value();
+  result.weights_file.resize(weights::encoded_size(result.weights, result.is_signed));
+  if (weights::write_weights(result.weights, result.is_signed, result.weights_file) !=
+      result.weights_file.size()) {
+    throw std::logic_error("weights file encoding did not fill its buffer");
+  }
+  if (result.is_signed) sign_weights_file(result.weights_file, *options.secret_key);
+  fixed::ControllerWeights read_back;
+  const weights::ReadResult check = weights::read_weights(result.weights_file, nullptr, read_back);
+  if (!check.ok()) {
+    throw std::logic_error(std::string("exported weights do not read back: ") +
+                           weights::read_error_message(check.error));
+  }
+}
+
+}  // namespace
+
+DesignExport export_design(const DesignFile& file, const RobotModel& robot,
+                           const ExportOptions& options) {
+  const Design& design = file.design;
+  const bool embodied = design.kind == ControllerKind::embodied;
+  const RobotSide side = robot_side(file, options);
+  DesignExport result{.scale = side.scale,
+                      .robot_design = embodied ? scaled_design(design, side.scale) : design,
+                      .config = side.config,
+                      .weights = {},
+                      .weights_file = {},
+                      .is_signed = false,
+                      .torque_parity = {},
+                      .closed_loop = {},
+                      .spec = std::nullopt};
+  const ObservationSet calibration = simulated_observations(
+      robot, result.config, result.robot_design, options.calibration_seeds);
+  result.weights = quantize_design(file, robot, options, side, result, calibration);
+  check_parity(file, robot, options, result);
   if (embodied) {
     result.spec = manufacturing_spec(*result.robot_design.body, result.scale, robot,
                                      options.limits, &calibration);
@@ -109,21 +157,7 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
       throw InputError("the body cannot be built within the stated limits:" + reasons);
     }
   }
-
-  result.is_signed = options.secret_key.has_value();
-  result.weights_file.resize(weights::encoded_size(result.weights, result.is_signed));
-  if (weights::write_weights(result.weights, result.is_signed, result.weights_file) !=
-      result.weights_file.size()) {
-    throw std::logic_error("weights file encoding did not fill its buffer");
-  }
-  if (result.is_signed) sign_weights_file(result.weights_file, *options.secret_key);
-  // What is written must read back: the same checks the firmware makes.
-  fixed::ControllerWeights read_back;
-  const weights::ReadResult check = weights::read_weights(result.weights_file, nullptr, read_back);
-  if (!check.ok()) {
-    throw std::logic_error(std::string("exported weights do not read back: ") +
-                           weights::read_error_message(check.error));
-  }
+  encode_weights_file(options, result);
   return result;
 }
 
