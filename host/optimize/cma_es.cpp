@@ -170,12 +170,8 @@ const Eigen::MatrixXd& CmaEs::ask() {
   return candidates_;
 }
 
-void CmaEs::tell(std::span<const double> fitness) {
-  const int n = state_.dimension;
+std::vector<int> CmaEs::rank(std::span<const double> fitness) {
   const int lambda = state_.population_size;
-  if (!asked_) throw std::logic_error("CmaEs::tell() without ask()");
-  if (int(fitness.size()) != lambda) throw std::invalid_argument("CmaEs::tell(): wrong size");
-
   state_.last_fitness.assign(fitness.begin(), fitness.end());
   for (double& value : state_.last_fitness) {
     if (std::isnan(value)) value = std::numeric_limits<double>::infinity();
@@ -195,33 +191,31 @@ void CmaEs::tell(std::span<const double> fitness) {
   if (int(state_.recent_best_fitness.size()) > history_length_) {
     state_.recent_best_fitness.erase(state_.recent_best_fitness.begin());
   }
+  return order;
+}
 
-  // Ranked steps y_{i:lambda} and the weighted mean step <y>_w over the mu best.
-  Eigen::MatrixXd ranked(n, lambda);
-  for (int i = 0; i < lambda; ++i) ranked.col(i) = steps_.col(order[std::size_t(i)]);
-  Eigen::VectorXd mean_step = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < parent_count_; ++i) mean_step += weights_[std::size_t(i)] * ranked.col(i);
-  state_.mean += state_.sigma * mean_step;  // c_m = 1
+Eigen::VectorXd CmaEs::inverse_sqrt(const Eigen::VectorXd& v) const {
+  if (state_.covariance == CovarianceModel::diagonal) return v.cwiseQuotient(state_.axis_lengths);
+  return state_.eigenvectors *
+         (state_.eigenvectors.transpose() * v).cwiseQuotient(state_.axis_lengths);
+}
 
-  // C^(-1/2) v = B D^-1 B^T v, with the (possibly stale) decomposition.
-  auto inverse_sqrt = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
-    if (state_.covariance == CovarianceModel::diagonal) {
-      return v.cwiseQuotient(state_.axis_lengths);
-    }
-    return state_.eigenvectors *
-           (state_.eigenvectors.transpose() * v).cwiseQuotient(state_.axis_lengths);
-  };
-
-  // Step-size path and cumulative step-size adaptation (tutorial eq. 43-44).
+double CmaEs::adapt_step_size_path(const Eigen::VectorXd& mean_step, bool& h_sigma) {
+  const int n = state_.dimension;
   state_.evolution_path_sigma =
       (1.0 - c_sigma_) * state_.evolution_path_sigma +
       std::sqrt(c_sigma_ * (2.0 - c_sigma_) * mu_effective_) * inverse_sqrt(mean_step);
   const double path_norm = state_.evolution_path_sigma.norm();
   state_.generation += 1;
   const double correction = std::sqrt(1.0 - std::pow(1.0 - c_sigma_, 2.0 * state_.generation));
-  const bool h_sigma = path_norm / correction < (1.4 + 2.0 / (n + 1.0)) * expected_norm_;
+  h_sigma = path_norm / correction < (1.4 + 2.0 / (n + 1.0)) * expected_norm_;
+  return path_norm;
+}
 
-  // Covariance path and rank-one + rank-mu update with active (negative) weights (eq. 45-47).
+void CmaEs::adapt_covariance(const Eigen::MatrixXd& ranked, const Eigen::VectorXd& mean_step,
+                             bool h_sigma) {
+  const int n = state_.dimension;
+  const int lambda = state_.population_size;
   state_.evolution_path_c =
       (1.0 - c_c_) * state_.evolution_path_c +
       (h_sigma ? std::sqrt(c_c_ * (2.0 - c_c_) * mu_effective_) : 0.0) * mean_step;
@@ -250,7 +244,25 @@ void CmaEs::tell(std::span<const double> fitness) {
     covariance.noalias() += c_1_ * state_.evolution_path_c * state_.evolution_path_c.transpose();
     covariance.noalias() += c_mu_ * (ranked * adjusted.asDiagonal()) * ranked.transpose();
   }
+}
 
+void CmaEs::tell(std::span<const double> fitness) {
+  const int n = state_.dimension;
+  const int lambda = state_.population_size;
+  if (!asked_) throw std::logic_error("CmaEs::tell() without ask()");
+  if (int(fitness.size()) != lambda) throw std::invalid_argument("CmaEs::tell(): wrong size");
+  const std::vector<int> order = rank(fitness);
+
+  // Ranked steps y_{i:lambda} and the weighted mean step <y>_w over the mu best.
+  Eigen::MatrixXd ranked(n, lambda);
+  for (int i = 0; i < lambda; ++i) ranked.col(i) = steps_.col(order[std::size_t(i)]);
+  Eigen::VectorXd mean_step = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < parent_count_; ++i) mean_step += weights_[std::size_t(i)] * ranked.col(i);
+  state_.mean += state_.sigma * mean_step;  // c_m = 1
+
+  bool h_sigma = false;
+  const double path_norm = adapt_step_size_path(mean_step, h_sigma);
+  adapt_covariance(ranked, mean_step, h_sigma);
   state_.sigma *= std::exp((c_sigma_ / d_sigma_) * (path_norm / expected_norm_ - 1.0));
   state_.random = random_.state();
   asked_ = false;

@@ -110,6 +110,17 @@ class CmaEs {
  private:
   void prepare_constants();
   void update_eigendecomposition_if_due();
+  // The stages of tell() (Hansen's tutorial, section numbers of arXiv 1604.00772):
+  // fitness -> last_fitness (NaN as +inf), evaluations, best so far, the TolFun history;
+  // returns the candidates' order, best first.
+  std::vector<int> rank(std::span<const double> fitness);
+  // C^(-1/2) v = B D^-1 B^T v, with the (possibly stale) decomposition.
+  Eigen::VectorXd inverse_sqrt(const Eigen::VectorXd& v) const;
+  // The step-size path and generation count (eq. 43); returns ||p_sigma||, and h_sigma.
+  double adapt_step_size_path(const Eigen::VectorXd& mean_step, bool& h_sigma);
+  // The covariance path and the rank-one + rank-mu update with active weights (eq. 45-47).
+  void adapt_covariance(const Eigen::MatrixXd& ranked, const Eigen::VectorXd& mean_step,
+                        bool h_sigma);
 
   CmaEsOptions options_;
   CmaEsState state_;
