@@ -84,6 +84,74 @@ const experiment::RunResult* best_single_neuron(
   return best;
 }
 
+// One experiment's section: its runs, statistics per size and training curves.
+report::ExperimentSection experiment_section(const std::filesystem::path& sweep,
+                                             double& success_distance_m) {
+  report::ExperimentSection section;
+  section.results = experiment::load_sweep_results(sweep);
+  section.groups = experiment::group_statistics(section.results);
+  const bool embodied =
+      section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
+  section.heading = embodied ? "Experiment A: embodied controllers, one hidden layer"
+                             : "Experiment C: conventional controllers, two hidden layers";
+  success_distance_m = section.results.setup.base_config.reward.success_distance_m;
+  section.curves_svg = report::training_curves_svg(
+      section.groups,
+      (embodied ? "A: embodied, N = hidden neurons" : "C: conventional, N = [n1, n2]"),
+      success_distance_m);
+  return section;
+}
+
+// The figures of the sections and of the summary into `figures`.
+void write_figures(const report::ReportInput& input, const std::filesystem::path& figures) {
+  std::error_code error;
+  std::filesystem::create_directories(figures, error);
+  if (error) throw InputError("cannot create '" + figures.string() + "': " + error.message());
+  for (const report::ExperimentSection& section : input.experiments) {
+    const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
+    write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
+  }
+  write_file_atomically(figures / "size_summary.svg", input.summary_svg);
+}
+
+// Experiment B: the best single-neuron design's body, drawn, and (unless --no-gif) a clip of
+// it walking; nullopt when there is no such design.
+std::optional<report::BodySection> body_section(const report::ReportInput& input,
+                                                const std::filesystem::path& folder,
+                                                const std::filesystem::path& figures,
+                                                bool with_gif) {
+  std::filesystem::path best_folder;
+  const experiment::RunResult* best = best_single_neuron(input.experiments, best_folder);
+  if (!best) return std::nullopt;
+  const DesignFile design = load_design_file(best_folder / train::kBestDesignFileName);
+  if (!design.design.body) return std::nullopt;
+  report::BodySection body;
+  body.design_label = best_folder.lexically_relative(folder).string();
+  body.mean_distance_m = best->evaluation->mean_distance_m;
+  body.success_rate = best->evaluation->success_rate;
+  body.matrices_text = report::body_matrices_text(*design.design.body);
+  const RobotModel robot = RobotModel::load(design.model_path, design.config);
+  body.leg_svg = report::leg_drawing_svg(leg_geometry(robot, 0), *design.design.body,
+                                         "Single-neuron co-design: " + body.design_label);
+  write_file_atomically(figures / "leg_single_neuron.svg", body.leg_svg);
+  if (!with_gif) return body;
+  render::ClipOptions clip;
+  clip.render.width = 320;
+  clip.render.height = 240;
+  clip.frames_per_s = 12.5;
+  clip.duration_s = 10;
+  const std::filesystem::path gif = figures / "single_neuron_walking.gif";
+  // Without a GIF the page is still worth having; say why it is missing.
+  try {
+    render::render_episode_clip(robot, design.config, design.design,
+                                experiment::kFirstEvaluationSeed, gif, clip);
+    body.gif = read_bytes(gif);
+  } catch (const InputError& failure) {
+    std::fprintf(stderr, "ep report: warning: no GIF of the design walking: %s\n", failure.what());
+  }
+  return body;
+}
+
 }  // namespace
 
 int run_report(std::span<const std::string> arguments) {
@@ -95,19 +163,7 @@ int run_report(std::span<const std::string> arguments) {
   input.title = "Embodied Perceptron: experiments A, B and C";
   input.command = "ep report " + folder.string();
   for (const std::filesystem::path& sweep : find_sweeps(folder)) {
-    report::ExperimentSection section;
-    section.results = experiment::load_sweep_results(sweep);
-    section.groups = experiment::group_statistics(section.results);
-    const bool embodied =
-        section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
-    section.heading = embodied ? "Experiment A: embodied controllers, one hidden layer"
-                               : "Experiment C: conventional controllers, two hidden layers";
-    input.success_distance_m = section.results.setup.base_config.reward.success_distance_m;
-    section.curves_svg = report::training_curves_svg(
-        section.groups,
-        (embodied ? "A: embodied, N = hidden neurons" : "C: conventional, N = [n1, n2]"),
-        input.success_distance_m);
-    input.experiments.push_back(std::move(section));
+    input.experiments.push_back(experiment_section(sweep, input.success_distance_m));
   }
   std::vector<report::NamedStatistics> named;
   for (const report::ExperimentSection& section : input.experiments) {
@@ -117,50 +173,9 @@ int run_report(std::span<const std::string> arguments) {
                      section.groups});
   }
   input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
-
   const std::filesystem::path figures = folder / "figures";
-  std::error_code error;
-  std::filesystem::create_directories(figures, error);
-  if (error) throw InputError("cannot create '" + figures.string() + "': " + error.message());
-  for (const report::ExperimentSection& section : input.experiments) {
-    const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
-    write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
-  }
-  write_file_atomically(figures / "size_summary.svg", input.summary_svg);
-
-  std::filesystem::path best_folder;
-  if (const experiment::RunResult* best = best_single_neuron(input.experiments, best_folder)) {
-    const DesignFile design = load_design_file(best_folder / train::kBestDesignFileName);
-    if (design.design.body) {
-      report::BodySection body;
-      body.design_label = best_folder.lexically_relative(folder).string();
-      body.mean_distance_m = best->evaluation->mean_distance_m;
-      body.success_rate = best->evaluation->success_rate;
-      body.matrices_text = report::body_matrices_text(*design.design.body);
-      RobotModel robot = RobotModel::load(design.model_path, design.config);
-      body.leg_svg = report::leg_drawing_svg(leg_geometry(robot, 0), *design.design.body,
-                                             "Single-neuron co-design: " + body.design_label);
-      write_file_atomically(figures / "leg_single_neuron.svg", body.leg_svg);
-      if (!parsed.has_flag("no-gif")) {
-        render::ClipOptions clip;
-        clip.render.width = 320;
-        clip.render.height = 240;
-        clip.frames_per_s = 12.5;
-        clip.duration_s = 10;
-        const std::filesystem::path gif = figures / "single_neuron_walking.gif";
-        // Without a GIF the page is still worth having; say why it is missing.
-        try {
-          render::render_episode_clip(robot, design.config, design.design,
-                                      experiment::kFirstEvaluationSeed, gif, clip);
-          body.gif = read_bytes(gif);
-        } catch (const InputError& failure) {
-          std::fprintf(stderr, "ep report: warning: no GIF of the design walking: %s\n",
-                       failure.what());
-        }
-      }
-      input.body = std::move(body);
-    }
-  }
+  write_figures(input, figures);
+  input.body = body_section(input, folder, figures, !parsed.has_flag("no-gif"));
   const std::filesystem::path page = folder / "report.html";
   write_file_atomically(page, report::report_html(input));
   write_file_atomically(folder / "summary.md", report::report_markdown(input, "figures"));
