@@ -210,7 +210,10 @@ WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weig
   if (weights == nullptr || check_weights(*weights) != SafeCause::none) {
     return WeightsReload::unusable;
   }
-  if (weights->mode != weights_->mode) return WeightsReload::different_mode;
+  if (weights->output != weights_->output ||
+      (weights->has_body() && weights->muscles != weights_->muscles)) {
+    return WeightsReload::different_mode;
+  }
   if (weights->control_period_us != weights_->control_period_us) {
     return WeightsReload::different_period;
   }

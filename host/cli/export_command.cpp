@@ -94,9 +94,9 @@ int run_export(std::span<const std::string> arguments) {
   ExportOptions options;
   if (const std::string* mode = parsed.value("mode")) {
     if (*mode == "physical") {
-      options.mode = fixed::ControllerMode::physical;
+      options.muscles = MuscleRealization::physical;
     } else if (*mode == "emulated") {
-      options.mode = fixed::ControllerMode::emulated;
+      options.muscles = MuscleRealization::emulated;
     } else {
       throw InputError("--mode expects physical or emulated, got '" + *mode + "'");
     }

@@ -44,7 +44,7 @@ std::string hex(const std::array<std::uint8_t, 32>& digest) {
 
 void print_weights(const fixed::ControllerWeights& weights) {
   std::printf("mode %s, control period %u us (%s Hz), %d inputs\n",
-              std::string(controller_mode_name(weights.mode)).c_str(), weights.control_period_us,
+              weights.mode_name(), weights.control_period_us,
               fixed_text(1e6 / weights.control_period_us, 1).c_str(), weights.input_count);
   std::printf("trained on model sha256 %s\n           config sha256 %s\n",
               hex(weights.model_sha256).c_str(), hex(weights.config_sha256).c_str());
@@ -58,7 +58,7 @@ void print_weights(const fixed::ControllerWeights& weights) {
                 scale_text(layer.weight_scale).c_str(), scale_text(layer.output_scale).c_str(),
                 layer.requantizer.multiplier, layer.requantizer.shift);
   }
-  if (weights.mode != fixed::ControllerMode::direct) {
+  if (weights.has_body()) {
     const fixed::QuantizedBody& body = weights.body;
     std::printf("body: moment arm %s m, stiffness %s sqrt(N)/m, extension %s m, stretch %s, "
                 "force %s N\n  r' [mm]:",

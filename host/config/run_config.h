@@ -6,21 +6,18 @@
 #include <array>
 #include <vector>
 
+#include "shared/body/muscle_realization.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep {
 
 using JointArray = std::array<double, robot::kActuatedJointCount>;  // (6) in actuated order
 
-// Where the passive muscle forces come from (DESIGN.md section 5 modes).
-enum class MuscleRealization {
-  // Built springs and pulleys: passive torque follows the joint angle at every physics step and
-  // bypasses the motors; the motors render only the active part R^T f_a.
-  physical,
-  // No springs: the motors render the whole body network, computed once per control period
-  // from the observed angles and limited by the actuator envelope.
-  emulated,
-};
+// Where the passive muscle forces come from: physical (the springs act at every physics step
+// and bypass the motors) or emulated (the motors render the whole body network once per
+// control period, within the actuator envelope). One choice for the host, the weights file
+// and the firmware: shared/body/muscle_realization.h.
+using body::MuscleRealization;
 
 struct EpisodeConfig {
   double control_period_s;

@@ -68,11 +68,6 @@ double widest_joint_range_rad(const RobotModel& robot) {
 // The request's shape against what the firmware runs.
 void check_quantizable(const QuantizationRequest& request) {
   const Design& design = *request.design;
-  const bool embodied = design.kind == ControllerKind::embodied;
-  if (embodied == (request.mode == fixed::ControllerMode::direct)) {
-    throw InputError(embodied ? "an embodied design is exported in mode physical or emulated"
-                              : "a conventional design drives the joints directly (mode direct)");
-  }
   if (design.controller.layers().size() > std::size_t(fixed::kMaxLayers)) {
     throw InputError("the firmware runs at most " + std::to_string(fixed::kMaxLayers) +
                      " layers; the design has " + std::to_string(design.controller.layers().size()));
@@ -87,7 +82,10 @@ void check_quantizable(const QuantizationRequest& request) {
 void quantize_header(const QuantizationRequest& request, fixed::ControllerWeights& weights) {
   const RunConfig& config = *request.config;
   weights.format_version = weights::kFormatVersion;
-  weights.mode = request.mode;
+  weights.output = request.design->kind == ControllerKind::embodied
+                       ? fixed::ControllerOutput::muscle_forces
+                       : fixed::ControllerOutput::joint_torques;
+  weights.muscles = config.episode.muscles;
   weights.layer_count = std::uint8_t(request.design->controller.layers().size());
   weights.input_count = std::uint8_t(request.design->controller.input_size());
   weights.control_period_us = std::uint32_t(std::lround(config.episode.control_period_s * 1e6));
@@ -237,7 +235,7 @@ fixed::ControllerWeights quantize_controller(const QuantizationRequest& request)
   fixed::ControllerWeights weights;
   quantize_header(request, weights);
   quantize_actuators(request, weights);
-  // The force scale (f_a', p, f_a' - p) is the last layer's output scale in the body modes.
+  // The force scale (f_a', p, f_a' - p) is the last layer's output scale for muscle forces.
   const TensorScale force_scale =
       embodied ? scale_for(calibrated_full_scale(std::max(ranges.muscle_force_n, ranges.tension_n),
                                                  1.0),

@@ -30,9 +30,9 @@ struct ActuatorMap {
 
 struct QuantizationRequest {
   const Design* design;  // what the robot runs: for embodied designs, after the transform
-  fixed::ControllerMode mode;
   const TensorRanges* ranges;  // of `design` on calibration walks
-  const RunConfig* config;     // control period, actuator peak torques
+  // Control period, actuator envelope, and episode.muscles: the mode the weights are for.
+  const RunConfig* config;
   const RobotModel* robot;     // joint ranges
   ActuatorMap actuators;
   std::array<std::uint8_t, 32> model_sha256{};
@@ -40,7 +40,7 @@ struct QuantizationRequest {
 };
 
 // Throws InputError naming the tensor when a value does not fit its format (a scale or
-// requantizer out of range, a bias beyond int32), or when the mode does not fit the design.
+// requantizer out of range, a bias beyond int32), or when the firmware cannot run the shape.
 fixed::ControllerWeights quantize_controller(const QuantizationRequest& request);
 
 }  // namespace ep

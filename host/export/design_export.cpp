@@ -30,21 +30,11 @@ std::string layer_shape_text(const fixed::ControllerWeights& weights) {
 
 }  // namespace
 
-std::string_view controller_mode_name(fixed::ControllerMode mode) {
-  switch (mode) {
-    case fixed::ControllerMode::physical: return "physical";
-    case fixed::ControllerMode::emulated: return "emulated";
-    case fixed::ControllerMode::direct: return "direct";
-  }
-  return "unknown";
-}
-
 namespace {
 
-// The design as the robot will run it: the mode, the pulley scale a, and the config with the
-// muscles the mode says. Refuses what the firmware cannot run.
+// The design as the robot will run it: the pulley scale a, and the config with the muscles
+// the robot has. Refuses what the firmware cannot run.
 struct RobotSide {
-  fixed::ControllerMode mode = fixed::ControllerMode::direct;
   double scale = 1.0;
   RunConfig config;
 };
@@ -55,15 +45,9 @@ RobotSide robot_side(const DesignFile& file, const ExportOptions& options) {
     throw InputError("the weights file carries no phase clock frequency: a design with "
                      "observation.phase_clock_hz > 0 cannot be exported for the firmware");
   }
-  RobotSide side{fixed::ControllerMode::direct, 1.0, file.config};
+  RobotSide side{1.0, file.config};
   if (design.kind == ControllerKind::embodied) {
-    if (options.mode == fixed::ControllerMode::direct) {
-      throw InputError("an embodied design is exported in mode physical or emulated");
-    }
-    side.mode = options.mode;
-    side.config.episode.muscles = side.mode == fixed::ControllerMode::physical
-                                      ? MuscleRealization::physical
-                                      : MuscleRealization::emulated;
+    side.config.episode.muscles = options.muscles;
     side.scale = pulley_scale_for_radius(*design.body, options.limits.max_pulley_radius_m);
   }
   return side;
@@ -72,13 +56,12 @@ RobotSide robot_side(const DesignFile& file, const ExportOptions& options) {
 // The fixed-point weights of the scaled design, calibrated on `calibration`'s walks and tied
 // to the model and settings it was trained on.
 fixed::ControllerWeights quantize_design(const DesignFile& file, const RobotModel& robot,
-                                         const ExportOptions& options, const RobotSide& side,
-                                         const DesignExport& result,
+                                         const ExportOptions& options, const DesignExport& result,
                                          const ObservationSet& calibration) {
   const TensorRanges ranges =
       measure_tensor_ranges(result.robot_design, result.config.episode.muscles, calibration);
-  QuantizationRequest request{&result.robot_design, side.mode,  &ranges, &result.config,
-                              &robot,               options.actuators, {}, {}};
+  QuantizationRequest request{&result.robot_design, &ranges, &result.config, &robot,
+                              options.actuators, {}, {}};
   request.model_sha256 = sha256_file_digest(file.model_path);
   util::Sha256 config_hash;
   config_hash.update(run_config_to_json(file.config).dump());
@@ -146,7 +129,7 @@ DesignExport export_design(const DesignFile& file, const RobotModel& robot,
                       .spec = std::nullopt};
   const ObservationSet calibration = simulated_observations(
       robot, result.config, result.robot_design, options.calibration_seeds);
-  result.weights = quantize_design(file, robot, options, side, result, calibration);
+  result.weights = quantize_design(file, robot, options, result, calibration);
   check_parity(file, robot, options, result);
   if (embodied) {
     result.spec = manufacturing_spec(*result.robot_design.body, result.scale, robot,
@@ -178,7 +161,7 @@ ExportFiles write_design_export(const DesignExport& result, const DesignFile& fi
   write("controller.epw", bytes);
   const std::string summary =
       "design: " + file.path.string() + (file.name.empty() ? "" : " (" + file.name + ")") +
-      "\nmode " + std::string(controller_mode_name(result.weights.mode)) + ", layers " +
+      "\nmode " + std::string(result.weights.mode_name()) + ", layers " +
       layer_shape_text(result.weights) + ", control period " +
       std::to_string(result.weights.control_period_us) + " us, " +
       std::to_string(result.weights_file.size()) + " bytes" +

@@ -29,8 +29,9 @@ inline constexpr double kTorqueParityTarget = 0.01;
 inline constexpr double kDistanceParityTarget = 0.95;
 
 struct ExportOptions {
-  // physical or emulated for embodied designs; conventional designs are always direct.
-  fixed::ControllerMode mode = fixed::ControllerMode::physical;
+  // Whether the robot has built springs (physical) or its motors render them (emulated), for
+  // embodied designs; a conventional design drives the joints directly.
+  MuscleRealization muscles = MuscleRealization::physical;
   SpringLimits limits;
   ActuatorMap actuators;
   std::optional<SecretKey> secret_key;  // sign the weights file
@@ -68,6 +69,5 @@ struct ExportFiles {
 ExportFiles write_design_export(const DesignExport& result, const DesignFile& file,
                                 const RobotModel& robot, const std::filesystem::path& folder);
 
-std::string_view controller_mode_name(fixed::ControllerMode mode);
 
 }  // namespace ep

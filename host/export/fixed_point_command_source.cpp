@@ -31,7 +31,7 @@ void FixedPointCommandSource::command(std::span<const double> observation,
     commanded_torque_nm[joint] = double(torque_nm[joint]);
   }
   active_force_n = {};
-  if (weights_.mode != fixed::ControllerMode::direct) {
+  if (weights_.has_body()) {
     for (std::size_t muscle = 0; muscle < active_force_n.size(); ++muscle) {
       active_force_n[muscle] =
           fixed::dequantize(step_.active_force[muscle], weights_.body.force_scale);

@@ -5,10 +5,11 @@
 //   observation (input_count, input_scale: angles [rad] 0..5, velocities [rad/s] 6..11, ...)
 //   -> layers: acc = bias + W x (int64) -> tanh: requantize to Q3.12, table tanh -> Q0.15
 //                                          identity: requantize to the layer's output scale
-//   mode direct:    last layer = joint torque (6) at torque_scale
-//   mode physical:  last layer = f_a' (20) at force_scale; tau = R'^T f_a' per leg
-//   mode emulated:  last layer = f_a' (20); z1 = R' theta + b', u = ReLU(K' z1), p = u^2,
-//                   tau = R'^T (f_a' - p) per leg: the motors also render the springs
+//   joint torques:  last layer = joint torque (6) at torque_scale (a conventional controller)
+//   muscle forces:  last layer = f_a' (20) at force_scale, then per leg
+//     muscles physical:  tau = R'^T f_a' (the built springs give the rest)
+//     muscles emulated:  z1 = R' theta + b', u = ReLU(K' z1), p = u^2, tau = R'^T (f_a' - p):
+//                        the motors also render the springs
 //   -> tau clamped to each joint's torque limit, at torque_scale.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include <cstdint>
 
 #include "shared/body/leg_topology.h"
+#include "shared/body/muscle_realization.h"
 #include "shared/fixed/fixed_point.h"
 #include "shared/robot/robot_layout.h"
 
@@ -28,11 +30,10 @@ inline constexpr int kMuscleCount = robot::kLegCount * body::kMusclesPerLeg;  //
 
 enum class LayerActivation : std::uint8_t { identity = 0, tanh = 1 };
 
-// What the controller's output drives (DESIGN.md section 5 modes).
-enum class ControllerMode : std::uint8_t {
-  physical = 0,  // built springs and pulleys: the motors give only tau_a = R'^T f_a'
-  emulated = 1,  // no springs: the motors render the whole body network
-  direct = 2,    // conventional controller: the network outputs joint torques, no body
+// What the network's last layer outputs.
+enum class ControllerOutput : std::uint8_t {
+  muscle_forces,  // f_a' (20): an embodied controller; the body network makes the torques
+  joint_torques,  // tau (6): a conventional controller, no body
 };
 
 struct QuantizedLayer {
@@ -48,7 +49,7 @@ struct QuantizedLayer {
   std::array<std::int32_t, kMaxLayerWidth> bias{};  // at scale weight_scale * input scale
 };
 
-// The scaled body (R', K', b') of both legs, for modes physical and emulated.
+// The scaled body (R', K', b') of both legs, for controllers of muscle forces.
 struct QuantizedBody {
   TensorScale moment_arm_scale{};  // [m]
   TensorScale stiffness_scale{};   // [sqrt(N)/m]
@@ -77,7 +78,9 @@ struct JointActuator {
 
 struct ControllerWeights {
   std::uint16_t format_version = 0;
-  ControllerMode mode = ControllerMode::physical;
+  ControllerOutput output = ControllerOutput::muscle_forces;
+  // With muscle forces: who renders the passive part (DESIGN.md section 5 modes).
+  body::MuscleRealization muscles = body::MuscleRealization::physical;
   std::uint8_t layer_count = 0;
   std::uint8_t input_count = 0;  // 12 (angles, velocities) or 14 (+ phase clock sin, cos)
   std::uint32_t control_period_us = 0;
@@ -87,11 +90,16 @@ struct ControllerWeights {
   TensorScale torque_scale{};  // joint torque [N m]
   std::array<JointActuator, robot::kActuatedJointCount> actuators{};
   std::array<QuantizedLayer, kMaxLayers> layers{};
-  QuantizedBody body{};  // unused in mode direct
+  QuantizedBody body{};  // with muscle forces only
 
-  // Width of the controller's output for the mode: 20 muscle forces or 6 torques.
+  constexpr bool has_body() const { return output == ControllerOutput::muscle_forces; }
+  // Width of the controller's output: 20 muscle forces or 6 torques.
   constexpr int output_count() const {
-    return mode == ControllerMode::direct ? robot::kActuatedJointCount : kMuscleCount;
+    return has_body() ? kMuscleCount : robot::kActuatedJointCount;
+  }
+  // The mode as people and the file name it: physical, emulated or direct.
+  constexpr const char* mode_name() const {
+    return has_body() ? body::muscle_realization_name(muscles) : "direct";
   }
 };
 

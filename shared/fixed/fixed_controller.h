@@ -66,7 +66,7 @@ inline void run_controller(const ControllerWeights& weights, const std::int16_t*
   const std::int16_t* network_output = input;
   std::array<std::int16_t, robot::kActuatedJointCount> command{};
   step.saturated_joints = 0;
-  if (weights.mode == ControllerMode::direct) {
+  if (!weights.has_body()) {
     for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
       command[std::size_t(joint)] = network_output[joint];
     }
@@ -83,7 +83,7 @@ inline void run_controller(const ControllerWeights& weights, const std::int16_t*
       for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
         const int index = leg * body::kMusclesPerLeg + muscle;
         std::int64_t tension = 0;
-        if (weights.mode == ControllerMode::emulated) {
+        if (weights.muscles == body::MuscleRealization::emulated) {
           std::int64_t extension = body.bias[std::size_t(muscle)];
           for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
             extension += moment_arm[std::size_t(muscle)][std::size_t(joint)] * angle[joint];

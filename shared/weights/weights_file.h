@@ -167,8 +167,11 @@ inline fixed::Requantizer get_requantizer(util::LittleEndianReader& reader) {
   return requantizer;
 }
 
-constexpr bool has_body(fixed::ControllerMode mode) {
-  return mode != fixed::ControllerMode::direct;
+// The mode byte: 0 physical and 1 emulated muscles (muscle forces), 2 direct (joint torques).
+inline constexpr std::uint8_t kModeDirect = 2;
+
+constexpr std::uint8_t mode_byte(const fixed::ControllerWeights& weights) {
+  return weights.has_body() ? std::uint8_t(weights.muscles) : kModeDirect;
 }
 
 }  // namespace detail
@@ -180,7 +183,7 @@ constexpr std::size_t encoded_size(const fixed::ControllerWeights& weights, bool
     const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
     size += kLayerHeaderSize + 2 * std::size_t(layer.outputs) * layer.inputs + 4 * layer.outputs;
   }
-  if (detail::has_body(weights.mode)) size += kBodySize;
+  if (weights.has_body()) size += kBodySize;
   return size + kCrcSize + (is_signed ? kSignatureSize : 0);
 }
 
@@ -196,7 +199,7 @@ inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool i
   writer.put(kFormatVersion);
   writer.put(std::uint16_t(is_signed ? kFlagSigned : 0));
   writer.put(std::uint32_t(size));
-  writer.put(std::uint8_t(weights.mode));
+  writer.put(detail::mode_byte(weights));
   writer.put(weights.layer_count);
   writer.put(weights.input_count);
   writer.put(std::uint8_t(robot::kActuatedJointCount));
@@ -227,7 +230,7 @@ inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool i
     }
     for (std::size_t item = 0; item < layer.outputs; ++item) writer.put(layer.bias[item]);
   }
-  if (detail::has_body(weights.mode)) {
+  if (weights.has_body()) {
     const fixed::QuantizedBody& body = weights.body;
     for (const fixed::TensorScale& scale : {body.moment_arm_scale, body.stiffness_scale,
                                             body.extension_scale, body.stretch_scale,
@@ -252,7 +255,6 @@ inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool i
 inline ReadResult read_weights(std::span<const std::uint8_t> file,
                                const SignatureVerifier* verifier,
                                fixed::ControllerWeights& out) {
-  using fixed::ControllerMode;
   out = fixed::ControllerWeights{};
   ReadResult result;
   auto fail = [&](ReadError error, std::size_t offset) {
@@ -306,8 +308,10 @@ inline ReadResult read_weights(std::span<const std::uint8_t> file,
   reader.skip(16);                          // magic, version, flags, size: checked above
   weights.format_version = version;
   const auto mode = reader.get<std::uint8_t>();
-  if (mode > std::uint8_t(ControllerMode::direct)) return fail(ReadError::bad_mode, 16);
-  weights.mode = ControllerMode(mode);
+  if (mode > detail::kModeDirect) return fail(ReadError::bad_mode, 16);
+  weights.output = mode == detail::kModeDirect ? fixed::ControllerOutput::joint_torques
+                                               : fixed::ControllerOutput::muscle_forces;
+  if (weights.has_body()) weights.muscles = body::MuscleRealization(mode);
   weights.layer_count = reader.get<std::uint8_t>();
   weights.input_count = reader.get<std::uint8_t>();
   const auto joint_count = reader.get<std::uint8_t>();
@@ -389,7 +393,7 @@ inline ReadResult read_weights(std::span<const std::uint8_t> file,
     }
     if (reader.exhausted()) return fail(ReadError::bad_layout, reader.position());
   }
-  if (detail::has_body(weights.mode)) {
+  if (weights.has_body()) {
     const std::size_t offset = reader.position();
     fixed::QuantizedBody& body = weights.body;
     for (fixed::TensorScale* scale : {&body.moment_arm_scale, &body.stiffness_scale,
@@ -418,8 +422,7 @@ inline ReadResult read_weights(std::span<const std::uint8_t> file,
   // The network's output feeds the torque stage directly (direct) or as muscle force.
   const fixed::TensorScale& output_scale =
       weights.layers[std::size_t(weights.layer_count - 1)].output_scale;
-  if (output_scale != (detail::has_body(weights.mode) ? weights.body.force_scale
-                                                      : weights.torque_scale)) {
+  if (output_scale != (weights.has_body() ? weights.body.force_scale : weights.torque_scale)) {
     return fail(ReadError::bad_scale, kHeaderSize);
   }
   return result;

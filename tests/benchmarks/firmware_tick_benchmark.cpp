@@ -21,8 +21,8 @@ void BM_FirmwareCoreTick(benchmark::State& state) {
   const ep::DesignFile file = ep::load_design_file(ep::test::trained_design_path());
   const ep::RobotModel robot = ep::load_design_model(file, file.config);
   ep::ExportOptions options;
-  options.mode = state.range(0) == 0 ? ep::fixed::ControllerMode::physical
-                                     : ep::fixed::ControllerMode::emulated;
+  options.muscles = state.range(0) == 0 ? ep::MuscleRealization::physical
+                                        : ep::MuscleRealization::emulated;
   const ep::DesignExport exported = ep::export_design(file, robot, options);
   ep::motor::ActuatorsConfig config;
   ep::firmware::FirmwareCore core;

@@ -23,23 +23,23 @@ struct Fixture {
   ep::ObservationSet observations;
   std::vector<std::int16_t> quantized;  // observations at the input scale, row-major
 
-  explicit Fixture(ep::fixed::ControllerMode mode)
-      : exported(ep::export_design(file, robot, options(mode))),
+  explicit Fixture(ep::MuscleRealization muscles)
+      : exported(ep::export_design(file, robot, options(muscles))),
         observations(ep::simulated_observations(robot, exported.config, file.design, {7000})) {
     for (const double value : observations.values) {
       quantized.push_back(ep::fixed::quantize_int16(value, exported.weights.input_scale));
     }
   }
-  static ep::ExportOptions options(ep::fixed::ControllerMode mode) {
+  static ep::ExportOptions options(ep::MuscleRealization muscles) {
     ep::ExportOptions result;
-    result.mode = mode;
+    result.muscles = muscles;
     return result;
   }
 };
 
 void BM_FixedPointControllerStep(benchmark::State& state) {
-  static Fixture physical(ep::fixed::ControllerMode::physical);
-  static Fixture emulated(ep::fixed::ControllerMode::emulated);
+  static Fixture physical(ep::MuscleRealization::physical);
+  static Fixture emulated(ep::MuscleRealization::emulated);
   const Fixture& fixture = state.range(0) == 0 ? physical : emulated;
   const std::size_t rows = fixture.observations.rows();
   const std::size_t width = std::size_t(fixture.observations.size);
@@ -56,7 +56,7 @@ void BM_FixedPointControllerStep(benchmark::State& state) {
 BENCHMARK(BM_FixedPointControllerStep)->Arg(0)->Arg(1);
 
 void BM_FloatDesignStep(benchmark::State& state) {
-  static Fixture physical(ep::fixed::ControllerMode::physical);
+  static Fixture physical(ep::MuscleRealization::physical);
   ep::DesignCommandSource command(physical.file.design, ep::MuscleRealization::physical);
   ep::JointArray torque{};
   ep::body::RobotMuscleVector<double> force{};

@@ -36,12 +36,12 @@ constexpr int kJoints = firmware::kJointCount;
 
 // A controller of each mode with random contents, scaled to the default actuator: a 12 N m
 // limit at 1/1024 N m per step, joints within +-1 rad at 1/1024 rad per step.
-fixed::ControllerWeights make_weights(fixed::ControllerMode mode, std::uint64_t seed) {
+fixed::ControllerWeights make_weights(ep::test::WeightsKind kind, std::uint64_t seed) {
   std::mt19937_64 random(seed);
-  fixed::ControllerWeights weights = ep::test::random_weights(random, mode, {4});
+  fixed::ControllerWeights weights = ep::test::random_weights(random, kind, {4});
   weights.input_scale = {1 << 14, -24};
   weights.torque_scale = {1 << 14, -24};
-  if (mode == fixed::ControllerMode::direct) {
+  if (!weights.has_body()) {
     weights.layers[std::size_t(weights.layer_count - 1)].output_scale = weights.torque_scale;
   }
   for (fixed::JointActuator& actuator : weights.actuators) {
@@ -53,9 +53,9 @@ fixed::ControllerWeights make_weights(fixed::ControllerMode mode, std::uint64_t 
   return weights;
 }
 
-const fixed::ControllerWeights g_weights[3] = {make_weights(fixed::ControllerMode::physical, 1),
-                                               make_weights(fixed::ControllerMode::emulated, 2),
-                                               make_weights(fixed::ControllerMode::direct, 3)};
+const fixed::ControllerWeights g_weights[3] = {make_weights(ep::test::kPhysical, 1),
+                                               make_weights(ep::test::kEmulated, 2),
+                                               make_weights(ep::test::kDirect, 3)};
 firmware::FirmwareCore g_core;
 
 // Reads the input front to back; past its end every read gives 0 and `done()` holds.

@@ -18,7 +18,7 @@ inline constexpr fixed::Requantizer kIdentity{1 << 14, 14};
 inline fixed::ControllerWeights constant_torque_weights(float torque_nm) {
   fixed::ControllerWeights weights;
   weights.format_version = weights::kFormatVersion;
-  weights.mode = fixed::ControllerMode::direct;
+  weights.output = fixed::ControllerOutput::joint_torques;
   weights.layer_count = 1;
   weights.input_count = 12;
   weights.control_period_us = 5000;

@@ -24,14 +24,28 @@ inline fixed::Requantizer random_requantizer(std::mt19937_64& random) {
 }
 
 // `mode`, `hidden`: the shape; contents from `random`.
-inline fixed::ControllerWeights random_weights(std::mt19937_64& random, fixed::ControllerMode mode,
+// The three kinds of controller a weights file holds (its mode byte).
+struct WeightsKind {
+  fixed::ControllerOutput output;
+  body::MuscleRealization muscles;
+};
+inline constexpr WeightsKind kPhysical{fixed::ControllerOutput::muscle_forces,
+                                       body::MuscleRealization::physical};
+inline constexpr WeightsKind kEmulated{fixed::ControllerOutput::muscle_forces,
+                                       body::MuscleRealization::emulated};
+inline constexpr WeightsKind kDirect{fixed::ControllerOutput::joint_torques,
+                                     body::MuscleRealization::physical};
+inline constexpr WeightsKind kWeightsKinds[] = {kPhysical, kEmulated, kDirect};
+
+inline fixed::ControllerWeights random_weights(std::mt19937_64& random, WeightsKind kind,
                                                std::initializer_list<int> hidden,
                                                int input_count = 12) {
   std::uniform_int_distribution<int> int16_value(-32768, 32767);
   std::uniform_int_distribution<std::int32_t> bias_value(-1000000, 1000000);
   fixed::ControllerWeights weights;
   weights.format_version = weights::kFormatVersion;
-  weights.mode = mode;
+  weights.output = kind.output;
+  weights.muscles = kind.muscles;
   weights.input_count = std::uint8_t(input_count);
   weights.control_period_us = 5000;
   for (std::uint8_t& byte : weights.model_sha256) byte = std::uint8_t(random());
@@ -67,7 +81,7 @@ inline fixed::ControllerWeights random_weights(std::mt19937_64& random, fixed::C
     inputs = layer.outputs;
   }
   fixed::QuantizedLayer& last = weights.layers[widths.size() - 1];
-  if (mode == fixed::ControllerMode::direct) {
+  if (!weights.has_body()) {
     last.output_scale = weights.torque_scale;
   } else {
     fixed::QuantizedBody& body = weights.body;

@@ -299,7 +299,7 @@ TEST_F(FirmwareCoreTest, ReloadsOnlyCompatibleWeightsBetweenTicks) {
   core_.tick();
   EXPECT_NEAR(core_.commanded_torque_nm()[3], -2.0f, 0.01f);
   fixed::ControllerWeights other_mode = next;
-  other_mode.mode = fixed::ControllerMode::physical;
+  other_mode.output = fixed::ControllerOutput::muscle_forces;
   EXPECT_EQ(core_.replace_weights(&other_mode), WeightsReload::different_mode);
   fixed::ControllerWeights other_period = next;
   other_period.control_period_us = 2500;

@@ -18,7 +18,7 @@ namespace {
 class BitExactCheckTest : public ::testing::Test {
  protected:
   BitExactCheckTest() {
-    weights_ = test::random_weights(random_, fixed::ControllerMode::physical, {1});
+    weights_ = test::random_weights(random_, test::kPhysical, {1});
     weights_.input_scale = {1 << 14, -24};   // 1/1024 rad per step
     weights_.torque_scale = {1 << 14, -24};  // 1/1024 N m per step
     for (int joint = 0; joint < kMotorCount; ++joint) {

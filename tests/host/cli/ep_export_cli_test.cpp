@@ -39,7 +39,8 @@ TEST(EpExport, WritesWeightsHeaderAndSpecThatReadBack) {
   fixed::ControllerWeights weights;
   const auto bytes = read_bytes(out / "controller.epw");
   EXPECT_TRUE(weights::read_weights(bytes, nullptr, weights).ok());
-  EXPECT_EQ(weights.mode, fixed::ControllerMode::physical);
+  EXPECT_EQ(weights.output, fixed::ControllerOutput::muscle_forces);
+  EXPECT_EQ(weights.muscles, body::MuscleRealization::physical);
   EXPECT_EQ(weights.layers[0].outputs, 1);
   const std::string header = test::read_file(out / "controller.h");
   EXPECT_NE(header.find("#define EP_CONTROLLER_WEIGHTS_SIZE " + std::to_string(bytes.size()) + "u"),

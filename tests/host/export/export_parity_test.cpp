@@ -31,13 +31,13 @@ std::vector<std::uint64_t> seed_range(std::uint64_t first, int count) {
   return seeds;
 }
 
-class ExportParity : public ::testing::TestWithParam<fixed::ControllerMode> {};
+class ExportParity : public ::testing::TestWithParam<MuscleRealization> {};
 
 TEST_P(ExportParity, FixedPointTorquesAndDistanceMatchTheFloatDesign) {
   const DesignFile file = load_design_file(test::trained_design_path());
   const RobotModel robot = load_design_model(file, file.config);
   ExportOptions options;
-  options.mode = GetParam();
+  options.muscles = GetParam();
   const DesignExport result = export_design(file, robot, options);
 
   // Walks the calibration never saw, until at least 100k control steps are collected.
@@ -58,7 +58,7 @@ TEST_P(ExportParity, FixedPointTorquesAndDistanceMatchTheFloatDesign) {
                                                      seed_range(1000, 5));
   std::printf("mode %s: open loop %zu observations, largest torque error %.4f%% of range; "
               "closed loop 5 seeds x %d steps, worst fixed/float distance %.2f%%\n",
-              std::string(controller_mode_name(GetParam())).c_str(), torque.observations,
+              body::muscle_realization_name(GetParam()), torque.observations,
               100.0 * torque.worst_error_of_range, result.config.episode.control_steps,
               100.0 * closed.worst_ratio);
   EXPECT_GE(torque.observations, kParityObservations);
@@ -75,10 +75,10 @@ TEST_P(ExportParity, FixedPointTorquesAndDistanceMatchTheFloatDesign) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, ExportParity,
-                         ::testing::Values(fixed::ControllerMode::physical,
-                                           fixed::ControllerMode::emulated),
+                         ::testing::Values(MuscleRealization::physical,
+                                           MuscleRealization::emulated),
                          [](const auto& mode) {
-                           return std::string(controller_mode_name(mode.param));
+                           return std::string(body::muscle_realization_name(mode.param));
                          });
 
 TEST(ScaledDesign, KeepsEveryTorqueForRandomStatesInBothMuscleModes) {
@@ -129,17 +129,15 @@ TEST(ConventionalExport, DrivesTheJointsDirectlyWithinTheParityTarget) {
       simulated_observations(robot, file.config, file.design, seed_range(3000, 4));
   const TensorRanges ranges =
       measure_tensor_ranges(file.design, file.config.episode.muscles, calibration);
-  QuantizationRequest request{&file.design, fixed::ControllerMode::direct, &ranges, &file.config,
-                              &robot, ActuatorMap{}, {}, {}};
+  QuantizationRequest request{&file.design, &ranges, &file.config, &robot, ActuatorMap{}, {}, {}};
   const fixed::ControllerWeights weights = quantize_controller(request);
-  EXPECT_EQ(weights.mode, fixed::ControllerMode::direct);
+  EXPECT_EQ(weights.output, fixed::ControllerOutput::joint_torques);
+  EXPECT_STREQ(weights.mode_name(), "direct");
   const TorqueParity torque =
       torque_parity(file.design, file.config.episode.muscles, weights, file.config.actuator,
                     simulated_observations(robot, file.config, file.design, seed_range(4000, 4)));
   EXPECT_GT(torque.observations, 0u);
   EXPECT_LE(torque.worst_error_of_range, kTorqueParityTarget);
-  request.mode = fixed::ControllerMode::physical;
-  EXPECT_THROW(quantize_controller(request), InputError);
 }
 
 TEST(DesignExport, RefusesADesignWithAPhaseClock) {
@@ -157,8 +155,7 @@ TEST(ControllerQuantizer, RefusesWhatTheFirmwareCannotRun) {
   ranges.observation = 10.0;
   ranges.layer_output = {1.0, 5.0};
   ranges.torque_nm = 5.0;
-  QuantizationRequest request{&wide, fixed::ControllerMode::direct, &ranges, &file.config,
-                              &robot, ActuatorMap{}, {}, {}};
+  QuantizationRequest request{&wide, &ranges, &file.config, &robot, ActuatorMap{}, {}, {}};
   EXPECT_THROW(quantize_controller(request), InputError);
   const Design narrow = test::random_conventional_design(4, 8, 1.0);
   request.design = &narrow;

@@ -14,9 +14,10 @@ namespace {
 
 constexpr Requantizer kIdentity{1 << 14, 14};  // multiplies by exactly 1
 
-ControllerWeights one_layer(ControllerMode mode) {
+ControllerWeights one_layer(test::WeightsKind kind) {
   ControllerWeights weights;
-  weights.mode = mode;
+  weights.output = kind.output;
+  weights.muscles = kind.muscles;
   weights.layer_count = 1;
   weights.input_count = 12;
   weights.control_period_us = 5000;
@@ -35,7 +36,7 @@ ControllerWeights one_layer(ControllerMode mode) {
 }
 
 TEST(FixedController, DirectModePassesTheNetworkOutputThroughTheTorqueLimit) {
-  ControllerWeights weights = one_layer(ControllerMode::direct);
+  ControllerWeights weights = one_layer(test::kDirect);
   for (int joint = 0; joint < 6; ++joint) weights.layers[0].weights[std::size_t(joint * 12 + joint)] = 3;
   weights.layers[0].bias[5] = 7;
   const std::int16_t observation[12] = {10, -20, 300, -400, 0, 1, 0, 0, 0, 0, 0, 0};
@@ -50,7 +51,7 @@ TEST(FixedController, DirectModePassesTheNetworkOutputThroughTheTorqueLimit) {
 }
 
 TEST(FixedController, TanhLayerFeedsTheTableQ15Output) {
-  ControllerWeights weights = one_layer(ControllerMode::direct);
+  ControllerWeights weights = one_layer(test::kDirect);
   weights.layer_count = 2;
   QuantizedLayer& hidden = weights.layers[0];
   hidden.outputs = 1;
@@ -70,7 +71,7 @@ TEST(FixedController, TanhLayerFeedsTheTableQ15Output) {
 }
 
 TEST(FixedController, PhysicalModeGivesRTransposeTimesTheActiveForce) {
-  ControllerWeights weights = one_layer(ControllerMode::physical);
+  ControllerWeights weights = one_layer(test::kPhysical);
   for (int magnitude = 0; magnitude < body::kMomentArmCount; ++magnitude) {
     weights.body.moment_arm[std::size_t(magnitude)] = std::int16_t(magnitude + 1);
   }
@@ -98,7 +99,7 @@ TEST(FixedController, PhysicalModeGivesRTransposeTimesTheActiveForce) {
 }
 
 TEST(FixedController, EmulatedModeAddsOnlyStretchedSprings) {
-  ControllerWeights weights = one_layer(ControllerMode::emulated);
+  ControllerWeights weights = one_layer(test::kEmulated);
   weights.body.moment_arm[0] = 2;  // muscle 0: +r0 at the hip
   weights.body.moment_arm[11] = 2;  // muscle 7: -r11 at the hip
   weights.body.stiffness[0] = 3;
@@ -122,9 +123,9 @@ TEST(FixedController, RandomWeightsAndExtremeInputsStayWithinLimits) {
   std::mt19937_64 random(11);
   std::uniform_int_distribution<int> int16_value(-32768, 32767);
   for (int trial = 0; trial < 300; ++trial) {
-    const ControllerMode mode = ControllerMode(trial % 3);
+    const test::WeightsKind kind = test::kWeightsKinds[trial % 3];
     const ControllerWeights weights =
-        test::random_weights(random, mode, trial % 2 ? std::initializer_list<int>{1}
+        test::random_weights(random, kind, trial % 2 ? std::initializer_list<int>{1}
                                                      : std::initializer_list<int>{32, 32});
     std::int16_t observation[12];
     for (std::int16_t& value : observation) {

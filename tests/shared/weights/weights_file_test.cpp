@@ -15,7 +15,6 @@
 namespace ep::weights {
 namespace {
 
-using fixed::ControllerMode;
 using fixed::ControllerWeights;
 
 ReadResult read(const std::vector<std::uint8_t>& bytes, const SignatureVerifier* verifier,
@@ -36,8 +35,7 @@ void expect_same(const ControllerWeights& a, const ControllerWeights& b) {
 
 TEST(WeightsFile, ReadsBackWhatWasWrittenForEveryModeAndShape) {
   std::mt19937_64 random(1);
-  for (ControllerMode mode :
-       {ControllerMode::physical, ControllerMode::emulated, ControllerMode::direct}) {
+  for (const test::WeightsKind mode : test::kWeightsKinds) {
     for (std::initializer_list<int> hidden : {std::initializer_list<int>{1}, {32}, {16, 16},
                                               {64, 64, 64}}) {
       const ControllerWeights written = test::random_weights(random, mode, hidden);
@@ -59,7 +57,7 @@ TEST(WeightsFile, ReadsBackWhatWasWrittenForEveryModeAndShape) {
 TEST(WeightsFile, RefusesEveryTruncationOfAValidFile) {
   std::mt19937_64 random(2);
   const std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
   ControllerWeights weights;
   for (std::size_t length = 0; length < bytes.size(); ++length) {
     const std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + std::ptrdiff_t(length));
@@ -72,7 +70,7 @@ TEST(WeightsFile, RefusesEveryTruncationOfAValidFile) {
 TEST(WeightsFile, DetectsEverySingleByteCorruption) {
   std::mt19937_64 random(3);
   const std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::emulated, {2}));
+      test::encode(test::random_weights(random, test::kEmulated, {2}));
   ControllerWeights weights;
   for (std::size_t position = 0; position < bytes.size(); ++position) {
     std::vector<std::uint8_t> corrupted = bytes;
@@ -84,7 +82,7 @@ TEST(WeightsFile, DetectsEverySingleByteCorruption) {
 TEST(WeightsFile, NamesTheProblemOfABadHeader) {
   std::mt19937_64 random(4);
   const std::vector<std::uint8_t> good =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
   ControllerWeights weights;
   auto error_after = [&](auto edit) {
     std::vector<std::uint8_t> bytes = good;
@@ -117,7 +115,7 @@ TEST(WeightsFile, NamesTheProblemOfABadHeader) {
 TEST(WeightsFile, AFormatOneFileIsRefusedWithItsVersionNamed) {
   std::mt19937_64 random(4);
   std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
   bytes[8] = 1;
   reseal(bytes);
   ControllerWeights weights;
@@ -133,7 +131,7 @@ TEST(WeightsFile, AFormatOneFileIsRefusedWithItsVersionNamed) {
 TEST(WeightsFile, NamesTheProblemOfABadLayer) {
   std::mt19937_64 random(5);
   const std::vector<std::uint8_t> good =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
   ControllerWeights weights;
   auto error_after = [&](std::size_t offset, std::uint8_t value) {
     std::vector<std::uint8_t> bytes = good;
@@ -153,7 +151,7 @@ TEST(WeightsFile, NamesTheProblemOfABadLayer) {
 TEST(WeightsFile, RefusesAnUnsignedFileWhenAKeyIsRequired) {
   std::mt19937_64 random(6);
   const std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}));
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
   const SignatureVerifier accept_all{[](const void*, auto, auto) { return true; }, nullptr};
   ControllerWeights weights;
   EXPECT_EQ(read(bytes, &accept_all, weights).error, ReadError::unsigned_file);
@@ -163,7 +161,7 @@ TEST(WeightsFile, RefusesAnUnsignedFileWhenAKeyIsRequired) {
 TEST(WeightsFile, ChecksTheSignatureOverHeaderToCrc) {
   std::mt19937_64 random(7);
   std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::physical, {1}), true);
+      test::encode(test::random_weights(random, test::kPhysical, {1}), true);
   ASSERT_FALSE(bytes.empty());
   // A stand-in signature scheme: the signature is the message's CRC repeated; the real one
   // (Ed25519 through libsodium) is tested with the exporter.
@@ -202,10 +200,10 @@ TEST(WeightsFile, ChecksTheSignatureOverHeaderToCrc) {
 TEST(WeightsFile, FailedReadsLeaveNoUsableController) {
   std::mt19937_64 random(8);
   std::vector<std::uint8_t> bytes =
-      test::encode(test::random_weights(random, ControllerMode::physical, {4}));
+      test::encode(test::random_weights(random, test::kPhysical, {4}));
   bytes[kHeaderSize + 4] = 9;
   reseal(bytes);
-  ControllerWeights weights = test::random_weights(random, ControllerMode::direct, {2});
+  ControllerWeights weights = test::random_weights(random, test::kDirect, {2});
   EXPECT_FALSE(read(bytes, nullptr, weights).ok());
   EXPECT_EQ(weights.layer_count, 0);
 }
