@@ -55,6 +55,20 @@ TEST_F(EpHilCli, NamesWhatIsMissingOrMalformed) {
                  "does not verify");
 }
 
+TEST_F(EpHilCli, RefusesAnActuatorsFileWhoseDriversCannotCarryTheWeights) {
+  const std::string narrow =
+      directory_->write("narrow.json", R"({"format": "ep-actuators", "version": 2,
+          "ranges": {"velocity_rad_s": [-20, 20]}})").string();
+  expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --actuators " + narrow +
+                     " --can vcan0 --out " + directory_->path().string() + "/narrow",
+                 "ranges.velocity_rad_s");
+  const std::string old = directory_->write("old.json", R"({"format": "ep-actuators", "version": 1})")
+                              .string();
+  expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --actuators " + old +
+                     " --can vcan0 --out " + directory_->path().string() + "/old",
+                 "old.json");
+}
+
 TEST_F(EpHilCli, AMissingBusIsNamed) {
   // Here the kernel may have no CAN at all, or no such interface: either way it says so.
   const test::ProgramRun run = run_ep("hil --design " + kDesign + " --weights " + weights_ +
