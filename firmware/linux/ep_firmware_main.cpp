@@ -206,18 +206,18 @@ Inputs read_inputs(int argc, char** argv) {
                           " but --can names " + std::to_string(inputs.options.interfaces.size()));
     }
   }
-  // A design runs only within the envelope it was trained for.
-  if (const ep::fixed::ActuatorsFit fit = ep::fixed::check_actuators_fit(g_weights[0], inputs.actuators);
-      !fit.fits()) {
-    std::array<char, 200> problem{};
-    ep::fixed::describe_actuators_fit(fit, problem);
-    throw FirmwareError("refusing to start: the actuators file's " + std::string(problem.data()));
-  }
   return inputs;
 }
 
 // Why the core refused to start, in words.
 std::string refusal(const ep::motor::ActuatorsConfig& actuators) {
+  // A design runs only within the envelope it was trained for (the core checks the same).
+  if (const ep::fixed::ActuatorsFit fit = ep::fixed::check_actuators_fit(g_weights[0], actuators);
+      g_core.cause() == SafeCause::config_rejected && !fit.fits()) {
+    std::array<char, 200> problem{};
+    ep::fixed::describe_actuators_fit(fit, problem);
+    return "refusing to start: the actuators file's " + std::string(problem.data());
+  }
   std::string text = std::string("refusing to start: ") + safe_cause_name(g_core.cause());
   if (g_core.cause() == SafeCause::config_rejected) {
     return text + " (bus load " + std::to_string(int(100 * g_core.bus_load())) +
