@@ -37,14 +37,18 @@ if(TARGET ep_firmware_linux)
               SOURCES firmware/linux/control_loop_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
-  # The built ep-firmware program's refusals (no CAN needed: they come before the bus).
-  ep_add_test(NAME ep_firmware_cli_test
-              SOURCES firmware/linux/ep_firmware_cli_test.cpp
-              LABELS integration
-              LIBRARIES ep::shared)
-  target_compile_definitions(ep_firmware_cli_test PRIVATE
-                             EP_FIRMWARE_PROGRAM="$<TARGET_FILE:ep-firmware>")
-  add_dependencies(ep_firmware_cli_test ep-firmware)
+  # The built ep-firmware program's refusals (no CAN needed: they come before the bus). Not in
+  # a cross build: there the tests run under an emulator, and the program they would start
+  # cannot run on the build machine.
+  if(NOT CMAKE_CROSSCOMPILING)
+    ep_add_test(NAME ep_firmware_cli_test
+                SOURCES firmware/linux/ep_firmware_cli_test.cpp
+                LABELS integration
+                LIBRARIES ep::shared)
+    target_compile_definitions(ep_firmware_cli_test PRIVATE
+                               EP_FIRMWARE_PROGRAM="$<TARGET_FILE:ep-firmware>")
+    add_dependencies(ep_firmware_cli_test ep-firmware)
+  endif()
   if(TARGET ep_telemetry_types AND EP_BUILD_HOST)
     # The firmware's DDS publisher against the host's subscriber, plain and with DDS Security.
     ep_add_test(NAME dds_telemetry_test
