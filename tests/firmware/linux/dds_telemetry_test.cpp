@@ -57,6 +57,16 @@ std::optional<telemetry::TelemetryRecord> publish_until_received(
   return std::nullopt;
 }
 
+// Publishes `sample` every 10 ms until `reader` has a JointState (or `window` passed).
+void publish_until_joint_state(DdsTelemetry& publisher, telemetry::TelemetrySubscriber& reader,
+                               const TelemetrySample& sample, milliseconds window) {
+  const auto give_up = std::chrono::steady_clock::now() + window;
+  while (reader.joint_states_received() == 0 && std::chrono::steady_clock::now() < give_up) {
+    publisher.publish(sample, 0, 0);
+    reader.next(milliseconds(10));
+  }
+}
+
 TEST(DdsTelemetry, EveryFieldOfASampleArrivesUnchanged) {
   const int domain = test_domain(0);
   DdsTelemetry publisher(DdsOptions{domain, std::nullopt});
@@ -84,11 +94,7 @@ TEST(DdsTelemetry, EveryFieldOfASampleArrivesUnchanged) {
     EXPECT_EQ(record->commanded_torque_nm[joint], expected.commanded_torque_nm[joint]);
   }
   // The JointState of the same ticks goes out beside it.
-  const auto give_up = std::chrono::steady_clock::now() + milliseconds(5000);
-  while (reader.joint_states_received() == 0 && std::chrono::steady_clock::now() < give_up) {
-    publisher.publish(sample_for_tick(1), 0, 0);
-    reader.next(milliseconds(10));
-  }
+  publish_until_joint_state(publisher, reader, sample_for_tick(1), milliseconds(5000));
   EXPECT_GT(reader.joint_states_received(), 0u);
 }
 
@@ -101,7 +107,7 @@ TEST(DdsTelemetry, JointStateNamesOnlyTheMeasuredJoints) {
   // No joint measured: the telemetry goes out, no JointState does.
   TelemetrySample unmeasured = sample_for_tick(1);
   unmeasured.measured_joints = 0;
-  auto give_up = std::chrono::steady_clock::now() + milliseconds(10000);
+  const auto give_up = std::chrono::steady_clock::now() + milliseconds(10000);
   std::optional<telemetry::TelemetryRecord> record;
   while (!record && std::chrono::steady_clock::now() < give_up) {
     publisher.publish(unmeasured, 0, 0);
@@ -112,11 +118,7 @@ TEST(DdsTelemetry, JointStateNamesOnlyTheMeasuredJoints) {
   // Three joints measured: a JointState of those three, by name.
   TelemetrySample partial = sample_for_tick(2);
   partial.measured_joints = 0b100101;
-  give_up = std::chrono::steady_clock::now() + milliseconds(5000);
-  while (reader.joint_states_received() == 0 && std::chrono::steady_clock::now() < give_up) {
-    publisher.publish(partial, 0, 0);
-    reader.next(milliseconds(10));
-  }
+  publish_until_joint_state(publisher, reader, partial, milliseconds(5000));
   ASSERT_GT(reader.joint_states_received(), 0u);
   EXPECT_EQ(reader.last_joint_state_names(),
             (std::vector<std::string>{"hip_l", "ankle_l", "ankle_r"}));
