@@ -25,6 +25,17 @@ const char* weights_reload_name(WeightsReload result) {
   return "?";
 }
 
+std::array<can::IdFilter, kListenedIdCount> listened_ids(const fixed::ControllerWeights& weights,
+                                                         const motor::ActuatorsConfig& config) {
+  std::array<can::IdFilter, kListenedIdCount> filters{};
+  filters[0] = {motor::kSyncCanId, 0x7FF};
+  filters[1] = {config.reply_can_id, 0x7FF};
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    filters[std::size_t(2 + joint)] = {weights.actuators[std::size_t(joint)].can_id, 0x7FF};
+  }
+  return filters;
+}
+
 SafeCause check_weights(const fixed::ControllerWeights& weights) {
   if (weights.input_count != kObservationInputs || weights.layer_count < 1) {
     return SafeCause::weights_rejected;
@@ -40,6 +51,15 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
   state_since_tick_ = 0;
   feedback_ = {};
   commanded_nm_ = {};
+  accounts_ = {};
+  counters_ = {};
+  last_sync_ns_ = 0;
+  // A reply may answer any command sent within the watchdog's window (a late reply crosses a
+  // tick boundary; a real-time plant that stalled answers a burst); at most the 64 bits kept.
+  const std::uint32_t window_ticks =
+      config.feedback_timeout_ticks + 1 < 64 ? config.feedback_timeout_ticks + 1 : 64;
+  unanswered_window_ =
+      window_ticks >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << window_ticks) - 1;
   pending_cause_ = SafeCause::none;
   motors_armed_ = false;
   if (weights == nullptr || check_weights(*weights) != SafeCause::none) {
@@ -67,39 +87,122 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
   return state_;
 }
 
-bool FirmwareCore::on_frame(std::span<const std::uint8_t> data) {
+FrameVerdict FirmwareCore::on_frame(const can::Frame& frame) {
+  if (frame.id == motor::kSyncCanId) return on_sync(frame);
+  if (weights_ != nullptr) {
+    for (const fixed::JointActuator& actuator : weights_->actuators) {
+      if (frame.id != actuator.can_id) continue;
+      if (frame.echo) return FrameVerdict::own_command;
+      ++counters_.foreign_commands;
+      raise(SafeCause::foreign_master);
+      return FrameVerdict::foreign_command;
+    }
+  }
+  if (weights_ == nullptr || frame.echo || frame.id != config_.reply_can_id) {
+    ++counters_.ignored_frames;
+    return FrameVerdict::ignored;
+  }
+  return on_reply(frame);
+}
+
+FrameVerdict FirmwareCore::on_sync(const can::Frame& frame) {
+  if (frame.size != 0) {
+    if (++counters_.bad_sync_frames >= config_.bad_sync_frames) raise(SafeCause::bad_sync);
+    return FrameVerdict::bad_sync;
+  }
+  if (frame.timestamp_ns == 0) return FrameVerdict::sync;  // no time: no rate to check
+  if (last_sync_ns_ != 0 && weights_ != nullptr) {
+    const double interval_ns = double(frame.timestamp_ns - last_sync_ns_);
+    const double period_ns = 1e3 * double(weights_->control_period_us);
+    if (interval_ns < config_.early_sync_fraction * period_ns) {
+      ++counters_.early_syncs;
+      raise(SafeCause::bad_sync);
+    }
+  }
+  last_sync_ns_ = frame.timestamp_ns;
+  return FrameVerdict::sync;
+}
+
+FrameVerdict FirmwareCore::on_reply(const can::Frame& frame) {
   motor::MotorReply reply;
-  if (weights_ == nullptr || data.size() != config_.reply_bytes ||
-      !motor::decode_reply(data, config_.ranges, reply)) {
-    ++ignored_frames_;
-    return false;
+  if (frame.size != config_.reply_bytes || !motor::decode_reply(frame.bytes(), config_.ranges, reply)) {
+    ++counters_.ignored_frames;
+    return FrameVerdict::ignored;
   }
   for (int joint = 0; joint < kJointCount; ++joint) {
-    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
-    if (actuator.can_id != reply.motor_id) continue;
-    const float direction = float(actuator.direction);
-    JointFeedback& feedback = feedback_[std::size_t(joint)];
-    const bool moving = std::abs(reply.velocity_rad_s) >= config_.encoder_stuck_velocity_rad_s;
-    feedback.stuck_replies = feedback.received && moving &&
-                                     reply.position_rad == feedback.motor_position_rad
-                                 ? feedback.stuck_replies + 1
-                                 : 0;
-    feedback.motor_position_rad = reply.position_rad;
-    feedback.received = true;
-    feedback.tick = ticks_;
-    feedback.angle_rad = fixed::joint_angle_from_motor(
-        actuator.direction, config_.zero_offset_rad[std::size_t(joint)], reply.position_rad);
-    feedback.velocity_rad_s = direction * reply.velocity_rad_s;
-    feedback.torque_nm = direction * reply.torque_nm;
-    feedback.error_code = reply.error_code;
-    feedback.temperature_c = reply.temperature_c;
-    return true;
+    if (weights_->actuators[std::size_t(joint)].can_id != reply.motor_id) continue;
+    ReplyAccount& account = accounts_[std::size_t(joint)];
+    SafeCause rejection = implausibility(joint, reply);
+    if (rejection == SafeCause::none && account.unanswered == 0) {
+      rejection = SafeCause::duplicate_feedback;
+    }
+    if (rejection != SafeCause::none) {
+      ++(rejection == SafeCause::duplicate_feedback ? counters_.duplicate_replies
+                                                    : counters_.implausible_replies);
+      account.rejected_now = rejection;
+      return FrameVerdict::rejected_reply;
+    }
+    // It answers the newest command still waiting for one: an older one whose reply was lost
+    // keeps its bit until the window drops it, so a lost frame cannot hide a duplicate for long.
+    account.unanswered &= account.unanswered - 1;
+    take_reply(joint, reply);
+    return FrameVerdict::reply;
   }
-  ++ignored_frames_;
-  return false;
+  ++counters_.ignored_frames;
+  return FrameVerdict::ignored;
+}
+
+SafeCause FirmwareCore::implausibility(int joint, const motor::MotorReply& reply) const {
+  if (reply.at_encoding_end) return SafeCause::implausible_feedback;
+  // One step of the velocity encoding of slack: a value at the no-load speed may round above.
+  const float speed_limit = weights_->actuators[std::size_t(joint)].no_load_speed_rad_s +
+                            motor::value_step(config_.ranges.velocity_rad_s, 12);
+  if (!(std::abs(reply.velocity_rad_s) <= speed_limit)) return SafeCause::implausible_feedback;
+  const JointFeedback& last = feedback_[std::size_t(joint)];
+  if (!last.received) return SafeCause::none;
+  // Since the last reply the motor can have turned at most its no-load speed for the ticks in
+  // between, plus one period for when within its tick each reply was taken, plus a position step
+  // of rounding at either end.
+  const float elapsed_s = float(ticks_ - last.tick + 1) * 1e-6f * float(weights_->control_period_us);
+  const float largest_move_rad =
+      speed_limit * elapsed_s + 2.0f * motor::value_step(config_.ranges.position_rad, 16);
+  if (!(std::abs(reply.position_rad - last.motor_position_rad) <= largest_move_rad)) {
+    return SafeCause::implausible_feedback;
+  }
+  return SafeCause::none;
+}
+
+void FirmwareCore::take_reply(int joint, const motor::MotorReply& reply) {
+  const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
+  const float direction = float(actuator.direction);
+  JointFeedback& feedback = feedback_[std::size_t(joint)];
+  const bool moving = std::abs(reply.velocity_rad_s) >= config_.encoder_stuck_velocity_rad_s;
+  feedback.stuck_replies =
+      feedback.received && moving && reply.position_rad == feedback.motor_position_rad
+          ? feedback.stuck_replies + 1
+          : 0;
+  feedback.motor_position_rad = reply.position_rad;
+  feedback.received = true;
+  feedback.tick = ticks_;
+  feedback.angle_rad = fixed::joint_angle_from_motor(
+      actuator.direction, config_.zero_offset_rad[std::size_t(joint)], reply.position_rad);
+  feedback.velocity_rad_s = direction * reply.velocity_rad_s;
+  feedback.torque_nm = direction * reply.torque_nm;
+  feedback.error_code = reply.error_code;
+  feedback.temperature_c = reply.temperature_c;
+}
+
+void FirmwareCore::close_reply_cycle() {
+  for (ReplyAccount& account : accounts_) {
+    account.rejected_ticks = account.rejected_now != SafeCause::none ? account.rejected_ticks + 1 : 0;
+    if (account.rejected_ticks >= config_.rejected_feedback_ticks) raise(account.rejected_now);
+    account.rejected_now = SafeCause::none;
+    account.unanswered = (account.unanswered << 1) & unanswered_window_;
+  }
 }
 
 void FirmwareCore::send(int joint, const motor::CommandFrame& data) {
+  accounts_[std::size_t(joint)].unanswered |= 1;
   frames_.frames[frames_.count++] = {std::uint8_t(joint),
                                      weights_->actuators[std::size_t(joint)].can_id, data};
 }
@@ -159,6 +262,7 @@ void FirmwareCore::run_controller_step() {
 const TickFrames& FirmwareCore::tick() {
   ++ticks_;
   frames_.count = 0;
+  close_reply_cycle();
   if (state_ != State::safe && pending_cause_ != SafeCause::none) enter_safe(pending_cause_);
   if (state_ == State::arming) {
     bool all_replied = true;

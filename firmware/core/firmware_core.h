@@ -6,6 +6,11 @@
 // Per tick in RUN: newest motor replies -> joint angles and velocities (mounting applied) ->
 // observation at the weights' input scale -> fixed-point controller -> torque clamped to the
 // torque-speed envelope -> one MIT torque command per motor (kp = kd = 0).
+//
+// It trusts only what a healthy bus can say (shared/motor/actuator_description.h): replies a
+// motor could physically send, one per command; SYNC as an empty frame from one producer at the
+// control rate; commands to its motors from itself alone. Anything else is counted, and the
+// faults among it end in SAFE with a cause that names them.
 #pragma once
 
 #include <array>
@@ -14,6 +19,7 @@
 #include <span>
 
 #include "firmware/core/safety.h"
+#include "shared/can/can_frame.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/fixed_controller.h"
 #include "shared/fixed/robot_controller_step.h"
@@ -51,6 +57,33 @@ struct JointFeedback {
   std::uint32_t stuck_replies = 0;   // replies in a row: same position, yet moving
 };
 
+// What the core made of a received frame.
+enum class FrameVerdict : std::uint8_t {
+  reply,            // a motor's reply, taken as its newest state
+  rejected_reply,   // a motor's reply no healthy motor sends: implausible, or one too many
+  sync,             // an empty frame on the SYNC id: in lockstep, the start of a tick
+  bad_sync,         // any other frame on the SYNC id
+  own_command,      // the loopback of a command this firmware sent
+  foreign_command,  // a command to one of the robot's motors that this firmware did not send
+  ignored,          // anything else: wrong size, unknown motor, unrelated id
+};
+
+// Frames the core did not take as the robot's state, counted since start.
+struct BusCounters {
+  std::uint32_t ignored_frames = 0;       // FrameVerdict::ignored
+  std::uint32_t implausible_replies = 0;  // rejected: impossible values
+  std::uint32_t duplicate_replies = 0;    // rejected: more replies than commands
+  std::uint32_t bad_sync_frames = 0;      // non-empty frames on the SYNC id
+  std::uint32_t early_syncs = 0;          // SYNCs far sooner than the control period
+  std::uint32_t foreign_commands = 0;     // commands to our motors from another node
+};
+
+// The ids the core reads: SYNC, the drivers' reply id and each motor's command id (to see
+// another master). What the Linux program asks the kernel to filter for.
+inline constexpr std::size_t kListenedIdCount = 2 + std::size_t(kJointCount);
+std::array<can::IdFilter, kListenedIdCount> listened_ids(const fixed::ControllerWeights& weights,
+                                                         const motor::ActuatorsConfig& config);
+
 enum class WeightsReload : std::uint8_t {
   accepted,
   not_running,         // only in ARMING or RUN
@@ -79,17 +112,25 @@ class FirmwareCore {
   // (already verified by the reader) must outlive the core.
   State start(const fixed::ControllerWeights* weights, const motor::ActuatorsConfig& config);
 
-  // A frame received from the bus. Replies are matched to joints by the motor id in their first
-  // byte; returns false for anything else (wrong size, unknown id), which is ignored.
-  bool on_frame(std::span<const std::uint8_t> data);
+  // A frame received from the bus (ids as listened_ids). Replies are matched to joints by the
+  // motor id in their first byte and checked before they are believed: a reply with a position
+  // or velocity at the ends of the encoding, a speed beyond the motor's no-load speed, a jump in
+  // position faster than that speed allows, or one more reply than the motor was sent commands
+  // is rejected; a motor with rejected replies in config.rejected_feedback_ticks ticks in a row
+  // goes SAFE implausible_feedback or duplicate_feedback. A frame on the SYNC id that is not
+  // empty counts towards bad_sync (config.bad_sync_frames); a SYNC sooner than
+  // config.early_sync_fraction of the period after the last one (by the frames' timestamps) is
+  // a second producer: bad_sync. A command to one of the motors that is not this firmware's
+  // own echo: foreign_master. Causes raised here take effect at the next tick.
+  FrameVerdict on_frame(const can::Frame& frame);
 
   // One control period: the checks, the controller step in RUN, the frames to send.
   const TickFrames& tick();
 
-  void request_stop() { pending_cause_ = SafeCause::stop_requested; }
-  void report_bus_error() { pending_cause_ = SafeCause::bus_error; }
+  void request_stop() { raise(SafeCause::stop_requested); }
+  void report_bus_error() { raise(SafeCause::bus_error); }
   // Lockstep: the tick was forced because no SYNC came (the loop's sync timeout).
-  void report_sync_lost() { pending_cause_ = SafeCause::sync_lost; }
+  void report_sync_lost() { raise(SafeCause::sync_lost); }
 
   // New weights between ticks (a reload): taken only when compatible with the running ones.
   WeightsReload replace_weights(const fixed::ControllerWeights* weights);
@@ -104,12 +145,24 @@ class FirmwareCore {
   // The torques commanded this tick [N m], joint frame (0 outside RUN).
   const std::array<float, kJointCount>& commanded_torque_nm() const { return commanded_nm_; }
   const fixed::ControllerStep& controller_step() const { return step_; }
-  std::uint32_t ignored_frames() const { return ignored_frames_; }
+  const BusCounters& bus_counters() const { return counters_; }
 
  private:
   // Takes accepted weights: their scales and the joint bounds the checks use.
   void use_weights(const fixed::ControllerWeights* weights);
+  // A cause for the next tick; the first one raised is kept.
+  void raise(SafeCause cause) {
+    if (pending_cause_ == SafeCause::none) pending_cause_ = cause;
+  }
   void enter_safe(SafeCause cause);
+  FrameVerdict on_sync(const can::Frame& frame);
+  FrameVerdict on_reply(const can::Frame& frame);
+  // Why `reply` cannot be `joint`'s motor's state (none: it can).
+  SafeCause implausibility(int joint, const motor::MotorReply& reply) const;
+  void take_reply(int joint, const motor::MotorReply& reply);
+  // The replies between the last tick and this one: each motor's rejection streak, and the age
+  // of its unanswered commands.
+  void close_reply_cycle();
   void send(int joint, const motor::CommandFrame& data);
   SafeCause run_checks() const;
   void run_controller_step();
@@ -136,7 +189,18 @@ class FirmwareCore {
   std::array<std::int16_t, fixed::kMaxInputs> observation_{};
   fixed::ControllerStep step_{};
   TickFrames frames_{};
-  std::uint32_t ignored_frames_ = 0;
+  // Per motor, what its replies are checked against.
+  struct ReplyAccount {
+    // Bit k: the command sent k ticks ago has had no reply yet. A reply answers the newest one;
+    // a command older than the watchdog allows no longer expects one (its reply was lost).
+    std::uint64_t unanswered = 0;
+    SafeCause rejected_now = SafeCause::none;  // a reply rejected since the last tick, and why
+    std::uint32_t rejected_ticks = 0;          // ticks in a row with a rejected reply
+  };
+  std::array<ReplyAccount, kJointCount> accounts_{};
+  std::uint64_t unanswered_window_ = 0;  // mask of the bits of ReplyAccount::unanswered in use
+  std::int64_t last_sync_ns_ = 0;        // timestamp of the last SYNC (0: none yet)
+  BusCounters counters_{};
 };
 
 }  // namespace ep::firmware

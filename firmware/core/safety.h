@@ -24,6 +24,10 @@ enum class SafeCause : std::uint8_t {
   bus_error,            // a frame could not be sent or the bus went off
   encoder_stuck,        // a motor's position stood still while it reported motion
   sync_lost,            // lockstep: the SYNC frames stopped (the plant or the bus is gone)
+  implausible_feedback, // a motor's replies were physically impossible, tick after tick
+  duplicate_feedback,   // a motor answered more often than it was asked, tick after tick
+  bad_sync,             // frames on the SYNC id that are no SYNC, or a second SYNC producer
+  foreign_master,       // another node sent a command to one of this robot's motors
 };
 
 constexpr const char* state_name(State state) {
@@ -49,6 +53,10 @@ constexpr const char* safe_cause_name(SafeCause cause) {
     case SafeCause::bus_error: return "bus_error";
     case SafeCause::encoder_stuck: return "encoder_stuck";
     case SafeCause::sync_lost: return "sync_lost";
+    case SafeCause::implausible_feedback: return "implausible_feedback";
+    case SafeCause::duplicate_feedback: return "duplicate_feedback";
+    case SafeCause::bad_sync: return "bad_sync";
+    case SafeCause::foreign_master: return "foreign_master";
   }
   return "?";
 }

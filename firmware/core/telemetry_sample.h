@@ -26,6 +26,7 @@ struct TelemetrySample {
   // Bit j set: joint j's angle, velocity and torque are a measurement, its motor's newest reply
   // no older than the watchdog allows. Clear: never replied, or silent; its values say nothing.
   std::uint8_t measured_joints = 0;
+  BusCounters bus{};  // since start
 };
 
 // The core's view of this tick; timing fields are the caller's.
@@ -34,6 +35,7 @@ inline TelemetrySample telemetry_sample(const FirmwareCore& core) {
   sample.tick = core.ticks();
   sample.state = core.state();
   sample.cause = core.cause();
+  sample.bus = core.bus_counters();
   for (int joint = 0; joint < kJointCount; ++joint) {
     const JointFeedback& feedback = core.feedback()[std::size_t(joint)];
     sample.angle_rad[std::size_t(joint)] = feedback.angle_rad;

@@ -1,7 +1,6 @@
 #include "firmware/linux/can_buses.h"
 
 #include "firmware/linux/firmware_error.h"
-#include "shared/motor/actuator_description.h"
 
 namespace ep::firmware {
 namespace {
@@ -10,13 +9,16 @@ constexpr int kReceiveBufferBytes = 1 << 20;
 
 }  // namespace
 
-CanBuses::CanBuses(const std::vector<std::string>& interfaces, std::uint32_t reply_can_id) {
-  const std::array<can::IdFilter, 2> filters = {can::IdFilter{motor::kSyncCanId, 0x7FF},
-                                                can::IdFilter{reply_can_id, 0x7FF}};
+CanBuses::CanBuses(const std::vector<std::string>& interfaces,
+                   std::span<const can::IdFilter> filters) {
+  can::SocketOptions options;
+  options.filters = filters;
+  options.receive_own = true;
+  options.receive_buffer_bytes = kReceiveBufferBytes;
   for (const std::string& interface : interfaces) {
     can::CanSocket socket;
     std::string error;
-    if (!socket.open(interface, filters, kReceiveBufferBytes, error)) throw FirmwareError(error);
+    if (!socket.open(interface, options, error)) throw FirmwareError(error);
     poll_set_.push_back({socket.fd(), POLLIN, 0});
     sockets_.push_back(std::move(socket));
   }

@@ -4,6 +4,7 @@
 #include <poll.h>
 
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,11 @@ namespace ep::firmware {
 class CanBuses final : public FrameBus {
  public:
   // Opens every interface (throws FirmwareError naming the one that failed and why). The
-  // kernel passes only what the loop reads: SYNC (0x080) and the motors' replies, which come on
-  // `reply_can_id` (the drivers' host id); other traffic on a shared bus never reaches the loop.
-  CanBuses(const std::vector<std::string>& interfaces, std::uint32_t reply_can_id);
+  // kernel passes only `filters`, the ids the core reads (FirmwareCore::listened_ids: SYNC, the
+  // replies, the motors' command ids), so other traffic on a shared bus never reaches the loop;
+  // the firmware's own frames come back marked as echoes, so the core can tell them from another
+  // master's.
+  CanBuses(const std::vector<std::string>& interfaces, std::span<const can::IdFilter> filters);
 
   bool send(int bus, const can::Frame& frame) override;
   bool receive(can::Frame& frame) override;

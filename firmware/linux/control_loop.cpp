@@ -50,7 +50,7 @@ std::int64_t wait_for_deadline(const LoopOptions& options, LoopState& state,
   return late_ns;
 }
 
-// Lockstep: replies are taken as they come; the SYNC frame starts the tick. Without SYNC for
+// Lockstep: replies are taken as they come; a SYNC (as the core judges it) starts the tick. Without SYNC for
 // sync_timeout_ns the tick is forced (so the watchdog still runs), and once the plant has been
 // heard that is a SAFE cause.
 void wait_for_sync(FirmwareCore& core, FrameBus& bus, const LoopControl& control,
@@ -60,11 +60,10 @@ void wait_for_sync(FirmwareCore& core, FrameBus& bus, const LoopControl& control
   can::Frame frame;
   while (!synced && !control.stop.load(std::memory_order_relaxed)) {
     while (bus.receive(frame)) {
-      if (frame.id == motor::kSyncCanId) {
+      if (core.on_frame(frame) == FrameVerdict::sync) {
         synced = true;
         break;
       }
-      core.on_frame(frame.bytes());
     }
     if (synced) break;
     const std::int64_t left_ns = give_up_ns - monotonic_ns();
@@ -82,9 +81,9 @@ void wait_for_sync(FirmwareCore& core, FrameBus& bus, const LoopControl& control
 // Between ticks: the newest replies, then the other threads' requests (stop, new weights).
 void take_inputs(FirmwareCore& core, FrameBus& bus, LoopControl& control, LoopState& state) {
   can::Frame frame;
-  while (bus.receive(frame)) {
-    if (frame.id != motor::kSyncCanId) core.on_frame(frame.bytes());
-  }
+  // A SYNC here is not a tick's start (in timer mode there is none; in lockstep the tick was
+  // started already), but the core still checks it.
+  while (bus.receive(frame)) core.on_frame(frame);
   if (control.stop.load(std::memory_order_relaxed) && !state.stop_passed) {
     core.request_stop();
     state.stop_passed = true;
@@ -101,12 +100,7 @@ void send_frames(FirmwareCore& core, FrameBus& bus, const TickFrames& frames,
   bool send_failed = false;
   for (std::size_t index = 0; index < frames.count; ++index) {
     const OutgoingFrame& outgoing = frames.frames[index];
-    can::Frame message;
-    message.id = outgoing.can_id;
-    message.size = std::uint8_t(outgoing.data.size());
-    for (std::size_t byte = 0; byte < outgoing.data.size(); ++byte) {
-      message.data[byte] = outgoing.data[byte];
-    }
+    const can::Frame message = can::make_frame(outgoing.can_id, outgoing.data);
     if (!bus.send(core.config().bus_of_joint[outgoing.joint], message)) send_failed = true;
   }
   if (send_failed) {

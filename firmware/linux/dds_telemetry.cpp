@@ -149,6 +149,12 @@ void DdsTelemetry::publish(const TelemetrySample& sample, std::int64_t wall_time
   telemetry.neuron_activation(sample.neuron_activation);
   telemetry.saturated_joints(sample.saturated_joints);
   telemetry.telemetry_dropped(dropped);
+  telemetry.ignored_frames(sample.bus.ignored_frames);
+  telemetry.implausible_replies(sample.bus.implausible_replies);
+  telemetry.duplicate_replies(sample.bus.duplicate_replies);
+  telemetry.bad_sync_frames(sample.bus.bad_sync_frames);
+  telemetry.early_syncs(sample.bus.early_syncs);
+  telemetry.foreign_commands(sample.bus.foreign_commands);
   for (std::size_t joint = 0; joint < std::size_t(kJointCount); ++joint) {
     telemetry.angle_rad()[joint] = sample.angle_rad[joint];
     telemetry.velocity_rad_s()[joint] = sample.velocity_rad_s[joint];

@@ -366,6 +366,12 @@ void print_final_report() {
                (unsigned long long)g_telemetry.dropped(),
                (long long)(jitter.quantile_ns(0.5) / 1000), (long long)(jitter.quantile_ns(0.99) / 1000),
                (long long)(jitter.max_ns() / 1000));
+  const BusCounters& bus = g_core.bus_counters();
+  std::fprintf(stderr,
+               "ep-firmware: frames not believed: %u ignored, %u implausible replies, %u "
+               "duplicate replies, %u bad SYNC frames, %u early SYNCs, %u foreign commands\n",
+               bus.ignored_frames, bus.implausible_replies, bus.duplicate_replies,
+               bus.bad_sync_frames, bus.early_syncs, bus.foreign_commands);
 }
 
 }  // namespace
@@ -389,7 +395,7 @@ int main(int argc, char** argv) {
   std::optional<CanBuses> buses;
   std::optional<TelemetryOutput> telemetry_output;
   try {
-    buses.emplace(inputs.options.interfaces, inputs.actuators.reply_can_id);
+    buses.emplace(inputs.options.interfaces, listened_ids(g_weights[0], inputs.actuators));
     telemetry_output.emplace(inputs.options);
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());

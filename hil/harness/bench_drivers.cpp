@@ -44,7 +44,10 @@ std::string actuators_file_text(const motor::ActuatorsConfig& actuators) {
       {motor::kFeedbackTimeout.key, actuators.feedback_timeout_ticks},
       {motor::kJointRangeMargin.key, actuators.joint_range_margin_rad},
       {motor::kEncoderStuckReplies.key, actuators.encoder_stuck_replies},
-      {motor::kEncoderStuckVelocity.key, actuators.encoder_stuck_velocity_rad_s}};
+      {motor::kEncoderStuckVelocity.key, actuators.encoder_stuck_velocity_rad_s},
+      {motor::kRejectedFeedbackTicks.key, actuators.rejected_feedback_ticks},
+      {motor::kBadSyncFrames.key, actuators.bad_sync_frames},
+      {motor::kEarlySyncFraction.key, actuators.early_sync_fraction}};
   return document.dump(2) + "\n";
 }
 

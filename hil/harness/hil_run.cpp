@@ -234,9 +234,18 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   result.candump_path = setup.out_dir / (stem + ".log");
   result.firmware_log_path = setup.out_dir / (stem + "-firmware.log");
 
+  // The plant hears only what its drivers serve, their command ids: a flood of other traffic
+  // stays in the kernel.
+  std::array<can::IdFilter, kMotorCount> command_ids{};
+  for (int index = 0; index < kMotorCount; ++index) {
+    command_ids[std::size_t(index)] = {bench.motors[std::size_t(index)].can_id, 0x7FF};
+  }
+  can::SocketOptions socket_options;
+  socket_options.filters = command_ids;
+  socket_options.receive_buffer_bytes = 8 << 20;
   can::CanSocket socket;
   std::string error;
-  if (!socket.open(setup.interface, {}, 8 << 20, error)) throw InputError(error);
+  if (!socket.open(setup.interface, socket_options, error)) throw InputError(error);
   SeedTelemetry telemetry(setup.dds_domain);
   std::unique_ptr<FirmwareProcess> firmware =
       start_firmware(setup, bench, result.firmware_log_path);

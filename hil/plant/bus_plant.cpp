@@ -54,12 +54,8 @@ bool BusPlant::lose_frame() {
 }
 
 void BusPlant::send(std::uint32_t id, std::span<const std::uint8_t> data) {
-  can::Frame frame;
-  frame.id = id;
-  frame.size = std::uint8_t(data.size());
-  std::copy(data.begin(), data.end(), frame.data.begin());
   log_frame(id, data);
-  if (socket_.send(frame)) ++counters_.frames_sent;
+  if (socket_.send(can::make_frame(id, data))) ++counters_.frames_sent;
 }
 
 void BusPlant::apply_faults() {

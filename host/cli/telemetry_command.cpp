@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "host/config/command_line.h"
 #include "host/cli/commands.h"
@@ -41,7 +42,8 @@ constexpr CommandSpec kCommand{
 std::string csv_header() {
   std::string header =
       "stamp_ns,tick,state,safe_cause,overruns,jitter_ns,neuron_activation,saturated_joints,"
-      "telemetry_dropped";
+      "telemetry_dropped,ignored_frames,implausible_replies,duplicate_replies,bad_sync_frames,"
+      "early_syncs,foreign_commands";
   for (const char* quantity : {"angle_rad", "velocity_rad_s", "measured_torque_nm",
                                "commanded_torque_nm"}) {
     for (const std::string_view joint : robot::kActuatedJointNames) {
@@ -52,12 +54,14 @@ std::string csv_header() {
 }
 
 std::string csv_row(const telemetry::TelemetryRecord& record) {
-  char text[160];
-  std::snprintf(text, sizeof text, "%lld,%llu,%s,%s,%u,%d,%.6g,%u,%llu",
+  char text[240];
+  std::snprintf(text, sizeof text, "%lld,%llu,%s,%s,%u,%d,%.6g,%u,%llu,%u,%u,%u,%u,%u,%u",
                 (long long)record.stamp_ns, (unsigned long long)record.tick,
                 record.state_name.c_str(), record.safe_cause_name.c_str(), record.overruns,
                 record.jitter_ns, double(record.neuron_activation),
-                unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped);
+                unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped,
+                record.ignored_frames, record.implausible_replies, record.duplicate_replies,
+                record.bad_sync_frames, record.early_syncs, record.foreign_commands);
   std::string row = text;
   for (const auto* values : {&record.angle_rad, &record.velocity_rad_s, &record.measured_torque_nm,
                              &record.commanded_torque_nm}) {
@@ -69,12 +73,32 @@ std::string csv_row(const telemetry::TelemetryRecord& record) {
   return row + "\n";
 }
 
+// The frames the firmware did not believe, the kinds that occurred: "" on a clean bus.
+std::string bus_faults(const telemetry::TelemetryRecord& record) {
+  const std::pair<std::uint32_t, const char*> counts[] = {
+      {record.implausible_replies, "implausible replies"},
+      {record.duplicate_replies, "duplicate replies"},
+      {record.bad_sync_frames, "bad SYNC frames"},
+      {record.early_syncs, "early SYNCs"},
+      {record.foreign_commands, "foreign commands"},
+      {record.ignored_frames, "ignored frames"}};
+  std::string text;
+  for (const auto& [count, name] : counts) {
+    if (count == 0) continue;
+    text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + name;
+  }
+  return text;
+}
+
 void print_record(const telemetry::TelemetryRecord& record) {
   std::printf("tick %llu %s cause %s overruns %u jitter %.1f us neuron %.3f torque [N m]",
               (unsigned long long)record.tick, record.state_name.c_str(),
               record.safe_cause_name.c_str(), record.overruns, record.jitter_ns / 1000.0,
               double(record.neuron_activation));
   for (const float torque : record.commanded_torque_nm) std::printf(" %.2f", double(torque));
+  if (const std::string faults = bus_faults(record); !faults.empty()) {
+    std::printf(" bus: %s", faults.c_str());
+  }
   std::printf("\n");
   std::fflush(stdout);
 }
@@ -135,12 +159,13 @@ int run_telemetry(std::span<const std::string> arguments) {
   if (last) {
     std::fprintf(stderr,
                  "ep telemetry: %llu samples on domain %d, ticks %llu..%llu (%llu missing), %llu "
-                 "joint states; last %s (cause %s)%s%s\n",
+                 "joint states; last %s (cause %s); frames not believed: %s%s%s\n",
                  received, options.domain, (unsigned long long)first->tick,
                  (unsigned long long)last->tick, missing,
                  (unsigned long long)subscriber.joint_states_received(), last->state_name.c_str(),
-                 last->safe_cause_name.c_str(), csv ? ", recorded to " : "",
-                 csv ? parsed.value("csv")->c_str() : "");
+                 last->safe_cause_name.c_str(),
+                 bus_faults(*last).empty() ? "none" : bus_faults(*last).c_str(),
+                 csv ? ", recorded to " : "", csv ? parsed.value("csv")->c_str() : "");
   } else {
     std::fprintf(stderr, "ep telemetry: no samples on domain %d (%d writers matched)\n",
                  options.domain, subscriber.matched_writers());

@@ -28,6 +28,13 @@ struct TelemetryRecord {
   float neuron_activation = 0;
   std::uint8_t saturated_joints = 0;
   std::uint64_t telemetry_dropped = 0;
+  // Frames the firmware did not believe, since its start.
+  std::uint32_t ignored_frames = 0;
+  std::uint32_t implausible_replies = 0;
+  std::uint32_t duplicate_replies = 0;
+  std::uint32_t bad_sync_frames = 0;
+  std::uint32_t early_syncs = 0;
+  std::uint32_t foreign_commands = 0;
   std::array<float, 6> angle_rad{};
   std::array<float, 6> velocity_rad_s{};
   std::array<float, 6> measured_torque_nm{};

@@ -87,6 +87,22 @@ inline constexpr ActuatorParameter kEncoderStuckReplies{
 inline constexpr ActuatorParameter kEncoderStuckVelocity{
     "encoder_stuck_velocity_rad_s", "rad/s", 0.5, 1e-3, 1e4,
     "The speed above which an unchanged reported position means a stuck encoder."};
+// What a healthy bus can say (the firmware rejects the rest): a driver answers each command once,
+// with a velocity within its no-load speed, a position and velocity inside the encoding (never at
+// its ends: those are clamped values) and a position that moved no faster than that speed; SYNC is
+// an empty frame from one producer, once per control period.
+inline constexpr ActuatorParameter kRejectedFeedbackTicks{
+    "rejected_feedback_ticks", "ticks", 2.0, 1.0, 1e6,
+    "A motor with a rejected reply (implausible, or more than one per command) in this many ticks "
+    "in a row goes SAFE implausible_feedback or duplicate_feedback."};
+inline constexpr ActuatorParameter kBadSyncFrames{
+    "bad_sync_frames", "frames", 2.0, 1.0, 1e6,
+    "Frames on the SYNC id that are not empty (no SYNC) after which the firmware goes SAFE "
+    "bad_sync."};
+inline constexpr ActuatorParameter kEarlySyncFraction{
+    "early_sync_fraction", "", 0.25, 0.0, 1.0,
+    "A SYNC that follows the previous one sooner than this fraction of the control period comes "
+    "from a second SYNC producer: SAFE bad_sync (0: never)."};
 inline constexpr ActuatorParameter kJointRangeMargin{
     "joint_range_margin_rad", "rad", 0.1, 0.0, 3.2,
     "How far beyond the weights' joint range a joint may go before the firmware goes SAFE "

@@ -30,6 +30,9 @@ struct ActuatorsConfig {
   float joint_range_margin_rad = float(kJointRangeMargin.default_value);
   std::uint32_t encoder_stuck_replies = std::uint32_t(kEncoderStuckReplies.default_value);
   float encoder_stuck_velocity_rad_s = float(kEncoderStuckVelocity.default_value);
+  std::uint32_t rejected_feedback_ticks = std::uint32_t(kRejectedFeedbackTicks.default_value);
+  std::uint32_t bad_sync_frames = std::uint32_t(kBadSyncFrames.default_value);
+  double early_sync_fraction = kEarlySyncFraction.default_value;
 };
 
 }  // namespace ep::motor

@@ -10,7 +10,8 @@
 //     "reply_bytes": 6 or 8, "reply_can_id": id, "bitrate_bps": bit/s,
 //     "bus_of_joint": [6 bus indices into --can], "zero_offset_rad": [6 motor positions],
 //     "max_bus_load", "arming_timeout_ticks", "feedback_timeout_ticks",
-//     "joint_range_margin_rad", "encoder_stuck_replies", "encoder_stuck_velocity_rad_s"
+//     "joint_range_margin_rad", "encoder_stuck_replies", "encoder_stuck_velocity_rad_s",
+//     "rejected_feedback_ticks", "bad_sync_frames", "early_sync_fraction"
 //   }
 //
 // Version 1 files also carried the motors' no-load speed, which now comes from the weights file
@@ -48,7 +49,7 @@ struct ActuatorsScalarKey {
   void (*assign)(ActuatorsConfig&, double);
 };
 
-inline constexpr std::array<ActuatorsScalarKey, 9> kActuatorsScalarKeys = {{
+inline constexpr std::array<ActuatorsScalarKey, 12> kActuatorsScalarKeys = {{
     {&kReplyBytes, true, [](ActuatorsConfig& c, double v) { c.reply_bytes = std::size_t(v); }},
     {&kReplyCanId, true, [](ActuatorsConfig& c, double v) { c.reply_can_id = std::uint32_t(v); }},
     {&kBitrate, false, [](ActuatorsConfig& c, double v) { c.bitrate_bps = v; }},
@@ -63,6 +64,12 @@ inline constexpr std::array<ActuatorsScalarKey, 9> kActuatorsScalarKeys = {{
      [](ActuatorsConfig& c, double v) { c.encoder_stuck_replies = std::uint32_t(v); }},
     {&kEncoderStuckVelocity, false,
      [](ActuatorsConfig& c, double v) { c.encoder_stuck_velocity_rad_s = float(v); }},
+    {&kRejectedFeedbackTicks, true,
+     [](ActuatorsConfig& c, double v) { c.rejected_feedback_ticks = std::uint32_t(v); }},
+    {&kBadSyncFrames, true,
+     [](ActuatorsConfig& c, double v) { c.bad_sync_frames = std::uint32_t(v); }},
+    {&kEarlySyncFraction, false,
+     [](ActuatorsConfig& c, double v) { c.early_sync_fraction = v; }},
 }};
 
 // Reads the file's values into a config, keeping the first problem.

@@ -45,6 +45,9 @@ struct MotorReply {
   bool has_status = false;          // an 8-byte reply
   std::int16_t temperature_c = 0;   // with status
   std::uint8_t error_code = 0;      // with status; 0: none
+  // The position or velocity sits at an end of its encoding. A driver packs any value beyond
+  // the range as that end, so such a reading says only "somewhere beyond": no measurement.
+  bool at_encoding_end = false;
 };
 
 enum class CommandKind { motion, enter_motor_mode, exit_motor_mode, set_zero, invalid };
@@ -158,6 +161,7 @@ inline bool decode_reply(std::span<const std::uint8_t> data, const ActuatorRange
   reply.position_rad = unpack_value(p, ranges.position_rad, 16);
   reply.velocity_rad_s = unpack_value(v, ranges.velocity_rad_s, 12);
   reply.torque_nm = unpack_value(t, ranges.torque_nm, 12);
+  reply.at_encoding_end = p == 0 || p == 0xFFFF || v == 0 || v == 0xFFF;
   reply.has_status = data.size() == kReplyWithStatusSize;
   reply.temperature_c = reply.has_status ? std::int16_t(int(data[6]) - 40) : std::int16_t(0);
   reply.error_code = reply.has_status ? data[7] : std::uint8_t(0);

@@ -34,7 +34,7 @@ void BM_FirmwareCoreTick(benchmark::State& state) {
   constexpr float kPeriodS = 0.005f;
   constexpr float kAmplitudeRad = 0.3f;
   constexpr float kAngularFrequency = 2.0f * 3.14159265f * 1.5f;
-  std::vector<std::array<std::array<std::uint8_t, 8>, 6>> cycle(kTicksPerCycle);
+  std::vector<std::array<ep::can::Frame, 6>> cycle(kTicksPerCycle);
   for (int tick = 0; tick < kTicksPerCycle; ++tick) {
     for (int joint = 0; joint < 6; ++joint) {
       const float phase = kAngularFrequency * kPeriodS * float(tick) + 0.7f * float(joint);
@@ -42,14 +42,18 @@ void BM_FirmwareCoreTick(benchmark::State& state) {
       reply.motor_id = exported.weights.actuators[std::size_t(joint)].can_id;
       reply.position_rad = kAmplitudeRad * std::sin(phase);
       reply.velocity_rad_s = kAmplitudeRad * kAngularFrequency * std::cos(phase);
-      ep::motor::encode_reply(reply, config.ranges, cycle[std::size_t(tick)][std::size_t(joint)]);
+      std::array<std::uint8_t, ep::motor::kReplyWithStatusSize> bytes{};
+      const std::size_t size = ep::motor::encode_reply(reply, config.ranges, bytes);
+      cycle[std::size_t(tick)][std::size_t(joint)] =
+          ep::can::make_frame(config.reply_can_id, std::span(bytes).first(size));
     }
   }
   std::size_t next = 0;
   auto feed = [&] {
-    for (const auto& reply : cycle[next]) core.on_frame(std::span(reply).first(ep::motor::kReplySize));
+    for (const ep::can::Frame& reply : cycle[next]) core.on_frame(reply);
     next = (next + 1) % cycle.size();
   };
+  core.tick();  // "enter motor mode" to every motor
   feed();
   core.tick();  // ARMING -> RUN
   for (auto _ : state) {

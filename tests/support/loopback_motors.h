@@ -48,11 +48,8 @@ class LoopbackMotors final : public firmware::FrameBus {
     reply.velocity_rad_s = velocity_[std::size_t(motor)];
     reply.torque_nm = last_torque_nm[std::size_t(motor)];
     std::array<std::uint8_t, motor::kReplyWithStatusSize> bytes{};
-    can::Frame message;
-    message.id = 0;
-    message.size = std::uint8_t(motor::encode_reply(reply, ranges_, bytes));
-    for (std::size_t index = 0; index < message.size; ++index) message.data[index] = bytes[index];
-    push(message);
+    const std::size_t size = motor::encode_reply(reply, ranges_, bytes);
+    push(can::make_frame(0, std::span(bytes).first(size)));
     return true;
   }
 
@@ -68,6 +65,7 @@ class LoopbackMotors final : public firmware::FrameBus {
       ++sync_frames_sent;
       can::Frame sync;
       sync.id = motor::kSyncCanId;
+      sync.size = sync_size;
       push(sync);
     }
   }
@@ -82,6 +80,7 @@ class LoopbackMotors final : public firmware::FrameBus {
   bool sync_every_wait = false;  // sync mode: a SYNC frame whenever the loop waits
   std::uint64_t sync_frame_limit = 0;  // > 0: the SYNC frames stop after this many
   std::uint64_t sync_frames_sent = 0;
+  std::uint8_t sync_size = 0;  // > 0: the "SYNC" frames carry bytes (then they are no SYNC)
   // After this many motion frames: set *stop_request, or make motor_to_silence stop replying.
   std::uint64_t stop_after_motion_frames = 0;
   std::atomic<bool>* stop_request = nullptr;

@@ -19,9 +19,9 @@ using test::constant_torque_weights;
 
 class FirmwareCoreTest : public ::testing::Test {
  protected:
-  // A reply of `joint`'s motor at `position_rad`, `velocity_rad_s` (motor frame).
-  void reply(int joint, float position_rad = 0.0f, float velocity_rad_s = 0.0f,
-             std::uint8_t error = 0) {
+  // The frame of a reply of `joint`'s motor at `position_rad`, `velocity_rad_s` (motor frame).
+  can::Frame reply_frame(int joint, float position_rad = 0.0f, float velocity_rad_s = 0.0f,
+                         std::uint8_t error = 0) const {
     motor::MotorReply message;
     message.motor_id = weights_.actuators[std::size_t(joint)].can_id;
     message.position_rad = position_rad;
@@ -30,10 +30,37 @@ class FirmwareCoreTest : public ::testing::Test {
     message.error_code = error;
     std::array<std::uint8_t, motor::kReplyWithStatusSize> bytes{};
     const std::size_t size = motor::encode_reply(message, config_.ranges, bytes);
-    ASSERT_TRUE(core_.on_frame(std::span(bytes).first(size)));
+    return can::make_frame(config_.reply_can_id, std::span(bytes).first(size));
+  }
+  // A reply the core must take as the motor's state.
+  void reply(int joint, float position_rad = 0.0f, float velocity_rad_s = 0.0f,
+             std::uint8_t error = 0) {
+    ASSERT_EQ(core_.on_frame(reply_frame(joint, position_rad, velocity_rad_s, error)),
+              FrameVerdict::reply)
+        << "joint " << joint;
   }
   void reply_all(float position_rad = 0.0f) {
     for (int joint = 0; joint < kJointCount; ++joint) reply(joint, position_rad);
+  }
+  void reply_all_but(int silent_joint, float position_rad = 0.0f) {
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      if (joint != silent_joint) reply(joint, position_rad);
+    }
+  }
+  // Every joint from `from_rad` to `to_rad` in plausible steps, one tick each.
+  void move_all(float from_rad, float to_rad) {
+    const int steps = int(std::ceil(std::abs(to_rad - from_rad) / 0.15f));
+    for (int step = 1; step <= steps; ++step) {
+      reply_all(from_rad + (to_rad - from_rad) * float(step) / float(steps));
+      core_.tick();
+    }
+  }
+  static can::Frame sync_frame(std::int64_t timestamp_ns, std::uint8_t size = 0) {
+    can::Frame frame;
+    frame.id = motor::kSyncCanId;
+    frame.size = size;
+    frame.timestamp_ns = timestamp_ns;
+    return frame;
   }
   // Start and bring the core to RUN.
   void run() {
@@ -89,7 +116,7 @@ TEST_F(FirmwareCoreTest, ArmsEveryMotorThenRunsAndCommandsTheControllerTorque) {
   EXPECT_EQ(core_.state(), State::arming);
   ASSERT_EQ(waiting.count, 1u);
   EXPECT_EQ(waiting.frames[0].can_id, 6);
-  reply_all();
+  reply(5);
   const TickFrames& running = core_.tick();
   EXPECT_EQ(core_.state(), State::run);
   ASSERT_EQ(running.count, std::size_t(kJointCount));
@@ -128,12 +155,16 @@ TEST_F(FirmwareCoreTest, TelemetryMarksOnlyJointsWithFreshRepliesAsMeasured) {
   reply(0);
   reply(3);
   EXPECT_EQ(telemetry_sample(core_).measured_joints, 0b001001);
+  core_.tick();  // the four others are asked again, and answer
+  for (const int joint : {1, 2, 4, 5}) reply(joint);
+  core_.tick();
+  ASSERT_EQ(core_.state(), State::run);
   // Joint 3 goes silent: once its reply is older than the watchdog allows, it is not measured.
-  for (std::uint32_t tick = 0; tick <= config_.feedback_timeout_ticks; ++tick) {
+  for (std::uint32_t tick = 0; tick < config_.feedback_timeout_ticks; ++tick) {
+    reply_all_but(3);
     core_.tick();
-    reply(0);
   }
-  EXPECT_EQ(telemetry_sample(core_).measured_joints, 0b000001);
+  EXPECT_EQ(telemetry_sample(core_).measured_joints, 0b110111);
 }
 
 TEST_F(FirmwareCoreTest, RefusesABusLoadTheBusesCannotCarry) {
@@ -153,8 +184,9 @@ TEST_F(FirmwareCoreTest, ArmingTimesOutWhenAMotorNeverAnswers) {
   std::uint32_t ticks = 0;
   const TickFrames* frames = nullptr;
   while (core_.state() == State::arming && ticks < 1000) {
-    for (int joint = 0; joint < 5; ++joint) reply(joint);
     frames = &core_.tick();
+    // Five motors answer their first "enter motor mode" (and are not asked again); one never.
+    if (ticks == 0) reply_all_but(5);
     ++ticks;
   }
   EXPECT_EQ(ticks, config_.arming_timeout_ticks + 1);
@@ -175,17 +207,17 @@ TEST_F(FirmwareCoreTest, WatchdogGoesSafeWhenAMotorFallsSilent) {
 TEST_F(FirmwareCoreTest, GoesSafeOnAMotorError) {
   config_.reply_bytes = motor::kReplyWithStatusSize;
   run();
-  reply_all();
+  reply_all_but(2);
   reply(2, 0.0f, 0.0f, 5);
   expect_safe_sequence(core_.tick(), SafeCause::motor_error);
 }
 
 TEST_F(FirmwareCoreTest, GoesSafeWhenAJointLeavesItsRange) {
   run();
-  reply_all(1.0f + 0.5f * config_.joint_range_margin_rad);  // within range + margin
-  core_.tick();
+  const float inside_rad = -1.0f - 0.5f * config_.joint_range_margin_rad;  // range + margin
+  move_all(0.0f, inside_rad);
   ASSERT_EQ(core_.state(), State::run);
-  reply_all();
+  reply_all_but(4, inside_rad);
   reply(4, -1.0f - 2.0f * config_.joint_range_margin_rad);
   expect_safe_sequence(core_.tick(), SafeCause::joint_out_of_range);
 }
@@ -245,7 +277,8 @@ TEST_F(FirmwareCoreTest, FirstCauseIsTheOneReported) {
   core_.tick();
   ASSERT_EQ(core_.cause(), SafeCause::bus_error);
   core_.request_stop();  // once SAFE, later causes never replace the first
-  reply(2, 5.0f);
+  const std::array<std::uint8_t, 8> command{};
+  core_.on_frame(can::make_frame(weights_.actuators[2].can_id, command));  // another master
   core_.tick();
   EXPECT_EQ(core_.cause(), SafeCause::bus_error);
 }
@@ -257,7 +290,7 @@ TEST_F(FirmwareCoreTest, AppliesMountingDirectionAndZeroOffset) {
   config_.zero_offset_rad[1] = 0.25f;
   weights_.layers[0].weights[1 * 12 + 1] = 100;  // knee_l torque = 100 x angle (both at 1/1024)
   run();
-  reply_all();
+  reply_all_but(1);
   reply(1, 0.25f - 0.05f);  // motor at offset - 0.05: joint angle +0.05 rad
   const TickFrames& frames = core_.tick();
   EXPECT_NEAR(core_.feedback()[1].angle_rad, 0.05f, 1e-3f);
@@ -282,12 +315,185 @@ TEST_F(FirmwareCoreTest, LimitsTorqueToTheTorqueSpeedEnvelope) {
 TEST_F(FirmwareCoreTest, IgnoresFramesThatAreNotOurMotorsReplies) {
   run();
   const std::array<std::uint8_t, 8> eight{};
-  EXPECT_FALSE(core_.on_frame(eight));  // 8 bytes while 6-byte replies are configured
+  // 8 bytes while 6-byte replies are configured
+  EXPECT_EQ(core_.on_frame(can::make_frame(config_.reply_can_id, eight)), FrameVerdict::ignored);
   std::array<std::uint8_t, 6> unknown{};
   unknown[0] = 99;
-  EXPECT_FALSE(core_.on_frame(unknown));
-  EXPECT_FALSE(core_.on_frame(std::span<const std::uint8_t>()));
-  EXPECT_EQ(core_.ignored_frames(), 3u);
+  EXPECT_EQ(core_.on_frame(can::make_frame(config_.reply_can_id, unknown)), FrameVerdict::ignored);
+  EXPECT_EQ(core_.on_frame(can::make_frame(config_.reply_can_id, {})), FrameVerdict::ignored);
+  // A well-formed reply on an id that is not the drivers' reply id.
+  EXPECT_EQ(core_.on_frame(can::make_frame(0x300, reply_frame(0).bytes())), FrameVerdict::ignored);
+  EXPECT_EQ(core_.bus_counters().ignored_frames, 4u);
+  reply_all();
+  core_.tick();
+  EXPECT_EQ(core_.state(), State::run);
+}
+
+TEST_F(FirmwareCoreTest, ListensToSyncRepliesAndEveryMotorsCommandId) {
+  const std::array<can::IdFilter, kListenedIdCount> ids = listened_ids(weights_, config_);
+  EXPECT_EQ(ids[0].id, motor::kSyncCanId);
+  EXPECT_EQ(ids[1].id, config_.reply_can_id);
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    EXPECT_EQ(ids[std::size_t(2 + joint)].id, weights_.actuators[std::size_t(joint)].can_id);
+  }
+  for (const can::IdFilter& filter : ids) EXPECT_EQ(filter.mask, 0x7FFu);
+}
+
+// The replies a healthy motor cannot send: each is rejected (the state stays the last believed
+// one), and a motor rejected in rejected_feedback_ticks ticks in a row goes SAFE.
+TEST_F(FirmwareCoreTest, RejectsImplausibleRepliesAndGoesSafeImplausibleFeedback) {
+  const float no_load = weights_.actuators[2].no_load_speed_rad_s;
+  const float top_position = config_.ranges.position_rad.max;
+  const struct {
+    const char* what;
+    float position_rad;
+    float velocity_rad_s;
+  } cases[] = {
+      {"velocity at the end of the encoding", 0.0f, config_.ranges.velocity_rad_s.max},
+      {"velocity beyond the no-load speed", 0.0f, no_load + 2.0f},
+      {"negative velocity beyond it", 0.0f, -(no_load + 2.0f)},
+      {"position at the end of the encoding", top_position, 0.0f},
+      {"position jump faster than the no-load speed allows", 0.5f, 1.0f},
+  };
+  for (const auto& bad : cases) {
+    SCOPED_TRACE(bad.what);  // run() restarts the core: each case from a clean start
+    run();
+    for (std::uint32_t tick = 0; tick < config_.rejected_feedback_ticks; ++tick) {
+      reply_all_but(2);
+      EXPECT_EQ(core_.on_frame(reply_frame(2, 0.0f, 0.0f)), FrameVerdict::reply);
+      EXPECT_EQ(core_.on_frame(reply_frame(2, bad.position_rad, bad.velocity_rad_s)),
+                FrameVerdict::rejected_reply);
+      // Not believed: the state is the plausible reply's (0, to a step of the encoding).
+      EXPECT_NEAR(core_.feedback()[2].velocity_rad_s, 0.0f,
+                  motor::value_step(config_.ranges.velocity_rad_s, 12));
+      EXPECT_NEAR(core_.feedback()[2].angle_rad, 0.0f,
+                  motor::value_step(config_.ranges.position_rad, 16));
+      if (tick + 1 < config_.rejected_feedback_ticks) {
+        core_.tick();
+        ASSERT_EQ(core_.state(), State::run);
+      }
+    }
+    expect_safe_sequence(core_.tick(), SafeCause::implausible_feedback);
+    EXPECT_EQ(core_.bus_counters().implausible_replies, config_.rejected_feedback_ticks);
+  }
+}
+
+TEST_F(FirmwareCoreTest, AcceptsMotionUpToTheNoLoadSpeedAndForgivesASingleRejectedTick) {
+  run();
+  const float no_load = weights_.actuators[0].no_load_speed_rad_s;
+  // At the no-load speed for one period, twice: moves that fast are believed.
+  const float step_rad = no_load * 5e-3f;
+  for (int tick = 1; tick <= 2; ++tick) {
+    for (int joint = 0; joint < kJointCount; ++joint) reply(joint, step_rad * float(tick), no_load);
+    core_.tick();
+  }
+  // One implausible reply, then clean ticks: no fault.
+  reply_all(2.0f * step_rad);
+  EXPECT_EQ(core_.on_frame(reply_frame(0, 0.0f, 2.0f * no_load)), FrameVerdict::rejected_reply);
+  core_.tick();
+  for (int tick = 0; tick < 10; ++tick) {
+    reply_all(2.0f * step_rad);
+    core_.tick();
+  }
+  EXPECT_EQ(core_.state(), State::run);
+  EXPECT_EQ(core_.bus_counters().implausible_replies, 1u);
+}
+
+TEST_F(FirmwareCoreTest, ASecondReplyToOneCommandIsADuplicateAndGoesSafeDuplicateFeedback) {
+  run();
+  for (std::uint32_t tick = 0; tick < config_.rejected_feedback_ticks; ++tick) {
+    reply_all();
+    EXPECT_EQ(core_.on_frame(reply_frame(4)), FrameVerdict::rejected_reply);
+    if (tick + 1 < config_.rejected_feedback_ticks) {
+      core_.tick();
+      ASSERT_EQ(core_.state(), State::run);
+    }
+  }
+  expect_safe_sequence(core_.tick(), SafeCause::duplicate_feedback);
+  EXPECT_EQ(core_.bus_counters().duplicate_replies, config_.rejected_feedback_ticks);
+}
+
+TEST_F(FirmwareCoreTest, ALateReplyAndACommandLostOnTheWayAreNoDuplicates) {
+  run();
+  // Joint 0's reply to this tick's command comes only after the next tick's commands went out:
+  // two replies in one cycle, one per command.
+  reply_all_but(0);
+  core_.tick();
+  reply_all();
+  reply(0);
+  core_.tick();
+  // A lost reply leaves a command unanswered; it expires with the watchdog's window, so it
+  // cannot hide a duplicate for long.
+  for (std::uint32_t tick = 0; tick < 3 * config_.feedback_timeout_ticks; ++tick) {
+    if (tick == 0) {
+      reply_all_but(1);
+    } else {
+      reply_all();
+    }
+    core_.tick();
+  }
+  EXPECT_EQ(core_.state(), State::run);
+  EXPECT_EQ(core_.bus_counters().duplicate_replies, 0u);
+  reply_all();
+  EXPECT_EQ(core_.on_frame(reply_frame(1)), FrameVerdict::rejected_reply);
+}
+
+TEST_F(FirmwareCoreTest, SyncIsAnEmptyFrameAndAnythingElseOnItsIdIsABadSync) {
+  run();
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  const std::array<std::uint8_t, 1> counter{1};  // a CANopen SYNC counter: not this bus's SYNC
+  for (std::uint32_t frame = 1; frame < config_.bad_sync_frames; ++frame) {
+    EXPECT_EQ(core_.on_frame(can::make_frame(motor::kSyncCanId, counter)), FrameVerdict::bad_sync);
+    reply_all();
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run);
+  }
+  EXPECT_EQ(core_.on_frame(can::make_frame(motor::kSyncCanId, counter)), FrameVerdict::bad_sync);
+  reply_all();
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+  EXPECT_EQ(core_.bus_counters().bad_sync_frames, config_.bad_sync_frames);
+}
+
+TEST_F(FirmwareCoreTest, ASyncFarSoonerThanThePeriodIsASecondProducer) {
+  run();
+  const std::int64_t period_ns = 1000 * std::int64_t(weights_.control_period_us);
+  std::int64_t now_ns = 1'000'000'000;
+  for (int tick = 0; tick < 20; ++tick) {
+    // A little late or early, as a producer's scheduling goes: never a fault.
+    now_ns += tick % 2 ? period_ns / 2 : 3 * period_ns / 2;
+    EXPECT_EQ(core_.on_frame(sync_frame(now_ns)), FrameVerdict::sync);
+    EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);  // no time: no rate to check
+    reply_all();
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run) << "tick " << tick;
+  }
+  EXPECT_EQ(core_.on_frame(sync_frame(now_ns + period_ns / 10)), FrameVerdict::sync);
+  reply_all();
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+  EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
+}
+
+TEST_F(FirmwareCoreTest, ACommandToOurMotorsFromAnotherNodeIsAForeignMaster) {
+  run();
+  reply_all();
+  const TickFrames& frames = core_.tick();
+  // The firmware's own frames come back as echoes: no fault.
+  for (std::size_t index = 0; index < frames.count; ++index) {
+    can::Frame echo = can::make_frame(frames.frames[index].can_id, frames.frames[index].data);
+    echo.echo = true;
+    EXPECT_EQ(core_.on_frame(echo), FrameVerdict::own_command);
+  }
+  reply_all();
+  core_.tick();
+  ASSERT_EQ(core_.state(), State::run);
+  motor::MotorCommand full;
+  full.torque_nm = 12.0f;
+  EXPECT_EQ(core_.on_frame(can::make_frame(weights_.actuators[3].can_id,
+                                           motor::encode_command(full, config_.ranges))),
+            FrameVerdict::foreign_command);
+  reply_all();
+  expect_safe_sequence(core_.tick(), SafeCause::foreign_master);
+  EXPECT_EQ(core_.bus_counters().foreign_commands, 1u);
 }
 
 TEST_F(FirmwareCoreTest, ReloadsOnlyCompatibleWeightsBetweenTicks) {

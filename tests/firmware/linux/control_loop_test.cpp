@@ -109,6 +109,20 @@ TEST_F(ControlLoopTest, FollowsSyncFramesInLockstep) {
   EXPECT_EQ(core_.state(), State::run);
 }
 
+TEST_F(ControlLoopTest, FramesOnTheSyncIdThatAreNotEmptyStartNoTickAndGoSafe) {
+  options_.source = TickSource::sync;
+  options_.sync_timeout_ns = 2000000;
+  options_.max_ticks = 10;
+  motors_.sync_every_wait = true;
+  motors_.sync_size = 1;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  // Every tick was forced by the timeout: none of those frames started one.
+  EXPECT_EQ(statistics_.sync_timeouts, statistics_.ticks);
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::bad_sync);
+  EXPECT_GE(core_.bus_counters().bad_sync_frames, config_.bad_sync_frames);
+}
+
 TEST_F(ControlLoopTest, ForcesTicksWhenSyncStopsSoTheWatchdogStillRuns) {
   options_.source = TickSource::sync;
   options_.sync_timeout_ns = 2000000;

@@ -21,6 +21,8 @@ TEST(BenchDrivers, TheWrittenActuatorsFileReadsBackAsTheSameDrivers) {
   actuators.zero_offset_rad = {0.5f, 0, 0, 0, 0, -0.25f};
   actuators.feedback_timeout_ticks = 40;
   actuators.encoder_stuck_velocity_rad_s = 0.75f;
+  actuators.rejected_feedback_ticks = 40;
+  actuators.early_sync_fraction = 0.0;
   motor::ActuatorsConfig read_back;
   const std::string text = actuators_file_text(actuators);
   ASSERT_TRUE(motor::parse_actuators_file(text, read_back).ok) << text;
@@ -32,6 +34,9 @@ TEST(BenchDrivers, TheWrittenActuatorsFileReadsBackAsTheSameDrivers) {
   EXPECT_EQ(read_back.feedback_timeout_ticks, 40u);
   EXPECT_EQ(read_back.encoder_stuck_velocity_rad_s, 0.75f);
   EXPECT_EQ(read_back.arming_timeout_ticks, actuators.arming_timeout_ticks);
+  EXPECT_EQ(read_back.rejected_feedback_ticks, 40u);
+  EXPECT_EQ(read_back.early_sync_fraction, 0.0);
+  EXPECT_EQ(read_back.bad_sync_frames, actuators.bad_sync_frames);
 }
 
 TEST(BenchDrivers, EmulatedMotorsTakeTheWiringOfTheWeightsAndTheDriversOfTheFile) {

@@ -43,7 +43,8 @@ TEST(ActuatorsFile, ReadsEveryKey) {
       "ranges": {"torque_nm": [-18, 18], "kp": [0, 100]}, "feedback_timeout_ticks": 3,
       "max_bus_load": 0.5, "reply_can_id": 16, "arming_timeout_ticks": 50,
       "joint_range_margin_rad": 0.2, "bitrate_bps": 500000, "encoder_stuck_replies": 7,
-      "encoder_stuck_velocity_rad_s": 1.5})";
+      "encoder_stuck_velocity_rad_s": 1.5, "rejected_feedback_ticks": 4, "bad_sync_frames": 3,
+      "early_sync_fraction": 0.1})";
   ActuatorsConfig config;
   ASSERT_TRUE(parse_actuators_file(text, config).ok) << error_of(text);
   EXPECT_EQ(config.reply_bytes, 8u);
@@ -60,6 +61,9 @@ TEST(ActuatorsFile, ReadsEveryKey) {
   EXPECT_FLOAT_EQ(config.joint_range_margin_rad, 0.2f);
   EXPECT_DOUBLE_EQ(config.bitrate_bps, 500000.0);
   EXPECT_DOUBLE_EQ(config.max_bus_load, 0.5);
+  EXPECT_EQ(config.rejected_feedback_ticks, 4u);
+  EXPECT_EQ(config.bad_sync_frames, 3u);
+  EXPECT_DOUBLE_EQ(config.early_sync_fraction, 0.1);
 }
 
 TEST(ActuatorsFile, RefusesBadKeysAndValuesByName) {

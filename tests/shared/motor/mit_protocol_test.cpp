@@ -97,6 +97,28 @@ TEST(MitProtocol, RandomCommandsAndRepliesRoundTripWithinHalfAStep) {
   }
 }
 
+TEST(MitProtocol, MarksRepliesWhosePositionOrVelocitySitsAtAnEndOfTheEncoding) {
+  const auto decoded = [](float position_rad, float velocity_rad_s) {
+    MotorReply reply;
+    reply.position_rad = position_rad;
+    reply.velocity_rad_s = velocity_rad_s;
+    std::array<std::uint8_t, kReplyWithStatusSize> bytes{};
+    const std::size_t size = encode_reply(reply, kRanges, bytes);
+    MotorReply read;
+    EXPECT_TRUE(decode_reply(std::span(bytes).first(size), kRanges, read));
+    return read;
+  };
+  EXPECT_FALSE(decoded(0.0f, 0.0f).at_encoding_end);
+  const float position_step = value_step(kRanges.position_rad, 16);
+  const float velocity_step = value_step(kRanges.velocity_rad_s, 12);
+  EXPECT_FALSE(decoded(kRanges.position_rad.max - position_step, 0.0f).at_encoding_end);
+  EXPECT_FALSE(decoded(0.0f, kRanges.velocity_rad_s.min + velocity_step).at_encoding_end);
+  EXPECT_TRUE(decoded(kRanges.position_rad.max, 0.0f).at_encoding_end);
+  EXPECT_TRUE(decoded(kRanges.position_rad.min - 1.0f, 0.0f).at_encoding_end);  // clamped
+  EXPECT_TRUE(decoded(0.0f, kRanges.velocity_rad_s.max).at_encoding_end);
+  EXPECT_TRUE(decoded(0.0f, kRanges.velocity_rad_s.min).at_encoding_end);
+}
+
 TEST(MitProtocol, RefusesFramesOfTheWrongSize) {
   const std::array<std::uint8_t, 9> bytes{};
   MotorCommand command;
