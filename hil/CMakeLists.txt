@@ -12,6 +12,7 @@ add_library(ep_hil STATIC
   plant/bus_plant.cpp
   plant/candump_log.cpp
   plant/emulated_motor.cpp
+  rogue/rogue_node.cpp
   scenario/scenario.cpp
 )
 if(TARGET ep_telemetry_types)

@@ -84,6 +84,7 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                {"frames_received", seed.counters.frames_received},
                {"frames_lost", seed.counters.frames_lost},
                {"wait_timeouts", seed.counters.wait_timeouts},
+               {"foreign_frames", seed.counters.foreign_frames},
                {"max_command_nm", seed.counters.max_command_nm},
                {"command_rate_hz", seed.counters.command_rate_hz()},
                {"final_state", seed.final_state},
@@ -111,6 +112,17 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                          {"run_samples_compared", seed.telemetry->run_samples_compared},
                          {"mismatches", seed.telemetry->mismatches},
                          {"passed", seed.telemetry->passed}};
+    // What the firmware did not believe, as it counted.
+    item["firmware_not_believed"] = {{"ignored_frames", seed.telemetry->ignored_frames},
+                                     {"implausible_replies", seed.telemetry->implausible_replies},
+                                     {"duplicate_replies", seed.telemetry->duplicate_replies},
+                                     {"bad_sync_frames", seed.telemetry->bad_sync_frames},
+                                     {"early_syncs", seed.telemetry->early_syncs},
+                                     {"foreign_commands", seed.telemetry->foreign_commands}};
+  }
+  if (!seed.second_node_path.empty()) {
+    item["second_node"] = {{"frames_sent", seed.second_node_frames},
+                           {"recording", seed.second_node_path.string()}};
   }
   return item;
 }
@@ -212,6 +224,11 @@ void print_summary(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& ou
                 seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
                 seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact")
                                : "");
+    if (!seed.second_node_path.empty()) {
+      std::printf("    second node: %llu frames (%llu of them commands to the motors)\n",
+                  (unsigned long long)seed.second_node_frames,
+                  (unsigned long long)seed.counters.foreign_frames);
+    }
   }
   std::printf("mean %.3f m (host %.3f m); max command %.2f N m (limit %.2f); %s\n",
               outcome.distance_m, outcome.host_distance_m, outcome.max_command_nm,

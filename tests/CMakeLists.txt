@@ -99,7 +99,7 @@ endif()
 # its own vcan interface and DDS domain so that native runs in parallel do not hear each other.
 if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   set(_ep_can_environment ${PROJECT_SOURCE_DIR}/hil/can_environment.sh
-      --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} --vcan 10)
+      --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} --vcan 20)
   set(_ep_hil_weights ${PROJECT_BINARY_DIR}/hil-runs/weights/controller.epw)
   add_test(NAME hil.export_weights
            COMMAND $<TARGET_FILE:ep> export
@@ -110,7 +110,13 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
            COMMAND ${_ep_can_environment} -- ${CMAKE_CURRENT_SOURCE_DIR}/hil/vcan_smoke.sh)
   set_tests_properties(hil.vcan_smoke PROPERTIES LABELS hil SKIP_RETURN_CODE 77 TIMEOUT 600)
   set(_ep_interface 2)
-  foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence)
+  # vcan9 and DDS domain 49 are firmware.on_vcan's.
+  foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
+                       bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
+                       flood bus_noise)
+    if(_ep_interface EQUAL 9)
+      set(_ep_interface 10)
+    endif()
     math(EXPR _ep_domain "40 + ${_ep_interface}")
     add_test(NAME hil.scenario.${_ep_scenario}
              COMMAND ${_ep_can_environment} -- $<TARGET_FILE:ep-hil>

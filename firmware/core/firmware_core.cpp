@@ -54,6 +54,13 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
   accounts_ = {};
   counters_ = {};
   last_sync_ns_ = 0;
+  sync_since_tick_ = false;
+  bus_echoes_ = false;
+  unechoed_frames_ = 0;
+  replies_since_tick_ = false;
+  last_sync_answered_ = true;
+  unanswered_sync_gaps_ = 0;
+  answered_syncs_in_row_ = 0;
   // A reply may answer any command sent within the watchdog's window (a late reply crosses a
   // tick boundary; a real-time plant that stalled answers a burst); at most the 64 bits kept.
   const std::uint32_t window_ticks =
@@ -92,7 +99,11 @@ FrameVerdict FirmwareCore::on_frame(const can::Frame& frame) {
   if (weights_ != nullptr) {
     for (const fixed::JointActuator& actuator : weights_->actuators) {
       if (frame.id != actuator.can_id) continue;
-      if (frame.echo) return FrameVerdict::own_command;
+      if (frame.echo) {
+        bus_echoes_ = true;
+        if (unechoed_frames_ > 0) --unechoed_frames_;
+        return FrameVerdict::own_command;
+      }
       ++counters_.foreign_commands;
       raise(SafeCause::foreign_master);
       return FrameVerdict::foreign_command;
@@ -110,16 +121,34 @@ FrameVerdict FirmwareCore::on_sync(const can::Frame& frame) {
     if (++counters_.bad_sync_frames >= config_.bad_sync_frames) raise(SafeCause::bad_sync);
     return FrameVerdict::bad_sync;
   }
-  if (frame.timestamp_ns == 0) return FrameVerdict::sync;  // no time: no rate to check
-  if (last_sync_ns_ != 0 && weights_ != nullptr) {
+  // One producer, one SYNC per command cycle. A second producer shows as a SYNC before the last
+  // one was acted on, or before this firmware's frames of its last tick were on the bus (their
+  // echoes back, where the bus echoes), or, in RUN, as SYNCs no motor has answered since the
+  // last tick that come between answered ones (a SYNC tick with no reply after a tick with
+  // replies happens once on a healthy bus, when replies start coming a tick late; a motor
+  // silence is a run of them, the watchdog's to judge). And, where frames carry time, against
+  // the control period.
+  bool early = sync_since_tick_ || (bus_echoes_ && unechoed_frames_ > 0);
+  if (state_ == State::run) {
+    if (!replies_since_tick_ && last_sync_answered_) {
+      early |= ++unanswered_sync_gaps_ >= 2;
+    } else if (replies_since_tick_ && ++answered_syncs_in_row_ > config_.feedback_timeout_ticks) {
+      unanswered_sync_gaps_ = 0;
+    }
+    if (!replies_since_tick_) answered_syncs_in_row_ = 0;
+    last_sync_answered_ = replies_since_tick_;
+  }
+  if (frame.timestamp_ns != 0 && last_sync_ns_ != 0 && weights_ != nullptr) {
     const double interval_ns = double(frame.timestamp_ns - last_sync_ns_);
     const double period_ns = 1e3 * double(weights_->control_period_us);
-    if (interval_ns < config_.early_sync_fraction * period_ns) {
-      ++counters_.early_syncs;
-      raise(SafeCause::bad_sync);
-    }
+    early |= interval_ns < config_.early_sync_fraction * period_ns;
   }
-  last_sync_ns_ = frame.timestamp_ns;
+  if (frame.timestamp_ns != 0) last_sync_ns_ = frame.timestamp_ns;
+  sync_since_tick_ = true;
+  if (early) {
+    ++counters_.early_syncs;
+    raise(SafeCause::bad_sync);
+  }
   return FrameVerdict::sync;
 }
 
@@ -146,6 +175,7 @@ FrameVerdict FirmwareCore::on_reply(const can::Frame& frame) {
     // keeps its bit until the window drops it, so a lost frame cannot hide a duplicate for long.
     account.unanswered &= account.unanswered - 1;
     take_reply(joint, reply);
+    replies_since_tick_ = true;
     return FrameVerdict::reply;
   }
   ++counters_.ignored_frames;
@@ -263,6 +293,8 @@ const TickFrames& FirmwareCore::tick() {
   ++ticks_;
   frames_.count = 0;
   close_reply_cycle();
+  sync_since_tick_ = false;
+  replies_since_tick_ = false;
   if (state_ != State::safe && pending_cause_ != SafeCause::none) enter_safe(pending_cause_);
   if (state_ == State::arming) {
     bool all_replied = true;
@@ -306,6 +338,7 @@ const TickFrames& FirmwareCore::tick() {
       }
     }
   }
+  unechoed_frames_ = std::uint32_t(frames_.count);
   return frames_;
 }
 

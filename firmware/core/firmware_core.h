@@ -118,10 +118,14 @@ class FirmwareCore {
   // position faster than that speed allows, or one more reply than the motor was sent commands
   // is rejected; a motor with rejected replies in config.rejected_feedback_ticks ticks in a row
   // goes SAFE implausible_feedback or duplicate_feedback. A frame on the SYNC id that is not
-  // empty counts towards bad_sync (config.bad_sync_frames); a SYNC sooner than
-  // config.early_sync_fraction of the period after the last one (by the frames' timestamps) is
-  // a second producer: bad_sync. A command to one of the motors that is not this firmware's
-  // own echo: foreign_master. Causes raised here take effect at the next tick.
+  // empty counts towards bad_sync (config.bad_sync_frames). A SYNC from a second producer is
+  // bad_sync: one that comes before the last SYNC's tick, or before that tick's frames were on
+  // the bus (their echoes back, where the bus echoes); in RUN, the second SYNC in a while that
+  // no motor had answered since the tick before, coming after one that had been answered; or
+  // one sooner than config.early_sync_fraction of the period after the last (by the frames'
+  // timestamps).
+  // A command to one of the motors that is not this firmware's own echo: foreign_master.
+  // Causes raised here take effect at the next tick.
   FrameVerdict on_frame(const can::Frame& frame);
 
   // One control period: the checks, the controller step in RUN, the frames to send.
@@ -200,6 +204,13 @@ class FirmwareCore {
   std::array<ReplyAccount, kJointCount> accounts_{};
   std::uint64_t unanswered_window_ = 0;  // mask of the bits of ReplyAccount::unanswered in use
   std::int64_t last_sync_ns_ = 0;        // timestamp of the last SYNC (0: none yet)
+  bool sync_since_tick_ = false;         // a SYNC came since the last tick
+  bool bus_echoes_ = false;              // the bus loops this firmware's frames back
+  std::uint32_t unechoed_frames_ = 0;    // frames of the last tick not yet seen back
+  bool replies_since_tick_ = false;      // a reply was believed since the last tick
+  bool last_sync_answered_ = true;       // RUN: replies had come before the last SYNC
+  std::uint32_t unanswered_sync_gaps_ = 0;   // unanswered SYNCs after answered ones, lately
+  std::uint32_t answered_syncs_in_row_ = 0;
   BusCounters counters_{};
 };
 

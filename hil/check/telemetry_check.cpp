@@ -8,7 +8,7 @@ namespace ep::hil {
 
 TelemetryCheck check_telemetry(const std::vector<telemetry::TelemetryRecord>& records,
                                const BusPlant& plant, const std::array<MotorSetup, kMotorCount>& motors,
-                               bool lockstep) {
+                               bool lockstep, std::optional<std::uint64_t> ticks_diverge_at) {
   TelemetryCheck check;
   check.samples = records.size();
   if (records.empty()) {
@@ -18,7 +18,14 @@ TelemetryCheck check_telemetry(const std::vector<telemetry::TelemetryRecord>& re
   // By tick, in case DDS delivered out of order.
   std::map<std::uint64_t, const telemetry::TelemetryRecord*> by_tick;
   for (const telemetry::TelemetryRecord& record : records) by_tick[record.tick] = &record;
-  check.last_state = by_tick.rbegin()->second->state_name;
+  const telemetry::TelemetryRecord& last = *by_tick.rbegin()->second;
+  check.last_state = last.state_name;
+  check.ignored_frames = last.ignored_frames;
+  check.implausible_replies = last.implausible_replies;
+  check.duplicate_replies = last.duplicate_replies;
+  check.bad_sync_frames = last.bad_sync_frames;
+  check.early_syncs = last.early_syncs;
+  check.foreign_commands = last.foreign_commands;
   std::optional<std::uint64_t> first_run;
   for (const auto& [tick, record] : by_tick) {
     if (!first_run && record->state_name == "RUN") first_run = tick;
@@ -46,6 +53,7 @@ TelemetryCheck check_telemetry(const std::vector<telemetry::TelemetryRecord>& re
     if (record->state_name != "RUN") continue;
     const std::int64_t plant_tick = std::int64_t(tick) - *check.tick_offset;
     if (plant_tick < 1 || plant_tick > std::int64_t(ticks.size())) continue;
+    if (ticks_diverge_at && plant_tick >= std::int64_t(*ticks_diverge_at)) continue;
     const TickRecord& seen = ticks[std::size_t(plant_tick - 1)];
     ++check.run_samples_compared;
     bool matching = true;

@@ -22,14 +22,22 @@ struct TelemetryCheck {
   std::optional<std::uint64_t> first_safe_tick;  // firmware ticks
   std::string first_safe_cause;             // of the first SAFE sample, "" when none
   std::string last_state;
+  // The firmware's counts of frames it did not believe, from its last sample.
+  std::uint32_t ignored_frames = 0;
+  std::uint32_t implausible_replies = 0;
+  std::uint32_t duplicate_replies = 0;
+  std::uint32_t bad_sync_frames = 0;
+  std::uint32_t early_syncs = 0;
+  std::uint32_t foreign_commands = 0;
   bool passed = false;
   std::string problem;                      // why not, when not
 };
 
-// `records`: the telemetry samples in arrival order; `ticks`: the plant's. `stop_cause`: the
-// cause the harness's own stop produces (it does not count as the run's fault).
+// `records`: the telemetry samples in arrival order; `plant`: what the bus saw. From
+// `ticks_diverge_at` (a plant tick) on, the firmware's ticks no longer correspond to the plant's
+// (a second SYNC producer gave it extra ones): samples from then are not compared.
 TelemetryCheck check_telemetry(const std::vector<telemetry::TelemetryRecord>& records,
                                const BusPlant& plant, const std::array<MotorSetup, kMotorCount>& motors,
-                               bool lockstep);
+                               bool lockstep, std::optional<std::uint64_t> ticks_diverge_at);
 
 }  // namespace ep::hil

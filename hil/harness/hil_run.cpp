@@ -66,6 +66,12 @@ motor::ActuatorsConfig bench_actuators(const HilSetup& setup,
   if (!setup.lockstep) {
     actuators.feedback_timeout_ticks = 40;
     actuators.encoder_stuck_replies = 40;
+    actuators.rejected_feedback_ticks = 40;
+  } else {
+    // Lockstep's SYNCs come as soon as the plant's tick is done, not once a real-time period:
+    // the early-SYNC rule by time does not apply. A second producer is still caught by order
+    // (a SYNC before the firmware's frames of its tick were on the bus).
+    actuators.early_sync_fraction = 0.0;
   }
   for (const int bus : actuators.bus_of_joint) {
     if (bus != 0) {
@@ -133,7 +139,8 @@ class SeedTelemetry {
   std::optional<TelemetryCheck> check(
       [[maybe_unused]] const BusPlant& plant,
       [[maybe_unused]] const std::array<MotorSetup, kMotorCount>& motors,
-      [[maybe_unused]] bool lockstep, [[maybe_unused]] bool firmware_started) {
+      [[maybe_unused]] bool lockstep, [[maybe_unused]] bool firmware_started,
+      [[maybe_unused]] std::optional<std::uint64_t> ticks_diverge_at) {
 #ifdef EP_HAVE_DDS
     if (!subscriber_) return std::nullopt;
     std::vector<telemetry::TelemetryRecord> records;
@@ -142,7 +149,7 @@ class SeedTelemetry {
                subscriber_->next(std::chrono::milliseconds(firmware_started ? 300 : 1000))) {
       records.push_back(std::move(*record));
     }
-    return check_telemetry(records, plant, motors, lockstep);
+    return check_telemetry(records, plant, motors, lockstep, ticks_diverge_at);
 #else
     return std::nullopt;
 #endif
@@ -171,8 +178,9 @@ void wait_until_ready(FirmwareProcess* firmware, const SeedTelemetry& telemetry,
 }
 
 // The firmware's final state, its SAFE cause and how many ticks after the fault became
-// detectable it went SAFE: from its telemetry when there is some (a SAFE on the harness's own
-// stop request does not count), else from what the plant saw on the bus.
+// detectable it went SAFE: the cause from its telemetry when there is some (a SAFE on the
+// harness's own stop request does not count), the tick from what the plant saw on the bus (its
+// zero-torque tick), else from the telemetry.
 void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
   std::optional<std::uint64_t> safe_tick = plant.safe_tick();  // plant ticks
   std::string safe_cause;
@@ -182,7 +190,7 @@ void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
         check.first_safe_tick && check.first_safe_cause != "stop_requested";
     if (safe_on_its_own) {
       safe_cause = check.first_safe_cause;
-      if (check.tick_offset) {
+      if (!safe_tick && check.tick_offset) {
         safe_tick = std::uint64_t(std::int64_t(*check.first_safe_tick) - *check.tick_offset);
       }
     }
@@ -224,6 +232,45 @@ void check_release_of_motors(SeedOutcome& result, const Bench& bench,
   }
 }
 
+// The scenario's second node on the bus, when it has one: its own socket (sending only) and its
+// own recording beside the plant's.
+class SecondNode {
+ public:
+  SecondNode(const HilSetup& setup, const Bench& bench, const std::string& stem) {
+    const bool needed = std::any_of(setup.scenario.faults.begin(), setup.scenario.faults.end(),
+                                    [](const Fault& fault) { return is_rogue_fault(fault.type); });
+    if (!needed) return;
+    can::SocketOptions options;
+    options.receive_nothing = true;
+    std::string error;
+    if (!socket_.open(setup.interface, options, error)) throw InputError(error);
+    path_ = setup.out_dir / (stem + "-second-node.log");
+    log_ = std::make_unique<CandumpLog>(path_, setup.interface);
+    rogue_ = std::make_unique<RogueNode>(socket_, setup.scenario, bench.motors,
+                                         bench.options.actuators.reply_can_id, log_.get());
+  }
+
+  RogueNode* rogue() { return rogue_.get(); }
+
+  void finish(SeedOutcome& result) {
+    if (!rogue_) return;
+    log_->finish();
+    result.second_node_path = path_;
+    result.second_node_frames = rogue_->counters().frames_sent;
+    if (rogue_->counters().send_failures > 0) {
+      result.failures.push_back(seed_failure(
+          result, "the second node could not send " +
+                      std::to_string(rogue_->counters().send_failures) + " of its frames"));
+    }
+  }
+
+ private:
+  can::CanSocket socket_;
+  std::filesystem::path path_;
+  std::unique_ptr<CandumpLog> log_;
+  std::unique_ptr<RogueNode> rogue_;
+};
+
 // One seed: the plant on the bus, the firmware started against it, the episode walked, the
 // firmware stopped, its telemetry and the recording checked, and the host's own run beside it.
 SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& bench,
@@ -252,9 +299,10 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   wait_until_ready(firmware.get(), telemetry, result.firmware_log_path);
 
   CandumpLog log(result.candump_path, setup.interface);
+  SecondNode second_node(setup, bench, stem);
   PlantOptions options = bench.options;
   options.random_seed = seed * 0x9E3779B97F4A7C15ull + 1;
-  BusPlant plant(socket, bench.motors, setup.scenario, options, &log);
+  BusPlant plant(socket, bench.motors, setup.scenario, options, &log, second_node.rogue());
   const Clock::time_point start = Clock::now();
   const EpisodeResult episode = runner.run(design, seed, nullptr, &plant);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -272,10 +320,16 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
     result.firmware_exit_status = firmware->stop(std::chrono::milliseconds(5000));
   }
   log.finish();
+  second_node.finish(result);
   const std::vector<LoggedFrame> recording = read_candump_file(result.candump_path);
   if (firmware) check_release_of_motors(result, bench, recording);
 
-  result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr);
+  // A second SYNC producer gives the firmware ticks the plant does not have.
+  const bool second_producer =
+      std::any_of(setup.scenario.faults.begin(), setup.scenario.faults.end(),
+                  [](const Fault& fault) { return fault.type == FaultType::second_sync; });
+  result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr,
+                                     second_producer ? plant.detectable_tick() : std::nullopt);
   record_safe_state(result, plant);
   if (setup.lockstep) check_recording(result, bench, recording);
   // The host's own run of the same design and seed: what the HIL is measured against.
@@ -288,6 +342,12 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
 
 HilOutcome run_hil(const HilSetup& setup) {
   const Scenario& scenario = setup.scenario;
+  for (const Fault& fault : scenario.faults) {
+    if (fault.type == FaultType::second_sync && !setup.lockstep) {
+      throw InputError("scenario '" + scenario.name +
+                       "': a second_sync fault needs lockstep (in real time nobody sends SYNC)");
+    }
+  }
   const DesignFile design_file = load_design_file(setup.design_path);
   Bench bench;
   bench.weights = read_weights_file(setup.weights_path).weights;

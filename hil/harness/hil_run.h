@@ -52,6 +52,9 @@ struct SeedOutcome {
   double simulated_s = 0;
   std::filesystem::path candump_path;
   std::filesystem::path firmware_log_path;
+  // The scenario's second node: its recording and the frames it sent (none without one).
+  std::filesystem::path second_node_path;
+  std::uint64_t second_node_frames = 0;
   std::vector<std::string> failures;               // why this seed did not pass
 };
 

@@ -28,12 +28,14 @@ double monotonic_s() {
 }  // namespace
 
 BusPlant::BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCount>& motors,
-                   const Scenario& scenario, const PlantOptions& options, CandumpLog* log)
+                   const Scenario& scenario, const PlantOptions& options, CandumpLog* log,
+                   RogueNode* rogue)
     : socket_(socket),
       motors_(make_motors(motors)),
       scenario_(scenario),
       options_(options),
       log_(log),
+      rogue_(rogue),
       random_(options.random_seed) {
   ticks_.reserve(std::size_t(scenario.control_steps) + 64);
 }
@@ -84,6 +86,13 @@ void BusPlant::apply_faults() {
         motors_[std::size_t(fault.joint)].faults().encoder_stuck = true;
         break;
       case FaultType::bus_silence: silent_now = true; break;
+      case FaultType::bad_sync:
+      case FaultType::second_sync:
+      case FaultType::spoofed_feedback:
+      case FaultType::duplicate_feedback:
+      case FaultType::foreign_master:
+      case FaultType::flood:
+      case FaultType::bus_noise: break;  // the second node's (hil/rogue/rogue_node.h)
     }
   }
   if (silent_now && !bus_silent_ && !detectable_tick_) {
@@ -140,6 +149,7 @@ void BusPlant::deliver_replies() {
     }
     send(options_.actuators.reply_can_id, std::span(reply.data).first(reply.size));
     note_delivery(reply.motor, reply.data, reply.size);
+    delivered_[std::size_t(reply.motor)] = DeliveredReply{reply.data, reply.size};
   }
   pending_.resize(kept);
 }
@@ -148,12 +158,19 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
                              std::array<bool, kMotorCount>& heard, bool& exit_seen,
                              bool& motion_seen, const std::array<float, kMotorCount>& angle,
                              const std::array<float, kMotorCount>& velocity) {
-  log_frame(frame.id, frame.bytes());
-  ++counters_.frames_received;
   int motor_index = -1;
   for (int index = 0; index < kMotorCount; ++index) {
     if (motors_[std::size_t(index)].setup().can_id == frame.id) motor_index = index;
   }
+  if (motor_index >= 0 && rogue_ && rogue_->claims(frame)) {
+    // The second node's command: a driver obeys whoever addresses it; the firmware did not send
+    // it, so it is neither in the firmware's recording nor in its commands.
+    ++counters_.foreign_frames;
+    motors_[std::size_t(motor_index)].on_frame(frame.bytes(), tick_);
+    return;
+  }
+  log_frame(frame.id, frame.bytes());
+  ++counters_.frames_received;
   if (motor_index < 0) {
     ++counters_.unknown_frames;
     return;
@@ -162,7 +179,8 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
   heard[index] = true;
   FrameBytes bytes{};
   std::copy(frame.data.begin(), frame.data.end(), bytes.begin());
-  record.command[index] = bytes;  // what the firmware sent, whether or not the driver gets it
+  // What the firmware sent, whether or not the driver gets it: its first frame this tick.
+  if (!record.command[index]) record.command[index] = bytes;
   // What the firmware did is seen on the bus, whatever then happens to the frame.
   const motor::CommandKind kind = motor::classify_command(frame.bytes());
   if (kind == motor::CommandKind::exit_motor_mode) exit_seen = true;
@@ -198,13 +216,20 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
   TickRecord record;
   record.tick = tick_;
   apply_faults();
+  delivered_ = {};
   if (options_.lockstep) {
     make_replies(angle, velocity);  // answers to the last tick's frames, from the state now
     deliver_replies();
+    if (rogue_) rogue_->before_sync(tick_, episode_step_, delivered_, now_s());
     if (!bus_silent_) send(motor::kSyncCanId, std::span<const std::uint8_t>());
+    if (rogue_) rogue_->after_sync(tick_, episode_step_, now_s());
   } else {
     if (tick_ == 1) realtime_start_s_ = monotonic_s();
     deliver_replies();  // the delayed ones now due
+    if (rogue_) rogue_->before_sync(tick_, episode_step_, delivered_, now_s());
+  }
+  if (rogue_ && !detectable_tick_ && rogue_->first_offending_tick()) {
+    detectable_tick_ = rogue_->first_offending_tick();
   }
 
   std::array<bool, kMotorCount> heard{};

@@ -13,6 +13,9 @@
 // state at the start of the current period, and a period lasts its wall-clock time.
 //
 // Ticks before every motor is in motor mode and commanded (ARMING) do not advance the physics.
+// A second node on the bus (hil/rogue/rogue_node.h), when the scenario has one, acts at fixed
+// points of each tick; its frames on the motors' ids reach the drivers, as a real bus delivers
+// them, but are not counted as the firmware's.
 #pragma once
 
 #include <array>
@@ -24,6 +27,7 @@
 
 #include "hil/plant/candump_log.h"
 #include "hil/plant/emulated_motor.h"
+#include "hil/rogue/rogue_node.h"
 #include "hil/scenario/scenario.h"
 #include "host/sim/command_source.h"
 #include "shared/can/can_socket.h"
@@ -53,7 +57,8 @@ using FrameBytes = std::array<std::uint8_t, 8>;
 // received is in the candump recording, which the bit-exact check reads.)
 struct TickRecord {
   std::uint64_t tick = 0;
-  // The frame the firmware sent each motor this tick, if any (the last one, if several), and
+  // The frame the firmware sent each motor this tick, if any (the first one, if several: a
+  // firmware that went SAFE between SYNCs sends its zero torque after its tick's command), and
   // whether it was lost on the way to the driver.
   std::array<std::optional<FrameBytes>, kMotorCount> command{};
   std::array<bool, kMotorCount> command_lost{};
@@ -65,6 +70,7 @@ struct PlantCounters {
   std::uint64_t frames_received = 0;  // frames from the firmware
   std::uint64_t frames_lost = 0;      // dropped by the frame_loss fault, both ways
   std::uint64_t unknown_frames = 0;   // ids that are no motor's
+  std::uint64_t foreign_frames = 0;   // commands to the motors from the second node
   std::uint64_t wait_timeouts = 0;    // lockstep ticks that ended without every motor's frame
   double max_command_nm = 0;          // largest |feed-forward torque| commanded [N m]
   std::uint64_t motion_ticks = 0;     // ticks with physics
@@ -81,9 +87,11 @@ struct PlantCounters {
 
 class BusPlant final : public CommandSource {
  public:
-  // `socket`, `scenario` and `log` (optional) must outlive this.
+  // `socket`, `scenario`, `log` and `rogue` (both optional) must outlive this. The socket
+  // should receive only the motors' command ids.
   BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCount>& motors,
-           const Scenario& scenario, const PlantOptions& options, CandumpLog* log);
+           const Scenario& scenario, const PlantOptions& options, CandumpLog* log,
+           RogueNode* rogue = nullptr);
 
   void command(std::span<const double> observation, JointArray& commanded_torque_nm,
                body::RobotMuscleVector<double>& active_force_n) override;
@@ -100,7 +108,8 @@ class BusPlant final : public CommandSource {
   // The first tick in which the firmware's SAFE sequence was seen on the bus: its zero-torque
   // tick (the tick before its first "exit motor mode" frames), when it had been running.
   std::optional<std::uint64_t> safe_tick() const { return safe_tick_; }
-  // The first tick at which the scenario's fault could be detected by the firmware.
+  // The first tick at which the scenario's fault could be detected by the firmware (for the
+  // second node's faults: the tick of its first frame the firmware must not believe).
   std::optional<std::uint64_t> detectable_tick() const { return detectable_tick_; }
   std::optional<std::uint64_t> first_run_tick() const { return first_run_tick_; }
   bool armed() const { return physics_started_; }
@@ -133,6 +142,7 @@ class BusPlant final : public CommandSource {
   const Scenario& scenario_;
   PlantOptions options_;
   CandumpLog* log_;
+  RogueNode* rogue_;
   std::mt19937_64 random_;
 
   std::uint64_t tick_ = 0;
@@ -154,6 +164,7 @@ class BusPlant final : public CommandSource {
   double realtime_start_s_ = 0;
   double first_command_s_ = 0;
   int frames_this_tick_ = 0;
+  DeliveredReplies delivered_{};  // the replies put on the bus this tick
 };
 
 }  // namespace ep::hil

@@ -53,7 +53,7 @@ int joint_index(const json& value, const std::filesystem::path& path, const std:
 }
 
 Fault read_fault(const json& item, const std::filesystem::path& path, const std::string& where) {
-  check_keys(item, {"type", "start_step", "joint", "rate", "ticks", "code"}, path, where);
+  check_keys(item, {"type", "start_step", "joint", "rate", "ticks", "code", "frames"}, path, where);
   Fault fault;
   const std::string type = item.value("type", "");
   bool needs_joint = false;
@@ -79,9 +79,32 @@ Fault read_fault(const json& item, const std::filesystem::path& path, const std:
     needs_joint = true;
   } else if (type == "bus_silence") {
     fault.type = FaultType::bus_silence;
+  } else if (type == "bad_sync") {
+    fault.type = FaultType::bad_sync;
+  } else if (type == "second_sync") {
+    fault.type = FaultType::second_sync;
+  } else if (type == "spoofed_feedback") {
+    fault.type = FaultType::spoofed_feedback;
+    needs_joint = true;
+  } else if (type == "duplicate_feedback") {
+    fault.type = FaultType::duplicate_feedback;
+    needs_joint = true;
+  } else if (type == "foreign_master") {
+    fault.type = FaultType::foreign_master;
+  } else if (type == "flood") {
+    fault.type = FaultType::flood;
+    if (item.contains("frames")) {
+      fault.frames = int(integer(item["frames"], path, where + "frames", 1, 100000));
+    }
+  } else if (type == "bus_noise") {
+    fault.type = FaultType::bus_noise;
   } else {
     refuse(path, where + "type must be frame_loss, delay, silent_motor, motor_error, "
-                         "stuck_encoder or bus_silence");
+                         "stuck_encoder, bus_silence, bad_sync, second_sync, spoofed_feedback, "
+                         "duplicate_feedback, foreign_master, flood or bus_noise");
+  }
+  if (item.contains("frames") && fault.type != FaultType::flood) {
+    refuse(path, where + "frames applies only to flood");
   }
   if (item.contains("start_step")) {
     fault.start_step = int(integer(item["start_step"], path, where + "start_step", 0, 10000000));
@@ -105,8 +128,28 @@ const char* fault_type_name(FaultType type) {
     case FaultType::motor_error: return "motor_error";
     case FaultType::stuck_encoder: return "stuck_encoder";
     case FaultType::bus_silence: return "bus_silence";
+    case FaultType::bad_sync: return "bad_sync";
+    case FaultType::second_sync: return "second_sync";
+    case FaultType::spoofed_feedback: return "spoofed_feedback";
+    case FaultType::duplicate_feedback: return "duplicate_feedback";
+    case FaultType::foreign_master: return "foreign_master";
+    case FaultType::flood: return "flood";
+    case FaultType::bus_noise: return "bus_noise";
   }
   return "?";
+}
+
+bool is_rogue_fault(FaultType type) {
+  switch (type) {
+    case FaultType::bad_sync:
+    case FaultType::second_sync:
+    case FaultType::spoofed_feedback:
+    case FaultType::duplicate_feedback:
+    case FaultType::foreign_master:
+    case FaultType::flood:
+    case FaultType::bus_noise: return true;
+    default: return false;
+  }
 }
 
 Scenario nominal_scenario() {

@@ -18,7 +18,18 @@
 //       {"type": "silent_motor", "start_step": 1000, "joint": "knee_l"},
 //       {"type": "motor_error", "start_step": 1000, "joint": "hip_r", "code": 3},
 //       {"type": "stuck_encoder", "start_step": 1000, "joint": "ankle_l"},
-//       {"type": "bus_silence", "start_step": 1000}
+//       {"type": "bus_silence", "start_step": 1000},
+//     A second node on the bus (hil/rogue/rogue_node.h), every tick from start_step:
+//       {"type": "bad_sync", "start_step": 1000},           a 1-byte frame on the SYNC id
+//       {"type": "second_sync", "start_step": 1000},        an empty SYNC right after the plant's
+//       {"type": "spoofed_feedback", "start_step": 1000, "joint": "knee_l"},
+//                                       a copy of the joint's reply with velocity code 0xFFF
+//       {"type": "duplicate_feedback", "start_step": 1000, "joint": "knee_l"},
+//                                       an exact copy of the joint's reply
+//       {"type": "foreign_master", "start_step": 1000},     +peak torque commands to all motors
+//       {"type": "flood", "start_step": 0, "frames": 500},  frames on unrelated ids per tick
+//       {"type": "bus_noise", "start_step": 0}              a short frame on the reply id, a reply
+//                                       naming no motor, a frame on an unrelated id
 //     ],
 //     "expect": {
 //       "safe_cause": "feedback_timeout",   or null: the firmware must stay in RUN
@@ -42,17 +53,36 @@
 
 namespace ep::hil {
 
-enum class FaultType { frame_loss, delay, silent_motor, motor_error, stuck_encoder, bus_silence };
+enum class FaultType {
+  frame_loss,
+  delay,
+  silent_motor,
+  motor_error,
+  stuck_encoder,
+  bus_silence,
+  // Sent by a second node on the bus, not by the plant's drivers:
+  bad_sync,
+  second_sync,
+  spoofed_feedback,
+  duplicate_feedback,
+  foreign_master,
+  flood,
+  bus_noise,
+};
 
 const char* fault_type_name(FaultType type);
+// Whether another node than the robot's drivers sends this fault's frames.
+bool is_rogue_fault(FaultType type);
 
 struct Fault {
   FaultType type = FaultType::frame_loss;
   int start_step = 0;       // control step of the episode from which it is active
-  int joint = -1;           // actuated index (silent_motor, motor_error, stuck_encoder)
+  int joint = -1;           // actuated index (silent_motor, motor_error, stuck_encoder,
+                            // spoofed_feedback, duplicate_feedback)
   double rate = 0.0;        // frame_loss: probability that a frame (either way) is lost
   int delay_ticks = 0;      // delay: replies reach the firmware this many ticks late
   std::uint8_t error_code = 1;  // motor_error
+  int frames = 500;             // flood: frames per tick
 };
 
 struct Expectation {

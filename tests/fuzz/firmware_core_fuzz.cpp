@@ -4,8 +4,10 @@
 // An input is a setup byte and then a stream of events, each led by a byte whose low two bits
 // say what it is:
 //   0  a tick (a SYNC or the timer)
-//   1  a frame: 11-bit id (2 bytes), length 0..8 (1 byte), payload. A SYNC id ticks; any other
-//      id is handed to the core as a received frame, whatever the kernel filter would pass
+//   1  a frame: 11-bit id (2 bytes), length 0..8 (1 byte), payload, marked as this node's own
+//      echo when bit 2 of the lead byte is set, with a timestamp from 2 more bytes when bit 3 is.
+//      It is handed to the core whatever the kernel filter would pass; a SYNC (as the core
+//      judges it) then ticks, as the lockstep loop does
 //   2  a well-formed reply of one motor (motor from the lead byte), raw p/v/t bits from 5 bytes
 //   3  well-formed replies of all six motors near the zero posture (1 byte each), so that the
 //      fuzzer reaches RUN and the controller early
@@ -16,6 +18,13 @@
 //   - RUN only with fresh feedback from every motor (within the watchdog)
 //   - SAFE is latched: once SAFE, the state and the cause never change
 //   - at most one frame per motor per tick, each to a motor of the weights
+// and after every frame:
+//   - a believed reply is plausible: its velocity within the motor's no-load speed (a step of
+//     slack), neither position nor velocity at an end of the encoding
+//   - a motor's believed replies never outnumber the commands sent to it
+//   - a command from another node (not an echo) on a motor's id, or the bad_sync_frames-th
+//     frame on the SYNC id that is not empty, leaves the core SAFE at the next tick
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -76,8 +85,57 @@ struct Invariants {
   std::array<bool, kJoints> armed{};
   bool safe = false;
   firmware::SafeCause safe_cause = firmware::SafeCause::none;
+  std::array<std::uint64_t, kJoints> commands_sent{};
+  std::array<std::uint64_t, kJoints> replies_believed{};
+  bool must_be_safe = false;  // at the next tick: a fault the core must not run through
+
+  // What the core made of `frame`, checked against what a healthy bus can say.
+  firmware::FrameVerdict check_frame(const ep::can::Frame& frame) {
+    const firmware::FrameVerdict verdict = g_core.on_frame(frame);
+    if (verdict == firmware::FrameVerdict::reply) {
+      const int joint = joint_of_reply(frame);
+      if (joint < 0) std::abort();  // believed a reply naming no motor
+      if (++replies_believed[std::size_t(joint)] > commands_sent[std::size_t(joint)]) {
+        std::abort();  // more replies than commands
+      }
+      motor::MotorReply decoded;
+      motor::decode_reply(frame.bytes(), config.ranges, decoded);
+      const float limit = weights->actuators[std::size_t(joint)].no_load_speed_rad_s +
+                          motor::value_step(config.ranges.velocity_rad_s, 12);
+      if (decoded.at_encoding_end || !(std::abs(decoded.velocity_rad_s) <= limit)) std::abort();
+    }
+    if (verdict == firmware::FrameVerdict::foreign_command) {
+      if (frame.echo || !is_command_id(frame.id)) std::abort();
+      must_be_safe = true;
+    }
+    if (verdict == firmware::FrameVerdict::own_command && !frame.echo) std::abort();
+    if (frame.id == motor::kSyncCanId && frame.size != 0) {
+      if (verdict != firmware::FrameVerdict::bad_sync) std::abort();
+      must_be_safe |= g_core.bus_counters().bad_sync_frames >= config.bad_sync_frames;
+    }
+    return verdict;
+  }
+
+  int joint_of_reply(const ep::can::Frame& frame) const {
+    for (int joint = 0; joint < kJoints; ++joint) {
+      if (frame.size > 0 && frame.data[0] == weights->actuators[std::size_t(joint)].can_id) {
+        return joint;
+      }
+    }
+    return -1;
+  }
+
+  bool is_command_id(std::uint32_t id) const {
+    for (const fixed::JointActuator& actuator : weights->actuators) {
+      if (actuator.can_id == id) return true;
+    }
+    return false;
+  }
 
   void check_tick(const firmware::TickFrames& frames) {
+    const bool was_safe_required = must_be_safe;
+    must_be_safe = false;
+    if (was_safe_required && g_core.state() != firmware::State::safe) std::abort();
     if (frames.count > std::size_t(kJoints)) std::abort();
     const float torque_step = motor::value_step(config.ranges.torque_nm, 12);
     const float limit_nm = float(weights->actuators[0].torque_limit) / 1024.0f + torque_step;
@@ -87,6 +145,7 @@ struct Invariants {
       if (frame.joint >= kJoints || sent[frame.joint]) std::abort();
       sent[frame.joint] = true;
       if (frame.can_id != weights->actuators[frame.joint].can_id) std::abort();
+      ++commands_sent[frame.joint];
       const motor::CommandKind kind = motor::classify_command(frame.data);
       if (kind == motor::CommandKind::enter_motor_mode) armed[frame.joint] = true;
       if (kind != motor::CommandKind::motion) continue;
@@ -119,11 +178,12 @@ struct Invariants {
   }
 };
 
-void reply(motor::MotorReply message, const motor::ActuatorsConfig& config) {
+void reply(motor::MotorReply message, Invariants& invariants) {
+  const motor::ActuatorsConfig& config = invariants.config;
   std::array<std::uint8_t, motor::kReplyWithStatusSize> bytes{};
   message.has_status = config.reply_bytes == motor::kReplyWithStatusSize;
   const std::size_t size = motor::encode_reply(message, config.ranges, bytes);
-  g_core.on_frame(std::span(bytes).first(size));
+  invariants.check_frame(ep::can::make_frame(config.reply_can_id, std::span(bytes).first(size)));
 }
 
 }  // namespace
@@ -131,10 +191,12 @@ void reply(motor::MotorReply message, const motor::ActuatorsConfig& config) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Input input(std::span(data, size));
   const std::uint8_t setup = input.next();
-  Invariants invariants{&g_weights[setup % 3], {}, {}, false, firmware::SafeCause::none};
+  Invariants invariants{&g_weights[setup % 3], {}, {}, false, firmware::SafeCause::none, {}, {},
+                        false};
   invariants.config.reply_bytes = (setup & 0x10) ? motor::kReplyWithStatusSize : motor::kReplySize;
   g_core.start(invariants.weights, invariants.config);
   const motor::ActuatorsConfig& config = invariants.config;
+  std::int64_t timestamp_ns = 1'000'000'000;
   while (!input.done()) {
     const std::uint8_t lead = input.next();
     switch (lead & 3) {
@@ -144,10 +206,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::array<std::uint8_t, 8> payload{};
         const std::size_t length = input.next() % 9;
         for (std::size_t byte = 0; byte < length; ++byte) payload[byte] = input.next();
-        if (id == motor::kSyncCanId) {
+        ep::can::Frame frame = ep::can::make_frame(id, std::span(payload).first(length));
+        frame.echo = (lead & 0x04) != 0;
+        if (lead & 0x08) {
+          // Microseconds since the last timestamped frame: SYNC rates from far too fast up.
+          timestamp_ns += 1000 * ((std::int64_t(input.next()) << 8) | input.next());
+          frame.timestamp_ns = timestamp_ns;
+        }
+        if (invariants.check_frame(frame) == firmware::FrameVerdict::sync) {
           invariants.check_tick(g_core.tick());
-        } else {
-          g_core.on_frame(std::span(payload).first(length));
         }
         break;
       }
@@ -159,7 +226,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (std::size_t byte = 1; byte < 6; ++byte) bytes[byte] = input.next();
         bytes[6] = std::uint8_t(40 + (lead >> 5));  // temperature
         bytes[7] = (lead & 0x80) ? input.next() : 0;  // error code
-        g_core.on_frame(std::span(bytes).first(config.reply_bytes));
+        invariants.check_frame(
+            ep::can::make_frame(config.reply_can_id, std::span(bytes).first(config.reply_bytes)));
         break;
       }
       case 3:
@@ -168,7 +236,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           message.motor_id = invariants.weights->actuators[std::size_t(joint)].can_id;
           message.position_rad = float(std::int8_t(input.next())) / 256.0f;
           message.velocity_rad_s = float(std::int8_t(lead)) / 16.0f;
-          reply(message, config);
+          reply(message, invariants);
         }
         break;
     }

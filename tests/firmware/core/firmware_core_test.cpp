@@ -461,8 +461,7 @@ TEST_F(FirmwareCoreTest, ASyncFarSoonerThanThePeriodIsASecondProducer) {
   for (int tick = 0; tick < 20; ++tick) {
     // A little late or early, as a producer's scheduling goes: never a fault.
     now_ns += tick % 2 ? period_ns / 2 : 3 * period_ns / 2;
-    EXPECT_EQ(core_.on_frame(sync_frame(now_ns)), FrameVerdict::sync);
-    EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);  // no time: no rate to check
+    EXPECT_EQ(core_.on_frame(sync_frame(tick == 10 ? 0 : now_ns)), FrameVerdict::sync);
     reply_all();
     core_.tick();
     ASSERT_EQ(core_.state(), State::run) << "tick " << tick;
@@ -471,6 +470,78 @@ TEST_F(FirmwareCoreTest, ASyncFarSoonerThanThePeriodIsASecondProducer) {
   reply_all();
   expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
   EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
+}
+
+TEST_F(FirmwareCoreTest, ASecondSyncBeforeTheTickOrItsFramesWereOnTheBusIsASecondProducer) {
+  // Lockstep without time (early_sync_fraction 0): the order alone tells a second producer.
+  config_.early_sync_fraction = 0.0;
+  const auto echo_all = [&](const TickFrames& frames) {
+    for (std::size_t index = 0; index < frames.count; ++index) {
+      can::Frame echo = can::make_frame(frames.frames[index].can_id, frames.frames[index].data);
+      echo.echo = true;
+      ASSERT_EQ(core_.on_frame(echo), FrameVerdict::own_command);
+    }
+  };
+  // Two SYNCs before one tick.
+  run();
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  reply_all();
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+  // A SYNC after the tick but before its frames came back from the bus.
+  run();
+  for (int tick = 0; tick < 5; ++tick) {  // the healthy order: SYNC, tick, echoes, replies
+    ASSERT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+    reply_all();
+    echo_all(core_.tick());
+    ASSERT_EQ(core_.state(), State::run);
+  }
+  ASSERT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  reply_all();
+  const TickFrames& frames = core_.tick();
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);  // before the echoes
+  echo_all(frames);
+  reply_all();
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+  EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
+}
+
+// Lockstep's order: the replies to the last tick's commands, then SYNC, then the tick. A second
+// producer's SYNCs fall between, where no motor has answered yet.
+TEST_F(FirmwareCoreTest, SyncsNoMotorAnsweredBetweenAnsweredOnesAreASecondProducer) {
+  config_.early_sync_fraction = 0.0;
+  const auto answered_tick = [&] {
+    reply_all();
+    EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+    core_.tick();
+  };
+  const auto unanswered_tick = [&] {
+    EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+    core_.tick();
+  };
+  // Replies that start coming a tick late: one unanswered SYNC, then the healthy order again.
+  run();
+  for (int tick = 0; tick < 10; ++tick) answered_tick();
+  unanswered_tick();
+  for (int tick = 0; tick < 20; ++tick) answered_tick();
+  unanswered_tick();  // much later, once more
+  for (int tick = 0; tick < 10; ++tick) answered_tick();
+  EXPECT_EQ(core_.state(), State::run);
+  EXPECT_EQ(core_.bus_counters().early_syncs, 0u);
+  // Every motor falls silent: a run of unanswered SYNCs is the watchdog's, not a second producer.
+  for (std::uint32_t tick = 0; tick <= config_.feedback_timeout_ticks + 1; ++tick) unanswered_tick();
+  EXPECT_EQ(core_.cause(), SafeCause::feedback_timeout);
+  // A second producer: an extra SYNC after each of the plant's.
+  run();
+  for (int tick = 0; tick < 10; ++tick) answered_tick();
+  answered_tick();
+  unanswered_tick();
+  ASSERT_EQ(core_.state(), State::run);
+  reply_all();
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  core_.tick();
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
 }
 
 TEST_F(FirmwareCoreTest, ACommandToOurMotorsFromAnotherNodeIsAForeignMaster) {

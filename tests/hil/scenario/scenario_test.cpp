@@ -23,13 +23,54 @@ TEST(Scenario, EveryShippedScenarioReadsAndNamesItsExpectation) {
     EXPECT_EQ(scenario.name, entry.path().stem().string());
     EXPECT_FALSE(scenario.description.empty());
     EXPECT_FALSE(scenario.seeds.empty());
+    // Loss, delay and traffic the firmware must ignore keep it in RUN; every other fault must
+    // end in SAFE.
     const bool detectable_fault = !scenario.faults.empty() &&
                                   scenario.faults[0].type != FaultType::frame_loss &&
-                                  scenario.faults[0].type != FaultType::delay;
+                                  scenario.faults[0].type != FaultType::delay &&
+                                  scenario.faults[0].type != FaultType::flood &&
+                                  scenario.faults[0].type != FaultType::bus_noise;
     EXPECT_EQ(scenario.expect.safe_cause.has_value(), detectable_fault);
     ++count;
   }
-  EXPECT_EQ(count, 8);
+  EXPECT_EQ(count, 15);
+}
+
+TEST(Scenario, ReadsTheSecondNodesFaults) {
+  test::TemporaryDirectory directory;
+  const auto path = directory.write("s.json", R"({
+    "format": "ep-hil-scenario", "version": 1,
+    "faults": [{"type": "spoofed_feedback", "start_step": 5, "joint": "hip_l"},
+               {"type": "duplicate_feedback", "joint": "ankle_r"},
+               {"type": "flood", "frames": 40}, {"type": "bad_sync"}, {"type": "second_sync"},
+               {"type": "foreign_master"}, {"type": "bus_noise"}]})");
+  const Scenario scenario = read_scenario_file(path);
+  ASSERT_EQ(scenario.faults.size(), 7u);
+  EXPECT_EQ(scenario.faults[0].type, FaultType::spoofed_feedback);
+  EXPECT_EQ(scenario.faults[0].joint, 0);
+  EXPECT_EQ(scenario.faults[0].start_step, 5);
+  EXPECT_EQ(scenario.faults[1].joint, 5);
+  EXPECT_EQ(scenario.faults[2].frames, 40);
+  for (const Fault& fault : scenario.faults) EXPECT_TRUE(is_rogue_fault(fault.type));
+  EXPECT_FALSE(is_rogue_fault(FaultType::frame_loss));
+  // A joint is required where the fault names one, and frames only where it floods.
+  const auto refused = [&](const char* faults) {
+    const auto bad = directory.write(
+        "bad.json", std::string(R"({"format": "ep-hil-scenario", "version": 1, "faults": )") +
+                        faults + "}");
+    try {
+      read_scenario_file(bad);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused(R"([{"type": "spoofed_feedback"}])").find("joint is required"),
+            std::string::npos);
+  EXPECT_NE(refused(R"([{"type": "bad_sync", "frames": 3}])").find("frames applies only to flood"),
+            std::string::npos);
+  EXPECT_NE(refused(R"([{"type": "flood", "frames": 0}])").find("frames must be"),
+            std::string::npos);
 }
 
 TEST(Scenario, ReadsEveryField) {
