@@ -113,12 +113,13 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                          {"mismatches", seed.telemetry->mismatches},
                          {"passed", seed.telemetry->passed}};
     // What the firmware did not believe, as it counted.
-    item["firmware_not_believed"] = {{"ignored_frames", seed.telemetry->ignored_frames},
-                                     {"implausible_replies", seed.telemetry->implausible_replies},
-                                     {"duplicate_replies", seed.telemetry->duplicate_replies},
-                                     {"bad_sync_frames", seed.telemetry->bad_sync_frames},
-                                     {"early_syncs", seed.telemetry->early_syncs},
-                                     {"foreign_commands", seed.telemetry->foreign_commands}};
+    const ep::telemetry::NotBelievedCounts& counts = seed.telemetry->not_believed;
+    item["firmware_not_believed"] = {{"ignored_frames", counts.ignored_frames},
+                                     {"implausible_replies", counts.implausible_replies},
+                                     {"duplicate_replies", counts.duplicate_replies},
+                                     {"bad_sync_frames", counts.bad_sync_frames},
+                                     {"early_syncs", counts.early_syncs},
+                                     {"foreign_commands", counts.foreign_commands}};
   }
   if (!seed.second_node_path.empty()) {
     item["second_node"] = {{"frames_sent", seed.second_node_frames},

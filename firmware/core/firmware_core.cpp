@@ -121,35 +121,43 @@ FrameVerdict FirmwareCore::on_sync(const can::Frame& frame) {
     if (++counters_.bad_sync_frames >= config_.bad_sync_frames) raise(SafeCause::bad_sync);
     return FrameVerdict::bad_sync;
   }
-  // One producer, one SYNC per command cycle. A second producer shows as a SYNC before the last
-  // one was acted on, or before this firmware's frames of its last tick were on the bus (their
-  // echoes back, where the bus echoes), or, in RUN, as SYNCs no motor has answered since the
-  // last tick that come between answered ones (a SYNC tick with no reply after a tick with
-  // replies happens once on a healthy bus, when replies start coming a tick late; a motor
-  // silence is a run of them, the watchdog's to judge). And, where frames carry time, against
-  // the control period.
+  // One producer, one SYNC per command cycle. A second producer's SYNC comes before the last one
+  // was acted on, or before this firmware's frames of its last tick were on the bus (their
+  // echoes back, where the bus echoes), or between the replies and the plant's SYNC; and, where
+  // frames carry time, too soon after the last.
   bool early = sync_since_tick_ || (bus_echoes_ && unechoed_frames_ > 0);
-  if (state_ == State::run) {
-    if (!replies_since_tick_ && last_sync_answered_) {
-      early |= ++unanswered_sync_gaps_ >= 2;
-    } else if (replies_since_tick_ && ++answered_syncs_in_row_ > config_.feedback_timeout_ticks) {
-      unanswered_sync_gaps_ = 0;
+  early |= unanswered_between_answered();
+  if (frame.timestamp_ns != 0) {
+    if (last_sync_ns_ != 0 && weights_ != nullptr) {
+      const double interval_ns = double(frame.timestamp_ns - last_sync_ns_);
+      const double period_ns = 1e3 * double(weights_->control_period_us);
+      early |= interval_ns < config_.early_sync_fraction * period_ns;
     }
-    if (!replies_since_tick_) answered_syncs_in_row_ = 0;
-    last_sync_answered_ = replies_since_tick_;
+    last_sync_ns_ = frame.timestamp_ns;
   }
-  if (frame.timestamp_ns != 0 && last_sync_ns_ != 0 && weights_ != nullptr) {
-    const double interval_ns = double(frame.timestamp_ns - last_sync_ns_);
-    const double period_ns = 1e3 * double(weights_->control_period_us);
-    early |= interval_ns < config_.early_sync_fraction * period_ns;
-  }
-  if (frame.timestamp_ns != 0) last_sync_ns_ = frame.timestamp_ns;
   sync_since_tick_ = true;
   if (early) {
     ++counters_.early_syncs;
     raise(SafeCause::bad_sync);
   }
   return FrameVerdict::sync;
+}
+
+bool FirmwareCore::unanswered_between_answered() {
+  if (state_ != State::run) return false;
+  // In RUN every motor is commanded each tick, and a healthy plant answers before its next
+  // SYNC. A SYNC that no motor has answered since the last tick happens alone on a healthy bus
+  // (once, when replies start coming a tick late), and in a run when the motors fall silent
+  // (the watchdog's to judge); between answered ones, twice in a while, it is a second producer.
+  bool second_producer = false;
+  if (!replies_since_tick_ && last_sync_answered_) {
+    second_producer = ++unanswered_sync_gaps_ >= 2;
+  } else if (replies_since_tick_ && ++answered_syncs_in_row_ > config_.feedback_timeout_ticks) {
+    unanswered_sync_gaps_ = 0;  // "a while": the watchdog's ticks of answered SYNCs forget one
+  }
+  if (!replies_since_tick_) answered_syncs_in_row_ = 0;
+  last_sync_answered_ = replies_since_tick_;
+  return second_producer;
 }
 
 FrameVerdict FirmwareCore::on_reply(const can::Frame& frame) {

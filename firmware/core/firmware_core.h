@@ -160,6 +160,9 @@ class FirmwareCore {
   }
   void enter_safe(SafeCause cause);
   FrameVerdict on_sync(const can::Frame& frame);
+  // The reply rule for a second SYNC producer, at each SYNC: whether this one is the second
+  // unanswered SYNC between answered ones within a while.
+  bool unanswered_between_answered();
   FrameVerdict on_reply(const can::Frame& frame);
   // Why `reply` cannot be `joint`'s motor's state (none: it can).
   SafeCause implausibility(int joint, const motor::MotorReply& reply) const;

@@ -20,12 +20,7 @@ TelemetryCheck check_telemetry(const std::vector<telemetry::TelemetryRecord>& re
   for (const telemetry::TelemetryRecord& record : records) by_tick[record.tick] = &record;
   const telemetry::TelemetryRecord& last = *by_tick.rbegin()->second;
   check.last_state = last.state_name;
-  check.ignored_frames = last.ignored_frames;
-  check.implausible_replies = last.implausible_replies;
-  check.duplicate_replies = last.duplicate_replies;
-  check.bad_sync_frames = last.bad_sync_frames;
-  check.early_syncs = last.early_syncs;
-  check.foreign_commands = last.foreign_commands;
+  check.not_believed = last.not_believed;
   std::optional<std::uint64_t> first_run;
   for (const auto& [tick, record] : by_tick) {
     if (!first_run && record->state_name == "RUN") first_run = tick;

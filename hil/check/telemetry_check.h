@@ -22,13 +22,7 @@ struct TelemetryCheck {
   std::optional<std::uint64_t> first_safe_tick;  // firmware ticks
   std::string first_safe_cause;             // of the first SAFE sample, "" when none
   std::string last_state;
-  // The firmware's counts of frames it did not believe, from its last sample.
-  std::uint32_t ignored_frames = 0;
-  std::uint32_t implausible_replies = 0;
-  std::uint32_t duplicate_replies = 0;
-  std::uint32_t bad_sync_frames = 0;
-  std::uint32_t early_syncs = 0;
-  std::uint32_t foreign_commands = 0;
+  telemetry::NotBelievedCounts not_believed;  // as of the firmware's last sample
   bool passed = false;
   std::string problem;                      // why not, when not
 };

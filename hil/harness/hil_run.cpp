@@ -178,10 +178,11 @@ void wait_until_ready(FirmwareProcess* firmware, const SeedTelemetry& telemetry,
 }
 
 // The firmware's final state, its SAFE cause and how many ticks after the fault became
-// detectable it went SAFE: the cause from its telemetry when there is some (a SAFE on the
-// harness's own stop request does not count), the tick from what the plant saw on the bus (its
-// zero-torque tick), else from the telemetry.
-void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
+// detectable it went SAFE: from its telemetry when there is some (a SAFE on the harness's own
+// stop request does not count), else from what the plant saw on the bus (its zero-torque tick).
+// Where the firmware's ticks stopped corresponding to the plant's (`ticks_diverged`: a second
+// SYNC producer gave it more), the tick is the bus's.
+void record_safe_state(SeedOutcome& result, const BusPlant& plant, bool ticks_diverged) {
   std::optional<std::uint64_t> safe_tick = plant.safe_tick();  // plant ticks
   std::string safe_cause;
   if (result.telemetry) {
@@ -190,7 +191,7 @@ void record_safe_state(SeedOutcome& result, const BusPlant& plant) {
         check.first_safe_tick && check.first_safe_cause != "stop_requested";
     if (safe_on_its_own) {
       safe_cause = check.first_safe_cause;
-      if (!safe_tick && check.tick_offset) {
+      if (!ticks_diverged && check.tick_offset) {
         safe_tick = std::uint64_t(std::int64_t(*check.first_safe_tick) - *check.tick_offset);
       }
     }
@@ -330,7 +331,7 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
                   [](const Fault& fault) { return fault.type == FaultType::second_sync; });
   result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr,
                                      second_producer ? plant.detectable_tick() : std::nullopt);
-  record_safe_state(result, plant);
+  record_safe_state(result, plant, second_producer);
   if (setup.lockstep) check_recording(result, bench, recording);
   // The host's own run of the same design and seed: what the HIL is measured against.
   result.host_distance_m = runner.run(design, seed).distance_m;

@@ -86,13 +86,7 @@ void BusPlant::apply_faults() {
         motors_[std::size_t(fault.joint)].faults().encoder_stuck = true;
         break;
       case FaultType::bus_silence: silent_now = true; break;
-      case FaultType::bad_sync:
-      case FaultType::second_sync:
-      case FaultType::spoofed_feedback:
-      case FaultType::duplicate_feedback:
-      case FaultType::foreign_master:
-      case FaultType::flood:
-      case FaultType::bus_noise: break;  // the second node's (hil/rogue/rogue_node.h)
+      default: break;  // the second node's faults (is_rogue_fault), sent by hil/rogue/
     }
   }
   if (silent_now && !bus_silent_ && !detectable_tick_) {

@@ -60,8 +60,9 @@ std::string csv_row(const telemetry::TelemetryRecord& record) {
                 record.state_name.c_str(), record.safe_cause_name.c_str(), record.overruns,
                 record.jitter_ns, double(record.neuron_activation),
                 unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped,
-                record.ignored_frames, record.implausible_replies, record.duplicate_replies,
-                record.bad_sync_frames, record.early_syncs, record.foreign_commands);
+                record.not_believed.ignored_frames, record.not_believed.implausible_replies,
+                record.not_believed.duplicate_replies, record.not_believed.bad_sync_frames,
+                record.not_believed.early_syncs, record.not_believed.foreign_commands);
   std::string row = text;
   for (const auto* values : {&record.angle_rad, &record.velocity_rad_s, &record.measured_torque_nm,
                              &record.commanded_torque_nm}) {
@@ -75,13 +76,14 @@ std::string csv_row(const telemetry::TelemetryRecord& record) {
 
 // The frames the firmware did not believe, the kinds that occurred: "" on a clean bus.
 std::string bus_faults(const telemetry::TelemetryRecord& record) {
+  const telemetry::NotBelievedCounts& not_believed = record.not_believed;
   const std::pair<std::uint32_t, const char*> counts[] = {
-      {record.implausible_replies, "implausible replies"},
-      {record.duplicate_replies, "duplicate replies"},
-      {record.bad_sync_frames, "bad SYNC frames"},
-      {record.early_syncs, "early SYNCs"},
-      {record.foreign_commands, "foreign commands"},
-      {record.ignored_frames, "ignored frames"}};
+      {not_believed.implausible_replies, "implausible replies"},
+      {not_believed.duplicate_replies, "duplicate replies"},
+      {not_believed.bad_sync_frames, "bad SYNC frames"},
+      {not_believed.early_syncs, "early SYNCs"},
+      {not_believed.foreign_commands, "foreign commands"},
+      {not_believed.ignored_frames, "ignored frames"}};
   std::string text;
   for (const auto& [count, name] : counts) {
     if (count == 0) continue;

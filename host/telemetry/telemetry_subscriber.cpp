@@ -39,12 +39,9 @@ TelemetryRecord record_of(const ep_msgs::msg::Telemetry& message) {
   record.neuron_activation = message.neuron_activation();
   record.saturated_joints = message.saturated_joints();
   record.telemetry_dropped = message.telemetry_dropped();
-  record.ignored_frames = message.ignored_frames();
-  record.implausible_replies = message.implausible_replies();
-  record.duplicate_replies = message.duplicate_replies();
-  record.bad_sync_frames = message.bad_sync_frames();
-  record.early_syncs = message.early_syncs();
-  record.foreign_commands = message.foreign_commands();
+  record.not_believed = {message.ignored_frames(),  message.implausible_replies(),
+                         message.duplicate_replies(), message.bad_sync_frames(),
+                         message.early_syncs(),     message.foreign_commands()};
   record.angle_rad = message.angle_rad();
   record.velocity_rad_s = message.velocity_rad_s();
   record.measured_torque_nm = message.measured_torque_nm();

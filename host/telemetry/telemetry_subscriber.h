@@ -15,6 +15,17 @@
 
 namespace ep::telemetry {
 
+// The frames the firmware did not believe, counted since its start (firmware/core/firmware_core.h,
+// BusCounters).
+struct NotBelievedCounts {
+  std::uint32_t ignored_frames = 0;       // wrong size, unknown motor, unrelated id
+  std::uint32_t implausible_replies = 0;  // values no motor can send
+  std::uint32_t duplicate_replies = 0;    // more replies than commands
+  std::uint32_t bad_sync_frames = 0;      // non-empty frames on the SYNC id
+  std::uint32_t early_syncs = 0;          // SYNCs from a second producer
+  std::uint32_t foreign_commands = 0;     // commands to the motors from another node
+};
+
 // One ep_msgs/Telemetry sample, as plain data. Arrays in the robot's actuated joint order.
 struct TelemetryRecord {
   std::int64_t stamp_ns = 0;  // wall clock of the tick
@@ -28,13 +39,7 @@ struct TelemetryRecord {
   float neuron_activation = 0;
   std::uint8_t saturated_joints = 0;
   std::uint64_t telemetry_dropped = 0;
-  // Frames the firmware did not believe, since its start.
-  std::uint32_t ignored_frames = 0;
-  std::uint32_t implausible_replies = 0;
-  std::uint32_t duplicate_replies = 0;
-  std::uint32_t bad_sync_frames = 0;
-  std::uint32_t early_syncs = 0;
-  std::uint32_t foreign_commands = 0;
+  NotBelievedCounts not_believed;
   std::array<float, 6> angle_rad{};
   std::array<float, 6> velocity_rad_s{};
   std::array<float, 6> measured_torque_nm{};

@@ -69,6 +69,15 @@ TEST_F(EpHilCli, RefusesAnActuatorsFileWhoseDriversCannotCarryTheWeights) {
                  "old.json");
 }
 
+TEST_F(EpHilCli, RefusesASecondSyncProducerInRealTimeWhereNobodySendsSync) {
+  const std::string scenario = directory_->write("second.json", R"({"format": "ep-hil-scenario",
+      "version": 1, "name": "second", "faults": [{"type": "second_sync", "start_step": 10}]})")
+                                   .string();
+  expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --scenario " + scenario +
+                     " --realtime --can vcan0 --out " + directory_->path().string() + "/second",
+                 "second_sync fault needs lockstep");
+}
+
 TEST_F(EpHilCli, AMissingBusIsNamed) {
   // Here the kernel may have no CAN at all, or no such interface: either way it says so.
   const test::ProgramRun run = run_ep("hil --design " + kDesign + " --weights " + weights_ +

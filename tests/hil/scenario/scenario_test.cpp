@@ -53,24 +53,6 @@ TEST(Scenario, ReadsTheSecondNodesFaults) {
   EXPECT_EQ(scenario.faults[2].frames, 40);
   for (const Fault& fault : scenario.faults) EXPECT_TRUE(is_rogue_fault(fault.type));
   EXPECT_FALSE(is_rogue_fault(FaultType::frame_loss));
-  // A joint is required where the fault names one, and frames only where it floods.
-  const auto refused = [&](const char* faults) {
-    const auto bad = directory.write(
-        "bad.json", std::string(R"({"format": "ep-hil-scenario", "version": 1, "faults": )") +
-                        faults + "}");
-    try {
-      read_scenario_file(bad);
-    } catch (const InputError& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
-  EXPECT_NE(refused(R"([{"type": "spoofed_feedback"}])").find("joint is required"),
-            std::string::npos);
-  EXPECT_NE(refused(R"([{"type": "bad_sync", "frames": 3}])").find("frames applies only to flood"),
-            std::string::npos);
-  EXPECT_NE(refused(R"([{"type": "flood", "frames": 0}])").find("frames must be"),
-            std::string::npos);
 }
 
 TEST(Scenario, ReadsEveryField) {
@@ -123,6 +105,10 @@ TEST(Scenario, RefusesMalformedFilesNamingTheProblem) {
   expect_refused("{" + head + R"(, "faults": [{"type": "frame_loss", "rate": 2}]})", "rate");
   expect_refused("{" + head + R"(, "faults": [{"type": "motor_error", "joint": "hip_l"}]})",
                  "reply_bytes");
+  expect_refused("{" + head + R"(, "faults": [{"type": "spoofed_feedback"}]})", "joint");
+  expect_refused("{" + head + R"(, "faults": [{"type": "bad_sync", "frames": 3}]})",
+                 "frames applies only to flood");
+  expect_refused("{" + head + R"(, "faults": [{"type": "flood", "frames": 0}]})", "frames");
   expect_refused("{" + head + R"(, "expect": {"safe_cause": 3}})", "safe_cause");
   expect_refused("{" + head, "JSON");
 }
