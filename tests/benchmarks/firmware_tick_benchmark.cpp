@@ -27,13 +27,14 @@ void BM_FirmwareCoreTick(benchmark::State& state) {
   ep::motor::ActuatorsConfig config;
   ep::firmware::FirmwareCore core;
   core.start(&exported.weights, config);
-  // A moving robot: each joint swings 0.3 rad at 1.5 Hz, so every reply has a new position that
+  // A moving robot: each joint swings 0.3 rad at 2 Hz, so every reply has a new position that
   // its velocity explains (a robot held still while reporting motion is a stuck encoder, and
-  // the core would rightly leave RUN). One second of replies, replayed in a loop.
+  // the core would rightly leave RUN). One second of replies, replayed in a loop: two whole
+  // swings, so the replay has no jump the core would reject as implausible.
   constexpr int kTicksPerCycle = 200;  // 1 s at the 5 ms control period
   constexpr float kPeriodS = 0.005f;
   constexpr float kAmplitudeRad = 0.3f;
-  constexpr float kAngularFrequency = 2.0f * 3.14159265f * 1.5f;
+  constexpr float kAngularFrequency = 2.0f * 3.14159265f * 2.0f;
   std::vector<std::array<ep::can::Frame, 6>> cycle(kTicksPerCycle);
   for (int tick = 0; tick < kTicksPerCycle; ++tick) {
     for (int joint = 0; joint < 6; ++joint) {
