@@ -30,13 +30,15 @@ ep_host_add(NAME common
   PUBLIC nlohmann_json::nlohmann_json)
 ep_host_add(NAME config
   SOURCES config/command_line.cpp config/settings.cpp config/toml_config.cpp
+          config/variations_file.cpp
   PUBLIC ep::host_common tomlplusplus::tomlplusplus)
 ep_host_add(NAME control SOURCES control/mlp_controller.cpp PUBLIC ep::host_config)
-ep_host_add(NAME design SOURCES design/design_file.cpp PUBLIC ep::host_control)
+ep_host_add(NAME design SOURCES design/design_file.cpp design/pulley_scale.cpp
+            PUBLIC ep::host_control)
 ep_host_add(NAME sim
   SOURCES sim/design_command_source.cpp sim/design_model.cpp sim/episode_result_json.cpp
           sim/episode_runner.cpp sim/episode_summary.cpp sim/leg_geometry.cpp
-          sim/mujoco_handles.cpp sim/robot_model.cpp
+          sim/mujoco_handles.cpp sim/robot_model.cpp sim/built_robot.cpp
   PUBLIC ep::host_design mujoco::mujoco)
 ep_host_add(NAME optimize SOURCES optimize/cma_es.cpp optimize/ipop_cma_es.cpp
   PUBLIC ep::host_common Eigen3::Eigen)

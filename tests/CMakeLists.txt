@@ -156,6 +156,7 @@ if(EP_BUILD_HOST)
   ep_add_test(NAME host_unit_test
               SOURCES host/config/settings_test.cpp
                       host/config/toml_config_test.cpp
+                      host/config/variations_file_test.cpp
                       host/control/mlp_controller_test.cpp
                       host/design/design_file_test.cpp
                       host/sim/reward_test.cpp
@@ -188,6 +189,7 @@ if(EP_BUILD_HOST)
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp
                       host/sim/episode_runner_test.cpp
+                      host/sim/built_robot_test.cpp
                       host/sim/leg_geometry_test.cpp
               LABELS integration
               LIBRARIES ep::host_sim)

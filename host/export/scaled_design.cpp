@@ -8,20 +8,6 @@
 
 namespace ep {
 
-double largest_moment_arm_m(const body::BodyDesign<double>& body) {
-  return *std::max_element(body.moment_arm_m.begin(), body.moment_arm_m.end());
-}
-
-double pulley_scale_for_radius(const body::BodyDesign<double>& body, double max_radius_m) {
-  if (!(max_radius_m > 0.0)) {
-    throw InputError("the largest pulley radius must be positive, got " +
-                     std::to_string(max_radius_m) + " m");
-  }
-  const double largest_m = largest_moment_arm_m(body);
-  if (!(largest_m > 0.0)) throw InputError("the body has no positive moment arm to scale");
-  return max_radius_m / largest_m;
-}
-
 Design scaled_design(const Design& design, double scale) {
   if (design.kind != ControllerKind::embodied || !design.body) {
     throw InputError("only an embodied design has a body to scale");

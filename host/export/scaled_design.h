@@ -5,15 +5,9 @@
 #pragma once
 
 #include "host/design/design.h"
+#include "host/design/pulley_scale.h"
 
 namespace ep {
-
-// max_k r_k [m]: the largest pulley radius of the body.
-double largest_moment_arm_m(const body::BodyDesign<double>& body);
-
-// a = max_radius_m / max_k r_k. Throws InputError when the body has no positive moment arm or
-// `max_radius_m` is not positive.
-double pulley_scale_for_radius(const body::BodyDesign<double>& body, double max_radius_m);
 
 // The design with the transform for `scale` (a > 0) applied. An embodied design only: throws
 // InputError for a conventional one.

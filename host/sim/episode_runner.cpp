@@ -10,6 +10,7 @@
 #include "host/control/observation.h"
 #include "host/sim/design_command_source.h"
 #include "host/sim/reward.h"
+#include "shared/motor/mit_protocol.h"
 #include "shared/body/two_legs.h"
 #include "shared/motor/torque_speed_envelope.h"
 
@@ -44,12 +45,13 @@ EpisodeRunner::EpisodeRunner(const RobotModel& robot, const RunConfig& config)
                      std::to_string(config_.episode.physics_step_s) + " s");
   }
   substeps_ = int(std::lround(config_.episode.control_period_s / config_.episode.physics_step_s));
+  model_ = &robot_.model();
   data_.reset(mj_makeData(&robot_.model()));
   observation_.resize(std::size_t(observation_size(config_.observation)));
 }
 
 void EpisodeRunner::reset(std::uint64_t seed) {
-  const mjModel& model = robot_.model();
+  const mjModel& model = *model_;
   mjData& data = *data_;
   mj_resetData(&model, &data);
   Random random(seed);
@@ -89,21 +91,66 @@ void EpisodeRunner::check_design(const Design& design) const {
   }
 }
 
-EpisodeRunner::EpisodeSetup EpisodeRunner::set_up(const Design& design) const {
+EpisodeRunner::EpisodeSetup EpisodeRunner::set_up(const Design& design, const BuiltRobot* built) {
   EpisodeSetup setup;
   setup.springs = design.kind == ControllerKind::embodied &&
                   config_.episode.muscles == MuscleRealization::physical;
-  if (setup.springs) setup.leg_body = body::make_leg_body(*design.body);
   for (std::size_t joint = 0; joint < setup.limits.size(); ++joint) {
     setup.limits[joint] = {config_.actuator.peak_torque_nm[joint],
                            config_.actuator.no_load_speed_rad_s[joint]};
   }
+  model_ = &robot_.model();
+  if (!built) {
+    if (setup.springs) setup.leg_bodies.fill(body::make_leg_body(*design.body));
+    return setup;
+  }
+  if (setup.springs) setup.leg_bodies = built_leg_bodies(*design.body, *built);
+  setup.motor_torque_scale = built->motor_torque_scale;
+  setup.latency_periods = built->latency_periods;
+  setup.quantize_sensing = built->quantize_sensing;
+  setup.velocity_noise_rad_s = built->velocity_noise_rad_s;
+  sensing_noise_ = NormalRandom(built->noise_seed);
+  command_history_ = {};
+  // The runner's own copy of the model, fresh from the robot's each episode, then as built.
+  varied_model_.reset(mj_copyModel(varied_model_.release(), &robot_.model()));
+  apply_to_model(*built, robot_, *varied_model_, *data_);
+  model_ = varied_model_.get();
   return setup;
+}
+
+void EpisodeRunner::sense_for_controller(const EpisodeSetup& setup, JointState& joints) {
+  if (setup.quantize_sensing) {
+    // The drivers' encoding (their defaults: +-12.5 rad in 16 bits, +-50 rad/s in 12).
+    const motor::ActuatorRanges ranges{};
+    for (std::size_t joint = 0; joint < joints.angle_rad.size(); ++joint) {
+      joints.angle_rad[joint] = motor::unpack_value(
+          motor::pack_value(float(joints.angle_rad[joint]), ranges.position_rad, 16),
+          ranges.position_rad, 16);
+      joints.velocity_rad_s[joint] = motor::unpack_value(
+          motor::pack_value(float(joints.velocity_rad_s[joint]), ranges.velocity_rad_s, 12),
+          ranges.velocity_rad_s, 12);
+    }
+  }
+  if (setup.velocity_noise_rad_s > 0.0) {
+    for (double& velocity : joints.velocity_rad_s) {
+      velocity += setup.velocity_noise_rad_s * sensing_noise_.next();
+    }
+  }
+}
+
+const JointArray& EpisodeRunner::delayed_command(const EpisodeSetup& setup, int step,
+                                                 const JointArray& commanded_torque_nm) {
+  if (setup.latency_periods == 0) return commanded_torque_nm;
+  const std::size_t slots = command_history_.size();
+  command_history_[std::size_t(step) % slots] = commanded_torque_nm;
+  static const JointArray kNoCommand{};
+  if (step < setup.latency_periods) return kNoCommand;  // nothing has arrived yet
+  return command_history_[std::size_t(step - setup.latency_periods) % slots];
 }
 
 void EpisodeRunner::start_recording(EpisodeRecording& recording) const {
   const mjData& data = *data_;
-  recording.initial_qpos.assign(data.qpos, data.qpos + robot_.model().nq);
+  recording.initial_qpos.assign(data.qpos, data.qpos + model_->nq);
   recording.steps.clear();
   recording.steps.reserve(std::size_t(config_.episode.control_steps));
   recording.applied_torque_nm.clear();
@@ -127,7 +174,7 @@ void EpisodeRunner::act(const EpisodeSetup& setup, const JointState& joints,
   if (setup.springs) {
     for (int leg = 0; leg < robot::kLegCount; ++leg) {
       body::set_leg_joints(torques.passive_nm, leg,
-                           body::passive_joint_torque_nm(setup.leg_body,
+                           body::passive_joint_torque_nm(setup.leg_bodies[std::size_t(leg)],
                                                          body::leg_joints(joints.angle_rad, leg)));
     }
   }
@@ -138,6 +185,7 @@ void EpisodeRunner::act(const EpisodeSetup& setup, const JointState& joints,
   for (std::size_t joint = 0; joint < bindings.size(); ++joint) {
     const double velocity = joints.velocity_rad_s[joint];
     torques.motor_nm[joint] =
+        setup.motor_torque_scale[joint] *
         motor::deliverable_torque_nm(setup.limits[joint], commanded_torque_nm[joint], velocity);
     torques.applied_nm[joint] = torques.motor_nm[joint] + torques.passive_nm[joint];
     data.qfrc_applied[bindings[joint].dof_address] = torques.applied_nm[joint];
@@ -167,7 +215,7 @@ void EpisodeRunner::record_step(int step, const JointState& joints,
   record.passive_torque_nm = torques.passive_nm;
   record.active_force_n = active_force_n;
   std::copy_n(data.xpos + 3 * torso, 3, record.torso_position_m.begin());
-  record.qpos.assign(data.qpos, data.qpos + robot_.model().nq);
+  record.qpos.assign(data.qpos, data.qpos + model_->nq);
   recording.steps.push_back(record);
 }
 
@@ -222,13 +270,14 @@ void EpisodeRunner::score(const Design& design, const EpisodeTotals& totals,
 }
 
 EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
-                                 EpisodeRecording* recording, CommandSource* command_source) {
+                                 EpisodeRecording* recording, CommandSource* command_source,
+                                 const BuiltRobot* built) {
   check_design(design);
-  const mjModel& model = robot_.model();
   mjData& data = *data_;
   DesignCommandSource design_command(design, config_.episode.muscles);
   if (!command_source) command_source = &design_command;
-  const EpisodeSetup setup = set_up(design);
+  const EpisodeSetup setup = set_up(design, built);
+  const mjModel& model = *model_;
   const int root = robot_.root_qpos_address();
 
   reset(seed);
@@ -246,11 +295,14 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
     if (command_source->finished()) break;
     // Sense and decide, once per control period.
     sense(joints);
-    build_observation(config_.observation, joints.angle_rad, joints.velocity_rad_s, data.time,
+    JointState sensed = joints;
+    sense_for_controller(setup, sensed);
+    build_observation(config_.observation, sensed.angle_rad, sensed.velocity_rad_s, data.time,
                       observation_);
-    JointArray commanded{};
+    JointArray decided{};
     body::RobotMuscleVector<double> active_force{};  // f_a (20), embodied designs only
-    command_source->command(observation_, commanded, active_force);
+    command_source->command(observation_, decided, active_force);
+    const JointArray commanded = delayed_command(setup, step, decided);
 
     // Act: hold the command over the period's physics steps.
     for (int substep = 0; substep < substeps_; ++substep) {

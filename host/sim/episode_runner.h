@@ -22,7 +22,10 @@
 #include <vector>
 
 #include "host/config/run_config.h"
+#include "host/common/normal_random.h"
+#include "host/config/variations_file.h"
 #include "host/design/design.h"
+#include "host/sim/built_robot.h"
 #include "host/sim/command_source.h"
 #include "host/sim/mujoco_handles.h"
 #include "host/sim/robot_model.h"
@@ -81,20 +84,26 @@ class EpisodeRunner {
   // Runs one episode. Throws InputError if the design does not fit the config (observation or
   // output size, body present for embodied designs only). `recording`, when given, is filled.
   // `command_source`, when given, decides the motor commands instead of the design's
-  // controller; the design's body still sets the built springs (physical muscles).
+  // controller; the design's body still sets the built springs (physical muscles). `built`,
+  // when given, is the robot the episode runs on (host/sim/built_robot.h); else the model's.
   EpisodeResult run(const Design& design, std::uint64_t seed,
                     EpisodeRecording* recording = nullptr,
-                    CommandSource* command_source = nullptr);
+                    CommandSource* command_source = nullptr, const BuiltRobot* built = nullptr);
 
   const RunConfig& config() const { return config_; }
   int physics_steps_per_control_step() const { return substeps_; }
 
  private:
-  // What an episode of one design keeps fixed: its springs and the motors' envelope.
+  // What an episode of one design on one robot keeps fixed: its springs, the motors'
+  // envelope, and how the robot was built.
   struct EpisodeSetup {
     bool springs = false;                // embodied design, physical muscles
-    body::LegBody<double> leg_body{};    // the springs' body (both legs share it)
+    LegBodies leg_bodies{};              // the springs of each leg, as built
     std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};
+    JointArray motor_torque_scale{1, 1, 1, 1, 1, 1};  // delivered per commanded torque
+    int latency_periods = 0;             // a command acts this many periods after it was made
+    bool quantize_sensing = false;       // the controller senses through the MIT encoding
+    double velocity_noise_rad_s = 0.0;   // standard deviation on each velocity it senses
   };
   // The leg joints as the controller senses them.
   struct JointState {
@@ -123,8 +132,15 @@ class EpisodeRunner {
   // initial state), sense (what the drivers report), act (what the motors deliver).
   // design -> InputError unless it fits the config (observation, outputs, body).
   void check_design(const Design& design) const;
-  // design, config -> the springs' body and each motor's envelope.
-  EpisodeSetup set_up(const Design& design) const;
+  // design, config, built robot -> the springs of each leg, each motor's envelope, the
+  // robot's motors and sensing; the model the episode runs on (the runner's copy for a built
+  // robot).
+  EpisodeSetup set_up(const Design& design, const BuiltRobot* built);
+  // The joints as the controller senses them: exact, or through the drivers' encoding and noise.
+  void sense_for_controller(const EpisodeSetup& setup, JointState& joints);
+  // The command that acts in this period: made `latency_periods` periods ago (zero before any).
+  const JointArray& delayed_command(const EpisodeSetup& setup, int step,
+                                    const JointArray& commanded_torque_nm);
   // seed -> mjData: reset, seeded initial joint angles, lifted to just above the floor.
   void reset(std::uint64_t seed);
   // mjData (the reset state) -> recording: initial qpos, room for every step.
@@ -147,7 +163,12 @@ class EpisodeRunner {
 
   const RobotModel& robot_;
   RunConfig config_;
+  const mjModel* model_ = nullptr;  // the episode's: robot_'s, or varied_model_
+  ModelHandle varied_model_;        // a copy of robot_'s model for built robots
   DataHandle data_;
+  // The last commands, by step modulo their count, for latency; and the sensing noise.
+  std::array<JointArray, kMaxLatencyPeriods + 1> command_history_{};
+  NormalRandom sensing_noise_{0};
   int substeps_ = 1;
   std::vector<double> observation_;
 };

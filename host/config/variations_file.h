@@ -1,0 +1,61 @@
+// How a built robot may differ from the model (a variations file, TOML): each quantity's range,
+// from which host/sim/built_robot.h draws one robot per episode. A range [min, max] with
+// min == max fixes the quantity; the nominal robot is every quantity at the model's own value.
+//
+//   format = "ep-variations"
+//   version = 1
+//   [ground]  friction = [0.5, 1.25]               sliding friction of every contact [-]
+//   [mass]    link_scale = [0.8, 1.2]              each link's mass and inertia, independently [x]
+//             torso_payload_kg = [0.0, 1.0]        added at the torso's centre of mass [kg]
+//   [joints]  damping_scale = [0.5, 2.0]           each leg joint's damping [x]
+//             coulomb_friction_nm = [0.0, 0.1]     each leg joint's dry friction [N m]
+//             armature_scale = [0.8, 1.25]         each leg joint's rotor inertia [x]
+//   [motors]  torque_scale = [0.8, 1.2]            each motor's torque per commanded torque [x]
+//             latency_periods = [0, 2]             commands applied this many periods late [-]
+//   [sensing] quantize = true                      16-bit position, 12-bit velocity (MIT)
+//             velocity_noise_rad_s = [0.0, 0.05]   standard deviation of each velocity reading
+//   [muscles] max_pulley_radius_mm = 30            the spec's largest pulley: fixes the scale a
+//             spring_rate_percent = [-10, 10]      each built spring's kappa', independently
+//             natural_length_mm = [-1, 1]          each built spring's natural length
+//             pulley_radius_mm = [-0.2, 0.2]       each built pulley's radius
+//
+// Every key is optional (missing: the nominal value). The muscles' ranges are in built units,
+// the exported spec's, and mapped back through a (host/sim/built_robot.h).
+#pragma once
+
+#include <filesystem>
+
+namespace ep {
+
+// [min, max] of one quantity.
+struct ValueSpan {
+  double min = 0;
+  double max = 0;
+  bool fixed() const { return min == max; }
+};
+
+struct RobotVariations {
+  ValueSpan ground_friction{1.0, 1.0};
+  ValueSpan link_mass_scale{1.0, 1.0};
+  ValueSpan torso_payload_kg{0.0, 0.0};
+  ValueSpan joint_damping_scale{1.0, 1.0};
+  ValueSpan joint_coulomb_friction_nm{0.0, 0.0};
+  ValueSpan rotor_armature_scale{1.0, 1.0};
+  ValueSpan motor_torque_scale{1.0, 1.0};
+  ValueSpan latency_periods{0.0, 0.0};  // whole periods, each equally likely
+  bool quantize_sensing = false;
+  ValueSpan velocity_noise_rad_s{0.0, 0.0};
+  double max_pulley_radius_mm = 30.0;
+  ValueSpan spring_rate_percent{0.0, 0.0};
+  ValueSpan natural_length_mm{0.0, 0.0};
+  ValueSpan pulley_radius_mm{0.0, 0.0};
+};
+
+// The largest latency a variations file may ask for [control periods].
+inline constexpr int kMaxLatencyPeriods = 8;
+
+// Throws InputError naming the file and the key: unknown keys, a range with min > max, values
+// outside physical sense (negative friction, mass or damping, a spring rate below -100%).
+RobotVariations read_variations_file(const std::filesystem::path& path);
+
+}  // namespace ep

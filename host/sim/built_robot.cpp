@@ -1,0 +1,159 @@
+#include "host/sim/built_robot.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/common/random.h"
+#include "host/design/pulley_scale.h"
+
+namespace ep {
+namespace {
+
+double draw(Random& random, const ValueSpan& span) { return random.uniform(span.min, span.max); }
+
+JointArray draw_per_joint(Random& random, const ValueSpan& span) {
+  JointArray values{};
+  for (double& value : values) value = draw(random, span);
+  return values;
+}
+
+// A whole number of periods from [min, max], each equally likely.
+int draw_periods(Random& random, const ValueSpan& span) {
+  const int low = int(span.min);
+  const int count = int(span.max) - low + 1;
+  return low + std::min(count - 1, int(random.uniform() * double(count)));
+}
+
+nlohmann::json per_joint(const JointArray& values) {
+  nlohmann::json object = nlohmann::json::object();
+  for (std::size_t joint = 0; joint < values.size(); ++joint) {
+    object[std::string(robot::kActuatedJointNames[joint])] = values[joint];
+  }
+  return object;
+}
+
+}  // namespace
+
+BuiltRobot nominal_robot(const RobotModel& robot) {
+  BuiltRobot built;
+  built.link_mass_scale.assign(std::size_t(robot.model().nbody), 1.0);
+  return built;
+}
+
+BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot,
+                      std::uint64_t seed) {
+  // One stream, a fixed order: the robot depends on the seed alone.
+  Random random(seed);
+  BuiltRobot built = nominal_robot(robot);
+  built.ground_friction = draw(random, variations.ground_friction);
+  for (std::size_t body = 1; body < built.link_mass_scale.size(); ++body) {
+    built.link_mass_scale[body] = draw(random, variations.link_mass_scale);
+  }
+  built.torso_payload_kg = draw(random, variations.torso_payload_kg);
+  built.joint_damping_scale = draw_per_joint(random, variations.joint_damping_scale);
+  built.joint_coulomb_friction_nm = draw_per_joint(random, variations.joint_coulomb_friction_nm);
+  built.rotor_armature_scale = draw_per_joint(random, variations.rotor_armature_scale);
+  built.motor_torque_scale = draw_per_joint(random, variations.motor_torque_scale);
+  built.latency_periods = draw_periods(random, variations.latency_periods);
+  built.quantize_sensing = variations.quantize_sensing;
+  built.velocity_noise_rad_s = draw(random, variations.velocity_noise_rad_s);
+  built.noise_seed = random.next_u64();
+  built.max_pulley_radius_mm = variations.max_pulley_radius_mm;
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+      built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)] =
+          draw(random, variations.spring_rate_percent);
+      built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)] =
+          draw(random, variations.natural_length_mm);
+      for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
+        built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)][std::size_t(joint)] =
+            draw(random, variations.pulley_radius_mm);
+      }
+    }
+  }
+  return built;
+}
+
+LegBodies built_leg_bodies(const body::BodyDesign<double>& design_body, const BuiltRobot& built) {
+  const double scale = pulley_scale_for_radius(design_body, 1e-3 * built.max_pulley_radius_mm);
+  LegBodies legs{};
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    body::LegBody<double>& body = legs[std::size_t(leg)];
+    body = body::make_leg_body(design_body);
+    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+      const std::size_t row = std::size_t(muscle);
+      for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
+        double& arm = body.moment_arm_m[row][std::size_t(joint)];
+        if (arm == 0.0) continue;  // no pulley at this joint
+        const double change_m = 1e-3 * built.pulley_radius_mm[std::size_t(leg)][row][std::size_t(joint)];
+        arm += (arm > 0.0 ? change_m : -change_m) / scale;
+      }
+      body.stiffness[row] *= std::sqrt(1.0 + 0.01 * built.spring_rate_percent[std::size_t(leg)][row]);
+      body.bias_m[row] -= 1e-3 * built.natural_length_mm[std::size_t(leg)][row] / scale;
+    }
+  }
+  return legs;
+}
+
+void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& model,
+                    mjData& data) {
+  const mjModel& original = robot.model();
+  for (int geom = 0; geom < model.ngeom; ++geom) {
+    // A contact takes the larger friction of its two geoms: every geom gets the ground's.
+    model.geom_friction[3 * geom] = built.ground_friction;
+  }
+  bool constants_changed = false;
+  const int torso = robot.torso_body();
+  for (int body = 1; body < model.nbody; ++body) {
+    const double mass_kg = original.body_mass[body];
+    double built_mass_kg = mass_kg * built.link_mass_scale[std::size_t(body)];
+    if (body == torso) built_mass_kg += built.torso_payload_kg;
+    // The inertia follows the mass: the part is heavier throughout, a payload sits at its centre.
+    const double inertia_scale = mass_kg > 0.0 ? built_mass_kg / mass_kg : 1.0;
+    model.body_mass[body] = built_mass_kg;
+    for (int axis = 0; axis < 3; ++axis) {
+      model.body_inertia[3 * body + axis] = original.body_inertia[3 * body + axis] * inertia_scale;
+    }
+    constants_changed |= built_mass_kg != mass_kg;
+  }
+  for (std::size_t joint = 0; joint < robot.joints().size(); ++joint) {
+    const int dof = robot.joints()[joint].dof_address;
+    model.dof_damping[dof] = original.dof_damping[dof] * built.joint_damping_scale[joint];
+    model.dof_frictionloss[dof] = original.dof_frictionloss[dof] + built.joint_coulomb_friction_nm[joint];
+    model.dof_armature[dof] = original.dof_armature[dof] * built.rotor_armature_scale[joint];
+    constants_changed |= model.dof_armature[dof] != original.dof_armature[dof];
+  }
+  // Derived constants (subtree masses, the dofs' inverse weights) follow masses and armature.
+  if (constants_changed) mj_setConst(&model, &data);
+}
+
+nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot) {
+  nlohmann::json masses = nlohmann::json::object();
+  for (int body = 1; body < robot.model().nbody; ++body) {
+    const char* name = mj_id2name(&robot.model(), mjOBJ_BODY, body);
+    masses[name ? name : "body" + std::to_string(body)] = built.link_mass_scale[std::size_t(body)];
+  }
+  nlohmann::json muscles = nlohmann::json::array();
+  for (int leg = 0; leg < robot::kLegCount; ++leg) {
+    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+      muscles.push_back({{"leg", leg},
+                         {"row", muscle},
+                         {"spring_rate_percent", built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)]},
+                         {"natural_length_mm", built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)]},
+                         {"pulley_radius_mm", built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)]}});
+    }
+  }
+  return {{"ground_friction", built.ground_friction},
+          {"link_mass_scale", masses},
+          {"torso_payload_kg", built.torso_payload_kg},
+          {"joint_damping_scale", per_joint(built.joint_damping_scale)},
+          {"joint_coulomb_friction_nm", per_joint(built.joint_coulomb_friction_nm)},
+          {"rotor_armature_scale", per_joint(built.rotor_armature_scale)},
+          {"motor_torque_scale", per_joint(built.motor_torque_scale)},
+          {"latency_periods", built.latency_periods},
+          {"quantize_sensing", built.quantize_sensing},
+          {"velocity_noise_rad_s", built.velocity_noise_rad_s},
+          {"muscles", muscles}};
+}
+
+}  // namespace ep

@@ -1,0 +1,70 @@
+// One robot as it may come out of the workshop: every quantity of a variations file
+// (host/config/variations_file.h) drawn for one episode, and how it changes the simulation.
+// The episode runner applies it (host/sim/episode_runner.h): the model's friction, masses,
+// damping, dry friction and armature on its own copy of the model; the motors' torque and
+// latency and the sensing where the runner commands and senses; the built muscles on the
+// physical springs (emulated muscles are software: nothing of them is built).
+//
+// Deterministic: the same variations and seed give the same robot on any thread or rank (the
+// draws use host/common/random.h in a fixed order). A robot drawn from ranges that are all
+// fixed at the nominal values changes nothing, to the bit.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "host/config/variations_file.h"
+#include "host/sim/robot_model.h"
+#include "shared/body/body_network.h"
+#include "shared/robot/robot_layout.h"
+
+namespace ep {
+
+using LegBodies = std::array<body::LegBody<double>, robot::kLegCount>;
+
+struct BuiltRobot {
+  double ground_friction = 1.0;
+  std::vector<double> link_mass_scale;  // per model body (the world's unused) [x]
+  double torso_payload_kg = 0.0;
+  JointArray joint_damping_scale{1, 1, 1, 1, 1, 1};
+  JointArray joint_coulomb_friction_nm{};
+  JointArray rotor_armature_scale{1, 1, 1, 1, 1, 1};
+  JointArray motor_torque_scale{1, 1, 1, 1, 1, 1};
+  int latency_periods = 0;
+  bool quantize_sensing = false;
+  double velocity_noise_rad_s = 0.0;
+  std::uint64_t noise_seed = 0;
+  // The built muscles, per leg and muscle row, in built units: the spring's rate [% off the
+  // spec], its natural length [mm off the spec] and each of its pulleys' radius [mm off].
+  double max_pulley_radius_mm = 30.0;
+  std::array<body::MuscleVector<double>, robot::kLegCount> spring_rate_percent{};
+  std::array<body::MuscleVector<double>, robot::kLegCount> natural_length_mm{};
+  std::array<body::MomentArmMatrix<double>, robot::kLegCount> pulley_radius_mm{};
+};
+
+// A robot drawn from `variations` with `seed` (link masses for `robot`'s bodies).
+BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot,
+                      std::uint64_t seed);
+
+// The robot as modelled: what a variations file of fixed nominal ranges draws.
+BuiltRobot nominal_robot(const RobotModel& robot);
+
+// The legs' springs as built: the design's body with the built tolerances mapped back through
+// the pulley scale a (a = max_pulley_radius / the body's largest pulley): R_ij off by
+// sign(R_ij) dr_ij / a, b_i by -dl_i / a (a longer spring is less stretched), k_i by
+// sqrt(1 + rate_i) (kappa = k^2). R entries that are zero stay zero.
+LegBodies built_leg_bodies(const body::BodyDesign<double>& design_body, const BuiltRobot& built);
+
+// `built`'s physical quantities on `model` (a copy of `robot`'s model), from `robot`'s own
+// values: every contact's friction, masses and inertias, the leg joints' damping, dry friction
+// and armature; then mj_setConst when a mass or an armature changed. `data` is scratch for it.
+void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& model, mjData& data);
+
+// The drawn values, for a report: names and units in the keys.
+nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot);
+
+}  // namespace ep

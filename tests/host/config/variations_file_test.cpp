@@ -1,0 +1,93 @@
+// The variations file (host/config/variations_file.h): the shipped files read, every key lands
+// where it says, and bad files are refused naming the file and the key.
+#include "host/config/variations_file.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "host/common/input_error.h"
+#include "tests/support/paths.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep {
+namespace {
+
+const std::filesystem::path kVariations = test::source_dir() / "models" / "variations";
+const std::string kHeader = "format = \"ep-variations\"\nversion = 1\n";
+
+TEST(VariationsFile, TheShippedDefaultHoldsTheRangesItDocuments) {
+  const RobotVariations variations = read_variations_file(kVariations / "default.toml");
+  EXPECT_EQ(variations.ground_friction.min, 0.5);
+  EXPECT_EQ(variations.ground_friction.max, 1.25);
+  EXPECT_EQ(variations.link_mass_scale.max, 1.2);
+  EXPECT_EQ(variations.torso_payload_kg.max, 1.0);
+  EXPECT_EQ(variations.joint_damping_scale.min, 0.5);
+  EXPECT_EQ(variations.joint_coulomb_friction_nm.max, 0.1);
+  EXPECT_EQ(variations.rotor_armature_scale.max, 1.25);
+  EXPECT_EQ(variations.motor_torque_scale.min, 0.8);
+  EXPECT_EQ(variations.latency_periods.max, 2.0);
+  EXPECT_TRUE(variations.quantize_sensing);
+  EXPECT_EQ(variations.spring_rate_percent.min, -10.0);
+  EXPECT_EQ(variations.natural_length_mm.max, 1.0);
+  EXPECT_EQ(variations.pulley_radius_mm.min, -0.2);
+  EXPECT_EQ(variations.max_pulley_radius_mm, 30.0);
+}
+
+TEST(VariationsFile, TheNominalFileFixesEveryQuantityAtTheModelsValue) {
+  const RobotVariations nominal = read_variations_file(kVariations / "nominal.toml");
+  const RobotVariations defaults{};
+  for (const auto& [read, expected] :
+       {std::pair{nominal.ground_friction, defaults.ground_friction},
+        {nominal.link_mass_scale, defaults.link_mass_scale},
+        {nominal.joint_damping_scale, defaults.joint_damping_scale},
+        {nominal.motor_torque_scale, defaults.motor_torque_scale},
+        {nominal.latency_periods, defaults.latency_periods},
+        {nominal.natural_length_mm, defaults.natural_length_mm}}) {
+    EXPECT_TRUE(read.fixed());
+    EXPECT_EQ(read.min, expected.min);
+  }
+  EXPECT_FALSE(nominal.quantize_sensing);
+}
+
+TEST(VariationsFile, MissingKeysKeepTheNominalValue) {
+  test::TemporaryDirectory directory;
+  const RobotVariations variations = read_variations_file(
+      directory.write("v.toml", kHeader + "[ground]\nfriction = [0.4, 0.6]\n"));
+  EXPECT_EQ(variations.ground_friction.min, 0.4);
+  EXPECT_TRUE(variations.link_mass_scale.fixed());
+  EXPECT_EQ(variations.link_mass_scale.min, 1.0);
+}
+
+void expect_refused(const std::string& body, const std::string& named) {
+  test::TemporaryDirectory directory;
+  const std::filesystem::path path = directory.write("bad.toml", body);
+  try {
+    read_variations_file(path);
+    FAIL() << "accepted:\n" << body;
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(named), std::string::npos) << message;
+    EXPECT_NE(message.find("bad.toml"), std::string::npos) << message;
+  }
+}
+
+TEST(VariationsFile, RefusesBadFilesNamingTheFileAndTheKey) {
+  expect_refused("version = 1\n", "format");
+  expect_refused(kHeader + "[ground]\nfriction = [1.2, 0.5]\n", "ground.friction has min");
+  expect_refused(kHeader + "[ground]\nfriction = [-0.1, 0.5]\n", "ground.friction must lie");
+  expect_refused(kHeader + "[mass]\nlink_scale = [-1.0, 1.0]\n", "mass.link_scale");
+  expect_refused(kHeader + "[mass]\ntorso_payload_kg = [-1.0, 0.0]\n", "mass.torso_payload_kg");
+  expect_refused(kHeader + "[joints]\ndamping_scale = [-1.0, 1.0]\n", "joints.damping_scale");
+  expect_refused(kHeader + "[joints]\nstiffness = [1, 2]\n", "unknown key 'joints.stiffness'");
+  expect_refused(kHeader + "[wind]\nspeed = [0, 1]\n", "unknown key 'wind'");
+  expect_refused(kHeader + "[motors]\nlatency_periods = [0, 1.5]\n", "latency_periods");
+  expect_refused(kHeader + "[motors]\ntorque_scale = 1.0\n", "motors.torque_scale must be a range");
+  expect_refused(kHeader + "[sensing]\nquantize = 1\n", "sensing.quantize");
+  expect_refused(kHeader + "[muscles]\nspring_rate_percent = [-100, 10]\n", "spring_rate_percent");
+  expect_refused(kHeader + "[muscles]\nmax_pulley_radius_mm = 0\n", "max_pulley_radius_mm");
+  expect_refused(kHeader + "[ground\n", "line");
+}
+
+}  // namespace
+}  // namespace ep
