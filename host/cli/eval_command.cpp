@@ -13,7 +13,9 @@
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/settings.h"
+#include "host/config/variations_file.h"
 #include "host/design/design_file.h"
+#include "host/sim/built_robot.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_result_json.h"
 #include "host/sim/episode_runner.h"
@@ -35,6 +37,10 @@ constexpr OptionSpec kOptions[] = {
      "MuJoCo time step [s] (the setting episode.physics_step_s); re-evaluate at a 5x finer "
      "step to catch designs that exploit the integrator."},
     {"threads", "N", "Worker threads for several episodes; 0 (default) uses every core."},
+    {"variations", "FILE.toml",
+     "Run each episode on its own robot drawn from this variations file (e.g. "
+     "models/variations/default.toml), the robot fixed by the episode's seed; the JSON gives "
+     "each episode's drawn parameters."},
     {"record", "FILE.csv",
      "Also write every control step (time, angles, velocities, torques, f_a, torso position) as "
      "CSV; one episode only."},
@@ -43,7 +49,8 @@ constexpr OptionSpec kOptions[] = {
 constexpr CommandSpec kCommand{
     "eval",
     "Usage: ep eval DESIGN.json [--json] [--seed S] [--episodes N] [--physics-step DT]\n"
-    "               [--threads N] [--record FILE.csv] [--SETTING VALUE...]\n\n"
+    "               [--variations FILE.toml] [--threads N] [--record FILE.csv]\n"
+    "               [--SETTING VALUE...]\n\n"
     "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
     "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
     "with several episodes their summary. With --json, one object: distance_m, reward,\n"
@@ -51,8 +58,8 @@ constexpr CommandSpec kCommand{
     "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
     "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
     "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
-    "episode's own figures. A design that names the hash of its model is refused on any\n"
-    "other model.\n",
+    "episode's own figures (and with --variations its robot). A design that names the hash of\n"
+    "its model is refused on any other model.\n",
     kOptions, true, 1, "one design file"};
 
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
@@ -169,6 +176,8 @@ struct EvalRequest {
   int threads = 0;  // 0: every hardware thread
   const std::string* record_path = nullptr;
   bool json = false;
+  const std::string* variations_path = nullptr;
+  std::optional<RobotVariations> variations;  // each episode on a drawn robot
 };
 
 EvalRequest eval_request(const ParsedCommandLine& parsed) {
@@ -186,6 +195,8 @@ EvalRequest eval_request(const ParsedCommandLine& parsed) {
     throw InputError("option '--record' records one episode; drop --episodes");
   }
   request.json = parsed.has_flag("json");
+  request.variations_path = parsed.value("variations");
+  if (request.variations_path) request.variations = read_variations_file(*request.variations_path);
   return request;
 }
 
@@ -206,7 +217,10 @@ std::vector<EpisodeResult> run_episodes(const EvalRequest& request, const Design
                                         EpisodeRecording& recording) {
   if (request.episode_count == 1) {
     EpisodeRunner runner(robot, config);
-    return {runner.run(file.design, request.seed, request.record_path ? &recording : nullptr)};
+    EpisodeRecording* record = request.record_path ? &recording : nullptr;
+    if (!request.variations) return {runner.run(file.design, request.seed, record)};
+    const BuiltRobot built = draw_robot(*request.variations, robot, robot_seed(request.seed));
+    return {runner.run(file.design, request.seed, record, nullptr, &built)};
   }
   std::vector<std::uint64_t> seeds;
   for (unsigned long long index = 0; index < request.episode_count; ++index) {
@@ -216,13 +230,14 @@ std::vector<EpisodeResult> run_episodes(const EvalRequest& request, const Design
   train::PopulationEvaluator evaluator(
       robot, config,
       std::min<int>(request.threads > 0 ? request.threads : hardware_threads,
-                    int(request.episode_count)));
+                    int(request.episode_count)),
+      request.variations ? &*request.variations : nullptr);
   return evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
 }
 
 nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
-                         const RunConfig& config, const std::vector<EpisodeResult>& results,
-                         const EpisodeSummary& summary) {
+                         const RobotModel& robot, const RunConfig& config,
+                         const std::vector<EpisodeResult>& results, const EpisodeSummary& summary) {
   nlohmann::json output = {{"design", file.path.string()},
                            {"model", file.model_path.string()},
                            {"controller", controller_kind_name(file.design.kind)},
@@ -230,6 +245,8 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                            {"seed", request.seed},
                            {"episode_count", request.episode_count},
                            {"physics_step_s", config.episode.physics_step_s}};
+  output["variations"] = request.variations_path ? nlohmann::json(*request.variations_path)
+                                                 : nlohmann::json(nullptr);
   if (results.size() == 1) {
     output.update(episode_result_json(results.front()));
   } else {
@@ -248,8 +265,13 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
   nlohmann::json episodes = nlohmann::json::array();
   for (std::size_t index = 0; index < results.size(); ++index) {
     distances.push_back(results[index].distance_m);
-    nlohmann::json episode = {{"seed", request.seed + index}};
+    const std::uint64_t seed = request.seed + index;
+    nlohmann::json episode = {{"seed", seed}};
     episode.update(episode_result_json(results[index]));
+    if (request.variations) {
+      // Drawn again from the seed: the same robot the episode ran on.
+      episode["robot"] = built_robot_json(draw_robot(*request.variations, robot, robot_seed(seed)), robot);
+    }
     episodes.push_back(episode);
   }
   output["distances_m"] = distances;
@@ -273,10 +295,14 @@ int run_eval(std::span<const std::string> arguments) {
   if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
   const EpisodeSummary summary = summarize_episodes(results, config.actuator);
   if (request.json) {
-    std::printf("%s\n", eval_json(request, file, config, results, summary).dump().c_str());
+    std::printf("%s\n", eval_json(request, file, robot, config, results, summary).dump().c_str());
   } else {
     const int substeps = EpisodeRunner(robot, config).physics_steps_per_control_step();
     print_report(file, config, results.front(), request.seed, substeps);
+    if (request.variations) {
+      std::printf("robots   each episode on its own robot drawn from %s\n",
+                  request.variations_path->c_str());
+    }
     if (results.size() > 1) print_episode_table(results, request.seed, summary, config);
   }
   return 0;

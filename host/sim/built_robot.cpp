@@ -34,6 +34,12 @@ nlohmann::json per_joint(const JointArray& values) {
 
 }  // namespace
 
+std::uint64_t robot_seed(std::uint64_t episode_seed) {
+  // One SplitMix64 step of the seed under a fixed key: unrelated to the posture's stream.
+  Random mix(episode_seed ^ 0x5EEDB0D1E5ull);
+  return mix.next_u64();
+}
+
 BuiltRobot nominal_robot(const RobotModel& robot) {
   BuiltRobot built;
   built.link_mass_scale.assign(std::size_t(robot.model().nbody), 1.0);

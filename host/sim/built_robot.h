@@ -46,6 +46,10 @@ struct BuiltRobot {
   std::array<body::MomentArmMatrix<double>, robot::kLegCount> pulley_radius_mm{};
 };
 
+// The seed of an episode's robot: its own stream, apart from the episode's initial posture,
+// so an episode seed names both (the same robot for every candidate judged on that episode).
+std::uint64_t robot_seed(std::uint64_t episode_seed);
+
 // A robot drawn from `variations` with `seed` (link masses for `robot`'s bodies).
 BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot,
                       std::uint64_t seed);

@@ -8,7 +8,9 @@
 namespace ep::train {
 
 PopulationEvaluator::PopulationEvaluator(const RobotModel& robot, const RunConfig& config,
-                                         int threads) {
+                                         int threads, const RobotVariations* variations)
+    : robot_(robot) {
+  if (variations) variations_ = *variations;
   if (threads < 1) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   runners_.reserve(std::size_t(threads));
   for (int index = 0; index < threads; ++index) runners_.emplace_back(robot, config);
@@ -32,7 +34,13 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(std::span<const De
     for (std::size_t slot = next++; slot < jobs.size(); slot = next++) {
       const std::size_t job = jobs[slot];
       try {
-        results[slot] = runner.run(designs[job / seeds.size()], seeds[job % seeds.size()]);
+        const std::uint64_t seed = seeds[job % seeds.size()];
+        if (variations_) {
+          const BuiltRobot built = draw_robot(*variations_, robot_, robot_seed(seed));
+          results[slot] = runner.run(designs[job / seeds.size()], seed, nullptr, nullptr, &built);
+        } else {
+          results[slot] = runner.run(designs[job / seeds.size()], seed);
+        }
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();

@@ -5,11 +5,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "host/config/run_config.h"
+#include "host/config/variations_file.h"
 #include "host/design/design.h"
+#include "host/sim/built_robot.h"
 #include "host/sim/episode_runner.h"
 #include "host/sim/robot_model.h"
 
@@ -29,8 +32,10 @@ class CandidateEvaluator {
 
 class PopulationEvaluator final : public CandidateEvaluator {
  public:
-  // threads < 1 means one per hardware thread.
-  PopulationEvaluator(const RobotModel& robot, const RunConfig& config, int threads);
+  // threads < 1 means one per hardware thread. With `variations`, each episode runs on the
+  // robot drawn for its seed (host/sim/built_robot.h: robot_seed), the same for every design.
+  PopulationEvaluator(const RobotModel& robot, const RunConfig& config, int threads,
+                      const RobotVariations* variations = nullptr);
 
   int thread_count() const { return int(runners_.size()); }
 
@@ -45,6 +50,8 @@ class PopulationEvaluator final : public CandidateEvaluator {
                                            std::span<const std::size_t> jobs);
 
  private:
+  const RobotModel& robot_;
+  std::optional<RobotVariations> variations_;
   std::vector<EpisodeRunner> runners_;
 };
 

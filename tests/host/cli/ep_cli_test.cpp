@@ -113,6 +113,7 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
       {"eval " + design_argument() + " --episodes 0", "--episodes"},
       {"eval " + design_argument() + " --episodes 2 --record /tmp/x.csv", "--record"},
       {"eval " + design_argument() + " --physics-step 0.003", "whole number"},
+      {"eval " + design_argument() + " --variations /nonexistent/v.toml", "/nonexistent/v.toml"},
   };
   for (const Case& item : cases) {
     const ProgramRun run = run_ep(item.arguments);
@@ -121,6 +122,48 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
         << item.arguments << " printed: " << run.error;
     EXPECT_EQ(run.error.rfind("ep: error: ", 0), 0u) << run.error;
   }
+}
+
+TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile) {
+  const std::string variations = (test::source_dir() / "models/variations/default.toml").string();
+  const std::string base = "eval " + test::trained_design_path().string() +
+                           " --json --episode.control_steps 200 --seed 10 --variations " +
+                           variations;
+  const ProgramRun run = run_ep(base + " --episodes 3");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const auto drawn = nlohmann::json::parse(run.out);
+  EXPECT_EQ(drawn["variations"], variations);
+  ASSERT_EQ(drawn["episodes"].size(), 3u);
+  for (const auto& episode : drawn["episodes"]) {
+    for (const char* key : {"ground_friction", "link_mass_scale", "torso_payload_kg",
+                            "joint_damping_scale", "motor_torque_scale", "latency_periods",
+                            "muscles"}) {
+      EXPECT_TRUE(episode["robot"].contains(key)) << key;
+    }
+  }
+  EXPECT_NE(drawn["episodes"][0]["robot"], drawn["episodes"][1]["robot"]);
+  // One episode alone runs on the same robot as in the batch: the seed names it.
+  const auto single = nlohmann::json::parse(run_ep(base + " --episodes 1").out);
+  EXPECT_EQ(single["episodes"][0]["robot"], drawn["episodes"][0]["robot"]);
+  EXPECT_EQ(single["distance_m"], drawn["episodes"][0]["distance_m"]);
+  // And the nominal file is today's episode.
+  const auto nominal = nlohmann::json::parse(
+      run_ep("eval " + test::trained_design_path().string() +
+             " --json --episode.control_steps 200 --seed 10 --variations " +
+             (test::source_dir() / "models/variations/nominal.toml").string())
+          .out);
+  const auto today = nlohmann::json::parse(
+      run_ep("eval " + test::trained_design_path().string() +
+             " --json --episode.control_steps 200 --seed 10")
+          .out);
+  EXPECT_EQ(nominal["distance_m"], today["distance_m"]);
+  test::TemporaryDirectory directory;
+  const auto bad = directory.write("bad.toml", "format = \"ep-variations\"\nversion = 1\n"
+                                               "[ground]\nfriction = [1.5, 0.5]\n");
+  const ProgramRun refused = run_ep(base + " --variations " + bad.string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.error.find("ground.friction"), std::string::npos) << refused.error;
+  EXPECT_NE(refused.error.find("bad.toml"), std::string::npos) << refused.error;
 }
 
 TEST(EpCli, EvalHelpListsEverySetting) {
