@@ -48,12 +48,14 @@ ep_host_add(NAME train
           train/validated_selection.cpp train/training_run.cpp
   PUBLIC ep::host_sim ep::host_optimize)
 ep_host_add(NAME experiment
-  SOURCES experiment/sweep_plan.cpp experiment/sweep_results.cpp experiment/sweep_runner.cpp
+  SOURCES experiment/robustness.cpp experiment/sweep_plan.cpp experiment/sweep_results.cpp
+          experiment/sweep_runner.cpp
   PUBLIC ep::host_train)
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
           report/html_report.cpp report/leg_drawing.cpp report/markdown_report.cpp
-          report/muscle_color.cpp report/report_tables.cpp report/svg_document.cpp
+          report/muscle_color.cpp report/report_tables.cpp report/robustness_figures.cpp
+          report/svg_document.cpp
           report/sweep_figures.cpp
   PUBLIC ep::host_experiment)
 ep_host_add(NAME weights SOURCES weights/signing.cpp weights/weights_file_reader.cpp
@@ -105,6 +107,7 @@ add_executable(ep
   cli/progress.cpp
   cli/render_command.cpp
   cli/report_command.cpp
+  cli/robustness_command.cpp
   cli/stop_signal.cpp
   cli/sweep_command.cpp
   cli/train_command.cpp
@@ -120,3 +123,5 @@ install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embod
         COMPONENT host)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/designs DESTINATION share/embodied-perceptron/models
         COMPONENT host)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/variations
+        DESTINATION share/embodied-perceptron/models COMPONENT host)

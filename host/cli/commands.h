@@ -25,5 +25,6 @@ int run_keygen(std::span<const std::string> arguments);
 int run_inspect(std::span<const std::string> arguments);
 int run_telemetry(std::span<const std::string> arguments);
 int run_hil(std::span<const std::string> arguments);
+int run_robustness(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

@@ -15,6 +15,8 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_train},
     {"eval", "Evaluate a design file: q_T and every reward term, over one or more seeds.",
      ep::cli::run_eval},
+    {"robustness", "Judge a design on robots built differently from the model (variations).",
+     ep::cli::run_robustness},
     {"sweep", "Run the paper's experiment A or C: a resumable grid of training runs.",
      ep::cli::run_sweep},
     {"report", "Write a sweep's plots, tables, leg drawing and gait GIF as one HTML page.",

@@ -27,27 +27,45 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(std::span<const De
                                                               std::span<const std::uint64_t> seeds,
                                                               std::span<const std::size_t> jobs) {
   std::vector<EpisodeResult> results(jobs.size());
+  run_parallel(jobs.size(), [&](EpisodeRunner& runner, std::size_t slot) {
+    const std::size_t job = jobs[slot];
+    const std::uint64_t seed = seeds[job % seeds.size()];
+    if (variations_) {
+      const BuiltRobot built = draw_robot(*variations_, robot_, robot_seed(seed));
+      results[slot] = runner.run(designs[job / seeds.size()], seed, nullptr, nullptr, &built);
+    } else {
+      results[slot] = runner.run(designs[job / seeds.size()], seed);
+    }
+  });
+  return results;
+}
+
+std::vector<EpisodeResult> PopulationEvaluator::evaluate_on_robots(
+    const Design& design, std::span<const BuiltRobot> robots, std::span<const std::uint64_t> seeds) {
+  std::vector<EpisodeResult> results(robots.size() * seeds.size());
+  run_parallel(results.size(), [&](EpisodeRunner& runner, std::size_t slot) {
+    results[slot] = runner.run(design, seeds[slot % seeds.size()], nullptr, nullptr,
+                               &robots[slot / seeds.size()]);
+  });
+  return results;
+}
+
+void PopulationEvaluator::run_parallel(
+    std::size_t count, const std::function<void(EpisodeRunner&, std::size_t)>& job) {
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto work = [&](EpisodeRunner& runner) {
-    for (std::size_t slot = next++; slot < jobs.size(); slot = next++) {
-      const std::size_t job = jobs[slot];
+    for (std::size_t slot = next++; slot < count; slot = next++) {
       try {
-        const std::uint64_t seed = seeds[job % seeds.size()];
-        if (variations_) {
-          const BuiltRobot built = draw_robot(*variations_, robot_, robot_seed(seed));
-          results[slot] = runner.run(designs[job / seeds.size()], seed, nullptr, nullptr, &built);
-        } else {
-          results[slot] = runner.run(designs[job / seeds.size()], seed);
-        }
+        job(runner, slot);
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
     }
   };
-  const std::size_t workers = std::min(runners_.size(), jobs.size());
+  const std::size_t workers = std::min(runners_.size(), count);
   std::vector<std::thread> threads;
   for (std::size_t index = 1; index < workers; ++index) {
     threads.emplace_back(work, std::ref(runners_[index]));
@@ -55,7 +73,6 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate_jobs(std::span<const De
   if (workers > 0) work(runners_[0]);  // the calling thread is worker 0
   for (std::thread& thread : threads) thread.join();
   if (failure) std::rethrow_exception(failure);
-  return results;
 }
 
 }  // namespace ep::train

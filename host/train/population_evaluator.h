@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -49,7 +50,17 @@ class PopulationEvaluator final : public CandidateEvaluator {
                                            std::span<const std::uint64_t> seeds,
                                            std::span<const std::size_t> jobs);
 
+  // One design on given robots: results[robot * seeds.size() + episode].
+  std::vector<EpisodeResult> evaluate_on_robots(const Design& design,
+                                                std::span<const BuiltRobot> robots,
+                                                std::span<const std::uint64_t> seeds);
+
  private:
+  // Runs job(runner, slot) for every slot in [0, count) on the worker threads; the first
+  // exception is rethrown once all have stopped.
+  void run_parallel(std::size_t count,
+                    const std::function<void(EpisodeRunner&, std::size_t)>& job);
+
   const RobotModel& robot_;
   std::optional<RobotVariations> variations_;
   std::vector<EpisodeRunner> runners_;

@@ -1,0 +1,231 @@
+#include "host/experiment/robustness.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/common/input_error.h"
+#include "host/sim/built_robot.h"
+#include "host/sim/episode_summary.h"
+#include "host/train/population_evaluator.h"
+
+namespace ep::experiment {
+namespace {
+
+// One quantity of the file: its name, unit, range, nominal value and how a robot takes it.
+struct Quantity {
+  const char* name;
+  const char* unit;
+  ValueSpan RobotVariations::*span;
+  double nominal;
+  bool integer;
+  std::function<void(BuiltRobot&, double)> apply;
+};
+
+std::vector<Quantity> quantities() {
+  const auto all_joints = [](JointArray BuiltRobot::*field) {
+    return [field](BuiltRobot& robot, double value) { (robot.*field).fill(value); };
+  };
+  return {
+      {"ground.friction", "", &RobotVariations::ground_friction, 1.0, false,
+       [](BuiltRobot& robot, double value) { robot.ground_friction = value; }},
+      {"mass.link_scale", "x", &RobotVariations::link_mass_scale, 1.0, false,
+       [](BuiltRobot& robot, double value) {
+         std::fill(robot.link_mass_scale.begin() + 1, robot.link_mass_scale.end(), value);
+       }},
+      {"mass.torso_payload_kg", "kg", &RobotVariations::torso_payload_kg, 0.0, false,
+       [](BuiltRobot& robot, double value) { robot.torso_payload_kg = value; }},
+      {"joints.damping_scale", "x", &RobotVariations::joint_damping_scale, 1.0, false,
+       all_joints(&BuiltRobot::joint_damping_scale)},
+      {"joints.coulomb_friction_nm", "N m", &RobotVariations::joint_coulomb_friction_nm, 0.0,
+       false, all_joints(&BuiltRobot::joint_coulomb_friction_nm)},
+      {"joints.armature_scale", "x", &RobotVariations::rotor_armature_scale, 1.0, false,
+       all_joints(&BuiltRobot::rotor_armature_scale)},
+      {"motors.torque_scale", "x", &RobotVariations::motor_torque_scale, 1.0, false,
+       all_joints(&BuiltRobot::motor_torque_scale)},
+      {"motors.latency_periods", "periods", &RobotVariations::latency_periods, 0.0, true,
+       [](BuiltRobot& robot, double value) { robot.latency_periods = int(value); }},
+      {"sensing.velocity_noise_rad_s", "rad/s", &RobotVariations::velocity_noise_rad_s, 0.0, false,
+       [](BuiltRobot& robot, double value) { robot.velocity_noise_rad_s = value; }},
+      {"muscles.spring_rate_percent", "%", &RobotVariations::spring_rate_percent, 0.0, false,
+       [](BuiltRobot& robot, double value) {
+         for (auto& leg : robot.spring_rate_percent) leg.fill(value);
+       }},
+      {"muscles.natural_length_mm", "mm", &RobotVariations::natural_length_mm, 0.0, false,
+       [](BuiltRobot& robot, double value) {
+         for (auto& leg : robot.natural_length_mm) leg.fill(value);
+       }},
+      {"muscles.pulley_radius_mm", "mm", &RobotVariations::pulley_radius_mm, 0.0, false,
+       [](BuiltRobot& robot, double value) {
+         for (auto& leg : robot.pulley_radius_mm) {
+           for (auto& row : leg) row.fill(value);
+         }
+       }},
+  };
+}
+
+// `points` values from min to max, ends included (integers: each whole value), and the
+// nominal value among them.
+std::vector<double> sweep_values(const ValueSpan& span, double nominal, int points, bool integer) {
+  std::vector<double> values;
+  if (integer) {
+    for (double value = span.min; value <= span.max; value += 1.0) values.push_back(value);
+  } else {
+    for (int point = 0; point < points; ++point) {
+      values.push_back(span.min + (span.max - span.min) * double(point) / double(points - 1));
+    }
+  }
+  if (nominal >= span.min && nominal <= span.max &&
+      std::find(values.begin(), values.end(), nominal) == values.end()) {
+    values.push_back(nominal);
+  }
+  std::sort(values.begin(), values.end());
+  return values;
+}
+
+std::optional<ValueSpan> passing_range(const ParameterSweep& sweep) {
+  const auto at = std::find(sweep.values.begin(), sweep.values.end(), sweep.nominal);
+  if (at == sweep.values.end()) return std::nullopt;  // the nominal value is outside the range
+  std::size_t low = std::size_t(at - sweep.values.begin());
+  if (!sweep.passing[low]) return std::nullopt;
+  std::size_t high = low;
+  while (low > 0 && sweep.passing[low - 1]) --low;
+  while (high + 1 < sweep.values.size() && sweep.passing[high + 1]) ++high;
+  return ValueSpan{sweep.values[low], sweep.values[high]};
+}
+
+}  // namespace
+
+RobustnessResult run_robustness(const Design& design, const RobotModel& robot,
+                                const RunConfig& config, const RobotVariations& variations,
+                                const RobustnessOptions& options,
+                                const RobustnessProgress& progress) {
+  if (options.points < 2 || options.postures < 1 || options.robots < 1) {
+    throw InputError("a robustness study needs at least 2 points, 1 posture and 1 robot");
+  }
+  RobustnessResult result;
+  result.success_distance_m = config.reward.success_distance_m;
+  std::vector<std::uint64_t> postures;
+  for (int index = 0; index < options.postures; ++index) {
+    postures.push_back(options.first_posture_seed + std::uint64_t(index));
+  }
+  std::vector<Quantity> swept;
+  for (const Quantity& quantity : quantities()) {
+    if (!(variations.*(quantity.span)).fixed()) swept.push_back(quantity);
+  }
+  long total = long(options.robots);
+  for (const Quantity& quantity : swept) {
+    total += long(sweep_values(variations.*(quantity.span), quantity.nominal, options.points,
+                               quantity.integer).size()) * options.postures;
+  }
+  train::PopulationEvaluator evaluator(robot, config, options.threads);
+  long done = 0;
+  const BuiltRobot nominal = nominal_robot(robot);
+  for (const Quantity& quantity : swept) {
+    ParameterSweep sweep;
+    sweep.name = quantity.name;
+    sweep.unit = quantity.unit;
+    sweep.range = variations.*(quantity.span);
+    sweep.nominal = quantity.nominal;
+    sweep.values = sweep_values(sweep.range, quantity.nominal, options.points, quantity.integer);
+    // Sensing as the file says in every robot of the sweep (quantized or not).
+    std::vector<BuiltRobot> robots(sweep.values.size(), nominal);
+    for (std::size_t index = 0; index < robots.size(); ++index) {
+      robots[index].quantize_sensing = variations.quantize_sensing;
+      robots[index].max_pulley_radius_mm = variations.max_pulley_radius_mm;
+      quantity.apply(robots[index], sweep.values[index]);
+    }
+    const std::vector<EpisodeResult> results = evaluator.evaluate_on_robots(design, robots, postures);
+    for (std::size_t index = 0; index < robots.size(); ++index) {
+      const std::span<const EpisodeResult> episodes(results.data() + index * postures.size(),
+                                                    postures.size());
+      const EpisodeSummary summary = summarize_episodes(episodes, config.actuator);
+      sweep.mean_distance_m.push_back(summary.mean_distance_m);
+      sweep.min_distance_m.push_back(summary.min_distance_m);
+      sweep.passing.push_back(summary.all_succeeded);
+    }
+    sweep.passing_range = passing_range(sweep);
+    done += long(results.size());
+    if (progress) progress(sweep.name, done, total);
+    result.parameters.push_back(std::move(sweep));
+  }
+  std::vector<std::uint64_t> seeds;
+  for (int index = 0; index < options.robots; ++index) {
+    seeds.push_back(options.first_robot_seed + std::uint64_t(index));
+  }
+  train::PopulationEvaluator drawn(robot, config, options.threads, &variations);
+  const std::vector<EpisodeResult> results = drawn.evaluate(std::span(&design, 1), seeds);
+  const EpisodeSummary summary = summarize_episodes(results, config.actuator);
+  result.monte_carlo = {options.robots, options.first_robot_seed, summary.success_rate,
+                        summary.mean_distance_m, summary.min_distance_m};
+  done += long(results.size());
+  if (progress) progress("monte carlo", done, total);
+  return result;
+}
+
+nlohmann::json robustness_json(const RobustnessResult& result) {
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const ParameterSweep& sweep : result.parameters) {
+    std::vector<bool> passing(sweep.passing.begin(), sweep.passing.end());
+    parameters.push_back(
+        {{"name", sweep.name},
+         {"unit", sweep.unit},
+         {"range", {sweep.range.min, sweep.range.max}},
+         {"nominal", sweep.nominal},
+         {"values", sweep.values},
+         {"mean_distance_m", sweep.mean_distance_m},
+         {"min_distance_m", sweep.min_distance_m},
+         {"passing", passing},
+         {"passing_range", sweep.passing_range
+                               ? nlohmann::json{sweep.passing_range->min, sweep.passing_range->max}
+                               : nlohmann::json(nullptr)}});
+  }
+  const MonteCarloResult& monte_carlo = result.monte_carlo;
+  return {{"success_distance_m", result.success_distance_m},
+          {"monte_carlo",
+           {{"robots", monte_carlo.robots},
+            {"first_seed", monte_carlo.first_seed},
+            {"success_rate", monte_carlo.success_rate},
+            {"mean_distance_m", monte_carlo.mean_distance_m},
+            {"min_distance_m", monte_carlo.min_distance_m}}},
+          {"parameters", parameters}};
+}
+
+RobustnessResult robustness_from_json(const nlohmann::json& document) {
+  try {
+    RobustnessResult result;
+    result.success_distance_m = document.at("success_distance_m").get<double>();
+    const nlohmann::json& monte_carlo = document.at("monte_carlo");
+    result.monte_carlo = {monte_carlo.at("robots").get<int>(),
+                          monte_carlo.at("first_seed").get<std::uint64_t>(),
+                          monte_carlo.at("success_rate").get<double>(),
+                          monte_carlo.at("mean_distance_m").get<double>(),
+                          monte_carlo.at("min_distance_m").get<double>()};
+    for (const nlohmann::json& item : document.at("parameters")) {
+      ParameterSweep sweep;
+      sweep.name = item.at("name").get<std::string>();
+      sweep.unit = item.at("unit").get<std::string>();
+      sweep.range = {item.at("range").at(0).get<double>(), item.at("range").at(1).get<double>()};
+      sweep.nominal = item.at("nominal").get<double>();
+      sweep.values = item.at("values").get<std::vector<double>>();
+      sweep.mean_distance_m = item.at("mean_distance_m").get<std::vector<double>>();
+      sweep.min_distance_m = item.at("min_distance_m").get<std::vector<double>>();
+      sweep.passing = item.at("passing").get<std::vector<bool>>();
+      if (sweep.mean_distance_m.size() != sweep.values.size() ||
+          sweep.min_distance_m.size() != sweep.values.size() ||
+          sweep.passing.size() != sweep.values.size()) {
+        throw InputError("robustness.json: parameter " + sweep.name +
+                         " has lists of different lengths");
+      }
+      if (!item.at("passing_range").is_null()) {
+        sweep.passing_range = ValueSpan{item["passing_range"].at(0).get<double>(),
+                                        item["passing_range"].at(1).get<double>()};
+      }
+      result.parameters.push_back(std::move(sweep));
+    }
+    return result;
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(std::string("robustness.json is malformed: ") + error.what());
+  }
+}
+
+}  // namespace ep::experiment

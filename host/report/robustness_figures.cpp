@@ -1,0 +1,103 @@
+#include "host/report/robustness_figures.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "host/common/number_text.h"
+#include "host/report/chart_axes.h"
+#include "host/report/svg_document.h"
+
+namespace ep::report {
+namespace {
+
+constexpr double kWidth = 520;
+constexpr double kHeight = 330;
+constexpr double kLeft = 70, kTop = 50, kPlotWidth = 420, kPlotHeight = 220;
+
+std::string value_text(double value) {
+  return std::abs(value - std::round(value)) < 1e-9 ? fixed_text(value, 0) : fixed_text(value, 3);
+}
+
+std::string range_text(const ValueSpan& span) {
+  return "[" + value_text(span.min) + ", " + value_text(span.max) + "]";
+}
+
+}  // namespace
+
+std::string parameter_sweep_file_name(const experiment::ParameterSweep& sweep) {
+  std::string name = "robustness-" + sweep.name + ".svg";
+  std::replace(name.begin(), name.end() - 4, '.', '-');
+  std::replace(name.begin(), name.end(), '_', '-');
+  return name;
+}
+
+std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep, double success_distance_m) {
+  SvgDocument svg(kWidth, kHeight);
+  svg.title("Distance against " + sweep.name);
+  double y_low = std::min(0.0, *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end()));
+  double y_high = std::max(1.2 * success_distance_m,
+                           *std::max_element(sweep.mean_distance_m.begin(), sweep.mean_distance_m.end()));
+  const ChartFrame frame = make_frame(kLeft, kTop, kPlotWidth, kPlotHeight, sweep.values.front(),
+                                      sweep.values.back(), y_low, y_high);
+  if (sweep.passing_range) {
+    const Point low = frame.at(sweep.passing_range->min, frame.y_max);
+    const Point high = frame.at(sweep.passing_range->max, frame.y_min);
+    // A band at least a few pixels wide, so a single passing value still shows.
+    const double width = std::max(4.0, high.x - low.x);
+    svg.rectangle(low.x - (width - (high.x - low.x)) / 2, low.y, width, high.y - low.y, "#cde8c6");
+  }
+  draw_axes(svg, frame, sweep.name, sweep.name + (sweep.unit.empty() ? "" : " [" + sweep.unit + "]"),
+            "distance [m]");
+  svg.line(frame.at(frame.x_min, success_distance_m), frame.at(frame.x_max, success_distance_m),
+           {"#888", 1.0, "5,4", 1.0});
+  svg.line(frame.at(sweep.nominal, frame.y_min), frame.at(sweep.nominal, frame.y_max),
+           {"#888", 1.0, "2,3", 1.0});
+  std::vector<Point> mean, minimum;
+  for (std::size_t index = 0; index < sweep.values.size(); ++index) {
+    mean.push_back(frame.at(sweep.values[index], sweep.mean_distance_m[index]));
+    minimum.push_back(frame.at(sweep.values[index], sweep.min_distance_m[index]));
+  }
+  svg.polyline(mean, {series_color(0), 1.8, "", 1.0});
+  svg.polyline(minimum, {series_color(1), 1.5, "4,3", 1.0});
+  for (std::size_t index = 0; index < mean.size(); ++index) {
+    svg.circle(mean[index], 3, series_color(0));
+    svg.circle(minimum[index], 2.5, series_color(1));
+  }
+  svg.text({kLeft, kHeight - 14},
+           "Mean (solid) and minimum (dashed) over the postures; green: every posture past " +
+               fixed_text(success_distance_m, 0) + " m; dotted: nominal.",
+           10, TextAnchor::start, "#444");
+  return svg.str();
+}
+
+std::string robustness_markdown(const experiment::RobustnessResult& result,
+                                const std::string& design_name, const std::string& command,
+                                int heading_level) {
+  const std::string heading(std::size_t(heading_level), '#');
+  std::ostringstream out;
+  out << heading << " Robustness of " << design_name << "\n\n";
+  out << "Made by `" << command << "`. Each quantity alone across the variations file's range, "
+      << "the rest of the robot as modelled (its sensing as the file says); a value passes when "
+      << "every posture walks past "
+      << fixed_text(result.success_distance_m, 0) << " m.\n\n";
+  out << "| quantity | unit | range | passing range | worst minimum [m] | figure |\n"
+      << "|---|---|---|---|---|---|\n";
+  for (const experiment::ParameterSweep& sweep : result.parameters) {
+    const double worst = *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end());
+    out << "| `" << sweep.name << "` | " << sweep.unit << " | " << range_text(sweep.range) << " | "
+        << (sweep.passing_range ? range_text(*sweep.passing_range) : std::string("none")) << " | "
+        << fixed_text(worst, 2) << " | ![" << sweep.name << "](" << parameter_sweep_file_name(sweep)
+        << ") |\n";
+  }
+  const experiment::MonteCarloResult& monte_carlo = result.monte_carlo;
+  out << "\nMonte Carlo: " << monte_carlo.robots << " robots with everything drawn at once "
+      << "(episode seeds " << monte_carlo.first_seed << " to "
+      << monte_carlo.first_seed + std::uint64_t(monte_carlo.robots) - 1 << "): "
+      << fixed_text(100.0 * monte_carlo.success_rate, 0) << "% walk past "
+      << fixed_text(result.success_distance_m, 0) << " m; distance mean "
+      << fixed_text(monte_carlo.mean_distance_m, 2) << " m, minimum "
+      << fixed_text(monte_carlo.min_distance_m, 2) << " m.\n";
+  return out.str();
+}
+
+}  // namespace ep::report

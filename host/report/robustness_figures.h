@@ -1,0 +1,23 @@
+// A robustness study's figures and page (host/experiment/robustness.h): per swept quantity,
+// distance against its value (mean and minimum over the postures) with the passing band
+// shaded, and robustness.md, the table of passing ranges and the Monte Carlo.
+#pragma once
+
+#include <string>
+
+#include "host/experiment/robustness.h"
+
+namespace ep::report {
+
+std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep, double success_distance_m);
+
+// A file name for the quantity's figure: "ground.friction" -> "robustness-ground-friction.svg".
+std::string parameter_sweep_file_name(const experiment::ParameterSweep& sweep);
+
+// The table as Markdown: quantity, unit, the file's range, the passing range, the worst minimum
+// distance; then the Monte Carlo. `heading_level` 1 for a page of its own, 2 inside a report.
+std::string robustness_markdown(const experiment::RobustnessResult& result,
+                                const std::string& design_name, const std::string& command,
+                                int heading_level);
+
+}  // namespace ep::report
