@@ -178,8 +178,9 @@ if(EP_BUILD_HOST)
   ep_add_test(NAME host_train_test
               SOURCES host/train/trainer_test.cpp
                       host/experiment/sweep_test.cpp
+                      host/experiment/robustness_test.cpp
               LABELS integration
-              LIBRARIES ep::host_experiment)
+              LIBRARIES ep::host_report)
   ep_add_test(NAME host_export_test
               SOURCES host/export/export_parity_test.cpp
                       host/export/muscle_spec_test.cpp

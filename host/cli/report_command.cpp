@@ -9,11 +9,13 @@
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
+#include "host/common/json_file.h"
 #include "host/design/design_file.h"
 #include "host/render/episode_video.h"
 #include "host/report/body_matrices.h"
 #include "host/report/html_report.h"
 #include "host/report/markdown_report.h"
+#include "host/report/robustness_figures.h"
 #include "host/report/leg_drawing.h"
 #include "host/report/sweep_figures.h"
 #include "host/sim/leg_geometry.h"
@@ -32,8 +34,9 @@ constexpr CommandSpec kCommand{
     "Writes DIR/report.html, one self-contained page, and its figures as SVG in\n"
     "DIR/figures/: training curves per network size (the paper's Fig. 3 and 5), the size\n"
     "summary, the best single-neuron design's R and K (Eq. 21), its leg drawing (Fig. 6)\n"
-    "and a GIF of it walking. DIR is a sweep folder (ep sweep --out) or a folder of "
-    "sweeps.\n",
+    "and a GIF of it walking; and where DIR has a robustness.json (ep robustness --out),\n"
+    "the robustness table and figures. DIR is a sweep folder (ep sweep --out), a folder of\n"
+    "sweeps, or a robustness folder.\n",
     kOptions, false, 1, "one folder"};
 
 std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& folder) {
@@ -48,9 +51,10 @@ std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& fold
       sweeps.push_back(entry.path());
     }
   }
-  if (sweeps.empty()) {
+  if (sweeps.empty() && !std::filesystem::exists(folder / "robustness.json")) {
     throw InputError("'" + folder.string() +
-                     "' holds no sweep (no sweep.json in it or in its subfolders)");
+                     "' holds no sweep (no sweep.json in it or in its subfolders) and no "
+                     "robustness.json");
   }
   std::sort(sweeps.begin(), sweeps.end());
   return sweeps;
@@ -111,7 +115,7 @@ void write_figures(const report::ReportInput& input, const std::filesystem::path
     const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
     write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
   }
-  write_file_atomically(figures / "size_summary.svg", input.summary_svg);
+  if (!input.summary_svg.empty()) write_file_atomically(figures / "size_summary.svg", input.summary_svg);
 }
 
 // Experiment B: the best single-neuron design's body, drawn, and (unless --no-gif) a clip of
@@ -152,6 +156,25 @@ std::optional<report::BodySection> body_section(const report::ReportInput& input
   return body;
 }
 
+// The folder's robustness study (ep robustness --out), its figures into `figures`.
+std::optional<report::RobustnessSection> robustness_section(const std::filesystem::path& folder,
+                                                            const std::filesystem::path& figures) {
+  const std::filesystem::path path = folder / "robustness.json";
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  const nlohmann::json document = read_json_file(path);
+  report::RobustnessSection section;
+  section.result = experiment::robustness_from_json(document);
+  section.design = document.value("design", "");
+  section.command = document.value("command", "");
+  for (const experiment::ParameterSweep& sweep : section.result.parameters) {
+    section.figures_svg.push_back(
+        report::parameter_sweep_svg(sweep, section.result.success_distance_m));
+    write_file_atomically(figures / report::parameter_sweep_file_name(sweep),
+                          section.figures_svg.back());
+  }
+  return section;
+}
+
 }  // namespace
 
 int run_report(std::span<const std::string> arguments) {
@@ -172,16 +195,17 @@ int run_report(std::span<const std::string> arguments) {
                          : "C: conventional",
                      section.groups});
   }
-  input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
+  if (!named.empty()) input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
   const std::filesystem::path figures = folder / "figures";
   write_figures(input, figures);
   input.body = body_section(input, folder, figures, !parsed.has_flag("no-gif"));
+  input.robustness = robustness_section(folder, figures);
   const std::filesystem::path page = folder / "report.html";
   write_file_atomically(page, report::report_html(input));
   write_file_atomically(folder / "summary.md", report::report_markdown(input, "figures"));
-  std::printf("wrote %s and summary.md (%zu sweep%s; figures in %s)\n", page.string().c_str(),
+  std::printf("wrote %s and summary.md (%zu sweep%s%s; figures in %s)\n", page.string().c_str(),
               input.experiments.size(), input.experiments.size() == 1 ? "" : "s",
-              figures.string().c_str());
+              input.robustness ? ", a robustness study" : "", figures.string().c_str());
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include "host/common/number_text.h"
 #include "host/report/base64.h"
 #include "host/report/report_tables.h"
+#include "host/report/robustness_figures.h"
 #include "host/report/svg_document.h"
 
 namespace ep::report {
@@ -48,8 +49,10 @@ std::string report_html(const ReportInput& input) {
       "</code>. Distances are q<sub>T</sub> over 5000 control steps; success means walking past " +
       fixed_text(input.success_distance_m, 0) + " m without falling. Training time of all runs: " +
       fixed_text(total_training_wall_s(input), 0) + " s.</p>\n";
-  html += "<h2>The paper's claims and this report</h2>\n" +
-          html_table(claims_table_header(), claims_table_rows(input));
+  if (!input.experiments.empty()) {
+    html += "<h2>The paper's claims and this report</h2>\n" +
+            html_table(claims_table_header(), claims_table_rows(input));
+  }
   if (!input.summary_svg.empty()) {
     html +=
         "<h2>Network size summary</h2>\n<figure>" + inline_svg(input.summary_svg) + "</figure>\n";
@@ -79,6 +82,19 @@ std::string report_html(const ReportInput& input) {
               base64_encode(body.gif) +
               "\"/><figcaption>The design walking (ep render), seed 1000, unseen in "
               "training.</figcaption></figure>\n";
+    }
+  }
+  if (input.robustness) {
+    const RobustnessSection& robustness = *input.robustness;
+    html += "<h2>Robustness of " + xml_escape(robustness.design) +
+            " on built robots</h2>\n<p>Made by <code>" + xml_escape(robustness.command) +
+            "</code>: each quantity of the variations file alone across its range, the rest as "
+            "modelled; a value passes when every posture walks past " +
+            fixed_text(robustness.result.success_distance_m, 0) + " m.</p>\n";
+    html += html_table(robustness_table_header(), robustness_table_rows(robustness.result));
+    html += "<p>" + xml_escape(monte_carlo_text(robustness.result)) + "</p>\n";
+    for (const std::string& figure : robustness.figures_svg) {
+      html += "<figure>" + inline_svg(figure) + "</figure>\n";
     }
   }
   return html + "</body>\n</html>\n";

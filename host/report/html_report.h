@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "host/experiment/robustness.h"
 #include "host/experiment/sweep_results.h"
 
 namespace ep::report {
@@ -29,11 +30,20 @@ struct BodySection {
   std::string gif;            // the GIF file's bytes; empty when not rendered
 };
 
+// A robustness study found in the folder (robustness.json of `ep robustness --out`).
+struct RobustnessSection {
+  experiment::RobustnessResult result;
+  std::string design;   // the design it judged
+  std::string command;  // the command that made it
+  std::vector<std::string> figures_svg;  // parameter_sweep_svg, one per swept quantity
+};
+
 struct ReportInput {
   std::string title;
   std::vector<ExperimentSection> experiments;
   std::string summary_svg;  // size_summary_svg
   std::optional<BodySection> body;
+  std::optional<RobustnessSection> robustness;
   std::string command;  // how to regenerate the page
   double success_distance_m = 15;
 };

@@ -2,9 +2,9 @@
 
 #include "host/common/number_text.h"
 #include "host/report/report_tables.h"
+#include "host/report/robustness_figures.h"
 
 namespace ep::report {
-namespace {
 
 std::string markdown_table(const std::vector<std::string>& header, const TableRows& rows) {
   auto line = [](const std::vector<std::string>& cells) {
@@ -19,8 +19,6 @@ std::string markdown_table(const std::vector<std::string>& header, const TableRo
   return text;
 }
 
-}  // namespace
-
 std::string report_markdown(const ReportInput& input, const std::string& figures) {
   const double total_s = total_training_wall_s(input);
   std::string text = "# " + input.title + "\n\nRegenerate with `" + input.command +
@@ -28,8 +26,10 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
                      fixed_text(input.success_distance_m, 0) +
                      " m without falling. Training time of all runs: " + fixed_text(total_s, 0) +
                      " s (" + fixed_text(total_s / 3600.0, 2) + " h).\n\n";
-  text += "## The paper's claims and this report\n\n" +
-          markdown_table(claims_table_header(), claims_table_rows(input)) + "\n";
+  if (!input.experiments.empty()) {
+    text += "## The paper's claims and this report\n\n" +
+            markdown_table(claims_table_header(), claims_table_rows(input)) + "\n";
+  }
   if (!input.summary_svg.empty()) {
     text += "## Network size summary\n\n![distance and success per size](" + figures +
             "/size_summary.svg)\n\n";
@@ -55,6 +55,10 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
     if (!body.gif.empty()) {
       text += "\n![the design walking](" + figures + "/single_neuron_walking.gif)\n";
     }
+  }
+  if (input.robustness) {
+    text += "\n" + robustness_markdown(input.robustness->result, input.robustness->design,
+                                       input.robustness->command, 2, figures + "/");
   }
   return text;
 }

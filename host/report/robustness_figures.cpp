@@ -1,10 +1,10 @@
 #include "host/report/robustness_figures.h"
 
 #include <algorithm>
-#include <sstream>
 
 #include "host/common/number_text.h"
 #include "host/report/chart_axes.h"
+#include "host/report/markdown_report.h"
 #include "host/report/svg_document.h"
 
 namespace ep::report {
@@ -70,34 +70,48 @@ std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep, double 
   return svg.str();
 }
 
-std::string robustness_markdown(const experiment::RobustnessResult& result,
-                                const std::string& design_name, const std::string& command,
-                                int heading_level) {
-  const std::string heading(std::size_t(heading_level), '#');
-  std::ostringstream out;
-  out << heading << " Robustness of " << design_name << "\n\n";
-  out << "Made by `" << command << "`. Each quantity alone across the variations file's range, "
-      << "the rest of the robot as modelled (its sensing as the file says); a value passes when "
-      << "every posture walks past "
-      << fixed_text(result.success_distance_m, 0) << " m.\n\n";
-  out << "| quantity | unit | range | passing range | worst minimum [m] | figure |\n"
-      << "|---|---|---|---|---|---|\n";
+std::vector<std::string> robustness_table_header() {
+  return {"quantity", "unit", "range", "passing range", "worst minimum [m]"};
+}
+
+TableRows robustness_table_rows(const experiment::RobustnessResult& result) {
+  TableRows rows;
   for (const experiment::ParameterSweep& sweep : result.parameters) {
     const double worst = *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end());
-    out << "| `" << sweep.name << "` | " << sweep.unit << " | " << range_text(sweep.range) << " | "
-        << (sweep.passing_range ? range_text(*sweep.passing_range) : std::string("none")) << " | "
-        << fixed_text(worst, 2) << " | ![" << sweep.name << "](" << parameter_sweep_file_name(sweep)
-        << ") |\n";
+    rows.push_back({sweep.name, sweep.unit, range_text(sweep.range),
+                    sweep.passing_range ? range_text(*sweep.passing_range) : std::string("none"),
+                    fixed_text(worst, 2)});
   }
+  return rows;
+}
+
+std::string monte_carlo_text(const experiment::RobustnessResult& result) {
   const experiment::MonteCarloResult& monte_carlo = result.monte_carlo;
-  out << "\nMonte Carlo: " << monte_carlo.robots << " robots with everything drawn at once "
-      << "(episode seeds " << monte_carlo.first_seed << " to "
-      << monte_carlo.first_seed + std::uint64_t(monte_carlo.robots) - 1 << "): "
-      << fixed_text(100.0 * monte_carlo.success_rate, 0) << "% walk past "
-      << fixed_text(result.success_distance_m, 0) << " m; distance mean "
-      << fixed_text(monte_carlo.mean_distance_m, 2) << " m, minimum "
-      << fixed_text(monte_carlo.min_distance_m, 2) << " m.\n";
-  return out.str();
+  return "Monte Carlo: " + std::to_string(monte_carlo.robots) +
+         " robots with everything drawn at once (episode seeds " +
+         std::to_string(monte_carlo.first_seed) + " to " +
+         std::to_string(monte_carlo.first_seed + std::uint64_t(monte_carlo.robots) - 1) + "): " +
+         fixed_text(100.0 * monte_carlo.success_rate, 0) + "% walk past " +
+         fixed_text(result.success_distance_m, 0) + " m; distance mean " +
+         fixed_text(monte_carlo.mean_distance_m, 2) + " m, minimum " +
+         fixed_text(monte_carlo.min_distance_m, 2) + " m.";
+}
+
+std::string robustness_markdown(const experiment::RobustnessResult& result,
+                                const std::string& design_name, const std::string& command,
+                                int heading_level, const std::string& figures_prefix) {
+  const std::string heading(std::size_t(heading_level), '#');
+  std::string text = heading + " Robustness of " + design_name + "\n\nMade by `" + command +
+                     "`. Each quantity alone across the variations file's range, the rest of "
+                     "the robot as modelled (its sensing as the file says); a value passes when "
+                     "every posture walks past " +
+                     fixed_text(result.success_distance_m, 0) + " m.\n\n";
+  text += markdown_table(robustness_table_header(), robustness_table_rows(result)) + "\n";
+  text += monte_carlo_text(result) + "\n\n";
+  for (const experiment::ParameterSweep& sweep : result.parameters) {
+    text += "![" + sweep.name + "](" + figures_prefix + parameter_sweep_file_name(sweep) + ")\n";
+  }
+  return text;
 }
 
 }  // namespace ep::report

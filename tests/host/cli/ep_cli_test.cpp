@@ -166,6 +166,36 @@ TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile)
   EXPECT_NE(refused.error.find("bad.toml"), std::string::npos) << refused.error;
 }
 
+TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
+  test::TemporaryDirectory directory;
+  const std::string out = (directory.path() / "study").string();
+  const ProgramRun run =
+      run_ep("robustness " + test::trained_design_path().string() +
+             " --robots 2 --points 2 --postures 1 --episode.control_steps 100 --physics-step "
+             "0.0025 --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("ground.friction"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("monte carlo: 2 robots"), std::string::npos) << run.out;
+  EXPECT_NE(run.error.find("ep robustness: monte carlo done"), std::string::npos) << run.error;
+  const nlohmann::json study = nlohmann::json::parse(test::read_file(out + "/robustness.json"));
+  EXPECT_EQ(study["monte_carlo"]["robots"], 2);
+  EXPECT_EQ(study["parameters"].size(), 12u);
+  for (const char* key : {"name", "unit", "values", "mean_distance_m", "min_distance_m",
+                          "passing_range"}) {
+    EXPECT_TRUE(study["parameters"][0].contains(key)) << key;
+  }
+  EXPECT_TRUE(std::filesystem::exists(out + "/robustness.md"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/robustness-ground-friction.svg"));
+  const ProgramRun report = run_ep("report " + out + " --no-gif");
+  ASSERT_EQ(report.exit_code, 0) << report.error;
+  EXPECT_NE(test::read_file(out + "/summary.md").find("## Robustness of"), std::string::npos);
+  EXPECT_NE(test::read_file(out + "/report.html").find("on built robots"), std::string::npos);
+  const ProgramRun refused =
+      run_ep("robustness " + test::trained_design_path().string() + " --points 1");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.error.find("--points"), std::string::npos) << refused.error;
+}
+
 TEST(EpCli, EvalHelpListsEverySetting) {
   const ProgramRun run = run_ep("eval --help");
   ASSERT_EQ(run.exit_code, 0);
