@@ -113,7 +113,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   # vcan9 and DDS domain 49 are firmware.on_vcan's.
   foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
                        bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
-                       flood bus_noise)
+                       flood bus_noise built_robot)
     if(_ep_interface EQUAL 9)
       set(_ep_interface 10)
     endif()

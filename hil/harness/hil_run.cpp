@@ -18,9 +18,11 @@
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
+#include "host/config/variations_file.h"
 #include "host/design/design_file.h"
 #include "host/weights/weights_file_reader.h"
 #include "host/sim/design_model.h"
+#include "host/sim/built_robot.h"
 #include "host/sim/episode_runner.h"
 #include "shared/fixed/actuators_fit.h"
 #include "shared/fixed/scale_conversion.h"
@@ -42,6 +44,8 @@ struct Bench {
   std::filesystem::path actuators_path;
   fixed::ControllerWeights weights;
   double period_s = 0;
+  // The robot the plant is, when the scenario names one built differently from the model.
+  std::optional<BuiltRobot> built;
 };
 
 double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
@@ -305,7 +309,8 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   options.random_seed = seed * 0x9E3779B97F4A7C15ull + 1;
   BusPlant plant(socket, bench.motors, setup.scenario, options, &log, second_node.rogue());
   const Clock::time_point start = Clock::now();
-  const EpisodeResult episode = runner.run(design, seed, nullptr, &plant);
+  const BuiltRobot* built = bench.built ? &*bench.built : nullptr;
+  const EpisodeResult episode = runner.run(design, seed, nullptr, &plant, built);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   result.distance_m = episode.distance_m;
   result.fell = episode.fell;
@@ -334,7 +339,7 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   record_safe_state(result, plant, second_producer);
   if (setup.lockstep) check_recording(result, bench, recording);
   // The host's own run of the same design and seed: what the HIL is measured against.
-  result.host_distance_m = runner.run(design, seed).distance_m;
+  result.host_distance_m = runner.run(design, seed, nullptr, nullptr, built).distance_m;
   judge_seed(result, setup.scenario.expect);
   return result;
 }
@@ -363,6 +368,10 @@ HilOutcome run_hil(const HilSetup& setup) {
   }
   validate_run_config(config);
   const RobotModel robot = load_design_model(design_file, config);
+  if (scenario.variations) {
+    bench.built = draw_robot(read_variations_file(*scenario.variations), robot,
+                             robot_seed(scenario.robot_seed));
+  }
 
   const motor::ActuatorsConfig actuators = bench_actuators(setup, bench.weights);
   bench.motors = emulated_motors(bench.weights, actuators, scenario);

@@ -163,7 +163,8 @@ Scenario read_scenario_file(const std::filesystem::path& path) {
   const json document = read_json_file(path);
   check_keys(document,
              {"format", "version", "name", "description", "control_steps", "seeds", "reply_bytes",
-              "driver_timeout_ticks", "after_safe_ticks", "faults", "expect"},
+              "driver_timeout_ticks", "after_safe_ticks", "variations", "robot_seed", "faults",
+              "expect"},
              path, "");
   if (document.value("format", "") != "ep-hil-scenario" || document.value("version", 0) != 1) {
     refuse(path, "must have \"format\": \"ep-hil-scenario\" and \"version\": 1");
@@ -200,6 +201,15 @@ Scenario read_scenario_file(const std::filesystem::path& path) {
   if (document.contains("after_safe_ticks")) {
     scenario.after_safe_ticks =
         std::uint32_t(integer(document["after_safe_ticks"], path, "after_safe_ticks", 1, 100000));
+  }
+  if (document.contains("variations")) {
+    if (!document["variations"].is_string()) refuse(path, "variations must be a file name");
+    scenario.variations = path.parent_path() / document["variations"].get<std::string>();
+    if (!document.contains("robot_seed")) refuse(path, "variations needs a robot_seed");
+  }
+  if (document.contains("robot_seed")) {
+    if (!scenario.variations) refuse(path, "robot_seed needs a variations file");
+    scenario.robot_seed = std::uint64_t(integer(document["robot_seed"], path, "robot_seed", 0, 1LL << 62));
   }
   if (document.contains("faults")) {
     const json& faults = document["faults"];

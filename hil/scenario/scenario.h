@@ -12,6 +12,11 @@
 //     "driver_timeout_ticks": 20,     a driver zeroes its torque after this long without commands
 //                                     (default: motor::kDriverTimeout)
 //     "after_safe_ticks": 10,         ticks the plant keeps running once the firmware is SAFE
+//     "variations": "../../models/variations/default.toml",
+//     "robot_seed": 7,                the plant is the robot of this episode seed (as ep eval
+//                                     --variations FILE --seed 7 draws it) from the file
+//                                     (relative to the scenario file), as built
+//                                     (host/sim/built_robot.h); the host's run beside it too
 //     "faults": [
 //       {"type": "frame_loss", "start_step": 0, "rate": 0.01},
 //       {"type": "delay", "start_step": 0, "ticks": 1},
@@ -100,6 +105,9 @@ struct Scenario {
   std::optional<int> reply_bytes;  // none: the actuators file's
   std::uint32_t driver_timeout_ticks = std::uint32_t(motor::kDriverTimeout.default_value);
   std::uint32_t after_safe_ticks = 10;
+  // The robot as built, when the scenario names one: drawn from this file with robot_seed.
+  std::optional<std::filesystem::path> variations;
+  std::uint64_t robot_seed = 0;
   std::vector<Fault> faults;
   Expectation expect;
 };

@@ -33,7 +33,15 @@ TEST(Scenario, EveryShippedScenarioReadsAndNamesItsExpectation) {
     EXPECT_EQ(scenario.expect.safe_cause.has_value(), detectable_fault);
     ++count;
   }
-  EXPECT_EQ(count, 15);
+  EXPECT_EQ(count, 16);
+}
+
+TEST(Scenario, ABuiltRobotIsNamedByAVariationsFileBesideTheScenarioAndARobotSeed) {
+  const Scenario scenario = read_scenario_file(kScenarios / "built_robot.json");
+  ASSERT_TRUE(scenario.variations.has_value());
+  EXPECT_TRUE(std::filesystem::is_regular_file(*scenario.variations)) << scenario.variations->string();
+  EXPECT_EQ(scenario.variations->filename(), "default.toml");
+  EXPECT_EQ(scenario.robot_seed, 115u);
 }
 
 TEST(Scenario, ReadsTheSecondNodesFaults) {
@@ -109,6 +117,8 @@ TEST(Scenario, RefusesMalformedFilesNamingTheProblem) {
   expect_refused("{" + head + R"(, "faults": [{"type": "bad_sync", "frames": 3}]})",
                  "frames applies only to flood");
   expect_refused("{" + head + R"(, "faults": [{"type": "flood", "frames": 0}]})", "frames");
+  expect_refused("{" + head + R"(, "robot_seed": 3})", "robot_seed needs a variations file");
+  expect_refused("{" + head + R"(, "variations": "v.toml"})", "variations needs a robot_seed");
   expect_refused("{" + head + R"(, "expect": {"safe_cause": 3}})", "safe_cause");
   expect_refused("{" + head, "JSON");
 }
