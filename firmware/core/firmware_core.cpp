@@ -162,7 +162,8 @@ bool FirmwareCore::unanswered_between_answered() {
 
 FrameVerdict FirmwareCore::on_reply(const can::Frame& frame) {
   motor::MotorReply reply;
-  if (frame.size != config_.reply_bytes || !motor::decode_reply(frame.bytes(), config_.ranges, reply)) {
+  if (frame.size != config_.reply_bytes ||
+      !motor::decode_reply(frame.bytes(), config_.ranges, reply)) {
     ++counters_.ignored_frames;
     return FrameVerdict::ignored;
   }
@@ -201,7 +202,8 @@ SafeCause FirmwareCore::implausibility(int joint, const motor::MotorReply& reply
   // Since the last reply the motor can have turned at most its no-load speed for the ticks in
   // between, plus one period for when within its tick each reply was taken, plus a position step
   // of rounding at either end.
-  const float elapsed_s = float(ticks_ - last.tick + 1) * 1e-6f * float(weights_->control_period_us);
+  const float elapsed_s =
+      float(ticks_ - last.tick + 1) * 1e-6f * float(weights_->control_period_us);
   const float largest_move_rad =
       speed_limit * elapsed_s + 2.0f * motor::value_step(config_.ranges.position_rad, 16);
   if (!(std::abs(reply.position_rad - last.motor_position_rad) <= largest_move_rad)) {
@@ -232,7 +234,8 @@ void FirmwareCore::take_reply(int joint, const motor::MotorReply& reply) {
 
 void FirmwareCore::close_reply_cycle() {
   for (ReplyAccount& account : accounts_) {
-    account.rejected_ticks = account.rejected_now != SafeCause::none ? account.rejected_ticks + 1 : 0;
+    account.rejected_ticks =
+        account.rejected_now != SafeCause::none ? account.rejected_ticks + 1 : 0;
     if (account.rejected_ticks >= config_.rejected_feedback_ticks) raise(account.rejected_now);
     account.rejected_now = SafeCause::none;
     account.unanswered = (account.unanswered << 1) & unanswered_window_;

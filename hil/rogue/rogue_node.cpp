@@ -24,7 +24,11 @@ bool same_frame(const can::Frame& a, const can::Frame& b) {
 RogueNode::RogueNode(can::CanSocket& socket, const Scenario& scenario,
                      const std::array<MotorSetup, robot::kActuatedJointCount>& motors,
                      std::uint32_t reply_can_id, CandumpLog* log)
-    : socket_(socket), scenario_(scenario), motors_(motors), reply_can_id_(reply_can_id), log_(log) {}
+    : socket_(socket),
+      scenario_(scenario),
+      motors_(motors),
+      reply_can_id_(reply_can_id),
+      log_(log) {}
 
 bool RogueNode::has_faults() const {
   return std::any_of(scenario_.faults.begin(), scenario_.faults.end(),
@@ -66,7 +70,8 @@ void RogueNode::before_sync(std::uint64_t tick, int episode_step, const Delivere
     const std::array<std::uint8_t, 1> counter{1};  // a CANopen SYNC counter: not this bus's SYNC
     send(motor::kSyncCanId, counter, time_s, true, tick);
   }
-  if (active(FaultType::spoofed_feedback, episode_step, &fault) && replies[std::size_t(fault->joint)]) {
+  if (active(FaultType::spoofed_feedback, episode_step, &fault) &&
+      replies[std::size_t(fault->joint)]) {
     DeliveredReply spoof = *replies[std::size_t(fault->joint)];
     // The genuine reply with its 12-bit velocity at the top code, +50 rad/s on an AK80-6.
     spoof.data[3] = 0xFF;
@@ -88,9 +93,14 @@ void RogueNode::before_sync(std::uint64_t tick, int episode_step, const Delivere
   if (active(FaultType::flood, episode_step, &fault)) {
     for (int frame = 0; frame < fault->frames; ++frame) {
       const std::uint32_t sequence = flood_sequence_++;
-      const std::array<std::uint8_t, 8> payload{
-          std::uint8_t(sequence >> 24), std::uint8_t(sequence >> 16), std::uint8_t(sequence >> 8),
-          std::uint8_t(sequence), 0xF1, 0x00, 0xD0, 0x0D};
+      const std::array<std::uint8_t, 8> payload{std::uint8_t(sequence >> 24),
+                                                std::uint8_t(sequence >> 16),
+                                                std::uint8_t(sequence >> 8),
+                                                std::uint8_t(sequence),
+                                                0xF1,
+                                                0x00,
+                                                0xD0,
+                                                0x0D};
       send(kFloodFirstId + sequence % kFloodIds, payload, time_s, false, tick);
     }
   }

@@ -23,8 +23,10 @@ namespace {
 constexpr OptionSpec kOptions[] = {
     {"variations", "FILE.toml",
      "How built robots may differ (default: the shipped models/variations/default.toml)."},
-    {"robots", "N", "Monte Carlo robots, everything drawn at once, one episode each (default 100)."},
-    {"seed", "S", "Episode seed of the first Monte Carlo robot (default 2000: unseen in training)."},
+    {"robots", "N",
+     "Monte Carlo robots, everything drawn at once, one episode each (default 100)."},
+    {"seed", "S",
+     "Episode seed of the first Monte Carlo robot (default 2000: unseen in training)."},
     {"points", "N", "Values per swept quantity, the range's ends included (default 7)."},
     {"postures", "N", "Initial postures per value, seeds 1000.. (default 10)."},
     {"physics-step", "DT", "MuJoCo time step [s] (default 0.0005: the 5x finer judging step)."},
@@ -43,10 +45,13 @@ constexpr CommandSpec kCommand{
     "postures, giving the range over which every posture still walks past the success\n"
     "distance; (b) a Monte Carlo of robots with everything drawn at once. Prints the table\n"
     "and a progress line on stderr.\n",
-    kOptions, true, 1, "one design file"};
+    kOptions,
+    true,
+    1,
+    "one design file"};
 
-int count_option(const ParsedCommandLine& parsed, std::string_view option, int fallback,
-                 int least, int most) {
+int count_option(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
+                 int most) {
   const std::string* text = parsed.value(option);
   if (!text) return fallback;
   const unsigned long long value = parse_unsigned(option, *text);
@@ -63,10 +68,10 @@ void print_table(const experiment::RobustnessResult& result) {
   for (const experiment::ParameterSweep& sweep : result.parameters) {
     const std::string range =
         "[" + fixed_text(sweep.range.min, 3) + ", " + fixed_text(sweep.range.max, 3) + "]";
-    const std::string passing =
-        sweep.passing_range ? "[" + fixed_text(sweep.passing_range->min, 3) + ", " +
-                                  fixed_text(sweep.passing_range->max, 3) + "]"
-                            : std::string("none");
+    const std::string passing = sweep.passing_range
+                                    ? "[" + fixed_text(sweep.passing_range->min, 3) + ", " +
+                                          fixed_text(sweep.passing_range->max, 3) + "]"
+                                    : std::string("none");
     double worst = sweep.min_distance_m.front();
     for (const double distance : sweep.min_distance_m) worst = std::min(worst, distance);
     std::printf("%-30s %-8s %-18s %-18s %.2f\n", sweep.name.c_str(), sweep.unit.c_str(),
@@ -139,7 +144,8 @@ int run_robustness(std::span<const std::string> arguments) {
   document["variations"] = variations_path.string();
   document["physics_step_s"] = config.episode.physics_step_s;
   document["command"] = command;
-  if (const std::string* out = parsed.value("out")) write_outputs(*out, document, result, file, command);
+  if (const std::string* out = parsed.value("out"))
+    write_outputs(*out, document, result, file, command);
   if (parsed.has_flag("json")) {
     std::printf("%s\n", document.dump().c_str());
   } else {

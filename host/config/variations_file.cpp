@@ -65,8 +65,8 @@ ValueSpan read_span(const json& value, const SpanKey& key, const std::filesystem
                      std::to_string(span.max));
   }
   if (!(span.min >= key.least && span.max <= key.most)) {
-    refuse(path, name + " must lie " + bounds(key) + " (given [" + std::to_string(span.min) +
-                     ", " + std::to_string(span.max) + "])");
+    refuse(path, name + " must lie " + bounds(key) + " (given [" + std::to_string(span.min) + ", " +
+                     std::to_string(span.max) + "])");
   }
   if (key.integer && (std::floor(span.min) != span.min || std::floor(span.max) != span.max)) {
     refuse(path, name + " counts whole control periods: its ends must be integers");

@@ -36,8 +36,8 @@ std::vector<Quantity> quantities() {
        [](BuiltRobot& robot, double value) { robot.torso_payload_kg = value; }},
       {"joints.damping_scale", "x", &RobotVariations::joint_damping_scale, 1.0, false,
        all_joints(&BuiltRobot::joint_damping_scale)},
-      {"joints.coulomb_friction_nm", "N m", &RobotVariations::joint_coulomb_friction_nm, 0.0,
-       false, all_joints(&BuiltRobot::joint_coulomb_friction_nm)},
+      {"joints.coulomb_friction_nm", "N m", &RobotVariations::joint_coulomb_friction_nm, 0.0, false,
+       all_joints(&BuiltRobot::joint_coulomb_friction_nm)},
       {"joints.armature_scale", "x", &RobotVariations::rotor_armature_scale, 1.0, false,
        all_joints(&BuiltRobot::rotor_armature_scale)},
       {"motors.torque_scale", "x", &RobotVariations::motor_torque_scale, 1.0, false,
@@ -115,7 +115,9 @@ RobustnessResult run_robustness(const Design& design, const RobotModel& robot,
   long total = long(options.robots);
   for (const Quantity& quantity : swept) {
     total += long(sweep_values(variations.*(quantity.span), quantity.nominal, options.points,
-                               quantity.integer).size()) * options.postures;
+                               quantity.integer)
+                      .size()) *
+             options.postures;
   }
   train::PopulationEvaluator evaluator(robot, config, options.threads);
   long done = 0;
@@ -134,7 +136,8 @@ RobustnessResult run_robustness(const Design& design, const RobotModel& robot,
       robots[index].max_pulley_radius_mm = variations.max_pulley_radius_mm;
       quantity.apply(robots[index], sweep.values[index]);
     }
-    const std::vector<EpisodeResult> results = evaluator.evaluate_on_robots(design, robots, postures);
+    const std::vector<EpisodeResult> results =
+        evaluator.evaluate_on_robots(design, robots, postures);
     for (std::size_t index = 0; index < robots.size(); ++index) {
       const std::span<const EpisodeResult> episodes(results.data() + index * postures.size(),
                                                     postures.size());

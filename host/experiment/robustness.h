@@ -23,12 +23,12 @@
 namespace ep::experiment {
 
 struct RobustnessOptions {
-  int points = 7;                             // values per swept quantity, ends included
-  int postures = 10;                          // initial postures per value
-  std::uint64_t first_posture_seed = 1000;    // unseen in training
-  int robots = 100;                           // Monte Carlo robots, one episode each
-  std::uint64_t first_robot_seed = 2000;      // their episode seeds (robot and posture)
-  int threads = 0;                            // 0: every core
+  int points = 7;                           // values per swept quantity, ends included
+  int postures = 10;                        // initial postures per value
+  std::uint64_t first_posture_seed = 1000;  // unseen in training
+  int robots = 100;                         // Monte Carlo robots, one episode each
+  std::uint64_t first_robot_seed = 2000;    // their episode seeds (robot and posture)
+  int threads = 0;                          // 0: every core
 };
 
 struct ParameterSweep {
@@ -39,7 +39,7 @@ struct ParameterSweep {
   std::vector<double> values;
   std::vector<double> mean_distance_m;  // over the postures, per value
   std::vector<double> min_distance_m;
-  std::vector<bool> passing;            // every posture succeeded
+  std::vector<bool> passing;  // every posture succeeded
   // The run of passing values that holds the nominal one: [lowest, highest]; none when the
   // design fails at the nominal value itself.
   std::optional<ValueSpan> passing_range;

@@ -1,6 +1,7 @@
 #include "host/report/robustness_figures.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "host/common/number_text.h"
 #include "host/report/chart_axes.h"
@@ -31,12 +32,15 @@ std::string parameter_sweep_file_name(const experiment::ParameterSweep& sweep) {
   return name;
 }
 
-std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep, double success_distance_m) {
+std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep,
+                                double success_distance_m) {
   SvgDocument svg(kWidth, kHeight);
   svg.title("Distance against " + sweep.name);
-  double y_low = std::min(0.0, *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end()));
-  double y_high = std::max(1.2 * success_distance_m,
-                           *std::max_element(sweep.mean_distance_m.begin(), sweep.mean_distance_m.end()));
+  double y_low =
+      std::min(0.0, *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end()));
+  double y_high =
+      std::max(1.2 * success_distance_m,
+               *std::max_element(sweep.mean_distance_m.begin(), sweep.mean_distance_m.end()));
   const ChartFrame frame = make_frame(kLeft, kTop, kPlotWidth, kPlotHeight, sweep.values.front(),
                                       sweep.values.back(), y_low, y_high);
   if (sweep.passing_range) {
@@ -46,8 +50,8 @@ std::string parameter_sweep_svg(const experiment::ParameterSweep& sweep, double 
     const double width = std::max(4.0, high.x - low.x);
     svg.rectangle(low.x - (width - (high.x - low.x)) / 2, low.y, width, high.y - low.y, "#cde8c6");
   }
-  draw_axes(svg, frame, sweep.name, sweep.name + (sweep.unit.empty() ? "" : " [" + sweep.unit + "]"),
-            "distance [m]");
+  draw_axes(svg, frame, sweep.name,
+            sweep.name + (sweep.unit.empty() ? "" : " [" + sweep.unit + "]"), "distance [m]");
   svg.line(frame.at(frame.x_min, success_distance_m), frame.at(frame.x_max, success_distance_m),
            {"#888", 1.0, "5,4", 1.0});
   svg.line(frame.at(sweep.nominal, frame.y_min), frame.at(sweep.nominal, frame.y_max),
@@ -77,7 +81,8 @@ std::vector<std::string> robustness_table_header() {
 TableRows robustness_table_rows(const experiment::RobustnessResult& result) {
   TableRows rows;
   for (const experiment::ParameterSweep& sweep : result.parameters) {
-    const double worst = *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end());
+    const double worst =
+        *std::min_element(sweep.min_distance_m.begin(), sweep.min_distance_m.end());
     rows.push_back({sweep.name, sweep.unit, range_text(sweep.range),
                     sweep.passing_range ? range_text(*sweep.passing_range) : std::string("none"),
                     fixed_text(worst, 2)});
@@ -90,8 +95,8 @@ std::string monte_carlo_text(const experiment::RobustnessResult& result) {
   return "Monte Carlo: " + std::to_string(monte_carlo.robots) +
          " robots with everything drawn at once (episode seeds " +
          std::to_string(monte_carlo.first_seed) + " to " +
-         std::to_string(monte_carlo.first_seed + std::uint64_t(monte_carlo.robots) - 1) + "): " +
-         fixed_text(100.0 * monte_carlo.success_rate, 0) + "% walk past " +
+         std::to_string(monte_carlo.first_seed + std::uint64_t(monte_carlo.robots) - 1) +
+         "): " + fixed_text(100.0 * monte_carlo.success_rate, 0) + "% walk past " +
          fixed_text(result.success_distance_m, 0) + " m; distance mean " +
          fixed_text(monte_carlo.mean_distance_m, 2) + " m, minimum " +
          fixed_text(monte_carlo.min_distance_m, 2) + " m.";

@@ -91,10 +91,12 @@ LegBodies built_leg_bodies(const body::BodyDesign<double>& design_body, const Bu
       for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
         double& arm = body.moment_arm_m[row][std::size_t(joint)];
         if (arm == 0.0) continue;  // no pulley at this joint
-        const double change_m = 1e-3 * built.pulley_radius_mm[std::size_t(leg)][row][std::size_t(joint)];
+        const double change_m =
+            1e-3 * built.pulley_radius_mm[std::size_t(leg)][row][std::size_t(joint)];
         arm += (arm > 0.0 ? change_m : -change_m) / scale;
       }
-      body.stiffness[row] *= std::sqrt(1.0 + 0.01 * built.spring_rate_percent[std::size_t(leg)][row]);
+      body.stiffness[row] *=
+          std::sqrt(1.0 + 0.01 * built.spring_rate_percent[std::size_t(leg)][row]);
       body.bias_m[row] -= 1e-3 * built.natural_length_mm[std::size_t(leg)][row] / scale;
     }
   }
@@ -125,7 +127,8 @@ void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& m
   for (std::size_t joint = 0; joint < robot.joints().size(); ++joint) {
     const int dof = robot.joints()[joint].dof_address;
     model.dof_damping[dof] = original.dof_damping[dof] * built.joint_damping_scale[joint];
-    model.dof_frictionloss[dof] = original.dof_frictionloss[dof] + built.joint_coulomb_friction_nm[joint];
+    model.dof_frictionloss[dof] =
+        original.dof_frictionloss[dof] + built.joint_coulomb_friction_nm[joint];
     model.dof_armature[dof] = original.dof_armature[dof] * built.rotor_armature_scale[joint];
     constants_changed |= model.dof_armature[dof] != original.dof_armature[dof];
   }
@@ -142,11 +145,13 @@ nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot
   nlohmann::json muscles = nlohmann::json::array();
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
-      muscles.push_back({{"leg", leg},
-                         {"row", muscle},
-                         {"spring_rate_percent", built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)]},
-                         {"natural_length_mm", built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)]},
-                         {"pulley_radius_mm", built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)]}});
+      muscles.push_back(
+          {{"leg", leg},
+           {"row", muscle},
+           {"spring_rate_percent",
+            built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)]},
+           {"natural_length_mm", built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)]},
+           {"pulley_radius_mm", built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)]}});
     }
   }
   return {{"ground_friction", built.ground_friction},

@@ -2,9 +2,9 @@
 // where it says, and bad files are refused naming the file and the key.
 #include "host/config/variations_file.h"
 
-#include <gtest/gtest.h>
-
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
 #include "tests/support/paths.h"
@@ -37,13 +37,12 @@ TEST(VariationsFile, TheShippedDefaultHoldsTheRangesItDocuments) {
 TEST(VariationsFile, TheNominalFileFixesEveryQuantityAtTheModelsValue) {
   const RobotVariations nominal = read_variations_file(kVariations / "nominal.toml");
   const RobotVariations defaults{};
-  for (const auto& [read, expected] :
-       {std::pair{nominal.ground_friction, defaults.ground_friction},
-        {nominal.link_mass_scale, defaults.link_mass_scale},
-        {nominal.joint_damping_scale, defaults.joint_damping_scale},
-        {nominal.motor_torque_scale, defaults.motor_torque_scale},
-        {nominal.latency_periods, defaults.latency_periods},
-        {nominal.natural_length_mm, defaults.natural_length_mm}}) {
+  for (const auto& [read, expected] : {std::pair{nominal.ground_friction, defaults.ground_friction},
+                                       {nominal.link_mass_scale, defaults.link_mass_scale},
+                                       {nominal.joint_damping_scale, defaults.joint_damping_scale},
+                                       {nominal.motor_torque_scale, defaults.motor_torque_scale},
+                                       {nominal.latency_periods, defaults.latency_periods},
+                                       {nominal.natural_length_mm, defaults.natural_length_mm}}) {
     EXPECT_TRUE(read.fixed());
     EXPECT_EQ(read.min, expected.min);
   }

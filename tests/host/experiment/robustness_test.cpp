@@ -3,9 +3,9 @@
 // JSON that ep report reads back.
 #include "host/experiment/robustness.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+
+#include <gtest/gtest.h>
 
 #include "host/common/input_error.h"
 #include "host/design/design_file.h"
@@ -47,9 +47,10 @@ RobotModel* RobustnessTest::robot_ = nullptr;
 
 TEST_F(RobustnessTest, SweepsEachFreeQuantityOverItsRangeWithTheNominalValueAmongThePoints) {
   test::TemporaryDirectory directory;
-  const RobotVariations variations = read_variations_file(directory.write(
-      "v.toml", "format = \"ep-variations\"\nversion = 1\n[ground]\nfriction = [0.05, 1.2]\n"
-                "[motors]\nlatency_periods = [0, 2]\n"));
+  const RobotVariations variations = read_variations_file(
+      directory.write("v.toml",
+                      "format = \"ep-variations\"\nversion = 1\n[ground]\nfriction = [0.05, 1.2]\n"
+                      "[motors]\nlatency_periods = [0, 2]\n"));
   const RobustnessResult result =
       run_robustness(file_->design, *robot_, file_->config, variations, small());
   ASSERT_EQ(result.parameters.size(), 2u);  // the fixed ones are not swept
@@ -90,9 +91,11 @@ TEST_F(RobustnessTest, TheSameStudyGivesTheSameFiguresAndReadsBackFromItsJson) {
       read_variations_file(test::source_dir() / "models" / "variations" / "default.toml");
   RobustnessOptions options = small();
   options.points = 2;
-  const RobustnessResult first = run_robustness(file_->design, *robot_, file_->config, variations, options);
+  const RobustnessResult first =
+      run_robustness(file_->design, *robot_, file_->config, variations, options);
   options.threads = 1;
-  const RobustnessResult second = run_robustness(file_->design, *robot_, file_->config, variations, options);
+  const RobustnessResult second =
+      run_robustness(file_->design, *robot_, file_->config, variations, options);
   EXPECT_EQ(robustness_json(first), robustness_json(second));  // any thread count
   EXPECT_EQ(first.parameters.size(), 12u);
   EXPECT_EQ(robustness_json(robustness_from_json(robustness_json(first))), robustness_json(first));

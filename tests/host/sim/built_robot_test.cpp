@@ -3,10 +3,10 @@
 // scale, and each variation reaching the simulation.
 #include "host/sim/built_robot.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
+
+#include <gtest/gtest.h>
 
 #include "host/design/design_file.h"
 #include "host/design/pulley_scale.h"
@@ -39,7 +39,8 @@ RobotModel* BuiltRobotTest::robot_ = nullptr;
 
 TEST_F(BuiltRobotTest, ARobotDrawnFromTheNominalFileRunsTheNominalEpisodeBitForBit) {
   const RobotVariations nominal = read_variations_file(kVariations / "nominal.toml");
-  for (const MuscleRealization muscles : {MuscleRealization::physical, MuscleRealization::emulated}) {
+  for (const MuscleRealization muscles :
+       {MuscleRealization::physical, MuscleRealization::emulated}) {
     SCOPED_TRACE(body::muscle_realization_name(muscles));
     RunConfig config = file_->config;
     config.episode.muscles = muscles;
@@ -76,7 +77,8 @@ TEST_F(BuiltRobotTest, TheSameSeedDrawsTheSameRobotAndEveryValueLiesInItsRange) 
       ASSERT_TRUE(within(robot.joint_damping_scale[joint], variations.joint_damping_scale));
       ASSERT_TRUE(within(robot.motor_torque_scale[joint], variations.motor_torque_scale));
       ASSERT_TRUE(within(robot.rotor_armature_scale[joint], variations.rotor_armature_scale));
-      ASSERT_TRUE(within(robot.joint_coulomb_friction_nm[joint], variations.joint_coulomb_friction_nm));
+      ASSERT_TRUE(
+          within(robot.joint_coulomb_friction_nm[joint], variations.joint_coulomb_friction_nm));
     }
     ASSERT_TRUE(within(robot.latency_periods, variations.latency_periods));
     ++latencies[std::size_t(robot.latency_periods)];
@@ -85,7 +87,8 @@ TEST_F(BuiltRobotTest, TheSameSeedDrawsTheSameRobotAndEveryValueLiesInItsRange) 
         ASSERT_TRUE(within(robot.spring_rate_percent[leg][muscle], variations.spring_rate_percent));
         ASSERT_TRUE(within(robot.natural_length_mm[leg][muscle], variations.natural_length_mm));
         for (int joint = 0; joint < 3; ++joint) {
-          ASSERT_TRUE(within(robot.pulley_radius_mm[leg][muscle][joint], variations.pulley_radius_mm));
+          ASSERT_TRUE(
+              within(robot.pulley_radius_mm[leg][muscle][joint], variations.pulley_radius_mm));
         }
       }
     }
