@@ -50,18 +50,6 @@ constexpr CommandSpec kCommand{
     1,
     "one design file"};
 
-int count_option(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
-                 int most) {
-  const std::string* text = parsed.value(option);
-  if (!text) return fallback;
-  const unsigned long long value = parse_unsigned(option, *text);
-  if (value < (unsigned long long)least || value > (unsigned long long)most) {
-    throw InputError("option '--" + std::string(option) + "' expects " + std::to_string(least) +
-                     " to " + std::to_string(most));
-  }
-  return int(value);
-}
-
 void print_table(const experiment::RobustnessResult& result) {
   std::printf("%-30s %-8s %-18s %-18s %s\n", "quantity", "unit", "range", "passing range",
               "worst min [m]");
@@ -121,10 +109,10 @@ int run_robustness(std::span<const std::string> arguments) {
                                  : default_variations_path();
   const RobotVariations variations = read_variations_file(variations_path);
   experiment::RobustnessOptions options;
-  options.robots = count_option(parsed, "robots", options.robots, 1, 100000);
-  options.points = count_option(parsed, "points", options.points, 2, 1000);
-  options.postures = count_option(parsed, "postures", options.postures, 1, 10000);
-  options.threads = count_option(parsed, "threads", 0, 0, 1024);
+  options.robots = parse_count(parsed, "robots", options.robots, 1, 100000);
+  options.points = parse_count(parsed, "points", options.points, 2, 1000);
+  options.postures = parse_count(parsed, "postures", options.postures, 1, 10000);
+  options.threads = parse_count(parsed, "threads", 0, 0, 1024);
   if (const std::string* seed = parsed.value("seed")) {
     options.first_robot_seed = parse_unsigned("seed", *seed);
   }

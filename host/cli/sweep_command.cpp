@@ -50,19 +50,6 @@ std::string usage() {
   return text;
 }
 
-// An optional count option from 1 to `limit`; 0 when not given.
-int count_option(const ParsedCommandLine& parsed, std::string_view option,
-                 unsigned long long limit) {
-  const std::string* text = parsed.value(option);
-  if (!text) return 0;
-  const unsigned long long value = parse_unsigned(option, *text);
-  if (value < 1 || value > limit) {
-    throw InputError("option '--" + std::string(option) + "' expects 1 to " +
-                     std::to_string(limit));
-  }
-  return int(value);
-}
-
 // The sweep the command line asks for (options read in the order --help lists them).
 struct SweepRequest {
   experiment::Experiment kind;
@@ -79,8 +66,8 @@ SweepRequest sweep_request(const ParsedCommandLine& parsed) {
   SweepRequest request{experiment::parse_experiment(parsed.required("experiment", "A|C")),
                        experiment::parse_protocol(parsed.required("protocol", "reduced|full")),
                        parsed.required("out", "DIR"), 0, 0, 0, {}, {}};
-  request.seeds = count_option(parsed, "seeds", 1000);
-  request.iterations = count_option(parsed, "iterations", 1'000'000);
+  request.seeds = parse_count(parsed, "seeds", 0, 1, 1000);
+  request.iterations = parse_count(parsed, "iterations", 0, 1, 1'000'000);
   request.threads =
       parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
   request.base = run_config_from_options(parsed, {});

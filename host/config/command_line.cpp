@@ -183,6 +183,18 @@ unsigned long long parse_unsigned(std::string_view option, std::string_view text
   return value;
 }
 
+int parse_count(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
+                int most) {
+  const std::string* text = parsed.value(option);
+  if (!text) return fallback;
+  const unsigned long long value = parse_unsigned(option, *text);
+  if (value < (unsigned long long)least || value > (unsigned long long)most) {
+    throw InputError("option '--" + std::string(option) + "' expects " + std::to_string(least) +
+                     " to " + std::to_string(most));
+  }
+  return int(value);
+}
+
 double parse_real(std::string_view option, std::string_view text) {
   double value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);

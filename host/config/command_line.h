@@ -53,6 +53,11 @@ std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
 // Parses a non-negative integer option value; throws InputError naming the option.
 unsigned long long parse_unsigned(std::string_view option, std::string_view text);
 
+// The count `option` gives, from `least` to `most`; `fallback` when it is not given. Throws
+// InputError naming the option and the bounds.
+int parse_count(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
+                int most);
+
 // Parses a finite decimal number option value; throws InputError naming the option.
 double parse_real(std::string_view option, std::string_view text);
 // Parses exactly `count` comma-separated integers, e.g. "1,2,3,4,5,6"; throws InputError naming

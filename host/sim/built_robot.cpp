@@ -5,6 +5,7 @@
 
 #include "host/common/random.h"
 #include "host/design/pulley_scale.h"
+#include "host/sim/episode_result_json.h"
 
 namespace ep {
 namespace {
@@ -22,14 +23,6 @@ int draw_periods(Random& random, const ValueSpan& span) {
   const int low = int(span.min);
   const int count = int(span.max) - low + 1;
   return low + std::min(count - 1, int(random.uniform() * double(count)));
-}
-
-nlohmann::json per_joint(const JointArray& values) {
-  nlohmann::json object = nlohmann::json::object();
-  for (std::size_t joint = 0; joint < values.size(); ++joint) {
-    object[std::string(robot::kActuatedJointNames[joint])] = values[joint];
-  }
-  return object;
 }
 
 }  // namespace
@@ -157,10 +150,10 @@ nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot
   return {{"ground_friction", built.ground_friction},
           {"link_mass_scale", masses},
           {"torso_payload_kg", built.torso_payload_kg},
-          {"joint_damping_scale", per_joint(built.joint_damping_scale)},
-          {"joint_coulomb_friction_nm", per_joint(built.joint_coulomb_friction_nm)},
-          {"rotor_armature_scale", per_joint(built.rotor_armature_scale)},
-          {"motor_torque_scale", per_joint(built.motor_torque_scale)},
+          {"joint_damping_scale", joint_values_json(built.joint_damping_scale)},
+          {"joint_coulomb_friction_nm", joint_values_json(built.joint_coulomb_friction_nm)},
+          {"rotor_armature_scale", joint_values_json(built.rotor_armature_scale)},
+          {"motor_torque_scale", joint_values_json(built.motor_torque_scale)},
           {"latency_periods", built.latency_periods},
           {"quantize_sensing", built.quantize_sensing},
           {"velocity_noise_rad_s", built.velocity_noise_rad_s},
