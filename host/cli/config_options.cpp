@@ -1,17 +1,34 @@
 #include "host/cli/config_options.h"
 
+#include <filesystem>
 #include <string>
 
+#include "host/cli/default_model.h"
 #include "host/config/settings.h"
 #include "host/config/toml_config.h"
 
 namespace ep::cli {
+namespace {
+
+// train.variations as a training run reads it: "none" or a file, "default" being the shipped
+// file and a relative path in a config file being relative to that file's folder.
+void resolve_variations(RunConfig& config, const std::filesystem::path& config_folder) {
+  std::string& variations = config.train.variations;
+  if (variations == "none") return;
+  std::filesystem::path path =
+      variations == "default" ? default_variations_path() : std::filesystem::path(variations);
+  if (path.is_relative()) path = config_folder / path;
+  variations = std::filesystem::absolute(path).lexically_normal().string();
+}
+
+}  // namespace
 
 RunConfig run_config_from_options(const ParsedCommandLine& parsed,
                                   std::span<const SettingAlias> aliases) {
   RunConfig config = default_run_config();
   if (const std::string* path = parsed.value("config")) {
     apply_config_json(config, read_toml_config(*path), "config '" + *path + "'");
+    resolve_variations(config, std::filesystem::path(*path).parent_path());
   }
   for (const SettingAlias& alias : aliases) {
     const std::string* text = parsed.value(alias.option);
@@ -22,6 +39,7 @@ RunConfig run_config_from_options(const ParsedCommandLine& parsed,
     apply_setting_text(config, alias.setting, bare_list ? "[" + *text + "]" : *text);
   }
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
+  resolve_variations(config, std::filesystem::current_path());
   validate_run_config(config);
   return config;
 }

@@ -31,7 +31,7 @@ constexpr OptionSpec kOptions[] = {
 };
 
 int train(train::TrainingRun run, int threads, bool primary) {
-  train::RunEvaluators evaluator(run.model_path(), run.config(), threads);
+  train::RunEvaluators evaluator(run.model_path(), run.config(), threads, run.variations());
   train::Trainer trainer = run.make_trainer(evaluator);
   const int iterations = run.config().train.iterations;
   if (primary && run.resumed()) {
@@ -47,6 +47,9 @@ int train(train::TrainingRun run, int threads, bool primary) {
         trainer.optimizer().current().population_size(), iterations, evaluator.process_count(),
         evaluator.thread_count(), static_cast<unsigned long long>(run.seed()),
         run.folder().string().c_str());
+    std::printf("robots: %s\n", run.variations()
+                                    ? ("drawn per episode from " + run.config().train.variations).c_str()
+                                    : "the model itself (train.variations none)");
   }
   const std::atomic<bool>& stop_requested = install_stop_handlers();
   Progress progress(stdout);
@@ -116,7 +119,9 @@ constexpr CommandSpec kCommand{
     "candidate is written to DIR/best_design.json (loadable by ep eval), one JSON object per\n"
     "generation to DIR/log.jsonl, and DIR/checkpoint.json every train.checkpoint_every\n"
     "generations. Ctrl-C stops after the current generation with a checkpoint. With no\n"
-    "--config it trains the shipped default: the single-neuron embodied controller.\n",
+    "--config it trains the shipped default: the single-neuron embodied controller. Each\n"
+    "episode runs on a robot drawn from train.variations (default: the shipped\n"
+    "models/variations/default.toml, a robot as it may be built; none: the model itself).\n",
     kOptions, true, 0};
 
 }  // namespace

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "shared/body/muscle_realization.h"
@@ -92,6 +93,9 @@ struct TrainConfig {
   int validation_episodes;
   int confirmation_episodes;
   int validation_step_divisor;
+  // "default", "none" or a variations file (host/config/variations_file.h): the robots training
+  // episodes run on. Read when a run starts; the run keeps the file's contents.
+  std::string variations;
 };
 
 // Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the

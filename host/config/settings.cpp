@@ -39,6 +39,13 @@ struct ChoiceField {
   std::span<const std::string_view> choices;
   int default_index;
 };
+// A word or a file path; `keywords` are the words with a meaning of their own (the reader of
+// the setting gives them theirs), anything else names a file.
+struct TextField {
+  std::string& (*access)(RunConfig&);
+  std::string_view default_value;
+  std::span<const std::string_view> keywords;
+};
 struct IntegerListField {
   std::vector<int>& (*access)(RunConfig&);
   std::array<int, 2> default_value;  // the first default_count entries
@@ -52,12 +59,14 @@ constexpr std::array<std::string_view, 2> kMuscleChoices = {"physical", "emulate
 constexpr std::array<std::string_view, 2> kControllerChoices = {"embodied", "conventional"};
 constexpr std::array<std::string_view, 2> kCovarianceChoices = {"full", "diagonal"};
 constexpr std::array<std::string_view, 2> kConstraintChoices = {"soft", "hard"};
+constexpr std::array<std::string_view, 2> kVariationsKeywords = {"default", "none"};
 
 struct SettingSpec {
   std::string_view key;
   std::string_view unit;
   std::string_view description;
-  std::variant<RealField, IntegerField, JointRealField, ChoiceField, IntegerListField> field;
+  std::variant<RealField, IntegerField, JointRealField, ChoiceField, IntegerListField, TextField>
+      field;
 };
 
 constexpr JointArray all_joints(double value) { return {value, value, value, value, value, value}; }
@@ -73,7 +82,7 @@ SettingSpec actuator_setting(JointArray& (*access)(RunConfig&)) {
 
 // The table. Defaults and their reasons live here and nowhere else (the actuator's: in
 // shared/motor/actuator_description.h).
-const std::array<SettingSpec, 40> kSettings = {{
+const std::array<SettingSpec, 41> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -227,6 +236,15 @@ const std::array<SettingSpec, 40> kSettings = {{
      "Validation episodes run at episode.physics_step_s divided by this (5: the finer step "
      "designs are judged at).",
      IntegerField{[](RunConfig& c) -> int& { return c.train.validation_step_divisor; }, 5, 1, 100}},
+    {"train.variations", "",
+     "How the robots of training episodes differ from the model: a variations file (TOML, "
+     "host/config/variations_file.h), default (the shipped models/variations/default.toml) "
+     "or none (every episode on the model itself, as the paper trained). Each training "
+     "episode draws its robot from its seed, so the candidates of a generation share robots "
+     "as they share postures, and validation runs on robots no candidate trained on. The run "
+     "keeps the file's contents, so a resumed run or a moved folder needs no file.",
+     TextField{[](RunConfig& c) -> std::string& { return c.train.variations; }, "default",
+               kVariationsKeywords}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",
@@ -370,6 +388,14 @@ struct ApplyVisitor {
     }
     field.access(config) = std::move(parsed);
   }
+  void operator()(const TextField& field) const {
+    if (!value.is_string() || value.get<std::string>().empty()) {
+      throw InputError("setting '" + std::string(spec.key) + "': expected " +
+                       choices_text(field.keywords, "\"", ", ") + " or a file path, got " +
+                       describe_json(value));
+    }
+    field.access(config) = value.get<std::string>();
+  }
 };
 
 // Reads through the fields' accessors, which take a mutable config: hence the private copy.
@@ -382,6 +408,7 @@ struct ToJsonVisitor {
     return std::string(field.choices[std::size_t(field.get(config))]);
   }
   nlohmann::json operator()(const IntegerListField& field) const { return field.access(config); }
+  nlohmann::json operator()(const TextField& field) const { return field.access(config); }
 };
 
 struct InfoVisitor {
@@ -418,6 +445,11 @@ struct InfoVisitor {
             .dump();
     info.range_text = "1 to " + std::to_string(field.max_count) + " integers in [" +
                       std::to_string(field.min) + ", " + std::to_string(field.max) + "]";
+  }
+  void operator()(const TextField& field) const {
+    info.type = SettingType::text;
+    info.default_text = std::string(field.default_value);
+    info.range_text = choices_text(field.keywords, "", " | ") + " | FILE";
   }
 };
 
@@ -463,6 +495,8 @@ RunConfig default_run_config() {
           } else if constexpr (std::is_same_v<Field, IntegerListField>) {
             field.access(config).assign(field.default_value.begin(),
                                         field.default_value.begin() + field.default_count);
+          } else if constexpr (std::is_same_v<Field, TextField>) {
+            field.access(config) = std::string(field.default_value);
           } else {
             field.access(config) = field.default_value;
           }
@@ -479,8 +513,11 @@ void apply_setting(RunConfig& config, std::string_view key, const nlohmann::json
 
 void apply_setting_text(RunConfig& config, std::string_view key, std::string_view text) {
   const SettingSpec& spec = find_setting(key);
-  // Numbers and arrays are JSON already; anything else is taken as a choice name.
-  nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // Numbers and arrays are JSON already; anything else is taken as a choice name. Text
+  // settings take the text as it is (a file may be called "2").
+  nlohmann::json value = std::holds_alternative<TextField>(spec.field)
+                             ? nlohmann::json(nlohmann::json::value_t::discarded)
+                             : nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = std::string(text);
   std::visit(ApplyVisitor{config, spec, value}, spec.field);
 }

@@ -16,7 +16,7 @@
 
 namespace ep {
 
-enum class SettingType { real, integer, per_joint_real, choice, integer_list };
+enum class SettingType { real, integer, per_joint_real, choice, integer_list, text };
 
 struct SettingInfo {
   std::string_view key;

@@ -46,15 +46,15 @@ const std::map<std::string, std::map<std::string, SpanKey>>& span_keys() {
   return keys;
 }
 
-[[noreturn]] void refuse(const std::filesystem::path& path, const std::string& why) {
-  throw InputError("variations '" + path.string() + "': " + why);
+[[noreturn]] void refuse(std::string_view where, const std::string& why) {
+  throw InputError("variations '" + std::string(where) + "': " + why);
 }
 
 std::string bounds(const SpanKey& key) {
   return "from " + std::to_string(key.least) + " to " + std::to_string(key.most);
 }
 
-ValueSpan read_span(const json& value, const SpanKey& key, const std::filesystem::path& path,
+ValueSpan read_span(const json& value, const SpanKey& key, std::string_view path,
                     const std::string& name) {
   if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number()) {
     refuse(path, name + " must be a range [min, max] of two numbers");
@@ -77,8 +77,12 @@ ValueSpan read_span(const json& value, const SpanKey& key, const std::filesystem
 }  // namespace
 
 RobotVariations read_variations_file(const std::filesystem::path& path) {
-  const json document = read_toml_config(path);
+  return read_variations_document(read_toml_config(path), path.string());
+}
+
+RobotVariations read_variations_document(const json& document, std::string_view path) {
   RobotVariations variations;
+  if (!document.is_object()) refuse(path, "must be a table of sections");
   if (document.value("format", "") != "ep-variations" || document.value("version", 0) != 1) {
     refuse(path, "must have format = \"ep-variations\" and version = 1");
   }

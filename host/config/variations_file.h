@@ -24,6 +24,9 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
 
 namespace ep {
 
@@ -57,5 +60,10 @@ inline constexpr int kMaxLatencyPeriods = 8;
 // Throws InputError naming the file and the key: unknown keys, a range with min > max, values
 // outside physical sense (negative friction, mass or damping, a spring rate below -100%).
 RobotVariations read_variations_file(const std::filesystem::path& path);
+
+// The same checks on a variations file already read into JSON (the TOML's tables as objects):
+// how a training run's checkpoint keeps the variations it was started with. `where` names the
+// file in error messages.
+RobotVariations read_variations_document(const nlohmann::json& document, std::string_view where);
 
 }  // namespace ep

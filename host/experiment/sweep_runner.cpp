@@ -104,6 +104,10 @@ SweepSetup read_sweep(const std::filesystem::path& folder) {
     SweepSetup setup{sweep_plan_from_json(json.at("plan"), where), default_run_config(),
                      json.at("model").get<std::string>(),
                      json.at("model_sha256").get<std::string>()};
+    // Sweeps from before training on variations trained on the model itself.
+    if (!json.at("config").contains("train") || !json.at("config")["train"].contains("variations")) {
+      setup.base_config.train.variations = "none";
+    }
     apply_config_json(setup.base_config, json.at("config"), where);
     return setup;
   } catch (const nlohmann::json::exception& error) {
@@ -133,7 +137,7 @@ SweepProgress run_sweep(const std::filesystem::path& folder, const SweepSetup& s
                 : train::TrainingRun::start(
                       run_folder, planned_run_config(setup.plan, planned, setup.base_config),
                       setup.model_path, planned.seed, primary);
-    train::RunEvaluators evaluator(setup.model_path, run.config(), threads);
+    train::RunEvaluators evaluator(setup.model_path, run.config(), threads, run.variations());
     train::Trainer trainer = run.make_trainer(evaluator);
     if (!resumed) run.write_run_file(trainer, evaluator.process_count());
     if (primary && observer.run_started) observer.run_started(index, resumed);

@@ -119,6 +119,7 @@ json checkpoint_json(const CheckpointFile& checkpoint) {
           {"config", run_config_to_json(checkpoint.config)},
           {"model", checkpoint.model_path.string()},
           {"model_sha256", checkpoint.model_sha256},
+          {"variations", checkpoint.variations},
           {"seed", trainer.seed},
           {"iteration", trainer.iteration},
           {"episodes", trainer.episodes},
@@ -152,6 +153,12 @@ CheckpointFile checkpoint_from_json(const json& value, const std::filesystem::pa
     validate_run_config(checkpoint.config);
     checkpoint.model_path = value.at("model").get<std::string>();
     checkpoint.model_sha256 = value.at("model_sha256").get<std::string>();
+    // Checkpoints from before training on variations trained on the model itself.
+    if (value.contains("variations")) {
+      checkpoint.variations = value.at("variations");
+    } else {
+      checkpoint.config.train.variations = "none";
+    }
     checkpoint.log_bytes = value.at("log_bytes").get<long>();
     checkpoint.wall_s = value.at("wall_s").get<double>();
     TrainerCheckpoint& trainer = checkpoint.trainer;

@@ -17,6 +17,9 @@ struct CheckpointFile {
   RunConfig config;
   std::filesystem::path model_path;
   std::string model_sha256;
+  // The variations file's contents the run trains on (null: the model itself), kept whole so
+  // that a resumed run needs no file.
+  nlohmann::json variations;
   TrainerCheckpoint trainer;
   long log_bytes = 0;  // length of log.jsonl that belongs to this state
   double wall_s = 0;   // wall time spent on the run so far

@@ -5,8 +5,9 @@
 
 namespace ep::train {
 
-ProcessEvaluator::ProcessEvaluator(const RobotModel& robot, const RunConfig& config, int threads)
-    : local_(robot, config, threads) {
+ProcessEvaluator::ProcessEvaluator(const RobotModel& robot, const RunConfig& config, int threads,
+                                   const RobotVariations* variations)
+    : local_(robot, config, threads, variations) {
 #ifdef EP_HAVE_MPI
   const MpiSession* session = current_mpi_session();
   if (session && session->active() && session->size() > 1) {
@@ -31,13 +32,13 @@ RunConfig validation_config(const RunConfig& config) {
 }
 
 RunEvaluators::RunEvaluators(const std::filesystem::path& model_path, const RunConfig& config,
-                             int threads)
+                             int threads, const RobotVariations* variations)
     : robot_(std::make_unique<RobotModel>(RobotModel::load(model_path, config))) {
-  training_ = std::make_unique<ProcessEvaluator>(*robot_, config, threads);
+  training_ = std::make_unique<ProcessEvaluator>(*robot_, config, threads, variations);
   if (config.train.validation_episodes > 0) {
     const RunConfig fine = validation_config(config);
     fine_robot_ = std::make_unique<RobotModel>(RobotModel::load(model_path, fine));
-    validation_ = std::make_unique<ProcessEvaluator>(*fine_robot_, fine, threads);
+    validation_ = std::make_unique<ProcessEvaluator>(*fine_robot_, fine, threads, variations);
   }
 }
 

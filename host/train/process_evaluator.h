@@ -18,8 +18,10 @@ namespace ep::train {
 
 class ProcessEvaluator {
  public:
-  // threads < 1: one per hardware thread. `robot` must outlive this object.
-  ProcessEvaluator(const RobotModel& robot, const RunConfig& config, int threads);
+  // threads < 1: one per hardware thread. `robot` must outlive this object. With
+  // `variations`, each episode runs on the robot its seed draws (PopulationEvaluator).
+  ProcessEvaluator(const RobotModel& robot, const RunConfig& config, int threads,
+                   const RobotVariations* variations = nullptr);
 
   CandidateEvaluator& get();
   int thread_count() const { return local_.thread_count(); }
@@ -35,11 +37,13 @@ class ProcessEvaluator {
 
 // Both evaluators of a training run on one model file: training episodes at the config's
 // physics step, and (when train.validation_episodes > 0) validation episodes on a second copy
-// of the model at the finer step.
+// of the model at the finer step; with `variations`, both on drawn robots (the validation
+// seeds, and with them their robots, are never training seeds).
 class RunEvaluators {
  public:
   // Loads the model (InputError naming the problem); threads as for ProcessEvaluator.
-  RunEvaluators(const std::filesystem::path& model_path, const RunConfig& config, int threads);
+  RunEvaluators(const std::filesystem::path& model_path, const RunConfig& config, int threads,
+                const RobotVariations* variations = nullptr);
 
   CandidateEvaluator& training() { return training_->get(); }
   // nullptr when the config does not validate.

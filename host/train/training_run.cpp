@@ -3,18 +3,21 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include "host/common/atomic_file.h"
 #include "host/common/file_hash.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
+#include "host/config/toml_config.h"
 #include "host/design/design_file.h"
 #include "host/train/checkpoint_file.h"
 
 namespace ep::train {
 namespace {
 
-nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer) {
+nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer,
+                                 const nlohmann::json& variations) {
   double distance = 0;
   for (const EpisodeResult& result : trainer.best_results()) {
     distance += result.distance_m / double(trainer.best_results().size());
@@ -25,7 +28,8 @@ nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer) {
           {"training_reward", trainer.best_reward()},
           {"training_distance_m", distance},
           {"evaluations", trainer.optimizer().evaluations()},
-          {"parameters", trainer.layout().size()}};
+          {"parameters", trainer.layout().size()},
+          {"variations", variations}};
 }
 
 }  // namespace
@@ -77,6 +81,15 @@ TrainingRun TrainingRun::start(const std::filesystem::path& folder, const RunCon
   run.model_path_ = std::filesystem::absolute(model_path).lexically_normal();
   run.model_sha256_ = sha256_file_hex(run.model_path_);
   run.seed_ = seed;
+  std::string& variations = run.config_.train.variations;
+  if (variations == "default") {
+    throw std::logic_error("train.variations 'default' reached TrainingRun::start unresolved");
+  }
+  if (variations != "none") {
+    variations = std::filesystem::absolute(variations).lexically_normal().string();
+    run.variations_document_ = read_toml_config(variations);
+    run.variations_ = read_variations_document(run.variations_document_, variations);
+  }
   if (primary) {
     std::error_code error;
     std::filesystem::create_directories(folder, error);
@@ -104,6 +117,12 @@ TrainingRun TrainingRun::resume(const std::filesystem::path& folder, bool primar
   run.config_ = std::move(checkpoint.config);
   run.model_path_ = std::move(checkpoint.model_path);
   run.model_sha256_ = std::move(checkpoint.model_sha256);
+  run.variations_document_ = std::move(checkpoint.variations);
+  if (!run.variations_document_.is_null()) {
+    run.variations_ = read_variations_document(
+        run.variations_document_, (folder / kCheckpointFileName).string() + " (its copy of " +
+                                      run.config_.train.variations + ")");
+  }
   run.seed_ = checkpoint.trainer.seed;
   run.wall_before_s_ = checkpoint.wall_s;
   run.checkpoint_ = std::move(checkpoint.trainer);
@@ -132,7 +151,8 @@ void TrainingRun::write_run_file(const Trainer& trainer, int processes) const {
                      {"parameters", trainer.layout().size()},
                      {"population", trainer.optimizer().current().population_size()},
                      {"processes", processes},
-                     {"config", run_config_to_json(config_)}}
+                     {"config", run_config_to_json(config_)},
+                     {"variations", variations_document_}}
               .dump(2) +
           "\n");
 }
@@ -155,10 +175,11 @@ void TrainingRun::save(const Trainer& trainer, double wall_s) const {
   for (const std::filesystem::path& path :
        {folder_ / "history" / history_name, folder_ / kBestDesignFileName}) {
     write_design_file(path, trainer.best_design(), config_, model_path_, model_sha256_, name,
-                      description, training_metadata(seed_, trainer));
+                      description, training_metadata(seed_, trainer, variations_document_));
   }
   write_checkpoint(folder_ / kCheckpointFileName,
-                   {config_, model_path_, model_sha256_, trainer.checkpoint(), log_bytes, wall_s});
+                   {config_, model_path_, model_sha256_, variations_document_, trainer.checkpoint(),
+                    log_bytes, wall_s});
 }
 
 bool TrainingRun::train(Trainer& trainer, CandidateEvaluator& evaluator,

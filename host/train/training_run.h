@@ -2,7 +2,8 @@
 // record a co-design run.
 //
 // Folder contents (only the primary process writes):
-//   run.json                      seed, model and its SHA-256, parameter count, full config
+//   run.json                      seed, model and its SHA-256, parameter count, full config,
+//                                 the variations file's contents (train.variations)
 //   log.jsonl                     one JSON object per generation (GenerationSummary + wall_s)
 //   checkpoint.json               everything --resume needs, every train.checkpoint_every gens
 //   best_design.json              the best design so far (a design file for `ep eval`)
@@ -20,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/config/run_config.h"
+#include "host/config/variations_file.h"
 #include "host/train/process_evaluator.h"
 #include "host/train/trainer.h"
 
@@ -35,8 +37,10 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
 
 class TrainingRun {
  public:
-  // A new run in `folder` (created if missing). Throws InputError if the folder already holds
-  // a run with a checkpoint, or if the model cannot be read.
+  // A new run in `folder` (created if missing), on the robots config.train.variations names:
+  // "none" or a variations file ("default" must have been replaced by the shipped file's path).
+  // Throws InputError if the folder already holds a run with a checkpoint, or if the model or
+  // the variations file cannot be read.
   static TrainingRun start(const std::filesystem::path& folder, const RunConfig& config,
                            const std::filesystem::path& model_path, std::uint64_t seed,
                            bool primary);
@@ -52,6 +56,8 @@ class TrainingRun {
   const std::filesystem::path& model_path() const { return model_path_; }
   const std::string& model_sha256() const { return model_sha256_; }
   std::uint64_t seed() const { return seed_; }
+  // The robots training episodes run on; nullptr: the model itself.
+  const RobotVariations* variations() const { return variations_ ? &*variations_ : nullptr; }
   bool resumed() const { return checkpoint_.has_value(); }
   double wall_before_s() const { return wall_before_s_; }
 
@@ -83,6 +89,8 @@ class TrainingRun {
   RunConfig config_;
   std::filesystem::path model_path_;
   std::string model_sha256_;
+  nlohmann::json variations_document_;  // null: the model itself
+  std::optional<RobotVariations> variations_;
   std::uint64_t seed_ = 0;
   std::optional<TrainerCheckpoint> checkpoint_;
   double wall_before_s_ = 0;

@@ -8,6 +8,9 @@ namespace ep::test {
 
 inline std::filesystem::path source_dir() { return EP_SOURCE_DIR; }
 inline std::filesystem::path model_path() { return source_dir() / "models" / "wheel_leg.xml"; }
+inline std::filesystem::path default_variations_path() {
+  return source_dir() / "models" / "variations" / "default.toml";
+}
 inline std::filesystem::path trained_design_path() {
   return source_dir() / "models" / "designs" / "trained_single_neuron.json";
 }

@@ -91,10 +91,17 @@ TEST(EpTrainCli, AnnouncesAnIpopRestartWhenTheLogRecordsIt) {
   EXPECT_EQ(run.out.find("IPOP restart", run.out.find(expected) + 1), std::string::npos);
 }
 
+// On drawn robots from a copy of the variations file that is gone before the run resumes: the
+// run keeps the file's contents and draws the same robots again.
 TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
   test::TemporaryDirectory directory;
+  const auto variations = directory.path() / "robots.toml";
+  std::filesystem::copy_file(test::default_variations_path(), variations);
   const auto whole = directory.path() / "whole";
-  ASSERT_EQ(run_ep("train --seed 5 --out " + whole.string() + kSmallRun).exit_code, 0);
+  ASSERT_EQ(run_ep("train --seed 5 --out " + whole.string() + kSmallRun +
+                   " --train.variations " + variations.string())
+                .exit_code,
+            0);
 
   const auto killed = directory.path() / "killed";
   const pid_t child = fork();
@@ -103,7 +110,8 @@ TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
     const std::string out = killed.string();
     execl(EP_PROGRAM, EP_PROGRAM, "train", "--seed", "5", "--out", out.c_str(),
           "--episode.control_steps", "120", "--iterations", "9", "--train.checkpoint_every", "2",
-          "--threads", "2", static_cast<char*>(nullptr));
+          "--threads", "2", "--train.variations", variations.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Kill it hard somewhere after its first checkpoint and before it finishes.
@@ -118,6 +126,7 @@ TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   ASSERT_TRUE(std::filesystem::exists(killed / "checkpoint.json"));
+  std::filesystem::remove(variations);
 
   const ProgramRun resumed = run_ep("train --resume " + killed.string() + " --threads 1");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.error;
@@ -130,6 +139,52 @@ TEST(EpTrainCli, ResumeAfterAKillEndsBitIdenticalToAnUninterruptedRun) {
       nlohmann::json::parse(test::read_file(killed / "checkpoint.json"));
   EXPECT_EQ(killed_checkpoint["optimizer"], whole_checkpoint["optimizer"]);
   EXPECT_EQ(killed_checkpoint["best"], whole_checkpoint["best"]);
+}
+
+TEST(EpTrainCli, TrainsOnRobotsDrawnFromTheShippedVariationsUnlessToldNone) {
+  test::TemporaryDirectory directory;
+  const auto drawn = directory.path() / "drawn";
+  const auto nominal = directory.path() / "nominal";
+  const ProgramRun drawn_run = run_ep("train --seed 3 --out " + drawn.string() + kSmallRun);
+  ASSERT_EQ(drawn_run.exit_code, 0) << drawn_run.error;
+  EXPECT_NE(drawn_run.out.find("robots: drawn per episode from "), std::string::npos);
+  const ProgramRun nominal_run =
+      run_ep("train --seed 3 --out " + nominal.string() + kSmallRun + " --train.variations none");
+  ASSERT_EQ(nominal_run.exit_code, 0) << nominal_run.error;
+  EXPECT_NE(nominal_run.out.find("robots: the model itself"), std::string::npos);
+
+  const nlohmann::json run = nlohmann::json::parse(test::read_file(drawn / "run.json"));
+  EXPECT_EQ(std::filesystem::path(run["config"]["train"]["variations"].get<std::string>()),
+            std::filesystem::absolute(test::default_variations_path()).lexically_normal());
+  EXPECT_EQ(run["variations"]["ground"]["friction"], nlohmann::json({0.5, 1.25}));
+  const nlohmann::json design = nlohmann::json::parse(test::read_file(drawn / "best_design.json"));
+  EXPECT_EQ(design["training"]["variations"], run["variations"]);
+
+  const nlohmann::json nominal_file = nlohmann::json::parse(test::read_file(nominal / "run.json"));
+  EXPECT_TRUE(nominal_file["variations"].is_null());
+  EXPECT_EQ(nominal_file["config"]["train"]["variations"], "none");
+  // The same seeds on other robots: other episodes from the first generation on.
+  EXPECT_NE(read_log(drawn / "log.jsonl")[0]["mean_distance_m"],
+            read_log(nominal / "log.jsonl")[0]["mean_distance_m"]);
+}
+
+// A config file names its variations file relative to its own folder, as a design names its
+// model; the run does not depend on the folder it was started from.
+TEST(EpTrainCli, ConfigNamesItsVariationsFileRelativeToItself) {
+  test::TemporaryDirectory directory;
+  std::filesystem::create_directories(directory.path() / "configs");
+  directory.write("configs/smooth_floor.toml",
+                  "format = \"ep-variations\"\nversion = 1\n[ground]\nfriction = [0.5, 0.5]\n");
+  const auto config =
+      directory.write("configs/run.toml", "[train]\nvariations = \"smooth_floor.toml\"\n");
+  const auto out = directory.path() / "run";
+  const ProgramRun run = run_ep("train --config " + config.string() + " --out " + out.string() +
+                                " --episode.control_steps 60 --iterations 1");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const nlohmann::json run_file = nlohmann::json::parse(test::read_file(out / "run.json"));
+  EXPECT_EQ(run_file["variations"]["ground"]["friction"], nlohmann::json({0.5, 0.5}));
+  EXPECT_EQ(run_file["config"]["train"]["variations"],
+            (directory.path() / "configs" / "smooth_floor.toml").lexically_normal().string());
 }
 
 TEST(EpTrainCli, TomlConfigSetsTheRunAndFlagsOverrideIt) {
@@ -154,6 +209,8 @@ TEST(EpTrainCli, BadInputIsRefusedWithExitCodeTwoAndNothingWritten) {
   test::TemporaryDirectory directory;
   const auto bad_toml = directory.write("bad.toml", "[episode\ncontrol_steps = 1\n");
   const auto unknown_key = directory.write("unknown.toml", "[episode]\nsteps = 100\n");
+  const auto bad_variations = directory.write(
+      "robots.toml", "format = \"ep-variations\"\nversion = 1\n[ground]\ngrip = [0.5, 1.0]\n");
   const auto out = directory.path() / "out";
   struct Case {
     std::string arguments;
@@ -167,6 +224,10 @@ TEST(EpTrainCli, BadInputIsRefusedWithExitCodeTwoAndNothingWritten) {
       {"train --controller wheels --out " + out.string(), "controller.kind"},
       {"train --model /nonexistent/robot.xml --out " + out.string(), "/nonexistent/robot.xml"},
       {"train --iterations 3", "--out"},
+      {"train --train.variations /nonexistent/robots.toml --out " + out.string(),
+       "/nonexistent/robots.toml"},
+      {"train --train.variations " + bad_variations.string() + " --out " + out.string(),
+       "ground.grip"},
       {"train --resume " + (directory.path() / "nothing").string(), "checkpoint"},
   };
   for (const Case& item : cases) {

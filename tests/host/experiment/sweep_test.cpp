@@ -69,8 +69,10 @@ TEST(SweepFolder, RefusesToContinueADifferentSweep) {
   EXPECT_THROW(read_sweep(directory.path() / "runs"), InputError);
 }
 
+// On drawn robots, so that a resumed sweep is shown to draw the same robots again.
 RunConfig tiny_config() {
   RunConfig config = default_run_config();
+  config.train.variations = test::default_variations_path().string();
   config.episode.control_steps = 40;
   config.train.checkpoint_every = 1;
   config.train.validation_episodes = 1;
