@@ -48,7 +48,7 @@ ep_host_add(NAME train
           train/validated_selection.cpp train/training_run.cpp
   PUBLIC ep::host_sim ep::host_optimize)
 ep_host_add(NAME experiment
-  SOURCES experiment/robustness.cpp experiment/sweep_plan.cpp experiment/sweep_results.cpp
+  SOURCES experiment/muscle_tolerances.cpp experiment/robustness.cpp experiment/sweep_plan.cpp experiment/sweep_results.cpp
           experiment/sweep_runner.cpp
   PUBLIC ep::host_train)
 ep_host_add(NAME report
@@ -61,11 +61,12 @@ ep_host_add(NAME report
 ep_host_add(NAME weights SOURCES weights/signing.cpp weights/weights_file_reader.cpp
   PUBLIC ep::host_common PRIVATE PkgConfig::SODIUM)
 ep_host_add(NAME export
-  SOURCES export/calibration.cpp export/controller_quantizer.cpp export/design_export.cpp
-          export/fixed_point_command_source.cpp export/muscle_spec.cpp
+  SOURCES export/built_muscle_checks.cpp export/calibration.cpp export/controller_quantizer.cpp
+          export/design_export.cpp
+          export/fixed_point_command_source.cpp export/linear_spring_fit.cpp export/muscle_spec.cpp
           export/muscle_spec_files.cpp export/parity_check.cpp export/scaled_design.cpp
           export/weights_c_header.cpp
-  PUBLIC ep::host_sim ep::host_weights PRIVATE ep::host_report)
+  PUBLIC ep::host_experiment ep::host_weights PRIVATE ep::host_report)
 ep_host_add(NAME render
   SOURCES render/episode_video.cpp render/headless_gl_context.cpp render/scene_renderer.cpp
           render/video_writer.cpp

@@ -104,6 +104,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME hil.export_weights
            COMMAND $<TARGET_FILE:ep> export
                    ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
+                   --tolerance-robots 0 --linear-fit-postures 1
                    --out ${PROJECT_BINARY_DIR}/hil-runs/weights)
   set_tests_properties(hil.export_weights PROPERTIES LABELS hil FIXTURES_SETUP hil_weights)
   add_test(NAME hil.vcan_smoke
@@ -179,10 +180,12 @@ if(EP_BUILD_HOST)
               SOURCES host/train/trainer_test.cpp
                       host/experiment/sweep_test.cpp
                       host/experiment/robustness_test.cpp
+                      host/experiment/muscle_tolerances_test.cpp
               LABELS integration
               LIBRARIES ep::host_report)
   ep_add_test(NAME host_export_test
               SOURCES host/export/export_parity_test.cpp
+                      host/export/linear_spring_fit_test.cpp
                       host/export/muscle_spec_test.cpp
               LABELS integration
               LIBRARIES ep::host_export)

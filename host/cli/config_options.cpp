@@ -10,15 +10,23 @@
 namespace ep::cli {
 namespace {
 
-// train.variations as a training run reads it: "none" or a file, "default" being the shipped
-// file and a relative path in a config file being relative to that file's folder.
-void resolve_variations(RunConfig& config, const std::filesystem::path& config_folder) {
-  std::string& variations = config.train.variations;
-  if (variations == "none") return;
-  std::filesystem::path path =
-      variations == "default" ? default_variations_path() : std::filesystem::path(variations);
+// A file setting as a training run reads it: "none" or an absolute path, a relative path in a
+// config file being relative to that file's folder.
+void resolve_file_setting(std::string& setting, const std::filesystem::path& config_folder) {
+  if (setting == "none") return;
+  std::filesystem::path path(setting);
   if (path.is_relative()) path = config_folder / path;
-  variations = std::filesystem::absolute(path).lexically_normal().string();
+  setting = std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// The files a training run reads (train.variations, "default" being the shipped file, and
+// train.initial_design).
+void resolve_files(RunConfig& config, const std::filesystem::path& config_folder) {
+  if (config.train.variations == "default") {
+    config.train.variations = default_variations_path().string();
+  }
+  resolve_file_setting(config.train.variations, config_folder);
+  resolve_file_setting(config.train.initial_design, config_folder);
 }
 
 }  // namespace
@@ -28,7 +36,7 @@ RunConfig run_config_from_options(const ParsedCommandLine& parsed,
   RunConfig config = default_run_config();
   if (const std::string* path = parsed.value("config")) {
     apply_config_json(config, read_toml_config(*path), "config '" + *path + "'");
-    resolve_variations(config, std::filesystem::path(*path).parent_path());
+    resolve_files(config, std::filesystem::path(*path).parent_path());
   }
   for (const SettingAlias& alias : aliases) {
     const std::string* text = parsed.value(alias.option);
@@ -39,7 +47,7 @@ RunConfig run_config_from_options(const ParsedCommandLine& parsed,
     apply_setting_text(config, alias.setting, bare_list ? "[" + *text + "]" : *text);
   }
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
-  resolve_variations(config, std::filesystem::current_path());
+  resolve_files(config, std::filesystem::current_path());
   validate_run_config(config);
   return config;
 }

@@ -16,8 +16,9 @@ struct SettingAlias {
   std::string_view setting;  // e.g. "controller.hidden"
 };
 
-// train.variations comes out as "none" or an absolute path: "default" is the shipped file, and
-// a relative path is taken relative to the config file that named it (else the working folder).
+// train.variations and train.initial_design come out as "none" or an absolute path: "default"
+// is the shipped variations file, and a relative path is taken relative to the config file that
+// named it (else the working folder).
 // Throws InputError for an unreadable config file or a bad value, naming where it came from.
 RunConfig run_config_from_options(const ParsedCommandLine& parsed,
                                   std::span<const SettingAlias> aliases);

@@ -15,6 +15,9 @@
 #include "host/config/settings.h"
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
+#include "host/export/calibration.h"
+#include "host/export/design_export.h"
+#include "host/export/linear_spring_fit.h"
 #include "host/sim/built_robot.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_result_json.h"
@@ -41,6 +44,10 @@ constexpr OptionSpec kOptions[] = {
      "Run each episode on its own robot drawn from this variations file (e.g. "
      "models/variations/default.toml), the robot fixed by the episode's seed; the JSON gives "
      "each episode's drawn parameters."},
+    {"muscle-law", "quadratic|linear-fit",
+     "quadratic (default): the design's springs, f = kappa max(0, z)^2; linear-fit: each "
+     "replaced by the linear spring with preload nearest it over the design's walks, as the "
+     "export's muscle spec lists them (physical muscles only)."},
     {"record", "FILE.csv",
      "Also write every control step (time, angles, velocities, torques, f_a, torso position) as "
      "CSV; one episode only."},
@@ -49,7 +56,8 @@ constexpr OptionSpec kOptions[] = {
 constexpr CommandSpec kCommand{
     "eval",
     "Usage: ep eval DESIGN.json [--json] [--seed S] [--episodes N] [--physics-step DT]\n"
-    "               [--variations FILE.toml] [--threads N] [--record FILE.csv]\n"
+    "               [--variations FILE.toml] [--muscle-law quadratic|linear-fit]\n"
+    "               [--threads N] [--record FILE.csv]\n"
     "               [--SETTING VALUE...]\n\n"
     "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
     "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
@@ -178,7 +186,25 @@ struct EvalRequest {
   bool json = false;
   const std::string* variations_path = nullptr;
   std::optional<RobotVariations> variations;  // each episode on a drawn robot
+  bool linear_fit = false;                     // linear springs in place of the quadratic ones
 };
+
+// The seeds of the calibration walks the linear springs are fitted over: the export's.
+const std::vector<std::uint64_t> kFitWalkSeeds = ExportOptions{}.calibration_seeds;
+
+// The linear springs nearest the design's quadratic ones over its walks, fitted as the export
+// fits them (the same walks at the design's own settings), so that the distance ep eval reports
+// is the one the spec states.
+LegLinearSprings linear_springs_of(const DesignFile& file, const RunConfig& config) {
+  if (!file.design.body || config.episode.muscles != MuscleRealization::physical ||
+      file.config.episode.muscles != MuscleRealization::physical) {
+    throw InputError("--muscle-law linear-fit replaces built springs: it needs an embodied "
+                     "design with physical muscles");
+  }
+  const RobotModel robot = load_design_model(file, file.config);
+  return fit_linear_springs(
+      *file.design.body, simulated_observations(robot, file.config, file.design, kFitWalkSeeds));
+}
 
 EvalRequest eval_request(const ParsedCommandLine& parsed) {
   EvalRequest request;
@@ -197,6 +223,12 @@ EvalRequest eval_request(const ParsedCommandLine& parsed) {
   request.json = parsed.has_flag("json");
   request.variations_path = parsed.value("variations");
   if (request.variations_path) request.variations = read_variations_file(*request.variations_path);
+  if (const std::string* law = parsed.value("muscle-law")) {
+    if (*law != "quadratic" && *law != "linear-fit") {
+      throw InputError("--muscle-law expects quadratic or linear-fit, got '" + *law + "'");
+    }
+    request.linear_fit = *law == "linear-fit";
+  }
   return request;
 }
 
@@ -211,32 +243,64 @@ RunConfig eval_config(const DesignFile& file, const ParsedCommandLine& parsed) {
   return config;
 }
 
+// The robot of the episode from `seed`: drawn from the variations, with the linear springs;
+// none when neither is asked for (the model itself, exactly as without a robot).
+std::optional<BuiltRobot> episode_robot(const EvalRequest& request, const RobotModel& robot,
+                                        const std::optional<LegLinearSprings>& springs,
+                                        std::uint64_t seed) {
+  if (!request.variations && !springs) return std::nullopt;
+  BuiltRobot built = request.variations ? draw_robot(*request.variations, robot, robot_seed(seed))
+                                        : nominal_robot(robot);
+  built.linear_springs = springs;
+  return built;
+}
+
 // One episode (recorded when asked) on this thread, or several on a thread pool.
 std::vector<EpisodeResult> run_episodes(const EvalRequest& request, const DesignFile& file,
                                         const RobotModel& robot, const RunConfig& config,
+                                        const std::optional<LegLinearSprings>& springs,
                                         EpisodeRecording& recording) {
   if (request.episode_count == 1) {
     EpisodeRunner runner(robot, config);
     EpisodeRecording* record = request.record_path ? &recording : nullptr;
-    if (!request.variations) return {runner.run(file.design, request.seed, record)};
-    const BuiltRobot built = draw_robot(*request.variations, robot, robot_seed(request.seed));
-    return {runner.run(file.design, request.seed, record, nullptr, &built)};
+    const std::optional<BuiltRobot> built = episode_robot(request, robot, springs, request.seed);
+    return {runner.run(file.design, request.seed, record, nullptr, built ? &*built : nullptr)};
   }
   std::vector<std::uint64_t> seeds;
+  std::vector<BuiltRobot> robots;
   for (unsigned long long index = 0; index < request.episode_count; ++index) {
     seeds.push_back(request.seed + index);
+    if (std::optional<BuiltRobot> built = episode_robot(request, robot, springs, seeds.back())) {
+      robots.push_back(std::move(*built));
+    }
   }
   const int hardware_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   train::PopulationEvaluator evaluator(
       robot, config,
       std::min<int>(request.threads > 0 ? request.threads : hardware_threads,
-                    int(request.episode_count)),
-      request.variations ? &*request.variations : nullptr);
+                    int(request.episode_count)));
+  if (!robots.empty()) return evaluator.evaluate_each_robot(file.design, robots, seeds);
   return evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
+}
+
+nlohmann::json linear_springs_json(const LegLinearSprings& springs) {
+  nlohmann::json muscles = nlohmann::json::array();
+  for (std::size_t leg = 0; leg < springs.size(); ++leg) {
+    for (std::size_t row = 0; row < springs[leg].size(); ++row) {
+      const LinearSpring& spring = springs[leg][row];
+      muscles.push_back({{"name", std::string(body::kMuscleNames[row]) +
+                                      std::string(robot::kLegSuffixes[leg])},
+                         {"rate_n_per_m", spring.rate_n_per_m},
+                         {"preload_n", spring.preload_n},
+                         {"free_extension_m", spring.free_extension_m}});
+    }
+  }
+  return muscles;
 }
 
 nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                          const RobotModel& robot, const RunConfig& config,
+                         const std::optional<LegLinearSprings>& springs,
                          const std::vector<EpisodeResult>& results, const EpisodeSummary& summary) {
   nlohmann::json output = {{"design", file.path.string()},
                            {"model", file.model_path.string()},
@@ -247,6 +311,8 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                            {"physics_step_s", config.episode.physics_step_s}};
   output["variations"] = request.variations_path ? nlohmann::json(*request.variations_path)
                                                  : nlohmann::json(nullptr);
+  output["muscle_law"] = springs ? "linear-fit" : "quadratic";
+  if (springs) output["linear_springs"] = linear_springs_json(*springs);
   if (results.size() == 1) {
     output.update(episode_result_json(results.front()));
   } else {
@@ -289,19 +355,27 @@ int run_eval(std::span<const std::string> arguments) {
   const DesignFile file = load_design_file(parsed.positional[0]);
   const RunConfig config = eval_config(file, parsed);
   const RobotModel robot = load_design_model(file, config);
+  const std::optional<LegLinearSprings> springs =
+      request.linear_fit ? std::optional(linear_springs_of(file, config)) : std::nullopt;
   EpisodeRecording recording;
   const std::vector<EpisodeResult> results =
-      run_episodes(request, file, robot, config, recording);
+      run_episodes(request, file, robot, config, springs, recording);
   if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
   const EpisodeSummary summary = summarize_episodes(results, config.actuator);
   if (request.json) {
-    std::printf("%s\n", eval_json(request, file, robot, config, results, summary).dump().c_str());
+    std::printf("%s\n", eval_json(request, file, robot, config, springs, results, summary).dump().c_str());
   } else {
     const int substeps = EpisodeRunner(robot, config).physics_steps_per_control_step();
     print_report(file, config, results.front(), request.seed, substeps);
     if (request.variations) {
       std::printf("robots   each episode on its own robot drawn from %s\n",
                   request.variations_path->c_str());
+    }
+    if (springs) {
+      std::printf("springs  linear, each the nearest to the design's quadratic spring over its "
+                  "walks (seeds %llu-%llu)\n",
+                  static_cast<unsigned long long>(kFitWalkSeeds.front()),
+                  static_cast<unsigned long long>(kFitWalkSeeds.back()));
     }
     if (results.size() > 1) print_episode_table(results, request.seed, summary, config);
   }

@@ -1,10 +1,15 @@
 // `ep export DESIGN.json --out DIR`: the fixed-point controller weights for the robot and the
 // manufacturing spec of its muscles and pulleys (host/export/design_export.h).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "host/config/command_line.h"
+#include "host/config/settings.h"
+#include "host/config/variations_file.h"
 #include "host/cli/commands.h"
+#include "host/cli/default_model.h"
+#include "host/export/built_muscle_checks.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/design/design_file.h"
@@ -34,6 +39,19 @@ constexpr OptionSpec kOptions[] = {
     {"motor-directions", "LIST",
      "+1 or -1 per joint in the same order: -1 where the motor turns against the joint's "
      "positive (extension) direction (default all 1)."},
+    {"variations", "FILE.toml",
+     "How the rest of the built robot may differ, for the tolerances' joint check (default: "
+     "the shipped models/variations/default.toml)."},
+    {"tolerance-robots", "N",
+     "Robots of the tolerances' joint check (default 100); 0 leaves the tolerances out."},
+    {"tolerance-postures", "N",
+     "Unseen postures each muscle's sweep walks from at every value (default 4)."},
+    {"linear-fit-postures", "N",
+     "Unseen postures the design walks from on the linear springs (default 10)."},
+    {"physics-step", "DT",
+     "Step [s] of the tolerance and linear-spring walks (default: the design's step / 5, "
+     "the step designs are judged at)."},
+    {"threads", "N", "Worker threads for those walks; 0 (default) uses every core."},
 };
 
 constexpr CommandSpec kCommand{
@@ -47,6 +65,12 @@ constexpr CommandSpec kCommand{
     "  DIR/muscles.json, muscles.csv, muscles.md, muscles.svg   (embodied designs)\n"
     "                       the muscles and pulleys to build: radii, sides, spring\n"
     "                       coefficients, natural lengths, worst-case extension and force\n"
+    "With physical muscles the spec also gives each muscle's force-extension table and the\n"
+    "linear spring (rate, preload, free length) nearest it, with the distance the design\n"
+    "walks on those; and each muscle's tolerances (+- spring rate, natural length, pulley\n"
+    "radius) within which it still walks, swept muscle by muscle and checked jointly on\n"
+    "--tolerance-robots robots drawn from --variations: at least 95% must walk, else the\n"
+    "tolerances are tightened and the spec says so. That takes minutes (progress on stderr).\n"
     "The body is first scaled so its largest pulley has --max-pulley-radius (the\n"
     "equivalence transform: R' = aR, K' = a^-3/2 K, b' = ab, f_a' = f_a/a). The integer\n"
     "controller is calibrated on simulated walks and checked against the float design:\n"
@@ -82,6 +106,36 @@ void print_export(const DesignExport& result, const DesignFile& file) {
   }
   std::printf("; worst %s (target >= 95%%)\n",
               (fixed_text(100 * result.closed_loop.worst_ratio, 2) + "%").c_str());
+}
+
+void print_built_muscle_checks(const ManufacturingSpec& spec) {
+  if (spec.linear_fit_walk) {
+    const LinearFitWalk& walk = *spec.linear_fit_walk;
+    std::printf("linear springs in place of the quadratic ones: %d postures at %s ms, mean %s m, "
+                "min %s m, %s walk past the success distance\n",
+                walk.episodes, fixed_text(walk.physics_step_s * 1e3, 2).c_str(),
+                fixed_text(walk.mean_distance_m, 2).c_str(),
+                fixed_text(walk.min_distance_m, 2).c_str(),
+                (fixed_text(100 * walk.success_rate, 0) + "%").c_str());
+  }
+  if (!spec.tolerances) return;
+  const experiment::ToleranceResult& tolerances = *spec.tolerances;
+  std::printf("tolerances (both legs alike, +-): muscle, spring rate %%, natural length mm, "
+              "pulley radius mm\n");
+  for (int row = 0; row < body::kMusclesPerLeg; ++row) {
+    const experiment::MuscleTolerance& tolerance = tolerances.stated[std::size_t(row)];
+    std::printf("  %-22s %6s %7s %7s\n", std::string(body::kMuscleNames[std::size_t(row)]).c_str(),
+                fixed_text(tolerance.spring_rate_percent, 2).c_str(),
+                fixed_text(tolerance.natural_length_mm, 3).c_str(),
+                fixed_text(tolerance.pulley_radius_mm, 3).c_str());
+  }
+  for (const experiment::ToleranceCheck& check : tolerances.checks) {
+    std::printf("joint check at %s of the single-muscle tolerances: %s of %d robots walk\n",
+                (fixed_text(100 * check.factor, 0) + "%").c_str(),
+                (fixed_text(100 * check.success_rate, 0) + "%").c_str(), tolerances.robots);
+  }
+  std::printf("tolerances %s (required %s)\n", tolerances.met ? "met" : "NOT met",
+              (fixed_text(100 * tolerances.required_success_rate, 0) + "%").c_str());
 }
 
 }  // namespace
@@ -129,10 +183,46 @@ int run_export(std::span<const std::string> arguments) {
   // Read the key first: a bad key path should not wait for the calibration walks.
   if (const std::string* key = parsed.value("key")) options.secret_key = read_secret_key(*key);
 
+  BuiltMuscleCheckOptions checks;
+  const int tolerance_robots = parse_count(parsed, "tolerance-robots", 100, 0, 100000);
+  checks.tolerances = tolerance_robots > 0;
+  checks.tolerance.robots = std::max(1, tolerance_robots);
+  checks.tolerance.postures =
+      parse_count(parsed, "tolerance-postures", checks.tolerance.postures, 1, 1000);
+  checks.threads = parse_count(parsed, "threads", 0, 0, 1024);
+  const int linear_fit_postures = parse_count(parsed, "linear-fit-postures", 10, 1, 10000);
+  checks.linear_fit_seeds.clear();
+  for (int index = 0; index < linear_fit_postures; ++index) {
+    checks.linear_fit_seeds.push_back(1000 + std::uint64_t(index));
+  }
+  checks.variations = read_variations_file(parsed.value("variations")
+                                               ? std::filesystem::path(*parsed.value("variations"))
+                                               : default_variations_path());
+
   const DesignFile file = load_design_file(parsed.positional[0]);
   const RobotModel robot = load_design_model(file, file.config);
-  const DesignExport result = export_design(file, robot, options);
+  DesignExport result = export_design(file, robot, options);
   print_export(result, file);
+  if (result.spec && result.config.episode.muscles == MuscleRealization::physical) {
+    RunConfig judging = result.config;
+    if (const std::string* step = parsed.value("physics-step")) {
+      apply_setting_text(judging, "episode.physics_step_s", *step);
+    } else {
+      judging.episode.physics_step_s /= 5.0;
+    }
+    validate_run_config(judging);
+    const RobotModel judging_robot = load_design_model(file, judging);
+    const auto start = std::chrono::steady_clock::now();
+    check_built_muscles(result, file, judging_robot, judging, checks,
+                        [&](const std::string& what, long episodes) {
+                          const double elapsed_s = std::chrono::duration<double>(
+                                                       std::chrono::steady_clock::now() - start)
+                                                       .count();
+                          std::fprintf(stderr, "ep export: %s done, %ld episodes, %.0f s\n",
+                                       what.c_str(), episodes, elapsed_s);
+                        });
+    print_built_muscle_checks(*result.spec);
+  }
   const ExportFiles files = write_design_export(result, file, robot, out);
   for (const std::filesystem::path& path : files.paths) {
     std::printf("wrote %s\n", path.string().c_str());

@@ -73,6 +73,9 @@ enum class ConstraintMode {
 
 enum class CovarianceKind { full, diagonal };
 
+// Whether training searches the body with the controller.
+enum class BodyTraining { trained, fixed };
+
 struct TrainConfig {
   int iterations;
   int population_size;  // 0: CMA-ES default 4 + floor(3 ln n)
@@ -96,6 +99,9 @@ struct TrainConfig {
   // "default", "none" or a variations file (host/config/variations_file.h): the robots training
   // episodes run on. Read when a run starts; the run keeps the file's contents.
   std::string variations;
+  // "none" or a design file whose search coordinates are CMA-ES's initial mean.
+  std::string initial_design;
+  BodyTraining body;  // fixed: initial_design's body, the controller alone searched
 };
 
 // Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the

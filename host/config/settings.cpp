@@ -60,6 +60,8 @@ constexpr std::array<std::string_view, 2> kControllerChoices = {"embodied", "con
 constexpr std::array<std::string_view, 2> kCovarianceChoices = {"full", "diagonal"};
 constexpr std::array<std::string_view, 2> kConstraintChoices = {"soft", "hard"};
 constexpr std::array<std::string_view, 2> kVariationsKeywords = {"default", "none"};
+constexpr std::array<std::string_view, 1> kStartKeywords = {"none"};
+constexpr std::array<std::string_view, 2> kBodyChoices = {"trained", "fixed"};
 
 struct SettingSpec {
   std::string_view key;
@@ -82,7 +84,7 @@ SettingSpec actuator_setting(JointArray& (*access)(RunConfig&)) {
 
 // The table. Defaults and their reasons live here and nowhere else (the actuator's: in
 // shared/motor/actuator_description.h).
-const std::array<SettingSpec, 41> kSettings = {{
+const std::array<SettingSpec, 43> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -245,6 +247,20 @@ const std::array<SettingSpec, 41> kSettings = {{
      "keeps the file's contents, so a resumed run or a moved folder needs no file.",
      TextField{[](RunConfig& c) -> std::string& { return c.train.variations; }, "default",
                kVariationsKeywords}},
+    {"train.initial_design", "",
+     "A design file to start from: CMA-ES's initial mean is its search coordinates (its "
+     "controller must have the run's shape), so training refines it, e.g. on robots drawn "
+     "from train.variations; none starts from the layout's own initial mean (search.*). The "
+     "run keeps the design, so a resumed run needs no file.",
+     TextField{[](RunConfig& c) -> std::string& { return c.train.initial_design; }, "none",
+               kStartKeywords}},
+    {"train.body", "",
+     "trained: the body (R, K, b) is searched with the controller; fixed: the body of "
+     "train.initial_design is kept and only the controller is searched (re-tuning a built "
+     "robot, ep retune).",
+     ChoiceField{[](const RunConfig& c) { return int(c.train.body); },
+                 [](RunConfig& c, int index) { c.train.body = BodyTraining(index); },
+                 kBodyChoices, 0}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",

@@ -217,7 +217,10 @@ std::optional<body::BodyDesign<double>> read_body(const json& document, const Re
 }  // namespace
 
 DesignFile load_design_file(const std::filesystem::path& path) {
-  const json document = parse_json_file(path);
+  return read_design_document(parse_json_file(path), path);
+}
+
+DesignFile read_design_document(const json& document, const std::filesystem::path& path) {
   const Reader reader(path);
   check_header(document, reader);
   std::string name = optional_string(document, reader, "name");

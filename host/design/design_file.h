@@ -53,6 +53,10 @@ struct DesignFile {
 
 DesignFile load_design_file(const std::filesystem::path& path);
 
+// The same checks on a design file's JSON already read (a copy kept inside a training run's
+// checkpoint); `path` names it in errors, and its folder is where the model reference starts.
+DesignFile read_design_document(const nlohmann::json& document, const std::filesystem::path& path);
+
 // Throws InputError if the design names a model hash and `actual_sha256` differs.
 void check_model_hash(const DesignFile& file, std::string_view actual_sha256);
 

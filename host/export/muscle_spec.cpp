@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "host/common/number_text.h"
+#include "host/export/linear_spring_fit.h"
 
 namespace ep {
 namespace {
@@ -18,26 +19,6 @@ std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " 
 double squared_stretch(double stiffness, double extension_m) {
   const double stretch = std::max(0.0, stiffness * extension_m);
   return stretch * stretch;
-}
-
-// Per leg and muscle, the largest extension z1 over the walks' postures.
-std::array<body::MuscleVector<double>, robot::kLegCount> walking_extension_m(
-    const body::LegBody<double>& leg_body, const ObservationSet& walks) {
-  std::array<body::MuscleVector<double>, robot::kLegCount> largest{};
-  for (auto& leg : largest) leg.fill(-std::numeric_limits<double>::infinity());
-  for (std::size_t row = 0; row < walks.rows(); ++row) {
-    for (int leg = 0; leg < robot::kLegCount; ++leg) {
-      body::JointVector<double> angle{};
-      std::copy_n(walks.row(row).begin() + robot::actuated_joint_index(leg, 0), angle.size(),
-                  angle.begin());
-      const auto extension = body::muscle_extension_m(leg_body, angle);
-      for (std::size_t muscle = 0; muscle < extension.size(); ++muscle) {
-        largest[std::size_t(leg)][muscle] =
-            std::max(largest[std::size_t(leg)][muscle], extension[muscle]);
-      }
-    }
-  }
-  return largest;
 }
 
 // One muscle as it is built: its spring, natural length, pulleys and worst case over the
@@ -74,6 +55,11 @@ MuscleSpec muscle_spec(const body::BodyDesign<double>& scaled_body,
   }
   muscle.max_extension_m = max_extension_m;
   muscle.max_force_n = squared_stretch(muscle.stiffness, max_extension_m);
+  for (int point = 0; point < kForceTablePoints; ++point) {
+    const double extension_m =
+        std::max(0.0, max_extension_m) * double(point) / double(kForceTablePoints - 1);
+    muscle.force_table.push_back({extension_m, squared_stretch(muscle.stiffness, extension_m)});
+  }
   return muscle;
 }
 
@@ -123,12 +109,15 @@ ManufacturingSpec manufacturing_spec(const body::BodyDesign<double>& scaled_body
   spec.limits = limits;
   const body::LegBody<double> leg_body = body::make_leg_body(scaled_body);
   const bool walked = walks != nullptr && walks->rows() > 0;
-  const auto walking = walked ? walking_extension_m(leg_body, *walks)
-                              : std::array<body::MuscleVector<double>, robot::kLegCount>{};
+  const LegExtensions walking = walked ? walking_extensions_m(leg_body, *walks) : LegExtensions{};
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int row = 0; row < body::kMusclesPerLeg; ++row) {
-      const double* walking_m = walked ? &walking[std::size_t(leg)][std::size_t(row)] : nullptr;
-      MuscleSpec muscle = muscle_spec(scaled_body, leg_body, robot, leg, row, walking_m);
+      const std::vector<double>& samples = walking[std::size_t(leg)][std::size_t(row)];
+      const double walking_max_m =
+          walked ? *std::max_element(samples.begin(), samples.end()) : 0.0;
+      MuscleSpec muscle =
+          muscle_spec(scaled_body, leg_body, robot, leg, row, walked ? &walking_max_m : nullptr);
+      if (walked) muscle.linear_fit = fit_linear_spring(muscle.stiffness, samples);
       add_problems(muscle, body::muscle_buildable(scaled_body, row), limits, spec.problems);
       spec.muscles.push_back(std::move(muscle));
     }

@@ -9,10 +9,13 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "host/experiment/muscle_tolerances.h"
 #include "host/export/calibration.h"
+#include "host/sim/linear_spring.h"
 #include "host/sim/robot_model.h"
 #include "shared/body/body_network.h"
 
@@ -30,6 +33,12 @@ struct PulleySpec {
   int joint;         // 0 hip, 1 knee, 2 ankle
   double radius_m;   // |R'_ij|
   bool extensor;     // R'_ij > 0
+};
+
+// One row of a spring's force-extension table.
+struct ForcePoint {
+  double extension_m = 0;  // z1 beyond the natural length
+  double force_n = 0;      // kappa' z1^2
 };
 
 struct MuscleSpec {
@@ -50,6 +59,24 @@ struct MuscleSpec {
   // The same over the postures of the walks alone: what the spring meets in normal use.
   double walking_max_extension_m = 0;
   double walking_max_force_n = 0;
+  // The force at evenly spaced extensions from 0 to max_extension_m: what a spring maker, or a
+  // pull test of an elastic band, works to.
+  std::vector<ForcePoint> force_table;
+  // The linear spring nearest this one over the walks (host/export/linear_spring_fit.h), in
+  // built units; none without walks.
+  std::optional<LinearSpring> linear_fit;
+  // +- within which the design still walks (host/experiment/muscle_tolerances.h), when the
+  // export analysed it.
+  std::optional<experiment::MuscleTolerance> tolerance;
+};
+
+// How the design walks with every spring replaced by its linear fit.
+struct LinearFitWalk {
+  int episodes = 0;
+  double physics_step_s = 0;
+  double success_rate = 0;
+  double mean_distance_m = 0;
+  double min_distance_m = 0;
 };
 
 struct ManufacturingSpec {
@@ -57,7 +84,13 @@ struct ManufacturingSpec {
   SpringLimits limits;
   std::vector<MuscleSpec> muscles;    // both legs, left first, row order
   std::vector<std::string> problems;  // empty: buildable; else each reason, naming the muscle
+  // Added by the export's analysis of the built muscles (host/export/built_muscle_checks.h).
+  std::optional<experiment::ToleranceResult> tolerances;
+  std::optional<LinearFitWalk> linear_fit_walk;
 };
+
+// Points of a force-extension table.
+inline constexpr int kForceTablePoints = 6;
 
 // `scaled_body`: R', K', b' after the transform with `scale`. Route lengths and joint ranges
 // come from `robot`. `walks`: observations of simulated walks of the design (their first six

@@ -32,6 +32,53 @@ std::string limit_text(double value, double factor, const char* unit) {
   return std::isfinite(value) ? fixed_text(value * factor, 2) + " " + unit : "none stated";
 }
 
+std::string percent_text(double fraction) { return fixed_text(100.0 * fraction, 0) + "%"; }
+
+// Free length of a muscle's linear spring [m]: the natural length plus its free extension.
+double free_length_m(const MuscleSpec& muscle, const LinearSpring& spring) {
+  return muscle.natural_length_m + spring.free_extension_m;
+}
+
+// The analysis as host/experiment/muscle_tolerances.h writes it, with the stated tolerances'
+// check in front: robots, success_rate, factor.
+nlohmann::json tolerance_check_json(const experiment::ToleranceResult& result) {
+  nlohmann::json check = experiment::tolerance_result_json(result);
+  check["success_rate"] = result.checks.back().success_rate;
+  check["factor"] = result.checks.back().factor;
+  return check;
+}
+
+// What the sheet says of the tolerances' joint check, in one paragraph.
+std::string tolerance_statement(const experiment::ToleranceResult& result) {
+  const experiment::ToleranceCheck& first = result.checks.front();
+  const experiment::ToleranceCheck& last = result.checks.back();
+  const std::string robots = std::to_string(result.robots) + " robots drawn from the variations "
+                             "file with every muscle uniformly within its tolerances";
+  if (result.met && result.checks.size() == 1) {
+    return "**Tolerances checked jointly:** " + percent_text(last.success_rate) + " of " + robots +
+           " walk past the success distance (required " +
+           percent_text(result.required_success_rate) + ").";
+  }
+  if (result.met) {
+    return "**Tolerances tightened:** at the single-muscle tolerances " +
+           percent_text(first.success_rate) + " of " + robots + " walked (required " +
+           percent_text(result.required_success_rate) + "); every tolerance is tightened to " +
+           percent_text(last.factor) + " of its single-muscle value, where " +
+           percent_text(last.success_rate) + " walk.";
+  }
+  const bool exact_failed = result.checks.size() == 2 && result.checks[1].factor == 0.0;
+  if (exact_failed) {
+    return "**Tolerances not met:** " + percent_text(first.success_rate) + " of " + robots +
+           " walk, and with exact muscles " + percent_text(result.checks[1].success_rate) +
+           " (required " + percent_text(result.required_success_rate) +
+           "): the rest of the robot's variations defeat the design, so no muscle tolerance can "
+           "meet the requirement. The tolerances below are the single-muscle ones.";
+  }
+  return "**Tolerances not met:** tightened to " + percent_text(last.factor) +
+         " of the single-muscle values, " + percent_text(last.success_rate) + " of " + robots +
+         " walk (required " + percent_text(result.required_success_rate) + ").";
+}
+
 }  // namespace
 
 nlohmann::json muscle_spec_json(const ManufacturingSpec& spec, const SpecSource& source) {
@@ -64,6 +111,28 @@ nlohmann::json muscle_spec_json(const ManufacturingSpec& spec, const SpecSource&
                        {"max_force_n", muscle.max_force_n},
                        {"walking_max_extension_mm", muscle.walking_max_extension_m * 1e3},
                        {"walking_max_force_n", muscle.walking_max_force_n}});
+    nlohmann::json& entry = muscles.back();
+    nlohmann::json table = nlohmann::json::array();
+    for (const ForcePoint& point : muscle.force_table) {
+      table.push_back({{"extension_mm", point.extension_m * 1e3},
+                       {"length_mm", (muscle.natural_length_m + point.extension_m) * 1e3},
+                       {"force_n", point.force_n}});
+    }
+    entry["force_extension"] = table;
+    entry["linear_fit"] =
+        muscle.linear_fit
+            ? nlohmann::json{{"rate_n_per_mm", muscle.linear_fit->rate_n_per_m * 1e-3},
+                             {"preload_n", muscle.linear_fit->preload_n},
+                             {"free_length_mm", free_length_m(muscle, *muscle.linear_fit) * 1e3}}
+            : nlohmann::json(nullptr);
+    entry["tolerance"] = muscle.tolerance
+                             ? nlohmann::json{{"spring_rate_percent",
+                                               muscle.tolerance->spring_rate_percent},
+                                              {"natural_length_mm",
+                                               muscle.tolerance->natural_length_mm},
+                                              {"pulley_radius_mm",
+                                               muscle.tolerance->pulley_radius_mm}}
+                             : nlohmann::json(nullptr);
   }
   return {{"format", "ep-muscle-spec"},
           {"version", 1},
@@ -74,6 +143,16 @@ nlohmann::json muscle_spec_json(const ManufacturingSpec& spec, const SpecSource&
           {"buildable", spec.problems.empty()},
           {"problems", spec.problems},
           {"conventions", kConventions},
+          {"tolerance_check", spec.tolerances ? tolerance_check_json(*spec.tolerances)
+                                              : nlohmann::json(nullptr)},
+          {"linear_fit_walk",
+           spec.linear_fit_walk
+               ? nlohmann::json{{"episodes", spec.linear_fit_walk->episodes},
+                                {"physics_step_s", spec.linear_fit_walk->physics_step_s},
+                                {"success_rate", spec.linear_fit_walk->success_rate},
+                                {"mean_distance_m", spec.linear_fit_walk->mean_distance_m},
+                                {"min_distance_m", spec.linear_fit_walk->min_distance_m}}
+               : nlohmann::json(nullptr)},
           {"muscles", muscles}};
 }
 
@@ -81,7 +160,9 @@ std::string muscle_spec_csv(const ManufacturingSpec& spec) {
   std::string csv =
       "name,leg,type,joints,hip_radius_mm,hip_side,knee_radius_mm,knee_side,ankle_radius_mm,"
       "ankle_side,spring_coefficient_n_per_m2,natural_length_mm,pre_extension_mm,"
-      "max_extension_mm,max_force_n,walking_max_extension_mm,walking_max_force_n\n";
+      "max_extension_mm,max_force_n,walking_max_extension_mm,walking_max_force_n,"
+      "tolerance_spring_rate_percent,tolerance_natural_length_mm,tolerance_pulley_radius_mm,"
+      "linear_rate_n_per_mm,linear_preload_n,linear_free_length_mm\n";
   for (const MuscleSpec& muscle : spec.muscles) {
     csv += muscle.name + "," + std::string(robot::kLegSuffixes[std::size_t(muscle.leg)]).substr(1) +
            "," + (muscle.biarticular ? "bi-articular" : "mono-articular") + "," +
@@ -98,8 +179,16 @@ std::string muscle_spec_csv(const ManufacturingSpec& spec) {
     csv += "," + fixed_text(muscle.spring_coefficient_n_per_m2, 1) + "," +
            mm(muscle.natural_length_m, 3) + "," + mm(muscle.pre_extension_m, 3) + "," +
            mm(muscle.max_extension_m, 3) + "," + fixed_text(muscle.max_force_n, 2) + "," +
-           mm(muscle.walking_max_extension_m, 3) + "," + fixed_text(muscle.walking_max_force_n, 2) +
-           "\n";
+           mm(muscle.walking_max_extension_m, 3) + "," + fixed_text(muscle.walking_max_force_n, 2);
+    csv += muscle.tolerance ? "," + fixed_text(muscle.tolerance->spring_rate_percent, 2) + "," +
+                                  fixed_text(muscle.tolerance->natural_length_mm, 3) + "," +
+                                  fixed_text(muscle.tolerance->pulley_radius_mm, 3)
+                            : std::string(",,,");
+    csv += muscle.linear_fit ? "," + fixed_text(muscle.linear_fit->rate_n_per_m * 1e-3, 4) + "," +
+                                   fixed_text(muscle.linear_fit->preload_n, 3) + "," +
+                                   mm(free_length_m(muscle, *muscle.linear_fit), 3)
+                             : std::string(",,,");
+    csv += "\n";
   }
   return csv;
 }
@@ -139,6 +228,58 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
             mm(muscle.max_extension_m) + " | " + fixed_text(muscle.max_force_n, 1) + " | " +
             mm(muscle.walking_max_extension_m) + " | " + fixed_text(muscle.walking_max_force_n, 1) +
             " |\n";
+  }
+  if (spec.tolerances) {
+    text += "\n## Tolerances\n\n" + tolerance_statement(*spec.tolerances) + "\n\n";
+    text += "Each muscle's +- within which the design still walks past the success distance "
+            "from each of " + std::to_string(spec.tolerances->postures) +
+            " unseen postures with that muscle alone off by + and by - (on both legs alike), "
+            "the rest as modelled; then checked jointly as above.\n\n"
+            "| muscle | spring rate [+-%] | natural length [+-mm] | pulley radius [+-mm] |\n"
+            "|---|---:|---:|---:|\n";
+    for (int row = 0; row < body::kMusclesPerLeg; ++row) {
+      const experiment::MuscleTolerance& tolerance = spec.tolerances->stated[std::size_t(row)];
+      text += "| " + std::string(body::kMuscleNames[std::size_t(row)]) + " (both legs) | " +
+              fixed_text(tolerance.spring_rate_percent, 2) + " | " +
+              fixed_text(tolerance.natural_length_mm, 3) + " | " +
+              fixed_text(tolerance.pulley_radius_mm, 3) + " |\n";
+    }
+  }
+  text += "\n## Force against extension\n\n"
+          "f = kappa' z1^2 at evenly spaced extensions z1 from 0 to the muscle's max extension; "
+          "length = l_0 + z1.\n\n| muscle |";
+  for (int point = 0; point < kForceTablePoints; ++point) text += " point " + std::to_string(point) + " |";
+  text += "\n|---|";
+  for (int point = 0; point < kForceTablePoints; ++point) text += "---:|";
+  text += "\n";
+  for (const MuscleSpec& muscle : spec.muscles) {
+    text += "| " + muscle.name + " |";
+    for (const ForcePoint& point : muscle.force_table) {
+      text += " " + mm(point.extension_m) + " mm: " + fixed_text(point.force_n, 1) + " N |";
+    }
+    text += "\n";
+  }
+  const bool fitted = !spec.muscles.empty() && spec.muscles.front().linear_fit.has_value();
+  if (fitted) {
+    text += "\n## Linear springs to order\n\n"
+            "The linear extension spring nearest each quadratic one, in least squares over the "
+            "extensions met while walking: no force below its free length, then its initial "
+            "tension (preload) plus its rate times the stretch.\n\n"
+            "| muscle | rate [N/mm] | preload [N] | free length [mm] |\n|---|---:|---:|---:|\n";
+    for (const MuscleSpec& muscle : spec.muscles) {
+      text += "| " + muscle.name + " | " + fixed_text(muscle.linear_fit->rate_n_per_m * 1e-3, 4) +
+              " | " + fixed_text(muscle.linear_fit->preload_n, 2) + " | " +
+              mm(free_length_m(muscle, *muscle.linear_fit)) + " |\n";
+    }
+    if (spec.linear_fit_walk) {
+      const LinearFitWalk& walk = *spec.linear_fit_walk;
+      text += "\nWith these linear springs the design walks " + fixed_text(walk.mean_distance_m, 2) +
+              " m on average, " + fixed_text(walk.min_distance_m, 2) + " m at least, past the "
+              "success distance in " + percent_text(walk.success_rate) + " of " +
+              std::to_string(walk.episodes) + " unseen postures at a " +
+              fixed_text(walk.physics_step_s * 1e3, 2) + " ms step (`ep eval DESIGN "
+              "--muscle-law linear-fit`).\n";
+    }
   }
   text += "\nConventions: " + std::string(kConventions) + "\n";
   if (!source.drawing_file.empty()) {

@@ -12,12 +12,14 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "host/config/variations_file.h"
+#include "host/sim/linear_spring.h"
 #include "host/sim/robot_model.h"
 #include "shared/body/body_network.h"
 #include "shared/robot/robot_layout.h"
@@ -44,6 +46,9 @@ struct BuiltRobot {
   std::array<body::MuscleVector<double>, robot::kLegCount> spring_rate_percent{};
   std::array<body::MuscleVector<double>, robot::kLegCount> natural_length_mm{};
   std::array<body::MomentArmMatrix<double>, robot::kLegCount> pulley_radius_mm{};
+  // Linear springs bought in place of the quadratic ones (ep eval --muscle-law linear-fit), in
+  // the units of the design the episode runs; empty: the design's quadratic springs.
+  std::optional<LegLinearSprings> linear_springs;
 };
 
 // The seed of an episode's robot: its own stream, apart from the episode's initial posture,

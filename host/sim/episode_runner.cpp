@@ -105,6 +105,7 @@ EpisodeRunner::EpisodeSetup EpisodeRunner::set_up(const Design& design, const Bu
     return setup;
   }
   if (setup.springs) setup.leg_bodies = built_leg_bodies(*design.body, *built);
+  if (setup.springs) setup.linear_springs = built->linear_springs;
   setup.motor_torque_scale = built->motor_torque_scale;
   setup.latency_periods = built->latency_periods;
   setup.quantize_sensing = built->quantize_sensing;
@@ -171,11 +172,24 @@ void EpisodeRunner::act(const EpisodeSetup& setup, const JointState& joints,
                         const JointArray& commanded_torque_nm, EpisodeTotals& totals,
                         PhysicsStepTorques& torques) {
   torques.passive_nm = {};
-  if (setup.springs) {
+  if (setup.springs && !setup.linear_springs) {
     for (int leg = 0; leg < robot::kLegCount; ++leg) {
       body::set_leg_joints(torques.passive_nm, leg,
                            body::passive_joint_torque_nm(setup.leg_bodies[std::size_t(leg)],
                                                          body::leg_joints(joints.angle_rad, leg)));
+    }
+  } else if (setup.springs) {
+    // -R^T f(z) with each muscle's linear law f in place of ReLU2(K z).
+    for (int leg = 0; leg < robot::kLegCount; ++leg) {
+      const body::LegBody<double>& leg_body = setup.leg_bodies[std::size_t(leg)];
+      const body::MuscleVector<double> extension =
+          body::muscle_extension_m(leg_body, body::leg_joints(joints.angle_rad, leg));
+      body::MuscleVector<double> force{};
+      for (std::size_t row = 0; row < force.size(); ++row) {
+        force[row] = -(*setup.linear_springs)[std::size_t(leg)][row].tension_n(extension[row]);
+      }
+      body::set_leg_joints(torques.passive_nm, leg,
+                           body::joint_torque_from_muscle_force_nm(leg_body, force));
     }
   }
   mjData& data = *data_;

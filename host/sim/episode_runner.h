@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "host/config/run_config.h"
@@ -99,6 +100,7 @@ class EpisodeRunner {
   struct EpisodeSetup {
     bool springs = false;                // embodied design, physical muscles
     LegBodies leg_bodies{};              // the springs of each leg, as built
+    std::optional<LegLinearSprings> linear_springs;  // bought in place of the quadratic ones
     std::array<motor::TorqueSpeedLimits<double>, robot::kActuatedJointCount> limits{};
     JointArray motor_torque_scale{1, 1, 1, 1, 1, 1};  // delivered per commanded torque
     int latency_periods = 0;             // a command acts this many periods after it was made

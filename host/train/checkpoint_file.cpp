@@ -120,6 +120,7 @@ json checkpoint_json(const CheckpointFile& checkpoint) {
           {"model", checkpoint.model_path.string()},
           {"model_sha256", checkpoint.model_sha256},
           {"variations", checkpoint.variations},
+          {"start_design", checkpoint.start_design},
           {"seed", trainer.seed},
           {"iteration", trainer.iteration},
           {"episodes", trainer.episodes},
@@ -154,6 +155,7 @@ CheckpointFile checkpoint_from_json(const json& value, const std::filesystem::pa
     checkpoint.model_path = value.at("model").get<std::string>();
     checkpoint.model_sha256 = value.at("model_sha256").get<std::string>();
     // Checkpoints from before training on variations trained on the model itself.
+    checkpoint.start_design = value.value("start_design", json());
     if (value.contains("variations")) {
       checkpoint.variations = value.at("variations");
     } else {

@@ -20,6 +20,8 @@ struct CheckpointFile {
   // The variations file's contents the run trains on (null: the model itself), kept whole so
   // that a resumed run needs no file.
   nlohmann::json variations;
+  // The design file the run started from (train.initial_design), whole; null: none.
+  nlohmann::json start_design;
   TrainerCheckpoint trainer;
   long log_bytes = 0;  // length of log.jsonl that belongs to this state
   double wall_s = 0;   // wall time spent on the run so far

@@ -7,7 +7,12 @@
 
 namespace ep::train {
 
-ParameterLayout::ParameterLayout(const RunConfig& config) : kind_(config.controller.kind) {
+ParameterLayout::ParameterLayout(const RunConfig& config,
+                                 std::optional<body::BodyDesign<double>> fixed_body)
+    : kind_(config.controller.kind), fixed_body_(std::move(fixed_body)) {
+  if (fixed_body_ && kind_ != ControllerKind::embodied) {
+    throw InputError("only an embodied controller has a body to keep fixed");
+  }
   if (config.controller.hidden_sizes.empty()) {
     throw InputError("controller.hidden: a controller needs at least one hidden layer");
   }
@@ -43,7 +48,7 @@ ParameterLayout::ParameterLayout(const RunConfig& config) : kind_(config.control
     add(prefix + ".weights", outputs * inputs, weight_scale, false, 0.0);
     add(prefix + ".bias", outputs, bias_scale, false, 0.0);
   }
-  if (embodied) {
+  if (embodied && !fixed_body_) {
     const bool hard = config.train.constraints == ConstraintMode::hard;
     add("body.moment_arm_m", body::kMomentArmCount, search.moment_arm_m, hard, hard ? 0.0 : 1.0);
     add("body.stiffness", body::kMusclesPerLeg, search.stiffness, hard, hard ? 0.0 : 1.0);
@@ -78,8 +83,8 @@ Design ParameterLayout::decode(std::span<const double> x) const {
     for (int index = 0; index < bias.size; ++index) dense.bias.push_back(value(bias, index));
     layers.push_back(std::move(dense));
   }
-  Design design{kind_, MlpController(std::move(layers)), std::nullopt};
-  if (kind_ == ControllerKind::embodied) {
+  Design design{kind_, MlpController(std::move(layers)), fixed_body_};
+  if (kind_ == ControllerKind::embodied && !fixed_body_) {
     const std::size_t first = std::size_t(2 * layer_count);
     body::BodyDesign<double> body{};
     for (int index = 0; index < body::kMomentArmCount; ++index) {
@@ -92,6 +97,49 @@ Design ParameterLayout::decode(std::span<const double> x) const {
     design.body = body;
   }
   return design;
+}
+
+Eigen::VectorXd ParameterLayout::encode(const Design& design) const {
+  const std::vector<DenseLayer>& layers = design.controller.layers();
+  const int layer_count = int(layer_widths_.size()) - 1;
+  bool same_shape = design.kind == kind_ && int(layers.size()) == layer_count;
+  for (int layer = 0; same_shape && layer < layer_count; ++layer) {
+    same_shape = layers[std::size_t(layer)].inputs == layer_widths_[std::size_t(layer)] &&
+                 layers[std::size_t(layer)].outputs == layer_widths_[std::size_t(layer + 1)];
+  }
+  if (!same_shape) {
+    throw InputError("the starting design's controller has another shape than the run's "
+                     "(controller.kind, controller.hidden, observation.phase_clock_hz)");
+  }
+  Eigen::VectorXd x(size_);
+  auto put = [&](const ParameterBlock& block, int index, double value) {
+    if (block.exponential && !(value > 0.0)) {
+      throw InputError("the starting design's " + block.name + "[" + std::to_string(index) +
+                       "] = " + std::to_string(value) +
+                       " is not positive, which hard constraints cannot represent");
+    }
+    x[block.offset + index] = block.exponential ? std::log(value / block.scale) : value / block.scale;
+  };
+  for (int layer = 0; layer < layer_count; ++layer) {
+    const DenseLayer& dense = layers[std::size_t(layer)];
+    const ParameterBlock& weights = blocks_[std::size_t(2 * layer)];
+    const ParameterBlock& bias = blocks_[std::size_t(2 * layer + 1)];
+    for (int index = 0; index < weights.size; ++index) {
+      put(weights, index, dense.weights[std::size_t(index)]);
+    }
+    for (int index = 0; index < bias.size; ++index) put(bias, index, dense.bias[std::size_t(index)]);
+  }
+  if (kind_ == ControllerKind::embodied && !fixed_body_) {
+    const std::size_t first = std::size_t(2 * layer_count);
+    for (int index = 0; index < body::kMomentArmCount; ++index) {
+      put(blocks_[first], index, design.body->moment_arm_m[std::size_t(index)]);
+    }
+    for (int index = 0; index < body::kMusclesPerLeg; ++index) {
+      put(blocks_[first + 1], index, design.body->stiffness[std::size_t(index)]);
+      put(blocks_[first + 2], index, design.body->bias_m[std::size_t(index)]);
+    }
+  }
+  return x;
 }
 
 }  // namespace ep::train

@@ -13,6 +13,7 @@
 // divided by sqrt(fan-in) so that every network size starts with the same output spread.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -36,7 +37,10 @@ struct ParameterBlock {
 class ParameterLayout {
  public:
   // Throws InputError if the controller shape is impossible (no hidden layer, zero width).
-  explicit ParameterLayout(const RunConfig& config);
+  // With `fixed_body` (embodied controllers), x holds the controller alone and every decoded
+  // design has this body: re-tuning the controller of a body already built.
+  explicit ParameterLayout(const RunConfig& config,
+                           std::optional<body::BodyDesign<double>> fixed_body = std::nullopt);
 
   int size() const { return size_; }
   const std::vector<ParameterBlock>& blocks() const { return blocks_; }
@@ -46,11 +50,16 @@ class ParameterLayout {
   Eigen::VectorXd initial_mean() const;
   // The design a search vector stands for.
   Design decode(std::span<const double> x) const;
+  // The search vector of `design`, decode's inverse (up to rounding); a fixed body is not in
+  // it. Throws InputError when the design has another shape, or a moment arm or stiffness
+  // that is not positive in hard-constraint mode (exp() cannot give it).
+  Eigen::VectorXd encode(const Design& design) const;
 
  private:
   ControllerKind kind_;
   std::vector<int> layer_widths_;  // observation, hidden..., output
   std::vector<ParameterBlock> blocks_;
+  std::optional<body::BodyDesign<double>> fixed_body_;
   int size_ = 0;
 };
 

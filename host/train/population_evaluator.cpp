@@ -3,6 +3,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 namespace ep::train {
@@ -46,6 +47,18 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate_on_robots(
   run_parallel(results.size(), [&](EpisodeRunner& runner, std::size_t slot) {
     results[slot] = runner.run(design, seeds[slot % seeds.size()], nullptr, nullptr,
                                &robots[slot / seeds.size()]);
+  });
+  return results;
+}
+
+std::vector<EpisodeResult> PopulationEvaluator::evaluate_each_robot(
+    const Design& design, std::span<const BuiltRobot> robots, std::span<const std::uint64_t> seeds) {
+  if (robots.size() != seeds.size()) {
+    throw std::invalid_argument("evaluate_each_robot: one seed per robot");
+  }
+  std::vector<EpisodeResult> results(robots.size());
+  run_parallel(results.size(), [&](EpisodeRunner& runner, std::size_t slot) {
+    results[slot] = runner.run(design, seeds[slot], nullptr, nullptr, &robots[slot]);
   });
   return results;
 }

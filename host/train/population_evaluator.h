@@ -55,6 +55,12 @@ class PopulationEvaluator final : public CandidateEvaluator {
                                                 std::span<const BuiltRobot> robots,
                                                 std::span<const std::uint64_t> seeds);
 
+  // One design, each robot on its own episode: results[i] = robots[i] from seeds[i] (a Monte
+  // Carlo of robots drawn otherwise than from this evaluator's variations).
+  std::vector<EpisodeResult> evaluate_each_robot(const Design& design,
+                                                 std::span<const BuiltRobot> robots,
+                                                 std::span<const std::uint64_t> seeds);
+
  private:
   // Runs job(runner, slot) for every slot in [0, count) on the worker threads; the first
   // exception is rethrown once all have stopped.

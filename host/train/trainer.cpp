@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "host/common/input_error.h"
 #include "host/common/random.h"
 #include "host/sim/episode_summary.h"
 #include "host/train/validated_selection.h"
@@ -47,28 +48,44 @@ std::uint64_t validation_episode_seed(std::uint64_t run_seed, int episode) {
   return mixer.next_u64();
 }
 
+namespace {
+
+// The run's layout: the body searched, or the start design's kept (train.body fixed).
+ParameterLayout layout_for(const RunConfig& config, const Design* start) {
+  if (config.train.body != BodyTraining::fixed) return ParameterLayout(config);
+  if (!start || !start->body) {
+    throw InputError("train.body = fixed keeps the body of train.initial_design: name an "
+                     "embodied design to start from");
+  }
+  return ParameterLayout(config, start->body);
+}
+
+}  // namespace
+
 Trainer::Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator,
-                 CandidateEvaluator* validator)
+                 CandidateEvaluator* validator, const Design* start)
     : config_(config),
       seed_(seed),
-      layout_(config),
+      layout_(layout_for(config, start)),
+      initial_mean_(start ? layout_.encode(*start) : layout_.initial_mean()),
       evaluator_(evaluator),
       validator_(validator),
-      optimizer_(layout_.initial_mean(), config.train.initial_sigma, options_from(config),
+      optimizer_(initial_mean_, config.train.initial_sigma, options_from(config),
                  config.train.restarts, seed),
       best_reward_(-std::numeric_limits<double>::infinity()) {
-  const Eigen::VectorXd mean = layout_.initial_mean();
-  best_x_.assign(mean.data(), mean.data() + mean.size());
+  best_x_.assign(initial_mean_.data(), initial_mean_.data() + initial_mean_.size());
 }
 
 Trainer::Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
-                 CandidateEvaluator& evaluator, CandidateEvaluator* validator)
+                 CandidateEvaluator& evaluator, CandidateEvaluator* validator,
+                 const Design* start)
     : config_(config),
       seed_(checkpoint.seed),
-      layout_(config),
+      layout_(layout_for(config, start)),
+      initial_mean_(start ? layout_.encode(*start) : layout_.initial_mean()),
       evaluator_(evaluator),
       validator_(validator),
-      optimizer_(checkpoint.optimizer, layout_.initial_mean(), config.train.initial_sigma,
+      optimizer_(checkpoint.optimizer, initial_mean_, config.train.initial_sigma,
                  options_from(config), config.train.restarts, checkpoint.seed),
       iteration_(checkpoint.iteration),
       episodes_(checkpoint.episodes),

@@ -82,11 +82,15 @@ class Trainer {
  public:
   // `validator` runs validation episodes (an evaluator on the model at the finer step, see
   // TrainConfig::validation_episodes); without one the best design is the best training
-  // candidate.
+  // candidate. `start`, when given, is the design the search starts from (its coordinates
+  // are the initial mean, and IPOP restarts return to it); with train.body fixed its body is
+  // every candidate's. Throws InputError when `start` does not fit the layout, or train.body
+  // is fixed without a start.
   Trainer(const RunConfig& config, std::uint64_t seed, CandidateEvaluator& evaluator,
-          CandidateEvaluator* validator = nullptr);
+          CandidateEvaluator* validator = nullptr, const Design* start = nullptr);
   Trainer(const RunConfig& config, const TrainerCheckpoint& checkpoint,
-          CandidateEvaluator& evaluator, CandidateEvaluator* validator = nullptr);
+          CandidateEvaluator& evaluator, CandidateEvaluator* validator = nullptr,
+          const Design* start = nullptr);
 
   // Runs one generation.
   GenerationSummary step();
@@ -147,6 +151,7 @@ class Trainer {
   RunConfig config_;
   std::uint64_t seed_;
   ParameterLayout layout_;
+  Eigen::VectorXd initial_mean_;  // the layout's, or the start design's coordinates
   CandidateEvaluator& evaluator_;
   CandidateEvaluator* validator_;
   optimize::IpopCmaEs optimizer_;

@@ -8,6 +8,7 @@
 #include "host/common/atomic_file.h"
 #include "host/common/file_hash.h"
 #include "host/common/input_error.h"
+#include "host/common/json_file.h"
 #include "host/config/settings.h"
 #include "host/config/toml_config.h"
 #include "host/design/design_file.h"
@@ -17,7 +18,7 @@ namespace ep::train {
 namespace {
 
 nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer,
-                                 const nlohmann::json& variations) {
+                                 const nlohmann::json& variations, const std::string& start) {
   double distance = 0;
   for (const EpisodeResult& result : trainer.best_results()) {
     distance += result.distance_m / double(trainer.best_results().size());
@@ -29,7 +30,8 @@ nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer,
           {"training_distance_m", distance},
           {"evaluations", trainer.optimizer().evaluations()},
           {"parameters", trainer.layout().size()},
-          {"variations", variations}};
+          {"variations", variations},
+          {"started_from", start}};
 }
 
 }  // namespace
@@ -90,6 +92,14 @@ TrainingRun TrainingRun::start(const std::filesystem::path& folder, const RunCon
     run.variations_document_ = read_toml_config(variations);
     run.variations_ = read_variations_document(run.variations_document_, variations);
   }
+  std::string& start = run.config_.train.initial_design;
+  if (start != "none") {
+    start = std::filesystem::absolute(start).lexically_normal().string();
+    run.start_document_ = read_json_file(start);
+    const DesignFile file = read_design_document(run.start_document_, start);
+    check_model_hash(file, run.model_sha256_);
+    run.start_design_ = file.design;
+  }
   if (primary) {
     std::error_code error;
     std::filesystem::create_directories(folder, error);
@@ -123,6 +133,13 @@ TrainingRun TrainingRun::resume(const std::filesystem::path& folder, bool primar
         run.variations_document_, (folder / kCheckpointFileName).string() + " (its copy of " +
                                       run.config_.train.variations + ")");
   }
+  run.start_document_ = std::move(checkpoint.start_design);
+  if (!run.start_document_.is_null()) {
+    run.start_design_ = read_design_document(run.start_document_,
+                                             folder / (std::string(kCheckpointFileName) +
+                                                       " (its copy of the starting design)"))
+                            .design;
+  }
   run.seed_ = checkpoint.trainer.seed;
   run.wall_before_s_ = checkpoint.wall_s;
   run.checkpoint_ = std::move(checkpoint.trainer);
@@ -136,9 +153,10 @@ TrainingRun TrainingRun::resume(const std::filesystem::path& folder, bool primar
 
 Trainer TrainingRun::make_trainer(RunEvaluators& evaluators) const {
   if (checkpoint_) {
-    return Trainer(config_, *checkpoint_, evaluators.training(), evaluators.validation());
+    return Trainer(config_, *checkpoint_, evaluators.training(), evaluators.validation(),
+                   start_design());
   }
-  return Trainer(config_, seed_, evaluators.training(), evaluators.validation());
+  return Trainer(config_, seed_, evaluators.training(), evaluators.validation(), start_design());
 }
 
 void TrainingRun::write_run_file(const Trainer& trainer, int processes) const {
@@ -152,7 +170,8 @@ void TrainingRun::write_run_file(const Trainer& trainer, int processes) const {
                      {"population", trainer.optimizer().current().population_size()},
                      {"processes", processes},
                      {"config", run_config_to_json(config_)},
-                     {"variations", variations_document_}}
+                     {"variations", variations_document_},
+                     {"start_design", config_.train.initial_design}}
               .dump(2) +
           "\n");
 }
@@ -175,11 +194,11 @@ void TrainingRun::save(const Trainer& trainer, double wall_s) const {
   for (const std::filesystem::path& path :
        {folder_ / "history" / history_name, folder_ / kBestDesignFileName}) {
     write_design_file(path, trainer.best_design(), config_, model_path_, model_sha256_, name,
-                      description, training_metadata(seed_, trainer, variations_document_));
+                      description, training_metadata(seed_, trainer, variations_document_, config_.train.initial_design));
   }
   write_checkpoint(folder_ / kCheckpointFileName,
-                   {config_, model_path_, model_sha256_, variations_document_, trainer.checkpoint(),
-                    log_bytes, wall_s});
+                   {config_, model_path_, model_sha256_, variations_document_, start_document_,
+                    trainer.checkpoint(), log_bytes, wall_s});
 }
 
 bool TrainingRun::train(Trainer& trainer, CandidateEvaluator& evaluator,

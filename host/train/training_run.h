@@ -22,6 +22,7 @@
 
 #include "host/config/run_config.h"
 #include "host/config/variations_file.h"
+#include "host/design/design.h"
 #include "host/train/process_evaluator.h"
 #include "host/train/trainer.h"
 
@@ -38,7 +39,8 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
 class TrainingRun {
  public:
   // A new run in `folder` (created if missing), on the robots config.train.variations names:
-  // "none" or a variations file ("default" must have been replaced by the shipped file's path).
+  // "none" or a variations file ("default" must have been replaced by the shipped file's path),
+  // from config.train.initial_design ("none" or a design file for the same model).
   // Throws InputError if the folder already holds a run with a checkpoint, or if the model or
   // the variations file cannot be read.
   static TrainingRun start(const std::filesystem::path& folder, const RunConfig& config,
@@ -56,6 +58,8 @@ class TrainingRun {
   const std::filesystem::path& model_path() const { return model_path_; }
   const std::string& model_sha256() const { return model_sha256_; }
   std::uint64_t seed() const { return seed_; }
+  // The design the search starts from (train.initial_design); nullptr: the layout's mean.
+  const Design* start_design() const { return start_design_ ? &*start_design_ : nullptr; }
   // The robots training episodes run on; nullptr: the model itself.
   const RobotVariations* variations() const { return variations_ ? &*variations_ : nullptr; }
   bool resumed() const { return checkpoint_.has_value(); }
@@ -91,6 +95,8 @@ class TrainingRun {
   std::string model_sha256_;
   nlohmann::json variations_document_;  // null: the model itself
   std::optional<RobotVariations> variations_;
+  nlohmann::json start_document_;  // the design file started from; null: none
+  std::optional<Design> start_design_;
   std::uint64_t seed_ = 0;
   std::optional<TrainerCheckpoint> checkpoint_;
   double wall_before_s_ = 0;

@@ -23,6 +23,8 @@ ep_add_benchmark(NAME episode_overhead_benchmark SOURCE episode_overhead_benchma
                  SMOKE --benchmark_min_time=0.05 --repetitions=1)
 ep_add_benchmark(NAME training_throughput_benchmark SOURCE training_throughput_benchmark.cpp
                  LIBRARIES ep::host_train SMOKE --generations=1)
+ep_add_benchmark(NAME episode_profile SOURCE episode_profile.cpp
+                 LIBRARIES ep::host_train SMOKE --robots=1 --control-steps=100)
 ep_add_benchmark(NAME render_benchmark SOURCE render_benchmark.cpp
                  LIBRARIES ep::host_render benchmark::benchmark SMOKE --benchmark_min_time=0.05)
 ep_add_benchmark(NAME fixed_controller_benchmark SOURCE fixed_controller_benchmark.cpp

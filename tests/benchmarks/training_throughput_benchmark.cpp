@@ -3,17 +3,24 @@
 //      mj_step rate of one core times the worker count (target >= 0.9);
 //   2. CMA-ES's own time per generation (ask + tell for the single neuron's 87 parameters,
 //      lambda 17) against the wall time of that generation's episodes (target < 2%).
-// Flags: --threads=N (default: every core), --generations=G (default 3).
+// The episodes run on robots drawn from a variations file, as training does by default; the
+// bare loop steps each episode's robot too (its model copy, as built).
+// Flags: --threads=N (default: every core), --generations=G (default 3),
+//        --variations=FILE|none (default: the shipped models/variations/default.toml).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "host/config/settings.h"
+#include "host/config/variations_file.h"
 #include "host/optimize/cma_es.h"
+#include "host/sim/built_robot.h"
 #include "host/sim/robot_model.h"
 #include "host/train/parameter_layout.h"
 #include "host/train/population_evaluator.h"
@@ -32,11 +39,15 @@ double seconds_since(Clock::time_point start) {
 int main(int argc, char** argv) {
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));
   int generations = 3;
+  std::string variations_file = ep::test::default_variations_path().string();
   for (int index = 1; index < argc; ++index) {
     if (std::strncmp(argv[index], "--threads=", 10) == 0) threads = std::atoi(argv[index] + 10);
     if (std::strncmp(argv[index], "--generations=", 14) == 0)
       generations = std::atoi(argv[index] + 14);
+    if (std::strncmp(argv[index], "--variations=", 13) == 0) variations_file = argv[index] + 13;
   }
+  std::optional<ep::RobotVariations> variations;
+  if (variations_file != "none") variations = ep::read_variations_file(variations_file);
   ep::RunConfig config = ep::default_run_config();
   config.train.episodes_per_candidate = 1;
   ep::RobotModel robot = ep::RobotModel::load(ep::test::model_path(), config);
@@ -53,37 +64,49 @@ int main(int argc, char** argv) {
   }
   const std::vector<std::uint64_t> seeds = {ep::train::generation_episode_seed(1, 0, 0)};
 
+  // The episode's robot, and its model as built for the bare loop.
+  const ep::BuiltRobot built =
+      variations ? ep::draw_robot(*variations, robot, ep::robot_seed(seeds[0]))
+                 : ep::nominal_robot(robot);
+  ep::ModelHandle built_model(mj_copyModel(nullptr, &robot.model()));
+  {
+    ep::DataHandle scratch(mj_makeData(built_model.get()));
+    ep::apply_to_model(built, robot, *built_model, *scratch);
+  }
+
   // Each candidate's applied torques, to replay as a bare mj_step loop on one core.
   std::vector<ep::EpisodeRecording> recordings(designs.size());
   {
     ep::EpisodeRunner runner(robot, config);
     for (std::size_t k = 0; k < designs.size(); ++k)
-      runner.run(designs[k], seeds[0], &recordings[k]);
+      runner.run(designs[k], seeds[0], &recordings[k], nullptr, &built);
   }
   long physics_steps = 0;
   for (const ep::EpisodeRecording& recording : recordings) {
     physics_steps += long(recording.applied_torque_nm.size());
   }
-  ep::DataHandle data(mj_makeData(&robot.model()));
+  const mjModel& model = *built_model;
+  ep::DataHandle data(mj_makeData(&model));
   double bare_seconds = 1e300;
   for (int repetition = 0; repetition < generations; ++repetition) {
     const Clock::time_point start = Clock::now();
     for (const ep::EpisodeRecording& recording : recordings) {
-      mj_resetData(&robot.model(), data.get());
+      mj_resetData(&model, data.get());
       std::copy(recording.initial_qpos.begin(), recording.initial_qpos.end(), data->qpos);
-      mj_forward(&robot.model(), data.get());
+      mj_forward(&model, data.get());
       for (const ep::JointArray& torque : recording.applied_torque_nm) {
         for (std::size_t joint = 0; joint < torque.size(); ++joint) {
           data->qfrc_applied[robot.joints()[joint].dof_address] = torque[joint];
         }
-        mj_step(&robot.model(), data.get());
+        mj_step(&model, data.get());
       }
     }
     bare_seconds = std::min(bare_seconds, seconds_since(start));
   }
   const double bare_rate = double(physics_steps) / bare_seconds;
 
-  ep::train::PopulationEvaluator evaluator(robot, config, threads);
+  ep::train::PopulationEvaluator evaluator(robot, config, threads,
+                                          variations ? &*variations : nullptr);
   double evaluation_seconds = 1e300;
   for (int repetition = 0; repetition < generations; ++repetition) {
     const Clock::time_point start = Clock::now();
@@ -105,8 +128,10 @@ int main(int argc, char** argv) {
   const double optimizer_seconds = seconds_since(optimizer_start) / optimizer_generations;
 
   std::printf(
-      "single-neuron problem: %d parameters, lambda %zu, %ld physics steps per generation\n",
-      layout.size(), designs.size(), physics_steps);
+      "single-neuron problem: %d parameters, lambda %zu, %ld physics steps per generation, "
+      "robots %s\n",
+      layout.size(), designs.size(), physics_steps,
+      variations ? ("drawn from " + variations_file).c_str() : "as modelled");
   std::printf("bare mj_step on one core: %.0f steps/s (best of %d)\n", bare_rate, generations);
   std::printf("thread pool with %d workers: %.0f steps/s (best of %d)\n", threads, evaluation_rate,
               generations);

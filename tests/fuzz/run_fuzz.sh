@@ -29,7 +29,8 @@ case "$target" in
     exports=$(mktemp -d)
     trap 'rm -rf "$exports"' EXIT
     design="$source_dir/models/designs/trained_single_neuron.json"
-    "$ep" export "$design" --out "$exports/physical" >/dev/null
+    "$ep" export "$design" --tolerance-robots 0 --linear-fit-postures 1 \
+      --out "$exports/physical" >/dev/null
     "$ep" keygen --out "$exports/keys" >/dev/null
     "$ep" export "$design" --mode emulated --key "$exports/keys/signing.key" \
       --out "$exports/emulated" >/dev/null

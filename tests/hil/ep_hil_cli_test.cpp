@@ -19,7 +19,8 @@ class EpHilCli : public ::testing::Test {
   static void SetUpTestSuite() {
     directory_ = new test::TemporaryDirectory;
     const test::ProgramRun run =
-        run_ep("export " + kDesign + " --out " + directory_->path().string() + "/export");
+        run_ep("export " + kDesign + " --tolerance-robots 0 --linear-fit-postures 1 --out " +
+               directory_->path().string() + "/export");
     ASSERT_EQ(run.exit_code, 0) << run.error;
     weights_ = directory_->path().string() + "/export/controller.epw";
   }

@@ -166,6 +166,35 @@ TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile)
   EXPECT_NE(refused.error.find("bad.toml"), std::string::npos) << refused.error;
 }
 
+// The springs a workshop can buy: every muscle's linear fit, each with no negative rate or
+// preload, and the walk on them is not the quadratic springs' walk.
+TEST(EpCli, EvalWithLinearFitSpringsRunsTheDesignOnThemAndRefusesEmulatedMuscles) {
+  const std::string base = "eval " + test::trained_design_path().string() +
+                           " --json --episode.control_steps 400 --seed 10";
+  const ProgramRun run = run_ep(base + " --muscle-law linear-fit --episodes 2");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const auto linear = nlohmann::json::parse(run.out);
+  EXPECT_EQ(linear["muscle_law"], "linear-fit");
+  ASSERT_EQ(linear["linear_springs"].size(), 20u);
+  for (const auto& spring : linear["linear_springs"]) {
+    EXPECT_GE(spring["rate_n_per_m"].get<double>(), 0.0);
+    EXPECT_GE(spring["preload_n"].get<double>(), 0.0);
+  }
+  const auto quadratic = nlohmann::json::parse(run_ep(base + " --episodes 2").out);
+  EXPECT_EQ(quadratic["muscle_law"], "quadratic");
+  EXPECT_NE(linear["distances_m"], quadratic["distances_m"]);
+  // One episode alone is the batch's first.
+  const auto single = nlohmann::json::parse(run_ep(base + " --muscle-law linear-fit").out);
+  EXPECT_EQ(single["distance_m"], linear["distances_m"][0]);
+
+  const ProgramRun emulated = run_ep(base + " --muscle-law linear-fit --episode.muscles emulated");
+  EXPECT_EQ(emulated.exit_code, 2);
+  EXPECT_NE(emulated.error.find("physical muscles"), std::string::npos) << emulated.error;
+  const ProgramRun unknown = run_ep(base + " --muscle-law cubic");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.error.find("quadratic or linear-fit"), std::string::npos) << unknown.error;
+}
+
 TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
   test::TemporaryDirectory directory;
   const std::string out = (directory.path() / "study").string();

@@ -20,6 +20,10 @@ using test::run_ep;
 
 std::string trained() { return test::trained_design_path().string(); }
 
+// The export without its tolerance analysis and with a one-posture linear-spring walk: what
+// the tests of the weights and the spec's other parts need, in seconds rather than minutes.
+const std::string kQuick = " --tolerance-robots 0 --linear-fit-postures 1";
+
 std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
@@ -28,7 +32,7 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
 TEST(EpExport, WritesWeightsHeaderAndSpecThatReadBack) {
   test::TemporaryDirectory directory;
   const auto out = directory.path() / "export";
-  const ProgramRun run = run_ep("export " + trained() + " --out " + out.string());
+  const ProgramRun run = run_ep("export " + trained() + kQuick + " --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.error;
   EXPECT_NE(run.out.find("open loop, 20000 held-out observations"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("closed loop, 3 seeds x 5000 steps"), std::string::npos);
@@ -48,11 +52,71 @@ TEST(EpExport, WritesWeightsHeaderAndSpecThatReadBack) {
   const nlohmann::json spec = read_json_file(out / "muscles.json");
   EXPECT_TRUE(spec["buildable"].get<bool>());
   EXPECT_EQ(spec["muscles"].size(), 20u);
+  EXPECT_GT(spec["scale_a"].get<double>(), 0.0);
+  EXPECT_TRUE(spec["tolerance_check"].is_null());
+  EXPECT_EQ(spec["linear_fit_walk"]["episodes"], 1);
+  for (const nlohmann::json& muscle : spec["muscles"]) {
+    // The table runs from slack to the worst-case extension, force growing as z^2.
+    const nlohmann::json& table = muscle["force_extension"];
+    ASSERT_EQ(table.size(), 6u);
+    EXPECT_EQ(table[0]["force_n"], 0.0);
+    EXPECT_NEAR(table[5]["extension_mm"].get<double>(), muscle["max_extension_mm"].get<double>(),
+                1e-9);
+    EXPECT_NEAR(table[5]["force_n"].get<double>(), muscle["max_force_n"].get<double>(),
+                1e-9 * (1.0 + muscle["max_force_n"].get<double>()));
+    EXPECT_NEAR(table[3]["length_mm"].get<double>() - table[3]["extension_mm"].get<double>(),
+                muscle["natural_length_mm"].get<double>(), 1e-9);
+    const nlohmann::json& linear = muscle["linear_fit"];
+    EXPECT_GE(linear["rate_n_per_mm"].get<double>(), 0.0);
+    EXPECT_GE(linear["preload_n"].get<double>(), 0.0);
+    EXPECT_TRUE(muscle["tolerance"].is_null());
+  }
+  EXPECT_NE(test::read_file(out / "muscles.md").find("## Linear springs to order"),
+            std::string::npos);
 
   const ProgramRun inspect = run_ep("inspect " + (out / "controller.epw").string());
   EXPECT_EQ(inspect.exit_code, 0) << inspect.error;
   EXPECT_NE(inspect.out.find("valid weights file"), std::string::npos);
   EXPECT_NE(inspect.out.find("mode physical"), std::string::npos);
+}
+
+// A small tolerance analysis (four robots, one posture, the training step): every muscle gets
+// its +-, the same on both legs, and the joint check says how many robots walked.
+TEST(EpExport, StatesEachMusclesToleranceAndTheirJointCheck) {
+  test::TemporaryDirectory directory;
+  const auto out = directory.path() / "export";
+  const ProgramRun run =
+      run_ep("export " + trained() + " --out " + out.string() +
+             " --tolerance-robots 4 --tolerance-postures 1 --physics-step 0.0025"
+             " --linear-fit-postures 1");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.error.find("ep export: hip_extensor spring_rate_percent done"), std::string::npos)
+      << run.error;
+  const nlohmann::json spec = read_json_file(out / "muscles.json");
+  const nlohmann::json& check = spec["tolerance_check"];
+  ASSERT_TRUE(check.is_object());
+  EXPECT_EQ(check["robots"], 4);
+  const double rate = check["success_rate"].get<double>();
+  EXPECT_TRUE(rate == 0.0 || rate == 0.25 || rate == 0.5 || rate == 0.75 || rate == 1.0) << rate;
+  EXPECT_EQ(check["met"].get<bool>(), rate >= 0.95);
+  ASSERT_EQ(spec["muscles"].size(), 20u);
+  for (std::size_t row = 0; row < 10; ++row) {
+    const nlohmann::json& left = spec["muscles"][row]["tolerance"];
+    const nlohmann::json& right = spec["muscles"][row + 10]["tolerance"];
+    ASSERT_TRUE(left.is_object()) << row;
+    EXPECT_EQ(left, right) << row;
+    for (const char* key : {"spring_rate_percent", "natural_length_mm", "pulley_radius_mm"}) {
+      EXPECT_GE(left[key].get<double>(), 0.0) << key;
+    }
+  }
+  const std::string csv = test::read_file(out / "muscles.csv");
+  EXPECT_NE(csv.find("tolerance_spring_rate_percent,tolerance_natural_length_mm,"
+                     "tolerance_pulley_radius_mm,linear_rate_n_per_mm"),
+            std::string::npos);
+  const std::string sheet = test::read_file(out / "muscles.md");
+  EXPECT_NE(sheet.find("## Tolerances"), std::string::npos);
+  EXPECT_NE(sheet.find(check["met"].get<bool>() ? "**Tolerances" : "**Tolerances not met"),
+            std::string::npos);
 }
 
 TEST(EpExport, SignedFilesVerifyOnlyWithTheirKey) {
@@ -64,7 +128,7 @@ TEST(EpExport, SignedFilesVerifyOnlyWithTheirKey) {
   EXPECT_EQ(status.st_mode & 0777, 0600u);
   EXPECT_EQ(run_ep("keygen --out " + keys.string()).exit_code, 2);  // never overwrites a key
   const auto out = directory.path() / "signed";
-  ASSERT_EQ(run_ep("export " + trained() + " --mode emulated --key " +
+  ASSERT_EQ(run_ep("export " + trained() + kQuick + " --mode emulated --key " +
                    (keys / "signing.key").string() + " --out " + out.string())
                 .exit_code,
             0);
@@ -84,7 +148,7 @@ TEST(EpExport, SignedFilesVerifyOnlyWithTheirKey) {
   EXPECT_NE(inspect.error.find("signature does not verify"), std::string::npos) << inspect.error;
 
   const auto unsigned_out = directory.path() / "unsigned";
-  ASSERT_EQ(run_ep("export " + trained() + " --out " + unsigned_out.string()).exit_code, 0);
+  ASSERT_EQ(run_ep("export " + trained() + kQuick + " --out " + unsigned_out.string()).exit_code, 0);
   inspect = run_ep("inspect " + (unsigned_out / "controller.epw").string() + " --key " +
                    (keys / "signing.pub").string());
   EXPECT_EQ(inspect.exit_code, 2);
@@ -94,7 +158,7 @@ TEST(EpExport, SignedFilesVerifyOnlyWithTheirKey) {
 TEST(EpInspect, NamesTheProblemOfACorruptOrTruncatedFile) {
   test::TemporaryDirectory directory;
   const auto out = directory.path() / "export";
-  ASSERT_EQ(run_ep("export " + trained() + " --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(run_ep("export " + trained() + kQuick + " --out " + out.string()).exit_code, 0);
   std::vector<std::uint8_t> bytes = read_bytes(out / "controller.epw");
   auto write = [&](const std::vector<std::uint8_t>& content) {
     std::ofstream stream(directory.path() / "bad.epw", std::ios::binary);
@@ -119,7 +183,7 @@ TEST(EpInspect, NamesTheProblemOfACorruptOrTruncatedFile) {
 TEST(EpExport, RefusesAnUnbuildableBodyAndWritesNothing) {
   test::TemporaryDirectory directory;
   const auto out = directory.path() / "refused";
-  const ProgramRun run = run_ep("export " + trained() + " --min-pulley-radius 0.002 --out " +
+  const ProgramRun run = run_ep("export " + trained() + kQuick + " --min-pulley-radius 0.002 --out " +
                                 out.string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.error.find("cannot be built"), std::string::npos) << run.error;
@@ -130,12 +194,12 @@ TEST(EpExport, RefusesAnUnbuildableBodyAndWritesNothing) {
 TEST(EpExport, RejectsBadOptions) {
   test::TemporaryDirectory directory;
   const std::string out = " --out " + (directory.path() / "x").string();
-  EXPECT_EQ(run_ep("export " + trained() + " --mode hybrid" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + " --max-pulley-radius -1" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + " --can-ids 1,2,3" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + " --can-ids 1,2,3,4,5,5" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + " --motor-directions 1,1,1,1,1,2" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + " --key /nonexistent/key" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --mode hybrid" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --max-pulley-radius -1" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --can-ids 1,2,3" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --can-ids 1,2,3,4,5,5" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --motor-directions 1,1,1,1,1,2" + out).exit_code, 2);
+  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --key /nonexistent/key" + out).exit_code, 2);
   EXPECT_EQ(run_ep("export " + trained()).exit_code, 2);
   EXPECT_EQ(run_ep("export /nonexistent.json" + out).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(directory.path() / "x"));

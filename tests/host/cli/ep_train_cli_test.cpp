@@ -187,6 +187,45 @@ TEST(EpTrainCli, ConfigNamesItsVariationsFileRelativeToItself) {
             (directory.path() / "configs" / "smooth_floor.toml").lexically_normal().string());
 }
 
+// Re-tuning from a design: its body stays exactly as it is, the run keeps the design, and the
+// first generation's candidates are spread around it (they walk as it does, not from zero).
+TEST(EpTrainCli, StartsFromADesignAndKeepsItsBodyWhenTheBodyIsFixed) {
+  test::TemporaryDirectory directory;
+  const auto start = directory.path() / "start.json";
+  std::filesystem::copy_file(test::trained_design_path(), start);
+  const auto out = directory.path() / "run";
+  const ProgramRun run =
+      run_ep("train --seed 4 --out " + out.string() + kSmallRun +
+             " --train.variations none --train.initial_design " + start.string() +
+             " --train.body fixed --iterations 2 --train.initial_sigma 0.05");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const nlohmann::json design = nlohmann::json::parse(test::read_file(out / "best_design.json"));
+  const nlohmann::json original = nlohmann::json::parse(test::read_file(start));
+  EXPECT_EQ(design["body"], original["body"]);
+  EXPECT_NE(design["controller"], original["controller"]);
+  EXPECT_EQ(design["training"]["started_from"], start.lexically_normal().string());
+  const nlohmann::json run_file = nlohmann::json::parse(test::read_file(out / "run.json"));
+  EXPECT_EQ(run_file["parameters"], 87 - 34);
+  const nlohmann::json checkpoint =
+      nlohmann::json::parse(test::read_file(out / "checkpoint.json"));
+  EXPECT_EQ(checkpoint["start_design"]["body"], original["body"]);
+  // Candidates a small sigma away from the trained design walk about as it does (0.17 m in
+  // these 0.6 s), twice as far as a run's first candidates from the layout's own mean.
+  const auto scratch = directory.path() / "scratch";
+  ASSERT_EQ(run_ep("train --seed 4 --out " + scratch.string() + kSmallRun +
+                   " --train.variations none --iterations 1")
+                .exit_code,
+            0);
+  EXPECT_GT(read_log(out / "log.jsonl")[0]["mean_distance_m"].get<double>(),
+            1.5 * read_log(scratch / "log.jsonl")[0]["mean_distance_m"].get<double>());
+
+  const ProgramRun no_start =
+      run_ep("train --out " + (directory.path() / "refused").string() + kSmallRun +
+             " --train.body fixed");
+  EXPECT_EQ(no_start.exit_code, 2);
+  EXPECT_NE(no_start.error.find("train.initial_design"), std::string::npos) << no_start.error;
+}
+
 TEST(EpTrainCli, TomlConfigSetsTheRunAndFlagsOverrideIt) {
   test::TemporaryDirectory directory;
   const auto config = directory.write("run.toml",

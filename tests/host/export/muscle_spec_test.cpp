@@ -149,7 +149,8 @@ TEST_F(MuscleSpecTest, FilesCarryEveryMuscle) {
   for (std::size_t start = 0; start < csv.size();) {
     const std::size_t end = csv.find('\n', start);
     const std::string line = csv.substr(start, end - start);
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
+    // 23 columns: 17 of the parts, 3 tolerances, 3 of the linear spring (empty without them).
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 22) << line;
     start = end + 1;
   }
   const std::string sheet = muscle_spec_markdown(spec, source);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "host/common/input_error.h"
+#include "host/common/random.h"
 #include "host/config/settings.h"
 
 namespace ep::train {
@@ -84,6 +86,59 @@ TEST(ParameterLayout, PhaseClockAddsTwoInputs) {
   config.observation.phase_clock_hz = 1.5;
   const ParameterLayout layout(config);
   EXPECT_EQ(layout.blocks()[0].size, 14);
+}
+
+// A starting design's coordinates: encode undoes decode for every shape and constraint mode,
+// so training from a design starts exactly where that design is.
+TEST(ParameterLayout, EncodeGivesBackTheSearchVectorOfADecodedDesign) {
+  Random random(3);
+  for (const auto& [kind, hidden, mode] :
+       {std::tuple{ControllerKind::embodied, std::vector<int>{1}, ConstraintMode::hard},
+        std::tuple{ControllerKind::embodied, std::vector<int>{4}, ConstraintMode::soft},
+        std::tuple{ControllerKind::conventional, std::vector<int>{3, 2}, ConstraintMode::hard}}) {
+    RunConfig config = default_run_config();
+    config.controller.kind = kind;
+    config.controller.hidden_sizes = hidden;
+    config.train.constraints = mode;
+    const ParameterLayout layout(config);
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> x(std::size_t(layout.size()));
+      for (double& value : x) value = random.uniform(-2, 2);
+      const Eigen::VectorXd back = layout.encode(layout.decode(x));
+      ASSERT_EQ(back.size(), layout.size());
+      for (int index = 0; index < layout.size(); ++index) {
+        EXPECT_NEAR(back[index], x[std::size_t(index)], 1e-12) << index;
+      }
+    }
+  }
+}
+
+TEST(ParameterLayout, AFixedBodyIsLeftOutOfTheSearchAndInEveryDesign) {
+  const RunConfig config = default_run_config();
+  const ParameterLayout searched(config);
+  const Design start = searched.decode(std::vector<double>(std::size_t(searched.size()), 0.3));
+  const ParameterLayout fixed(config, start.body);
+  EXPECT_EQ(fixed.size(), searched.size() - 34);
+  for (const ParameterBlock& block : fixed.blocks())
+    EXPECT_EQ(block.name.rfind("body.", 0), std::string::npos);
+  const Design design = fixed.decode(std::vector<double>(std::size_t(fixed.size()), -0.7));
+  ASSERT_TRUE(design.body.has_value());
+  EXPECT_EQ(design.body->moment_arm_m, start.body->moment_arm_m);
+  EXPECT_EQ(design.body->stiffness, start.body->stiffness);
+  EXPECT_EQ(design.body->bias_m, start.body->bias_m);
+  EXPECT_EQ(fixed.encode(start).size(), fixed.size());
+}
+
+TEST(ParameterLayout, EncodeRefusesADesignOfAnotherShapeOrANegativeArmInHardMode) {
+  RunConfig config = default_run_config();
+  const ParameterLayout layout(config);
+  Design design = layout.decode(std::vector<double>(std::size_t(layout.size()), 0.1));
+  design.body->moment_arm_m[3] = -0.01;
+  EXPECT_THROW(layout.encode(design), InputError);
+  config.controller.hidden_sizes = {2};
+  const ParameterLayout wider(config);
+  EXPECT_THROW(wider.encode(layout.decode(std::vector<double>(std::size_t(layout.size()), 0.1))),
+               InputError);
 }
 
 }  // namespace
