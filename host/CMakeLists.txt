@@ -63,7 +63,8 @@ ep_host_add(NAME weights SOURCES weights/signing.cpp weights/weights_file_reader
 ep_host_add(NAME export
   SOURCES export/built_muscle_checks.cpp export/calibration.cpp export/controller_quantizer.cpp
           export/design_export.cpp
-          export/fixed_point_command_source.cpp export/linear_spring_fit.cpp export/muscle_spec.cpp
+          export/fixed_point_command_source.cpp export/linear_spring_fit.cpp
+          export/measured_muscles.cpp export/muscle_spec.cpp
           export/muscle_spec_files.cpp export/parity_check.cpp export/scaled_design.cpp
           export/weights_c_header.cpp
   PUBLIC ep::host_experiment ep::host_weights PRIVATE ep::host_report)
@@ -108,6 +109,7 @@ add_executable(ep
   cli/progress.cpp
   cli/render_command.cpp
   cli/report_command.cpp
+  cli/retune_command.cpp
   cli/robustness_command.cpp
   cli/stop_signal.cpp
   cli/sweep_command.cpp

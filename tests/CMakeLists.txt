@@ -186,6 +186,7 @@ if(EP_BUILD_HOST)
   ep_add_test(NAME host_export_test
               SOURCES host/export/export_parity_test.cpp
                       host/export/linear_spring_fit_test.cpp
+                      host/export/measured_muscles_test.cpp
                       host/export/muscle_spec_test.cpp
               LABELS integration
               LIBRARIES ep::host_export)

@@ -17,6 +17,8 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_eval},
     {"robustness", "Judge a design on robots built differently from the model (variations).",
      ep::cli::run_robustness},
+    {"retune", "Re-train a design's controller for the body as it was built (measured).",
+     ep::cli::run_retune},
     {"sweep", "Run the paper's experiment A or C: a resumable grid of training runs.",
      ep::cli::run_sweep},
     {"report", "Write a sweep's plots, tables, leg drawing and gait GIF as one HTML page.",

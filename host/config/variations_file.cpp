@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,73 @@ ValueSpan read_span(const json& value, const SpanKey& key, std::string_view path
   return span;
 }
 
+std::string measured_muscle_name(std::size_t leg, std::size_t row) {
+  return std::string(body::kMuscleNames[row]) + std::string(robot::kLegSuffixes[leg]);
+}
+
+double measured_number(const json& entry, const char* key, std::string_view path,
+                       const std::string& muscle) {
+  if (!entry.contains(key) || !entry.at(key).is_number() ||
+      !std::isfinite(entry.at(key).get<double>())) {
+    refuse(path, "muscles.measured: " + muscle + " needs a number " + key);
+  }
+  return entry.at(key).get<double>();
+}
+
+// All 20 muscles, each once, by name.
+MeasuredMuscles read_measured(const json& value, std::string_view path) {
+  if (!value.is_array()) refuse(path, "muscles.measured must be an array of muscles");
+  MeasuredMuscles muscles{};
+  std::array<std::array<bool, body::kMusclesPerLeg>, robot::kLegCount> seen{};
+  for (const json& entry : value) {
+    if (!entry.is_object() || !entry.contains("muscle") || !entry.at("muscle").is_string()) {
+      refuse(path, "muscles.measured: each entry needs muscle = \"<name>\"");
+    }
+    const std::string name = entry.at("muscle").get<std::string>();
+    bool found = false;
+    for (std::size_t leg = 0; leg < robot::kLegCount && !found; ++leg) {
+      for (std::size_t row = 0; row < body::kMusclesPerLeg && !found; ++row) {
+        if (measured_muscle_name(leg, row) != name) continue;
+        found = true;
+        if (seen[leg][row]) refuse(path, "muscles.measured: " + name + " is given twice");
+        seen[leg][row] = true;
+        for (const auto& [key, item] : entry.items()) {
+          if (key != "muscle" && key != "spring_rate_percent" && key != "natural_length_mm" &&
+              key != "pulley_radius_mm") {
+            refuse(path, "muscles.measured: unknown key '" + key + "' of " + name);
+          }
+        }
+        MeasuredMuscle& muscle = muscles[leg][row];
+        muscle.spring_rate_percent = measured_number(entry, "spring_rate_percent", path, name);
+        if (!(muscle.spring_rate_percent > -100.0)) {
+          refuse(path, "muscles.measured: " + name + " spring_rate_percent must be above -100");
+        }
+        muscle.natural_length_mm = measured_number(entry, "natural_length_mm", path, name);
+        const json radii = entry.value("pulley_radius_mm", json());
+        if (!radii.is_array() || radii.size() != body::kJointsPerLeg) {
+          refuse(path, "muscles.measured: " + name +
+                           " needs pulley_radius_mm = [hip, knee, ankle] in mm off the spec");
+        }
+        for (std::size_t joint = 0; joint < body::kJointsPerLeg; ++joint) {
+          if (!radii[joint].is_number()) {
+            refuse(path, "muscles.measured: " + name + " pulley_radius_mm must be numbers");
+          }
+          muscle.pulley_radius_mm[joint] = radii[joint].get<double>();
+        }
+      }
+    }
+    if (!found) refuse(path, "muscles.measured: unknown muscle '" + name + "'");
+  }
+  for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+    for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
+      if (!seen[leg][row]) {
+        refuse(path, "muscles.measured: " + measured_muscle_name(leg, row) + " is missing");
+      }
+    }
+  }
+  return muscles;
+}
+
 }  // namespace
 
 RobotVariations read_variations_file(const std::filesystem::path& path) {
@@ -100,6 +168,10 @@ RobotVariations read_variations_document(const json& document, std::string_view 
         variations.quantize_sensing = item.get<bool>();
         continue;
       }
+      if (name == "muscles.measured") {
+        variations.measured_muscles = read_measured(item, path);
+        continue;
+      }
       if (name == "muscles.max_pulley_radius_mm") {
         if (!item.is_number() || !(item.get<double>() > 0.0 && item.get<double>() <= 1000.0)) {
           refuse(path, name + " must be a radius above 0 and at most 1000 mm");
@@ -112,7 +184,57 @@ RobotVariations read_variations_document(const json& document, std::string_view 
       variations.*(span_key->second.span) = read_span(item, span_key->second, path, name);
     }
   }
+  if (variations.measured_muscles &&
+      !(variations.spring_rate_percent.fixed() && variations.spring_rate_percent.min == 0.0 &&
+        variations.natural_length_mm.fixed() && variations.natural_length_mm.min == 0.0 &&
+        variations.pulley_radius_mm.fixed() && variations.pulley_radius_mm.min == 0.0)) {
+    refuse(path, "muscles.measured gives the muscles as built: drop the muscles' ranges "
+                 "(spring_rate_percent, natural_length_mm, pulley_radius_mm)");
+  }
   return variations;
+}
+
+std::string variations_toml(const RobotVariations& variations) {
+  std::ostringstream out;
+  out.precision(17);
+  auto span = [&](const char* key, const ValueSpan& value) {
+    out << key << " = [" << value.min << ", " << value.max << "]\n";
+  };
+  out << "format = \"ep-variations\"\nversion = 1\n";
+  out << "\n[ground]\n";
+  span("friction", variations.ground_friction);
+  out << "\n[mass]\n";
+  span("link_scale", variations.link_mass_scale);
+  span("torso_payload_kg", variations.torso_payload_kg);
+  out << "\n[joints]\n";
+  span("damping_scale", variations.joint_damping_scale);
+  span("coulomb_friction_nm", variations.joint_coulomb_friction_nm);
+  span("armature_scale", variations.rotor_armature_scale);
+  out << "\n[motors]\n";
+  span("torque_scale", variations.motor_torque_scale);
+  span("latency_periods", variations.latency_periods);
+  out << "\n[sensing]\nquantize = " << (variations.quantize_sensing ? "true" : "false") << "\n";
+  span("velocity_noise_rad_s", variations.velocity_noise_rad_s);
+  out << "\n[muscles]\nmax_pulley_radius_mm = " << variations.max_pulley_radius_mm << "\n";
+  if (!variations.measured_muscles) {
+    span("spring_rate_percent", variations.spring_rate_percent);
+    span("natural_length_mm", variations.natural_length_mm);
+    span("pulley_radius_mm", variations.pulley_radius_mm);
+    return out.str();
+  }
+  out << "measured = [\n";
+  for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+    for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
+      const MeasuredMuscle& muscle = (*variations.measured_muscles)[leg][row];
+      out << "  {muscle = \"" << measured_muscle_name(leg, row)
+          << "\", spring_rate_percent = " << muscle.spring_rate_percent
+          << ", natural_length_mm = " << muscle.natural_length_mm << ", pulley_radius_mm = ["
+          << muscle.pulley_radius_mm[0] << ", " << muscle.pulley_radius_mm[1] << ", "
+          << muscle.pulley_radius_mm[2] << "]},\n";
+    }
+  }
+  out << "]\n";
+  return out.str();
 }
 
 }  // namespace ep

@@ -18,17 +18,41 @@
 //             spring_rate_percent = [-10, 10]      each built spring's kappa', independently
 //             natural_length_mm = [-1, 1]          each built spring's natural length
 //             pulley_radius_mm = [-0.2, 0.2]       each built pulley's radius
+//             measured = [ {muscle = "hip_extensor_l", spring_rate_percent = 3.1,
+//                           natural_length_mm = -0.4, pulley_radius_mm = [0.05, 0, 0]}, ... ]
+//                                                  one built robot's muscles as measured (ep
+//                                                  retune): all 20, each off the spec in the
+//                                                  same built units; in place of the three
+//                                                  ranges above, which must then be absent
 //
 // Every key is optional (missing: the nominal value). The muscles' ranges are in built units,
 // the exported spec's, and mapped back through a (host/sim/built_robot.h).
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "shared/body/leg_topology.h"
+#include "shared/robot/robot_layout.h"
+
 namespace ep {
+
+// One built muscle as measured, off the spec in built units: its spring's rate [%], its natural
+// length [mm] and its pulleys' radii [mm] at hip, knee and ankle (0 where it has none).
+struct MeasuredMuscle {
+  double spring_rate_percent = 0;
+  double natural_length_mm = 0;
+  std::array<double, body::kJointsPerLeg> pulley_radius_mm{};
+};
+
+// Per leg (left, right) and muscle row.
+using MeasuredMuscles =
+    std::array<std::array<MeasuredMuscle, body::kMusclesPerLeg>, robot::kLegCount>;
 
 // [min, max] of one quantity.
 struct ValueSpan {
@@ -52,6 +76,8 @@ struct RobotVariations {
   ValueSpan spring_rate_percent{0.0, 0.0};
   ValueSpan natural_length_mm{0.0, 0.0};
   ValueSpan pulley_radius_mm{0.0, 0.0};
+  // One robot's muscles as measured: every drawn robot has exactly these.
+  std::optional<MeasuredMuscles> measured_muscles;
 };
 
 // The largest latency a variations file may ask for [control periods].
@@ -65,5 +91,9 @@ RobotVariations read_variations_file(const std::filesystem::path& path);
 // how a training run's checkpoint keeps the variations it was started with. `where` names the
 // file in error messages.
 RobotVariations read_variations_document(const nlohmann::json& document, std::string_view where);
+
+// The variations as a file that read_variations_file reads back to the same values (every key
+// written; muscle names as the model's tendons, "<name>_l" / "<name>_r").
+std::string variations_toml(const RobotVariations& variations);
 
 }  // namespace ep

@@ -7,6 +7,7 @@
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/settings.h"
+#include "host/export/measured_muscles.h"
 #include "host/export/muscle_spec_files.h"
 #include "host/export/scaled_design.h"
 #include "host/weights/signing.h"
@@ -172,6 +173,7 @@ ExportFiles write_design_export(const DesignExport& result, const DesignFile& fi
     write("muscles.json", muscle_spec_json(*result.spec, source).dump(2) + "\n");
     write("muscles.csv", muscle_spec_csv(*result.spec));
     write("muscles.md", muscle_spec_markdown(*result.spec, source));
+    write("measured_template.csv", measured_template_csv(*result.spec));
     const std::string title =
         "Scaled body (a = " + fixed_text(result.scale, 4) + ")" +
         (file.name.empty() ? "" : ": " + file.name);

@@ -65,7 +65,8 @@ struct ExportFiles {
 };
 
 // Writes DIR/controller.epw, DIR/controller.h and, with a spec, DIR/muscles.json,
-// DIR/muscles.csv, DIR/muscles.md and DIR/muscles.svg; each file atomically. Creates DIR.
+// DIR/muscles.csv, DIR/muscles.md, DIR/measured_template.csv (for ep retune) and
+// DIR/muscles.svg; each file atomically. Creates DIR.
 ExportFiles write_design_export(const DesignExport& result, const DesignFile& file,
                                 const RobotModel& robot, const std::filesystem::path& folder);
 

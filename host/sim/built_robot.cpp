@@ -70,6 +70,18 @@ BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot
       }
     }
   }
+  // Muscles as measured replace the drawn ones (drawn all the same, so that the rest of the
+  // stream, and with it the rest of a robot, does not depend on whether they are given).
+  if (variations.measured_muscles) {
+    for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+      for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
+        const MeasuredMuscle& measured = (*variations.measured_muscles)[leg][row];
+        built.spring_rate_percent[leg][row] = measured.spring_rate_percent;
+        built.natural_length_mm[leg][row] = measured.natural_length_mm;
+        built.pulley_radius_mm[leg][row] = measured.pulley_radius_mm;
+      }
+    }
+  }
   return built;
 }
 

@@ -88,5 +88,68 @@ TEST(VariationsFile, RefusesBadFilesNamingTheFileAndTheKey) {
   expect_refused(kHeader + "[ground\n", "line");
 }
 
+// What ep retune writes: the shipped ranges and one robot's measured muscles, read back to the
+// same values (every number printed with all its digits).
+TEST(VariationsFile, WritesAFileThatReadsBackToTheSameVariations) {
+  RobotVariations written = read_variations_file(kVariations / "default.toml");
+  written.spring_rate_percent = written.natural_length_mm = written.pulley_radius_mm = {0, 0};
+  MeasuredMuscles measured{};
+  double value = 0.1;
+  for (auto& leg : measured) {
+    for (MeasuredMuscle& muscle : leg) {
+      muscle = {value, -value / 3.0, {value / 7.0, 0.0, -value / 11.0}};
+      value += 0.37;
+    }
+  }
+  written.measured_muscles = measured;
+  test::TemporaryDirectory directory;
+  const auto path = directory.write("robot.toml", variations_toml(written));
+  const RobotVariations read = read_variations_file(path);
+  EXPECT_EQ(read.ground_friction.max, written.ground_friction.max);
+  EXPECT_EQ(read.latency_periods.max, written.latency_periods.max);
+  EXPECT_EQ(read.quantize_sensing, written.quantize_sensing);
+  ASSERT_TRUE(read.measured_muscles.has_value());
+  for (std::size_t leg = 0; leg < measured.size(); ++leg) {
+    for (std::size_t row = 0; row < measured[leg].size(); ++row) {
+      const MeasuredMuscle& got = (*read.measured_muscles)[leg][row];
+      EXPECT_EQ(got.spring_rate_percent, measured[leg][row].spring_rate_percent);
+      EXPECT_EQ(got.natural_length_mm, measured[leg][row].natural_length_mm);
+      EXPECT_EQ(got.pulley_radius_mm, measured[leg][row].pulley_radius_mm);
+    }
+  }
+  // Without measured muscles the ranges are written instead.
+  const RobotVariations shipped = read_variations_file(kVariations / "default.toml");
+  const RobotVariations again =
+      read_variations_file(directory.write("ranges.toml", variations_toml(shipped)));
+  EXPECT_EQ(again.natural_length_mm.min, shipped.natural_length_mm.min);
+  EXPECT_FALSE(again.measured_muscles.has_value());
+}
+
+TEST(VariationsFile, RefusesMeasuredMusclesThatAreIncompleteUnknownOrBesideRanges) {
+  std::string all;
+  for (const char* side : {"_l", "_r"}) {
+    for (const char* name : {"hip_extensor", "knee_extensor", "ankle_extensor", "hip_knee_extensor",
+                             "hip_knee_flexor", "knee_ankle_extensor", "knee_ankle_flexor",
+                             "hip_flexor", "knee_flexor", "ankle_flexor"}) {
+      all += std::string(all.empty() ? "" : ",\n") + "  {muscle = \"" + name + side +
+             "\", spring_rate_percent = 1.0, natural_length_mm = 0.5, "
+             "pulley_radius_mm = [0.1, 0.0, 0.0]}";
+    }
+  }
+  const std::string complete = kHeader + "[muscles]\nmeasured = [\n" + all + "\n]\n";
+  test::TemporaryDirectory directory;
+  EXPECT_TRUE(read_variations_file(directory.write("ok.toml", complete)).measured_muscles);
+  const std::size_t last = all.rfind(",\n");
+  expect_refused(kHeader + "[muscles]\nmeasured = [\n" + all.substr(0, last) + "\n]\n",
+                 "ankle_flexor_r is missing");
+  expect_refused(kHeader + "[muscles]\nmeasured = [{muscle = \"tail_l\"}]\n",
+                 "unknown muscle 'tail_l'");
+  expect_refused(kHeader + "[muscles]\nnatural_length_mm = [-1, 1]\nmeasured = [\n" + all + "\n]\n",
+                 "drop the muscles' ranges");
+  std::string twice = all;
+  twice.replace(twice.find("knee_extensor_l"), 15, "hip_extensor_l");
+  expect_refused(kHeader + "[muscles]\nmeasured = [\n" + twice + "\n]\n", "given twice");
+}
+
 }  // namespace
 }  // namespace ep

@@ -1,0 +1,255 @@
+// `ep retune DESIGN --measured MEASURED.csv --out DIR`: the controller re-trained for the body
+// that was built. The measured muscles (host/export/measured_muscles.h) become a variations
+// file, DIR/robot.toml, whose every robot has exactly those muscles and the rest drawn as the
+// variations file says; CMA-ES then searches the controller alone (train.body fixed), starting
+// from the design's, in a training run in DIR/training, and the best controller with the spec's
+// body is DIR/best_design.json. Before and after: the design and the re-tuned one on the
+// measured robot, the rest as modelled, from unseen postures at the judging step.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "host/cli/commands.h"
+#include "host/cli/default_model.h"
+#include "host/cli/progress.h"
+#include "host/cli/stop_signal.h"
+#include "host/common/atomic_file.h"
+#include "host/common/file_hash.h"
+#include "host/common/input_error.h"
+#include "host/common/number_text.h"
+#include "host/config/command_line.h"
+#include "host/config/settings.h"
+#include "host/config/variations_file.h"
+#include "host/design/design_file.h"
+#include "host/export/measured_muscles.h"
+#include "host/export/muscle_spec.h"
+#include "host/export/scaled_design.h"
+#include "host/sim/built_robot.h"
+#include "host/sim/design_model.h"
+#include "host/sim/episode_result_json.h"
+#include "host/sim/episode_runner.h"
+#include "host/sim/episode_summary.h"
+#include "host/train/population_evaluator.h"
+#include "host/train/process_evaluator.h"
+#include "host/train/training_run.h"
+
+namespace ep::cli {
+namespace {
+
+constexpr OptionSpec kOptions[] = {
+    {"measured", "MEASURED.csv",
+     "The built muscles: the export's measured_template.csv filled in (pulley radii [mm], "
+     "spring coefficient kappa' [N/m^2], natural length [mm] of every muscle)."},
+    {"out", "DIR", "Output folder: robot.toml, training/, best_design.json, retune.json."},
+    {"iterations", "N", "CMA-ES generations of the controller (default 40)."},
+    {"variations", "FILE.toml",
+     "How the rest of the robot may differ while re-tuning (default: the shipped "
+     "models/variations/default.toml); its muscles are replaced by the measured ones."},
+    {"max-pulley-radius", "M",
+     "The largest pulley radius [m] the spec was exported with (default 0.03)."},
+    {"seed", "N", "Seed of the training run (default 0)."},
+    {"physics-step", "DT",
+     "Step [s] of the before/after walks (default: the design's step / 5, the judging step)."},
+    {"threads", "N", "Worker threads; 0 (default) uses every core."},
+};
+
+constexpr CommandSpec kCommand{
+    "retune",
+    "Usage: ep retune DESIGN.json --measured MEASURED.csv --out DIR [--iterations N]\n"
+    "                 [--variations FILE.toml] [--max-pulley-radius M] [--seed N]\n"
+    "                 [--SETTING VALUE...]\n\n"
+    "Re-trains the controller of a design for the robot as it was built. The builder measures\n"
+    "every spring and pulley into the template ep export wrote (measured_template.csv); the\n"
+    "measurements, mapped back through the pulley scale a, become DIR/robot.toml, a variations\n"
+    "file of that robot (usable with ep eval --variations). CMA-ES then trains the controller\n"
+    "alone, from the design's, on robots with those muscles and the rest drawn from\n"
+    "--variations (a training run in DIR/training; run the same command again to continue a\n"
+    "stopped one). DIR/best_design.json is the re-tuned controller with the spec's body:\n"
+    "judge it with ep eval DIR/best_design.json --variations DIR/robot.toml, export it with\n"
+    "ep export. Prints the distances before and after on the measured robot. A muscle missing\n"
+    "from the CSV, a value that is not a positive number, or measurements so far from the spec\n"
+    "that the robot cannot stand are refused (exit 2) before anything is written.\n",
+    kOptions,
+    true,
+    1,
+    "one design file"};
+
+// Seconds of the standing check, and its posture.
+constexpr int kStandingControlSteps = 200;
+constexpr std::uint64_t kStandingSeed = 1000;
+constexpr int kJudgingEpisodes = 10;
+constexpr std::uint64_t kFirstJudgingSeed = 1000;
+
+struct Judgement {
+  EpisodeSummary summary;
+  std::vector<double> distances_m;
+};
+
+Judgement judge(const Design& design, const RobotModel& robot, const RunConfig& config,
+                const BuiltRobot& built, int threads) {
+  std::vector<std::uint64_t> seeds;
+  for (int index = 0; index < kJudgingEpisodes; ++index) {
+    seeds.push_back(kFirstJudgingSeed + std::uint64_t(index));
+  }
+  train::PopulationEvaluator evaluator(robot, config, threads);
+  const std::vector<EpisodeResult> results =
+      evaluator.evaluate_on_robots(design, std::span(&built, 1), seeds);
+  Judgement judgement{summarize_episodes(results, config.actuator), {}};
+  for (const EpisodeResult& result : results) judgement.distances_m.push_back(result.distance_m);
+  return judgement;
+}
+
+void print_judgement(const char* label, const Judgement& judgement) {
+  const EpisodeSummary& summary = judgement.summary;
+  std::printf("%s mean %s m, min %s m, %d/%d walk past the success distance\n", label,
+              fixed_text(summary.mean_distance_m, 2).c_str(),
+              fixed_text(summary.min_distance_m, 2).c_str(),
+              int(std::lround(summary.success_rate * double(judgement.distances_m.size()))),
+              int(judgement.distances_m.size()));
+}
+
+nlohmann::json judgement_json(const Judgement& judgement) {
+  nlohmann::json json = episode_summary_json(judgement.summary);
+  json["distances_m"] = judgement.distances_m;
+  return json;
+}
+
+}  // namespace
+
+int run_retune(std::span<const std::string> arguments) {
+  const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
+  if (!command_line) return 0;
+  const ParsedCommandLine& parsed = *command_line;
+  const std::filesystem::path out = parsed.required("out", "DIR");
+  const std::filesystem::path measured_path = parsed.required("measured", "MEASURED.csv");
+  const DesignFile file = load_design_file(parsed.positional[0]);
+  if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
+    throw InputError(
+        "ep retune re-tunes a design with built springs: an embodied design with "
+        "physical muscles");
+  }
+  double max_pulley_radius_m = 0.03;
+  if (const std::string* text = parsed.value("max-pulley-radius")) {
+    max_pulley_radius_m = parse_real("max-pulley-radius", *text);
+    if (!(max_pulley_radius_m > 0.0)) throw InputError("--max-pulley-radius must be positive");
+  }
+  const int threads = parse_count(parsed, "threads", 0, 0, 1024);
+
+  // The spec the robot was built from, and the measurements as deviations from it.
+  const RobotModel robot = load_design_model(file, file.config);
+  const double scale = pulley_scale_for_radius(*file.design.body, max_pulley_radius_m);
+  SpringLimits limits;
+  limits.max_pulley_radius_m = max_pulley_radius_m;
+  const ManufacturingSpec spec =
+      manufacturing_spec(*scaled_design(file.design, scale).body, scale, robot, limits);
+  const MeasuredMuscles measured = read_measured_muscles_csv(measured_path, spec);
+
+  RobotVariations variations = read_variations_file(
+      parsed.value("variations") ? std::filesystem::path(*parsed.value("variations"))
+                                 : default_variations_path());
+  variations.spring_rate_percent = variations.natural_length_mm =
+      variations.pulley_radius_mm = {0.0, 0.0};
+  variations.max_pulley_radius_mm = 1e3 * max_pulley_radius_m;
+  variations.measured_muscles = measured;
+  // The measured robot with the rest as modelled: what the standing check and the judgement
+  // run on.
+  RobotVariations as_measured;
+  as_measured.max_pulley_radius_mm = variations.max_pulley_radius_mm;
+  as_measured.quantize_sensing = variations.quantize_sensing;
+  as_measured.measured_muscles = measured;
+  const BuiltRobot built = draw_robot(as_measured, robot, 0);
+
+  {
+    RunConfig standing = file.config;
+    standing.episode.control_steps = kStandingControlSteps;
+    EpisodeRunner runner(robot, standing);
+    const EpisodeResult result = runner.run(file.design, kStandingSeed, nullptr, nullptr, &built);
+    if (result.fell) {
+      throw InputError(
+          "with the measured muscles of '" + measured_path.string() +
+          "' the robot cannot stand: the design falls after " +
+          fixed_text(double(result.steps) * standing.episode.control_period_s, 2) +
+          " s; check the measurements against the spec (muscles.csv), nothing was written");
+    }
+  }
+
+  RunConfig judging = file.config;
+  if (const std::string* step = parsed.value("physics-step")) {
+    apply_setting_text(judging, "episode.physics_step_s", *step);
+  } else {
+    judging.episode.physics_step_s /= 5.0;
+  }
+  validate_run_config(judging);
+  const RobotModel judging_robot = load_design_model(file, judging);
+
+  // The training run: the design's settings, the controller alone from the design's, plain
+  // CMA-ES (an IPOP restart would return to the start and throw the progress away).
+  RunConfig config = file.config;
+  config.train.iterations = parse_count(parsed, "iterations", 40, 1, 1'000'000);
+  config.train.restarts = 0;
+  config.train.stagnation_generations = 0;
+  config.train.initial_sigma = 0.1;
+  config.train.body = BodyTraining::fixed;
+  config.train.initial_design = std::filesystem::absolute(file.path).lexically_normal().string();
+  std::filesystem::create_directories(out);
+  const std::filesystem::path robot_file = std::filesystem::absolute(out / "robot.toml");
+  config.train.variations = robot_file.lexically_normal().string();
+  for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
+  validate_run_config(config);
+
+  const Judgement before = judge(file.design, judging_robot, judging, built, threads);
+  print_judgement("before: the design on the measured robot:", before);
+
+  const std::filesystem::path folder = out / "training";
+  const bool primary = train::is_primary_process();
+  const bool resumed = train::TrainingRun::has_checkpoint(folder);
+  if (!resumed) write_file_atomically(robot_file, variations_toml(variations));
+  train::TrainingRun run =
+      resumed
+          ? train::TrainingRun::resume(folder, primary)
+          : train::TrainingRun::start(
+                folder, config, file.model_path,
+                parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0, primary);
+  train::RunEvaluators evaluators(run.model_path(), run.config(), threads, run.variations());
+  train::Trainer trainer = run.make_trainer(evaluators);
+  if (!resumed) run.write_run_file(trainer, evaluators.process_count());
+  std::printf(
+      "re-tuning the controller: %d parameters, %d iterations, robots with the measured "
+      "muscles -> %s\n",
+      trainer.layout().size(), run.config().train.iterations, folder.string().c_str());
+  Progress progress(stdout);
+  const bool finished =
+      run.train(trainer, evaluators.training(), install_stop_handlers(),
+                [&](const train::GenerationSummary& summary, double) {
+                  progress.update({summary.iteration, run.config().train.iterations,
+                                   summary.best_distance_m, summary.mean_distance_m,
+                                   summary.best_ever_reward, summary.sigma, 0.0, 0.0});
+                });
+  progress.finish();
+  if (!finished) {
+    std::printf("stopped; continue with the same command\n");
+    return 130;
+  }
+
+  const DesignFile best = load_design_file(folder / train::kBestDesignFileName);
+  const std::filesystem::path best_path = out / train::kBestDesignFileName;
+  write_design_file(best_path, best.design, file.config, file.model_path, file.model_sha256,
+                    (file.name.empty() ? std::string("design") : file.name) + ", re-tuned",
+                    "The controller re-tuned by `ep retune` for the robot in robot.toml (the "
+                    "measured muscles of " +
+                        measured_path.filename().string() + "), the spec's body.",
+                    best.training);
+  const Judgement after = judge(best.design, judging_robot, judging, built, threads);
+  print_judgement("after: the re-tuned design on the measured robot:", after);
+  const nlohmann::json report = {
+      {"design", file.path.string()},    {"measured", measured_path.string()},
+      {"robot", robot_file.string()},    {"physics_step_s", judging.episode.physics_step_s},
+      {"first_seed", kFirstJudgingSeed}, {"before", judgement_json(before)},
+      {"after", judgement_json(after)}};
+  write_file_atomically(out / "retune.json", report.dump(2) + "\n");
+  std::printf("wrote %s, %s, %s\n", best_path.string().c_str(), robot_file.string().c_str(),
+              (out / "retune.json").string().c_str());
+  return 0;
+}
+
+}  // namespace ep::cli
