@@ -5,7 +5,9 @@
 // from the design's, in a training run in DIR/training, and the best controller with the spec's
 // body is DIR/best_design.json. Before and after: the design and the re-tuned one on the
 // measured robot, the rest as modelled, from unseen postures at the judging step.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -135,8 +137,13 @@ int run_retune(std::span<const std::string> arguments) {
   }
   const int threads = parse_count(parsed, "threads", 0, 0, 1024);
 
+  // The design's settings with the command line's: every walk below runs with them.
+  RunConfig base = file.config;
+  for (const auto& [key, text] : parsed.settings) apply_setting_text(base, key, text);
+  validate_run_config(base);
+
   // The spec the robot was built from, and the measurements as deviations from it.
-  const RobotModel robot = load_design_model(file, file.config);
+  const RobotModel robot = load_design_model(file, base);
   const double scale = pulley_scale_for_radius(*file.design.body, max_pulley_radius_m);
   SpringLimits limits;
   limits.max_pulley_radius_m = max_pulley_radius_m;
@@ -160,8 +167,8 @@ int run_retune(std::span<const std::string> arguments) {
   const BuiltRobot built = draw_robot(as_measured, robot, 0);
 
   {
-    RunConfig standing = file.config;
-    standing.episode.control_steps = kStandingControlSteps;
+    RunConfig standing = base;
+    standing.episode.control_steps = std::min(base.episode.control_steps, kStandingControlSteps);
     EpisodeRunner runner(robot, standing);
     const EpisodeResult result = runner.run(file.design, kStandingSeed, nullptr, nullptr, &built);
     if (result.fell) {
@@ -173,7 +180,7 @@ int run_retune(std::span<const std::string> arguments) {
     }
   }
 
-  RunConfig judging = file.config;
+  RunConfig judging = base;
   if (const std::string* step = parsed.value("physics-step")) {
     apply_setting_text(judging, "episode.physics_step_s", *step);
   } else {
@@ -184,7 +191,7 @@ int run_retune(std::span<const std::string> arguments) {
 
   // The training run: the design's settings, the controller alone from the design's, plain
   // CMA-ES (an IPOP restart would return to the start and throw the progress away).
-  RunConfig config = file.config;
+  RunConfig config = base;
   config.train.iterations = parse_count(parsed, "iterations", 40, 1, 1'000'000);
   config.train.restarts = 0;
   config.train.stagnation_generations = 0;
@@ -194,6 +201,7 @@ int run_retune(std::span<const std::string> arguments) {
   std::filesystem::create_directories(out);
   const std::filesystem::path robot_file = std::filesystem::absolute(out / "robot.toml");
   config.train.variations = robot_file.lexically_normal().string();
+  // Settings named on the command line win over these choices too (e.g. --train.restarts).
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
 

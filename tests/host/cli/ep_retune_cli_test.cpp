@@ -1,0 +1,121 @@
+// `ep retune` as a builder runs it: the export's template filled with measurements, the
+// controller re-trained for them with the spec's body kept, the robot file usable by ep eval,
+// and measurements that are incomplete or that no robot could stand on refused before anything
+// is written.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "host/common/json_file.h"
+#include "tests/support/paths.h"
+#include "tests/support/run_ep.h"
+#include "tests/support/temporary_directory.h"
+
+namespace ep {
+namespace {
+
+using test::ProgramRun;
+using test::run_ep;
+
+// A quick problem: 0.6 s walks at the training step, two generations.
+const std::string kSmall =
+    " --iterations 2 --episode.control_steps 120 --physics-step 0.0025 --threads 2"
+    " --train.validation_episodes 1 --train.confirmation_episodes 0";
+
+class EpRetuneCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    directory_ = new test::TemporaryDirectory();
+    const ProgramRun run =
+        run_ep("export " + test::trained_design_path().string() +
+               " --tolerance-robots 0 --linear-fit-postures 1 --out " + spec_folder().string());
+    ASSERT_EQ(run.exit_code, 0) << run.error;
+  }
+  static void TearDownTestSuite() { delete directory_; }
+  static std::filesystem::path spec_folder() { return directory_->path() / "export"; }
+
+  // The spec's muscles as measured: rates times `rate`, natural lengths `length_mm` off.
+  static std::filesystem::path measured(const std::string& name, double rate, double length_mm,
+                                        const std::string& skip = "") {
+    const nlohmann::json spec = read_json_file(spec_folder() / "muscles.json");
+    std::ostringstream out;
+    out.precision(17);
+    out << "name,hip_radius_mm,knee_radius_mm,ankle_radius_mm,spring_coefficient_n_per_m2,"
+           "natural_length_mm\n";
+    for (const nlohmann::json& muscle : spec["muscles"]) {
+      if (muscle["name"] == skip) continue;
+      out << muscle["name"].get<std::string>();
+      for (const char* joint : {"hip", "knee", "ankle"}) {
+        out << ",";
+        for (const nlohmann::json& pulley : muscle["pulleys"]) {
+          if (pulley["joint"] == joint) out << pulley["radius_mm"].get<double>();
+        }
+      }
+      out << "," << muscle["spring_coefficient_n_per_m2"].get<double>() * rate << ","
+          << muscle["natural_length_mm"].get<double>() + length_mm << "\n";
+    }
+    return directory_->write(name, out.str());
+  }
+  static inline test::TemporaryDirectory* directory_ = nullptr;
+};
+
+TEST_F(EpRetuneCli, RetrainsTheControllerForTheMeasuredMusclesAndKeepsTheSpecsBody) {
+  const std::string template_csv = test::read_file(spec_folder() / "measured_template.csv");
+  EXPECT_EQ(std::count(template_csv.begin(), template_csv.end(), '\n'), 21);
+  const auto out = directory_->path() / "retuned";
+  const ProgramRun run =
+      run_ep("retune " + test::trained_design_path().string() + " --measured " +
+             measured("built.csv", 1.15, 0.8).string() + " --out " + out.string() + kSmall);
+  ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
+  EXPECT_NE(run.out.find("before: the design on the measured robot: mean"), std::string::npos);
+  EXPECT_NE(run.out.find("after: the re-tuned design on the measured robot: mean"),
+            std::string::npos);
+  const nlohmann::json design = read_json_file(out / "best_design.json");
+  const nlohmann::json original = read_json_file(test::trained_design_path());
+  EXPECT_EQ(design["body"], original["body"]);
+  const nlohmann::json report = read_json_file(out / "retune.json");
+  EXPECT_EQ(report["before"]["distances_m"].size(), 10u);
+  EXPECT_EQ(report["after"]["distances_m"].size(), 10u);
+  EXPECT_EQ(read_json_file(out / "training" / "run.json")["parameters"], 87 - 34);
+  // The robot file is a variations file of that robot: every spring 15% stiffer.
+  const std::string robot = test::read_file(out / "robot.toml");
+  const std::string entry = "{muscle = \"hip_extensor_l\", spring_rate_percent = ";
+  const std::size_t at = robot.find(entry);
+  ASSERT_NE(at, std::string::npos) << robot;
+  EXPECT_NEAR(std::stod(robot.substr(at + entry.size())), 15.0, 1e-9);
+  const ProgramRun eval =
+      run_ep("eval " + (out / "best_design.json").string() + " --variations " +
+             (out / "robot.toml").string() + " --episode.control_steps 120 --json");
+  EXPECT_EQ(eval.exit_code, 0) << eval.error;
+}
+
+TEST_F(EpRetuneCli, RefusesIncompleteOrImpossibleMeasurementsWritingNothing) {
+  struct Case {
+    std::filesystem::path csv;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {measured("missing.csv", 1.0, 0.0, "knee_flexor_r"), "knee_flexor_r is missing"},
+      {measured("negative.csv", -1.0, 0.0), "not a positive number"},
+      // Springs twenty times stiffer and 15 mm short: the legs fold at once.
+      {measured("impossible.csv", 20.0, -15.0), "cannot stand"},
+  };
+  for (const Case& item : cases) {
+    const auto out = directory_->path() / ("refused_" + item.csv.stem().string());
+    const ProgramRun run =
+        run_ep("retune " + test::trained_design_path().string() + " --measured " +
+               item.csv.string() + " --out " + out.string() + kSmall);
+    EXPECT_EQ(run.exit_code, 2) << item.csv;
+    EXPECT_NE(run.error.find(item.expected), std::string::npos) << run.error;
+    EXPECT_FALSE(std::filesystem::exists(out)) << out;
+  }
+  const ProgramRun no_measured =
+      run_ep("retune " + test::trained_design_path().string() + " --out /tmp/x" + kSmall);
+  EXPECT_EQ(no_measured.exit_code, 2);
+  EXPECT_NE(no_measured.error.find("--measured"), std::string::npos) << no_measured.error;
+}
+
+}  // namespace
+}  // namespace ep
