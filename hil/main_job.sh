@@ -21,7 +21,9 @@ rm -rf "$out"
 mkdir -p "$out"
 
 echo "== ep export $(basename "$design")"
-"$build/bin/ep" export "$design" --out "$out/export" | sed 's/^/   /'
+# Without the muscles' tolerance analysis (minutes of walks on drawn robots; ep export does it
+# by default, docs/robustness.md): the weights and the spec's parts are what the HIL needs.
+"$build/bin/ep" export "$design" --tolerance-robots 0 --out "$out/export" | sed 's/^/   /'
 
 echo "== ep hil: ep-firmware against the simulated robot on CAN (nominal scenario, lockstep)"
 status=0

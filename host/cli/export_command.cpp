@@ -8,6 +8,7 @@
 #include "host/config/settings.h"
 #include "host/config/variations_file.h"
 #include "host/cli/commands.h"
+#include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/export/built_muscle_checks.h"
 #include "host/common/input_error.h"
@@ -204,13 +205,7 @@ int run_export(std::span<const std::string> arguments) {
   DesignExport result = export_design(file, robot, options);
   print_export(result, file);
   if (result.spec && result.config.episode.muscles == MuscleRealization::physical) {
-    RunConfig judging = result.config;
-    if (const std::string* step = parsed.value("physics-step")) {
-      apply_setting_text(judging, "episode.physics_step_s", *step);
-    } else {
-      judging.episode.physics_step_s /= 5.0;
-    }
-    validate_run_config(judging);
+    const RunConfig judging = judging_config(result.config, parsed);
     const RobotModel judging_robot = load_design_model(file, judging);
     const auto start = std::chrono::steady_clock::now();
     check_built_muscles(result, file, judging_robot, judging, checks,

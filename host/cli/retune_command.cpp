@@ -12,6 +12,7 @@
 #include <string>
 
 #include "host/cli/commands.h"
+#include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/cli/progress.h"
 #include "host/cli/stop_signal.h"
@@ -180,13 +181,7 @@ int run_retune(std::span<const std::string> arguments) {
     }
   }
 
-  RunConfig judging = base;
-  if (const std::string* step = parsed.value("physics-step")) {
-    apply_setting_text(judging, "episode.physics_step_s", *step);
-  } else {
-    judging.episode.physics_step_s /= 5.0;
-  }
-  validate_run_config(judging);
+  const RunConfig judging = judging_config(base, parsed);
   const RobotModel judging_robot = load_design_model(file, judging);
 
   // The training run: the design's settings, the controller alone from the design's, plain

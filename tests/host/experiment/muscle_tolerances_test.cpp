@@ -15,6 +15,7 @@
 #include "host/sim/episode_summary.h"
 #include "host/train/population_evaluator.h"
 #include "tests/support/paths.h"
+#include "tests/support/short_walk.h"
 
 namespace ep::experiment {
 namespace {
@@ -22,16 +23,11 @@ namespace {
 class MuscleTolerancesTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    file_ = new DesignFile(load_design_file(test::trained_design_path()));
-    file_->config.episode.control_steps = 150;
-    // A short walk: success at 0.25 m, so that some values pass and some fail.
-    file_->config.reward.success_distance_m = 0.25;
-    robot_ = new RobotModel(load_design_model(*file_, file_->config));
+    walk_ = test::short_walk_of_trained_design().release();
+    file_ = &walk_->file;
+    robot_ = &walk_->robot;
   }
-  static void TearDownTestSuite() {
-    delete robot_;
-    delete file_;
-  }
+  static void TearDownTestSuite() { delete walk_; }
   static ToleranceOptions small() {
     ToleranceOptions options;
     options.postures = 2;
@@ -40,6 +36,7 @@ class MuscleTolerancesTest : public ::testing::Test {
     options.threads = 2;
     return options;
   }
+  static inline test::ShortWalk* walk_ = nullptr;
   static inline DesignFile* file_ = nullptr;
   static inline RobotModel* robot_ = nullptr;
 };

@@ -12,6 +12,7 @@
 #include "host/report/robustness_figures.h"
 #include "host/sim/design_model.h"
 #include "tests/support/paths.h"
+#include "tests/support/short_walk.h"
 #include "tests/support/temporary_directory.h"
 
 namespace ep::experiment {
@@ -20,16 +21,11 @@ namespace {
 class RobustnessTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    file_ = new DesignFile(load_design_file(test::trained_design_path()));
-    file_->config.episode.control_steps = 150;
-    // A short walk: success at 0.25 m, so that some values pass and some fail.
-    file_->config.reward.success_distance_m = 0.25;
-    robot_ = new RobotModel(load_design_model(*file_, file_->config));
+    walk_ = test::short_walk_of_trained_design().release();
+    file_ = &walk_->file;
+    robot_ = &walk_->robot;
   }
-  static void TearDownTestSuite() {
-    delete robot_;
-    delete file_;
-  }
+  static void TearDownTestSuite() { delete walk_; }
   static RobustnessOptions small() {
     RobustnessOptions options;
     options.points = 5;
@@ -38,12 +34,11 @@ class RobustnessTest : public ::testing::Test {
     options.threads = 2;
     return options;
   }
-  static DesignFile* file_;
-  static RobotModel* robot_;
+  static inline test::ShortWalk* walk_ = nullptr;
+  static inline DesignFile* file_ = nullptr;
+  static inline RobotModel* robot_ = nullptr;
 };
 
-DesignFile* RobustnessTest::file_ = nullptr;
-RobotModel* RobustnessTest::robot_ = nullptr;
 
 TEST_F(RobustnessTest, SweepsEachFreeQuantityOverItsRangeWithTheNominalValueAmongThePoints) {
   test::TemporaryDirectory directory;

@@ -1,0 +1,26 @@
+// The shipped trained design on a short walk, for studies that run many episodes: 150 control
+// steps (0.75 s) with success at 0.25 m, so that some built robots pass and some fail.
+#pragma once
+
+#include <memory>
+
+#include "host/design/design_file.h"
+#include "host/sim/design_model.h"
+#include "tests/support/paths.h"
+
+namespace ep::test {
+
+struct ShortWalk {
+  DesignFile file;
+  RobotModel robot;
+};
+
+inline std::unique_ptr<ShortWalk> short_walk_of_trained_design() {
+  DesignFile file = load_design_file(trained_design_path());
+  file.config.episode.control_steps = 150;
+  file.config.reward.success_distance_m = 0.25;
+  RobotModel robot = load_design_model(file, file.config);
+  return std::make_unique<ShortWalk>(ShortWalk{std::move(file), std::move(robot)});
+}
+
+}  // namespace ep::test
