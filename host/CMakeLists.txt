@@ -48,7 +48,8 @@ ep_host_add(NAME train
           train/validated_selection.cpp train/training_run.cpp
   PUBLIC ep::host_sim ep::host_optimize)
 ep_host_add(NAME experiment
-  SOURCES experiment/muscle_tolerances.cpp experiment/robustness.cpp experiment/sweep_plan.cpp experiment/sweep_results.cpp
+  SOURCES experiment/muscle_tolerances.cpp experiment/robustness.cpp experiment/sweep_plan.cpp
+          experiment/sweep_results.cpp
           experiment/sweep_runner.cpp
   PUBLIC ep::host_train)
 ep_host_add(NAME report

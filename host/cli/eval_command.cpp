@@ -363,7 +363,9 @@ int run_eval(std::span<const std::string> arguments) {
   if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
   const EpisodeSummary summary = summarize_episodes(results, config.actuator);
   if (request.json) {
-    std::printf("%s\n", eval_json(request, file, robot, config, springs, results, summary).dump().c_str());
+    const nlohmann::json output =
+        eval_json(request, file, robot, config, springs, results, summary);
+    std::printf("%s\n", output.dump().c_str());
   } else {
     const int substeps = EpisodeRunner(robot, config).physics_steps_per_control_step();
     print_report(file, config, results.front(), request.seed, substeps);

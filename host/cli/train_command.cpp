@@ -47,9 +47,10 @@ int train(train::TrainingRun run, int threads, bool primary) {
         trainer.optimizer().current().population_size(), iterations, evaluator.process_count(),
         evaluator.thread_count(), static_cast<unsigned long long>(run.seed()),
         run.folder().string().c_str());
-    std::printf("robots: %s\n", run.variations()
-                                    ? ("drawn per episode from " + run.config().train.variations).c_str()
-                                    : "the model itself (train.variations none)");
+    const std::string robots =
+        run.variations() ? "drawn per episode from " + run.config().train.variations
+                         : std::string("the model itself (train.variations none)");
+    std::printf("robots: %s\n", robots.c_str());
   }
   const std::atomic<bool>& stop_requested = install_stop_handlers();
   Progress progress(stdout);

@@ -105,7 +105,8 @@ SweepSetup read_sweep(const std::filesystem::path& folder) {
                      json.at("model").get<std::string>(),
                      json.at("model_sha256").get<std::string>()};
     // Sweeps from before training on variations trained on the model itself.
-    if (!json.at("config").contains("train") || !json.at("config")["train"].contains("variations")) {
+    const nlohmann::json& config = json.at("config");
+    if (!config.contains("train") || !config.at("train").contains("variations")) {
       setup.base_config.train.variations = "none";
     }
     apply_config_json(setup.base_config, json.at("config"), where);

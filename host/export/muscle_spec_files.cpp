@@ -248,7 +248,9 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
   text += "\n## Force against extension\n\n"
           "f = kappa' z1^2 at evenly spaced extensions z1 from 0 to the muscle's max extension; "
           "length = l_0 + z1.\n\n| muscle |";
-  for (int point = 0; point < kForceTablePoints; ++point) text += " point " + std::to_string(point) + " |";
+  for (int point = 0; point < kForceTablePoints; ++point) {
+    text += " point " + std::to_string(point) + " |";
+  }
   text += "\n|---|";
   for (int point = 0; point < kForceTablePoints; ++point) text += "---:|";
   text += "\n";
@@ -273,7 +275,8 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
     }
     if (spec.linear_fit_walk) {
       const LinearFitWalk& walk = *spec.linear_fit_walk;
-      text += "\nWith these linear springs the design walks " + fixed_text(walk.mean_distance_m, 2) +
+      text += "\nWith these linear springs the design walks " +
+              fixed_text(walk.mean_distance_m, 2) +
               " m on average, " + fixed_text(walk.min_distance_m, 2) + " m at least, past the "
               "success distance in " + percent_text(walk.success_rate) + " of " +
               std::to_string(walk.episodes) + " unseen postures at a " +

@@ -118,7 +118,8 @@ Eigen::VectorXd ParameterLayout::encode(const Design& design) const {
                        "] = " + std::to_string(value) +
                        " is not positive, which hard constraints cannot represent");
     }
-    x[block.offset + index] = block.exponential ? std::log(value / block.scale) : value / block.scale;
+    x[block.offset + index] =
+        block.exponential ? std::log(value / block.scale) : value / block.scale;
   };
   for (int layer = 0; layer < layer_count; ++layer) {
     const DenseLayer& dense = layers[std::size_t(layer)];
@@ -127,7 +128,9 @@ Eigen::VectorXd ParameterLayout::encode(const Design& design) const {
     for (int index = 0; index < weights.size; ++index) {
       put(weights, index, dense.weights[std::size_t(index)]);
     }
-    for (int index = 0; index < bias.size; ++index) put(bias, index, dense.bias[std::size_t(index)]);
+    for (int index = 0; index < bias.size; ++index) {
+      put(bias, index, dense.bias[std::size_t(index)]);
+    }
   }
   if (kind_ == ControllerKind::embodied && !fixed_body_) {
     const std::size_t first = std::size_t(2 * layer_count);

@@ -52,7 +52,8 @@ std::vector<EpisodeResult> PopulationEvaluator::evaluate_on_robots(
 }
 
 std::vector<EpisodeResult> PopulationEvaluator::evaluate_each_robot(
-    const Design& design, std::span<const BuiltRobot> robots, std::span<const std::uint64_t> seeds) {
+    const Design& design, std::span<const BuiltRobot> robots,
+    std::span<const std::uint64_t> seeds) {
   if (robots.size() != seeds.size()) {
     throw std::invalid_argument("evaluate_each_robot: one seed per robot");
   }

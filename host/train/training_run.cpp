@@ -194,7 +194,9 @@ void TrainingRun::save(const Trainer& trainer, double wall_s) const {
   for (const std::filesystem::path& path :
        {folder_ / "history" / history_name, folder_ / kBestDesignFileName}) {
     write_design_file(path, trainer.best_design(), config_, model_path_, model_sha256_, name,
-                      description, training_metadata(seed_, trainer, variations_document_, config_.train.initial_design));
+                      description,
+                      training_metadata(seed_, trainer, variations_document_,
+                                        config_.train.initial_design));
   }
   write_checkpoint(folder_ / kCheckpointFileName,
                    {config_, model_path_, model_sha256_, variations_document_, start_document_,

@@ -148,7 +148,8 @@ TEST(EpExport, SignedFilesVerifyOnlyWithTheirKey) {
   EXPECT_NE(inspect.error.find("signature does not verify"), std::string::npos) << inspect.error;
 
   const auto unsigned_out = directory.path() / "unsigned";
-  ASSERT_EQ(run_ep("export " + trained() + kQuick + " --out " + unsigned_out.string()).exit_code, 0);
+  ASSERT_EQ(run_ep("export " + trained() + kQuick + " --out " + unsigned_out.string()).exit_code,
+            0);
   inspect = run_ep("inspect " + (unsigned_out / "controller.epw").string() + " --key " +
                    (keys / "signing.pub").string());
   EXPECT_EQ(inspect.exit_code, 2);
@@ -183,8 +184,8 @@ TEST(EpInspect, NamesTheProblemOfACorruptOrTruncatedFile) {
 TEST(EpExport, RefusesAnUnbuildableBodyAndWritesNothing) {
   test::TemporaryDirectory directory;
   const auto out = directory.path() / "refused";
-  const ProgramRun run = run_ep("export " + trained() + kQuick + " --min-pulley-radius 0.002 --out " +
-                                out.string());
+  const ProgramRun run = run_ep("export " + trained() + kQuick +
+                                " --min-pulley-radius 0.002 --out " + out.string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.error.find("cannot be built"), std::string::npos) << run.error;
   EXPECT_NE(run.error.find("knee_ankle_flexor_l: knee pulley radius"), std::string::npos);
@@ -198,7 +199,9 @@ TEST(EpExport, RejectsBadOptions) {
   EXPECT_EQ(run_ep("export " + trained() + kQuick + " --max-pulley-radius -1" + out).exit_code, 2);
   EXPECT_EQ(run_ep("export " + trained() + kQuick + " --can-ids 1,2,3" + out).exit_code, 2);
   EXPECT_EQ(run_ep("export " + trained() + kQuick + " --can-ids 1,2,3,4,5,5" + out).exit_code, 2);
-  EXPECT_EQ(run_ep("export " + trained() + kQuick + " --motor-directions 1,1,1,1,1,2" + out).exit_code, 2);
+  EXPECT_EQ(
+      run_ep("export " + trained() + kQuick + " --motor-directions 1,1,1,1,1,2" + out).exit_code,
+      2);
   EXPECT_EQ(run_ep("export " + trained() + kQuick + " --key /nonexistent/key" + out).exit_code, 2);
   EXPECT_EQ(run_ep("export " + trained()).exit_code, 2);
   EXPECT_EQ(run_ep("export /nonexistent.json" + out).exit_code, 2);

@@ -80,7 +80,8 @@ TEST(Trainer, CheckpointThroughJsonContinuesBitIdentically) {
     PopulationEvaluator evaluator(robot, config, 2);
     Trainer first(config, 17, evaluator);
     for (int generation = 0; generation < 3; ++generation) first.step();
-    write_checkpoint(path, {config, test::model_path(), "0", nullptr, nullptr, first.checkpoint(), 0, 0.0});
+    write_checkpoint(path,
+                     {config, test::model_path(), "0", nullptr, nullptr, first.checkpoint(), 0, 0.0});
   }
   const CheckpointFile checkpoint = read_checkpoint(path);
   PopulationEvaluator evaluator(robot, checkpoint.config, 2);
