@@ -17,11 +17,26 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     linux/actuators_file.cpp
     linux/can_buses.cpp
     linux/control_loop.cpp
+    linux/firmware_version.cpp
     linux/realtime.cpp
     linux/weights_loader.cpp
   )
   target_link_libraries(ep_firmware_linux PUBLIC ep::firmware_core nlohmann_json::nlohmann_json
                         PkgConfig::SODIUM Threads::Threads PRIVATE ep_warnings)
+  # `ep-firmware --version`: the package version from project(), the source revision from git,
+  # refreshed at every build (firmware/source_revision.cmake rewrites it only when it changed).
+  set(_ep_revision_directory ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  add_custom_target(ep_source_revision
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DOUTPUT=${_ep_revision_directory}/ep_source_revision.h
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/source_revision.cmake
+    BYPRODUCTS ${_ep_revision_directory}/ep_source_revision.h
+    COMMENT "ep-firmware: source revision"
+    VERBATIM)
+  file(MAKE_DIRECTORY ${_ep_revision_directory})
+  add_dependencies(ep_firmware_linux ep_source_revision)
+  target_include_directories(ep_firmware_linux PRIVATE ${_ep_revision_directory})
+  target_compile_definitions(ep_firmware_linux PRIVATE EP_PACKAGE_VERSION="${PROJECT_VERSION}")
   # Telemetry over DDS when shared/ could generate the types (Fast DDS found).
   if(TARGET ep_telemetry_types)
     target_sources(ep_firmware_linux PRIVATE linux/dds_telemetry.cpp)

@@ -46,7 +46,8 @@ if(TARGET ep_firmware_linux)
                 LABELS integration
                 LIBRARIES ep::shared)
     target_compile_definitions(ep_firmware_cli_test PRIVATE
-                               EP_FIRMWARE_PROGRAM="$<TARGET_FILE:ep-firmware>")
+                               EP_FIRMWARE_PROGRAM="$<TARGET_FILE:ep-firmware>"
+                               EP_PROJECT_VERSION="${PROJECT_VERSION}")
     add_dependencies(ep_firmware_cli_test ep-firmware)
   endif()
   if(TARGET ep_telemetry_types AND EP_BUILD_HOST)

@@ -1,5 +1,6 @@
 #include "firmware/linux/dds_telemetry.h"
 
+#include <ctime>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -8,9 +9,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "FirmwareInfoPubSubTypes.h"
 #include "JointStatePubSubTypes.h"
 #include "TelemetryPubSubTypes.h"
 #include "firmware/linux/firmware_error.h"
+#include "firmware/linux/firmware_version.h"
 #include "shared/robot/robot_layout.h"
 #include "shared/telemetry/telemetry_topics.h"
 
@@ -23,8 +26,10 @@ struct DdsTelemetry::Participant {
   dds::Publisher* publisher = nullptr;
   dds::Topic* joint_topic = nullptr;
   dds::Topic* telemetry_topic = nullptr;
+  dds::Topic* info_topic = nullptr;
   dds::DataWriter* joint_writer = nullptr;
   dds::DataWriter* telemetry_writer = nullptr;
+  dds::DataWriter* info_writer = nullptr;
   sensor_msgs::msg::JointState joint_state;
   ep_msgs::msg::Telemetry telemetry;
 
@@ -54,6 +59,27 @@ dds::DataWriterQos writer_qos(const dds::Publisher& publisher) {
   qos.history().depth = telemetry::kHistoryDepth;
   qos.data_sharing().off();
   return qos;
+}
+
+// The firmware's one info message: only the newest is kept, and kept for readers that join
+// later (TRANSIENT_LOCAL), however long the firmware has been running.
+dds::DataWriterQos info_writer_qos(const dds::Publisher& publisher) {
+  dds::DataWriterQos qos = writer_qos(publisher);
+  qos.history().depth = 1;
+  return qos;
+}
+
+ep_msgs::msg::FirmwareInfo info_message(const FirmwareVersion& version) {
+  timespec wall{};
+  clock_gettime(CLOCK_REALTIME, &wall);
+  ep_msgs::msg::FirmwareInfo info;
+  info.stamp(stamp_of(std::int64_t(wall.tv_sec) * 1000000000 + wall.tv_nsec));
+  info.package_version(version.package_version);
+  info.source_revision(version.source_revision);
+  info.weights_format_versions().assign(version.weights_format_versions.begin(),
+                                        version.weights_format_versions.end());
+  info.actuators_format_version(version.actuators_format_version);
+  return info;
 }
 
 // The measured joints of `sample` into `joint_state`; false when there are none.
@@ -104,24 +130,33 @@ DdsTelemetry::DdsTelemetry(const DdsOptions& options) : participant_(new Partici
   dds::DomainParticipant& participant = *participant_->participant;
   dds::TypeSupport joint_type(new sensor_msgs::msg::JointStatePubSubType());
   dds::TypeSupport telemetry_type(new ep_msgs::msg::TelemetryPubSubType());
+  dds::TypeSupport info_type(new ep_msgs::msg::FirmwareInfoPubSubType());
   joint_type.register_type(&participant);
   telemetry_type.register_type(&participant);
+  info_type.register_type(&participant);
   participant_->joint_topic = participant.create_topic(
       telemetry::kJointStatesTopic, joint_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   participant_->telemetry_topic = participant.create_topic(
       telemetry::kTelemetryTopic, telemetry_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  participant_->info_topic = participant.create_topic(
+      telemetry::kFirmwareInfoTopic, info_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   participant_->publisher = participant.create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   if (participant_->joint_topic == nullptr || participant_->telemetry_topic == nullptr ||
-      participant_->publisher == nullptr) {
+      participant_->info_topic == nullptr || participant_->publisher == nullptr) {
     throw FirmwareError("DDS refused the telemetry topics (check the permissions file)");
   }
   const dds::DataWriterQos qos = writer_qos(*participant_->publisher);
   participant_->joint_writer = participant_->publisher->create_datawriter(participant_->joint_topic, qos);
   participant_->telemetry_writer =
       participant_->publisher->create_datawriter(participant_->telemetry_topic, qos);
-  if (participant_->joint_writer == nullptr || participant_->telemetry_writer == nullptr) {
+  participant_->info_writer = participant_->publisher->create_datawriter(
+      participant_->info_topic, info_writer_qos(*participant_->publisher));
+  if (participant_->joint_writer == nullptr || participant_->telemetry_writer == nullptr ||
+      participant_->info_writer == nullptr) {
     throw FirmwareError("DDS refused the telemetry writers (check the permissions file)");
   }
+  ep_msgs::msg::FirmwareInfo info = info_message(firmware_version());
+  participant_->info_writer->write(&info);
 
   // Room for every joint once, so that publishing reuses it (this is not the loop's thread,
   // but there is no reason to allocate per tick).

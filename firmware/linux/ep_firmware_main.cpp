@@ -25,6 +25,7 @@
 #include "firmware/linux/dds_telemetry.h"
 #endif
 #include "firmware/linux/firmware_error.h"
+#include "firmware/linux/firmware_version.h"
 #include "firmware/linux/realtime.h"
 #include "firmware/linux/weights_loader.h"
 #include "shared/fixed/actuators_fit.h"
@@ -37,7 +38,8 @@ constexpr const char* kUsage =
     "Usage: ep-firmware --weights FILE.epw --can IFACE[,IFACE...] [--tick timer|sync]\n"
     "                   [--actuators FILE.json] [--dds-domain N] [--dds-profile FILE.xml]\n"
     "                   [--no-dds] [--key signing.pub] [--priority N] [--cpu N]\n"
-    "                   [--max-ticks N] [--status-every S]\n\n"
+    "                   [--max-ticks N] [--status-every S]\n"
+    "       ep-firmware --version | --help\n\n"
     "Runs the controller in the weights file at its control period: BOOT (weights verified)\n"
     "-> ARMING (motors enter motor mode) -> RUN; any fault -> SAFE (zero torque, exit motor\n"
     "mode, the cause is reported), including a bus that says what a healthy one cannot:\n"
@@ -54,7 +56,8 @@ constexpr const char* kUsage =
     "                       default AK80-6-class. Its ranges must carry the weights' peak\n"
     "                       torque, no-load speed and joint ranges, or the program exits 2\n"
     "  --dds-domain N       publish telemetry on DDS domain N (default 0): JointState on\n"
-    "                       rt/ep/joint_states, ep_msgs/Telemetry on rt/ep/telemetry\n"
+    "                       rt/ep/joint_states, ep_msgs/Telemetry on rt/ep/telemetry,\n"
+    "                       ep_msgs/FirmwareInfo once on rt/ep/firmware_info\n"
     "  --dds-profile FILE   Fast DDS XML profiles; the participant profile \"ep_firmware\"\n"
     "                       is used (e.g. DDS Security: firmware/linux/deploy/dds-security)\n"
     "  --no-dds             no DDS telemetry (status lines on stderr only)\n"
@@ -62,7 +65,10 @@ constexpr const char* kUsage =
     "  --priority N         SCHED_FIFO priority of the loop (default 80; 0: none)\n"
     "  --cpu N              pin the loop to CPU N\n"
     "  --max-ticks N        stop after N ticks (tests)\n"
-    "  --status-every S     seconds between status lines on stderr (default 1)\n\n"
+    "  --status-every S     seconds between status lines on stderr (default 1)\n"
+    "  --version            the package version, source revision and the file formats\n"
+    "                       this program reads (also published once on rt/ep/firmware_info)\n"
+    "  --help               this text\n\n"
     "Exit status: 0 stopped on request, 2 bad input or missing device, 3 stopped after a fault.\n";
 
 struct Options {
@@ -98,6 +104,10 @@ Options parse_options(int argc, char** argv) {
     const std::string_view argument = argv[index];
     if (argument == "--help" || argument == "-h") {
       std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    if (argument == "--version") {
+      std::fputs(version_text(firmware_version()).c_str(), stdout);
       std::exit(0);
     }
     if (argument == "--no-dds") {

@@ -1,17 +1,19 @@
 // `ep telemetry [--domain N] [--csv FILE] [--count N]`: reads the firmware's DDS telemetry
-// (rt/ep/telemetry and rt/ep/joint_states) and prints it, or records it as CSV.
+// (rt/ep/telemetry and rt/ep/joint_states) and prints it, or records it as CSV; says once which
+// firmware publishes it (rt/ep/firmware_info).
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/stop_signal.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/telemetry/telemetry_subscriber.h"
 #include "shared/robot/robot_layout.h"
 
@@ -35,9 +37,25 @@ constexpr CommandSpec kCommand{
     "Subscribes to the firmware's telemetry over DDS: ep_msgs/Telemetry on rt/ep/telemetry\n"
     "(state, fault cause, overruns, jitter, neuron, joints, commanded torques) and\n"
     "sensor_msgs/JointState on rt/ep/joint_states. Prints a line per sample, or with --csv\n"
-    "records them; a summary goes to stderr. Stops at --count, --timeout or Ctrl-C.\n"
+    "records them; which firmware publishes (its rt/ep/firmware_info: version, source\n"
+    "revision, file formats) and a summary go to stderr. Stops at --count, --timeout or\n"
+    "Ctrl-C.\n"
     "Exit status: 0 done, 2 bad input, 3 timed out before --count samples.\n",
-    kOptions, false, 0, ""};
+    kOptions,
+    false,
+    0,
+    ""};
+
+// "ep-firmware 0.1.0 (source v0.1.0-12-gabc), weights formats 2, actuators format 2".
+std::string firmware_description(const telemetry::FirmwareInfoRecord& info) {
+  std::string formats;
+  for (const std::uint16_t format : info.weights_format_versions) {
+    formats += (formats.empty() ? "" : ", ") + std::to_string(format);
+  }
+  return "ep-firmware " + info.package_version + " (source " + info.source_revision +
+         "), weights formats " + formats + ", actuators format " +
+         std::to_string(info.actuators_format_version);
+}
 
 std::string csv_header() {
   std::string header =
@@ -143,9 +161,16 @@ int run_telemetry(std::span<const std::string> arguments) {
                 : Clock::time_point::max();
   unsigned long long received = 0, missing = 0;
   std::optional<telemetry::TelemetryRecord> first, last;
+  bool firmware_told = false;
   while (!stop.load() && (!count || received < *count) && Clock::now() < give_up) {
     std::optional<telemetry::TelemetryRecord> record =
         subscriber.next(std::chrono::milliseconds(100));
+    if (!firmware_told) {
+      if (const std::optional<telemetry::FirmwareInfoRecord> info = subscriber.firmware_info()) {
+        std::fprintf(stderr, "ep telemetry: from %s\n", firmware_description(*info).c_str());
+        firmware_told = true;
+      }
+    }
     if (!record) continue;
     ++received;
     if (last && record->tick > last->tick + 1) missing += record->tick - last->tick - 1;

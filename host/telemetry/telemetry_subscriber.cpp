@@ -2,9 +2,6 @@
 
 #include <condition_variable>
 #include <deque>
-#include <mutex>
-#include <string>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -14,7 +11,10 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
+#include <string>
 
+#include "FirmwareInfoPubSubTypes.h"
 #include "JointStatePubSubTypes.h"
 #include "TelemetryPubSubTypes.h"
 #include "host/common/input_error.h"
@@ -49,6 +49,16 @@ TelemetryRecord record_of(const ep_msgs::msg::Telemetry& message) {
   return record;
 }
 
+FirmwareInfoRecord info_record_of(const ep_msgs::msg::FirmwareInfo& message) {
+  FirmwareInfoRecord record;
+  record.stamp_ns = std::int64_t(message.stamp().sec()) * 1000000000 + message.stamp().nanosec();
+  record.package_version = message.package_version();
+  record.source_revision = message.source_revision();
+  record.weights_format_versions = message.weights_format_versions();
+  record.actuators_format_version = message.actuators_format_version();
+  return record;
+}
+
 // Matches the firmware's writers: reliable, and TRANSIENT_LOCAL so the samples written before
 // this reader was discovered still arrive. Data sharing off (NOTES.md: it crashed readers).
 dds::DataReaderQos reader_qos(const dds::Subscriber& subscriber) {
@@ -68,11 +78,13 @@ struct TelemetrySubscriber::Participant : dds::DataReaderListener {
   dds::DomainParticipant* participant = nullptr;
   dds::DataReader* telemetry_reader = nullptr;
   dds::DataReader* joint_reader = nullptr;
+  dds::DataReader* info_reader = nullptr;
   mutable std::mutex mutex;
   std::condition_variable arrived;
   std::deque<TelemetryRecord> queue;
   std::uint64_t joint_states = 0;
   std::vector<std::string> last_joint_names;
+  std::optional<FirmwareInfoRecord> firmware_info;
 
   ~Participant() override {
     if (participant == nullptr) return;
@@ -92,6 +104,14 @@ struct TelemetrySubscriber::Participant : dds::DataReaderListener {
           queue.push_back(std::move(record));
         }
         arrived.notify_one();
+      }
+    } else if (reader->get_topicdescription()->get_name() == kFirmwareInfoTopic) {
+      ep_msgs::msg::FirmwareInfo message;
+      while (reader->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        FirmwareInfoRecord record = info_record_of(message);
+        const std::lock_guard lock(mutex);
+        firmware_info = std::move(record);
       }
     } else {
       sensor_msgs::msg::JointState message;
@@ -131,21 +151,31 @@ TelemetrySubscriber::TelemetrySubscriber(const SubscriberOptions& options)
   dds::DomainParticipant& participant = *participant_->participant;
   dds::TypeSupport joint_type(new sensor_msgs::msg::JointStatePubSubType());
   dds::TypeSupport telemetry_type(new ep_msgs::msg::TelemetryPubSubType());
+  dds::TypeSupport info_type(new ep_msgs::msg::FirmwareInfoPubSubType());
   joint_type.register_type(&participant);
   telemetry_type.register_type(&participant);
+  info_type.register_type(&participant);
   dds::Topic* joint_topic = participant.create_topic(kJointStatesTopic, joint_type.get_type_name(),
                                                      dds::TOPIC_QOS_DEFAULT);
   dds::Topic* telemetry_topic = participant.create_topic(
       kTelemetryTopic, telemetry_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* info_topic = participant.create_topic(kFirmwareInfoTopic, info_type.get_type_name(),
+                                                    dds::TOPIC_QOS_DEFAULT);
   dds::Subscriber* subscriber = participant.create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (joint_topic == nullptr || telemetry_topic == nullptr || subscriber == nullptr) {
+  if (joint_topic == nullptr || telemetry_topic == nullptr || info_topic == nullptr ||
+      subscriber == nullptr) {
     throw InputError("DDS refused the telemetry topics (check the permissions file)");
   }
   const dds::DataReaderQos qos = reader_qos(*subscriber);
   participant_->telemetry_reader =
       subscriber->create_datareader(telemetry_topic, qos, participant_.get());
   participant_->joint_reader = subscriber->create_datareader(joint_topic, qos, participant_.get());
-  if (participant_->telemetry_reader == nullptr || participant_->joint_reader == nullptr) {
+  dds::DataReaderQos info_qos = qos;
+  info_qos.history().depth = 1;
+  participant_->info_reader =
+      subscriber->create_datareader(info_topic, info_qos, participant_.get());
+  if (participant_->telemetry_reader == nullptr || participant_->joint_reader == nullptr ||
+      participant_->info_reader == nullptr) {
     throw InputError("DDS refused the telemetry readers (check the permissions file)");
   }
 }
@@ -170,6 +200,11 @@ std::vector<std::string> TelemetrySubscriber::last_joint_state_names() const {
 std::uint64_t TelemetrySubscriber::joint_states_received() const {
   const std::lock_guard lock(participant_->mutex);
   return participant_->joint_states;
+}
+
+std::optional<FirmwareInfoRecord> TelemetrySubscriber::firmware_info() const {
+  const std::lock_guard lock(participant_->mutex);
+  return participant_->firmware_info;
 }
 
 int TelemetrySubscriber::matched_writers() const {

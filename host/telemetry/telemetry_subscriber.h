@@ -1,6 +1,6 @@
 // Reads the firmware's DDS telemetry (DESIGN.md section 5): the ep_msgs/Telemetry samples on
-// rt/ep/telemetry, and a count and the joint names of the sensor_msgs/JointState samples on
-// rt/ep/joint_states.
+// rt/ep/telemetry, a count and the joint names of the sensor_msgs/JointState samples on
+// rt/ep/joint_states, and the firmware's ep_msgs/FirmwareInfo on rt/ep/firmware_info.
 // Used by `ep telemetry` and by the HIL harness to check what the firmware says it did. The
 // DDS types stay behind this interface.
 #pragma once
@@ -46,6 +46,16 @@ struct TelemetryRecord {
   std::array<float, 6> commanded_torque_nm{};
 };
 
+// The firmware's ep_msgs/FirmwareInfo, published once at its start: what `ep-firmware
+// --version` prints.
+struct FirmwareInfoRecord {
+  std::int64_t stamp_ns = 0;  // wall clock at the firmware's start
+  std::string package_version;
+  std::string source_revision;
+  std::vector<std::uint16_t> weights_format_versions;
+  std::uint16_t actuators_format_version = 0;
+};
+
 struct SubscriberOptions {
   int domain = 0;
   // A Fast DDS XML profiles file; its participant profile named `profile_name` configures the
@@ -69,6 +79,8 @@ class TelemetrySubscriber {
   // The joint names of the newest JointState received (the joints it had measured), in order;
   // empty before the first.
   std::vector<std::string> last_joint_state_names() const;
+  // The newest firmware info received; nullopt before the first.
+  std::optional<FirmwareInfoRecord> firmware_info() const;
   // Writers matched on the telemetry topic so far (a firmware discovered and accepted).
   int matched_writers() const;
 

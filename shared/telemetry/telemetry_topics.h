@@ -8,6 +8,8 @@ namespace ep::telemetry {
 // "rt/" is the ROS 2 prefix for topics: ros2 topic echo /ep/joint_states reads this one.
 inline constexpr const char* kJointStatesTopic = "rt/ep/joint_states";
 inline constexpr const char* kTelemetryTopic = "rt/ep/telemetry";
+// Published once at start (durable): what the firmware is, as `ep-firmware --version` says.
+inline constexpr const char* kFirmwareInfoTopic = "rt/ep/firmware_info";
 
 // The DDS domain when none is given (ROS_DOMAIN_ID's default).
 inline constexpr int kDefaultDomain = 0;

@@ -2,18 +2,20 @@
 // (the firmware's publisher against the host's subscriber), and with DDS Security configured by
 // firmware/linux/deploy/dds-security/make-test-pki.sh an authenticated monitor receives the
 // samples while a participant without credentials receives nothing.
-#include <gtest/gtest.h>
+#include "firmware/linux/dds_telemetry.h"
 
 #include <chrono>
 #include <cstdlib>
 #include <optional>
 #include <string>
 #include <thread>
-#include <vector>
 #include <unistd.h>
+#include <vector>
 
-#include "firmware/linux/dds_telemetry.h"
+#include <gtest/gtest.h>
+
 #include "firmware/linux/firmware_error.h"
+#include "firmware/linux/firmware_version.h"
 #include "host/telemetry/telemetry_subscriber.h"
 #include "tests/support/temporary_directory.h"
 
@@ -136,6 +138,29 @@ TEST(DdsTelemetry, ReaderThatJoinsLateStillGetsTheFirstSamples) {
     ASSERT_TRUE(record.has_value()) << "tick " << tick << " never arrived";
     EXPECT_EQ(record->tick, tick);
   }
+}
+
+TEST(DdsTelemetry, FirmwareInfoPublishedAtStartReachesAReaderThatJoinsLater) {
+  const int domain = test_domain(3);
+  DdsTelemetry publisher(DdsOptions{domain, std::nullopt});
+  telemetry::SubscriberOptions options;
+  options.domain = domain;
+  telemetry::TelemetrySubscriber reader(options);
+  const auto give_up = std::chrono::steady_clock::now() + milliseconds(10000);
+  while (!reader.firmware_info() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  const std::optional<telemetry::FirmwareInfoRecord> info = reader.firmware_info();
+  ASSERT_TRUE(info.has_value()) << "no firmware info within 10 s on domain " << domain;
+  const FirmwareVersion& version = firmware_version();
+  EXPECT_EQ(info->package_version, version.package_version);
+  EXPECT_EQ(info->source_revision, version.source_revision);
+  EXPECT_FALSE(info->source_revision.empty());
+  EXPECT_EQ(info->weights_format_versions,
+            std::vector<std::uint16_t>(version.weights_format_versions.begin(),
+                                       version.weights_format_versions.end()));
+  EXPECT_EQ(info->actuators_format_version, version.actuators_format_version);
+  EXPECT_GT(info->stamp_ns, 1600000000LL * 1000000000LL);  // a wall-clock time, not zero
 }
 
 TEST(DdsTelemetry, AProfileWithoutTheFirmwareParticipantIsRefusedByName) {

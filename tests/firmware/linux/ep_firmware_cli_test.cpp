@@ -1,6 +1,7 @@
 // ep-firmware refuses, before it touches a bus, what it must not run: an actuators file whose
 // drivers cannot carry the weights' limits, a weights or actuators file of an older format.
-// Each gets exit status 2 and a message that names the field or the version.
+// Each gets exit status 2 and a message that names the field or the version. And it says what
+// it is (--version) without any file or bus.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -83,6 +84,20 @@ TEST_F(EpFirmwareCli, RefusesAFormatOneWeightsFileNamingTheVersion) {
   const test::ProgramRun result = run(std::string(kHeader) + "}");
   EXPECT_EQ(result.exit_code, 2) << result.error;
   EXPECT_NE(result.error.find("format version 1"), std::string::npos) << result.error;
+}
+
+TEST_F(EpFirmwareCli, VersionNamesThePackageTheSourceAndTheFormatsItReads) {
+  const test::ProgramRun result = test::run_program(EP_FIRMWARE_PROGRAM, "--version");
+  EXPECT_EQ(result.exit_code, 0) << result.error;
+  EXPECT_EQ(result.out.rfind(std::string("ep-firmware ") + EP_PROJECT_VERSION + "\n", 0), 0u)
+      << result.out;
+  EXPECT_NE(result.out.find("source revision: "), std::string::npos) << result.out;
+  EXPECT_EQ(result.out.find("source revision: \n"), std::string::npos) << result.out;
+  EXPECT_NE(
+      result.out.find("weights file formats: " + std::to_string(weights::kFormatVersion) + "\n"),
+      std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("actuators file format: 2\n"), std::string::npos) << result.out;
 }
 
 }  // namespace
