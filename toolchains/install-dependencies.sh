@@ -39,6 +39,9 @@ packages=(
   # modprobe/depmod); xz-utils extracts the uncompressed kernel when python3 is absent;
   # can-utils and iproute2 serve the tests natively and inside the VM (from the host's /usr)
   qemu-system-x86 busybox-static cpio kmod xz-utils can-utils iproute2
+  # the ep-firmware Debian package: its Depends (dpkg-shlibdeps), manual page (help2man), the
+  # package check (lintian), and the deployment test's fresh Debian tree (debootstrap)
+  dpkg-dev help2man lintian debootstrap
 )
 
 missing=()
