@@ -61,6 +61,8 @@ set(CPACK_DEBIAN_FIRMWARE_PACKAGE_NAME "ep-firmware")
 set(CPACK_DEBIAN_FIRMWARE_FILE_NAME "DEB-DEFAULT")
 set(CPACK_DEBIAN_FIRMWARE_PACKAGE_SECTION "misc")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Beside the libraries: the unit's ExecReload runs /bin/kill, which minimal images lack.
+set(CPACK_DEBIAN_FIRMWARE_PACKAGE_DEPENDS "procps")
 set(CPACK_DEBIAN_FIRMWARE_DEBUGINFO_PACKAGE ON)
 set(CPACK_POST_BUILD_SCRIPTS ${PROJECT_SOURCE_DIR}/firmware/repack_debug_symbols.cmake)
 set(CPACK_DEBIAN_FIRMWARE_PACKAGE_CONTROL_EXTRA
@@ -78,7 +80,8 @@ if(CMAKE_CROSSCOMPILING)
     # dpkg-shlibdeps finds the target's libraries in the sysroot and their packages (and
     # symbols files) in its dpkg database, not the build machine's.
     set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS
-        "${EP_SYSROOT}/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
+        "${EP_SYSROOT}/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}"
+        "${EP_SYSROOT}/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
     set(_ep_cpack_admindir "${EP_SYSROOT}/var/lib/dpkg")
   else()
     # Multiarch cross build: the target's libraries are installed beside the host's.

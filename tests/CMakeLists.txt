@@ -1,5 +1,5 @@
 # Test suite: GoogleTest binaries registered with ctest, one ctest entry per test case, each
-# labelled: unit, integration, hil, slow, fuzz. Sources mirror the tree they test.
+# labelled: unit, integration, hil, slow, fuzz, deploy. Sources mirror the tree they test.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -76,11 +76,13 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cortex_m_build.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/cortex-m)
   set_tests_properties(firmware.cortex_m_build PROPERTIES LABELS integration TIMEOUT 300)
-  # The firmware cross-built for aarch64, its tests run under qemu-aarch64-static.
+  # The firmware cross-built for aarch64 against the target's sysroot (with Fast DDS), its
+  # tests run under qemu-aarch64-static, its Debian package built and checked.
   add_test(NAME firmware.aarch64_cross_build
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cross_build.sh ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/aarch64 aarch64-linux-gnu)
-  set_tests_properties(firmware.aarch64_cross_build PROPERTIES LABELS integration TIMEOUT 1200)
+                   ${CMAKE_CURRENT_BINARY_DIR}/aarch64 aarch64-linux-gnu --sysroot)
+  set_tests_properties(firmware.aarch64_cross_build PROPERTIES
+                       LABELS integration TIMEOUT 1200 FIXTURES_SETUP arm64_build)
 endif()
 
 if(EP_BUILD_HOST)
@@ -132,6 +134,14 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
                          TIMEOUT 1500)
     math(EXPR _ep_interface "${_ep_interface} + 1")
   endforeach()
+  # The board's workflow on fresh Debian 12 trees: the amd64 and arm64 packages installed with
+  # apt, the installed program run; on amd64 the unit verified, conffiles kept on upgrade, and
+  # the installed program started as the unit against the HIL plant.
+  add_test(NAME firmware.deploy
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/deploy_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/aarch64)
+  set_tests_properties(firmware.deploy PROPERTIES
+                       LABELS deploy TIMEOUT 1800 FIXTURES_REQUIRED "hil_weights;arm64_build")
   # The firmware issue's end-to-end check: arming, SAFE causes, telemetry, real time. Two VM
   # CPUs: in real time the plant and the firmware must run side by side.
   add_test(NAME firmware.on_vcan

@@ -11,6 +11,10 @@
 #   cmake -S . -B build/arm64-dds -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/aarch64-linux-gnu.cmake \
 #         -DEP_SYSROOT=DIR && cmake --build build/arm64-dds
 #
+# DIR/var/lib/dpkg is a dpkg database of the unpacked packages (status, file lists naming the
+# files by their path under DIR, symbols and shlibs files), so that dpkg-shlibdeps, pointed at it
+# with DPKG_ADMINDIR, computes the package's Depends from the target's own libraries.
+#
 # Needs apt with the target architecture added (dpkg --add-architecture ARCH; the installer adds
 # arm64) and a network path to the Debian archive. Made in DIR.partial and renamed at the end, so
 # a failed run leaves no half-made sysroot. Idempotent: an existing DIR is kept as it is.
@@ -23,6 +27,7 @@ case $arch in
   armhf) triple=arm-linux-gnueabihf ;;
   *) echo "make-target-sysroot.sh: ARCH must be arm64 or armhf, not '$arch'" >&2; exit 2 ;;
 esac
+dir=$(realpath -m "$dir")
 if [ -d "$dir" ]; then
   echo "make-target-sysroot.sh: $dir exists; remove it to make it again" >&2
   exit 0
@@ -56,11 +61,29 @@ mapfile -t needed < <(apt-cache depends --recurse --no-recommends --no-suggests 
   awk '/^[a-z0-9]/ { print $1 }' | sort -u)
 echo "make-target-sysroot.sh: downloading ${#needed[@]} packages for $arch"
 (cd "$partial/debs" && apt-get download -q "${needed[@]}" > /dev/null)
+admindir=$partial/var/lib/dpkg
+mkdir -p "$admindir/info" "$admindir/updates" "$admindir/triggers"
+echo 1 > "$admindir/info/format"  # the multiarch database layout
+: > "$admindir/status"
 for deb in "$partial"/debs/*.deb; do
   # Only the target's own packages and architecture-independent ones belong in the sysroot.
   deb_arch=$(dpkg-deb -f "$deb" Architecture)
   [ "$deb_arch" = "$arch" ] || [ "$deb_arch" = all ] || continue
   dpkg-deb -x "$deb" "$partial"
+  # Its database entry: dpkg names a Multi-Arch: same package's files PACKAGE:ARCH.*.
+  name=$(dpkg-deb -f "$deb" Package)
+  [ "$(dpkg-deb -f "$deb" Multi-Arch)" = same ] && name=$name:$deb_arch
+  dpkg-deb -f "$deb" | sed '1a Status: install ok installed' >> "$admindir/status"
+  echo >> "$admindir/status"
+  dpkg-deb -c "$deb" | awk -v root="$dir" '{ path = substr($6, 2); sub(/\/$/, "", path);
+                                             print (path == "" ? "/." : root path) }' \
+    > "$admindir/info/$name.list"
+  control=$partial/control.tmp
+  rm -rf "$control" && dpkg-deb -e "$deb" "$control"
+  for file in symbols shlibs; do
+    [ -f "$control/$file" ] && cp "$control/$file" "$admindir/info/$name.$file"
+  done
+  rm -rf "$control"
 done
 rm -rf "$partial/debs"
 # Absolute symlinks (e.g. usr/lib/TRIPLE/libfoo.so -> /lib/TRIPLE/libfoo.so.1) would point into
@@ -77,6 +100,10 @@ find "$partial/usr/lib/$triple/cmake" "$partial/usr/share" -name '*.cmake' -type
 for top in lib bin sbin; do
   [ -e "$partial/$top" ] || ln -s "usr/$top" "$partial/$top"
 done
+DPKG_ADMINDIR=$admindir dpkg-query -S "$dir/usr/lib/$triple/libfastrtps.so.2.9" > /dev/null || {
+  echo "make-target-sysroot.sh: the sysroot's dpkg database does not know libfastrtps.so.2.9" >&2
+  exit 1
+}
 [ -f "$partial/usr/lib/$triple/libfastrtps.so" ] || {
   echo "make-target-sysroot.sh: libfastrtps.so for $arch is missing from the unpacked packages" >&2
   exit 1

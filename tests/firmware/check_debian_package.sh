@@ -49,7 +49,7 @@ case $arch in
 esac
 if [ -n "$sysroot" ]; then
   export DPKG_ADMINDIR=$sysroot/var/lib/dpkg
-  library_directories=("$sysroot/usr/lib/$triple")
+  library_directories=("$sysroot/usr/lib/$triple" "$sysroot/lib/$triple")
 else
   library_directories=("/usr/lib/$triple" "/lib/$triple")
 fi

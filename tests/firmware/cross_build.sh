@@ -1,18 +1,57 @@
 #!/usr/bin/env bash
-# Cross-builds shared/ and firmware/ with toolchains/TRIPLE.cmake and runs their tests under
-# the target's qemu user-mode emulator (CMAKE_CROSSCOMPILING_EMULATOR), as a robot board would
-# run them. Usage: cross_build.sh SOURCE_DIR BUILD_DIR TRIPLE
+# Cross-builds shared/ and firmware/ with toolchains/TRIPLE.cmake, runs their tests under the
+# target's qemu user-mode emulator (CMAKE_CROSSCOMPILING_EMULATOR), as a robot board would run
+# them, and builds and checks the target's Debian package (check_debian_package.sh).
+# Usage: cross_build.sh SOURCE_DIR BUILD_DIR TRIPLE [--sysroot]
+#   --sysroot: build against a target sysroot with Fast DDS (toolchains/make-target-sysroot.sh),
+#   so the program has DDS telemetry and its Depends come from the target's dpkg database. The
+#   sysroot is made once and kept in ${EP_SYSROOT_CACHE:-~/.cache/ep-sysroot}/ARCH-bookworm-v2.
+#   Without it: the multiarch build (the :ARCH libraries beside the host's), without DDS.
 set -euo pipefail
 source_dir=$1
 build_dir=$2
 triple=$3
+with_sysroot=${4:-}
 if ! command -v "$triple-g++" >/dev/null; then
   echo "$triple-g++ not found: run toolchains/install-dependencies.sh" >&2
   exit 1
 fi
+case $triple in
+  aarch64-linux-gnu) arch=arm64 ;;
+  arm-linux-gnueabihf) arch=armhf ;;
+  *) echo "cross_build.sh: no Debian architecture known for $triple" >&2; exit 2 ;;
+esac
+options=()
+sysroot=
+if [ "$with_sysroot" = --sysroot ]; then
+  # The layout version (v2: with its dpkg database) names the folder, so an older cache is
+  # not mistaken for this one.
+  sysroot=${EP_SYSROOT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ep-sysroot}/$arch-bookworm-v2
+  if [ ! -d "$sysroot" ]; then
+    started=$(date +%s)
+    mkdir -p "$(dirname "$sysroot")"
+    "$source_dir/toolchains/make-target-sysroot.sh" "$arch" "$sysroot"
+    echo "cross_build.sh: made the $arch sysroot in $(($(date +%s) - started)) s"
+  else
+    echo "cross_build.sh: using the cached $arch sysroot $sysroot"
+  fi
+  options+=("-DEP_SYSROOT=$sysroot")
+elif [ -n "$with_sysroot" ]; then
+  echo "cross_build.sh: unknown option $with_sysroot" >&2
+  exit 2
+fi
+mkdir -p "$build_dir"
 cmake -S "$source_dir" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_TOOLCHAIN_FILE="$source_dir/toolchains/$triple.cmake" -DEP_WARNINGS_AS_ERRORS=ON \
-  >"$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
+  "${options[@]}" >"$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
+grep "ep: DDS telemetry\|ep: Fast DDS" "$build_dir.configure.log" || true
 cmake --build "$build_dir"
 file "$build_dir/bin/ep-firmware"
 ctest --test-dir "$build_dir" --output-on-failure -j 2 2>&1 | tail -n 15
+"$source_dir/tests/firmware/check_debian_package.sh" "$build_dir" $sysroot
+if [ -n "$sysroot" ]; then
+  # The point of the sysroot: this package publishes telemetry.
+  qemu-$(sed 's/arm64/aarch64/; s/armhf/arm/' <<<"$arch")-static -L "$sysroot" \
+    "$build_dir/bin/ep-firmware" --version | grep -qx "DDS telemetry: yes" ||
+    { echo "FAIL: the $arch program was built without DDS telemetry"; exit 1; }
+fi
