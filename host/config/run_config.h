@@ -111,6 +111,7 @@ struct TrainConfig {
 // scaling that worked in the prototype). x0 is 1 for moment arms in soft mode and 0 otherwise.
 struct SearchScaleConfig {
   double hidden_weight;          // hidden-layer weights and biases = scale * x
+  double velocity_weight_factor;  // first-layer weights on velocities: hidden_weight * this * x
   double active_force_weight_n;  // f_a output weights [N] = scale * x
   double active_force_bias_n;    // f_a output biases [N] = scale * x
   double torque_weight_nm;       // conventional torque output weights [N m] = scale * x

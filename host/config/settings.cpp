@@ -84,7 +84,7 @@ SettingSpec actuator_setting(JointArray& (*access)(RunConfig&)) {
 
 // The table. Defaults and their reasons live here and nowhere else (the actuator's: in
 // shared/motor/actuator_description.h).
-const std::array<SettingSpec, 44> kSettings = {{
+const std::array<SettingSpec, 45> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -269,6 +269,12 @@ const std::array<SettingSpec, 44> kSettings = {{
                  kBodyChoices, 0}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
+    {"search.velocity_weight_factor", "s",
+     "The first layer's weights on joint velocities = search.hidden_weight * this * x: the "
+     "velocities [rad/s] span about 10 times the angles [rad], so 0.1 puts both inputs on one "
+     "footing at the start of the search. 1: the same scale as the angles'.",
+     RealField{[](RunConfig& c) -> double& { return c.search.velocity_weight_factor; }, 1.0,
+               1e-6, 1e3}},
     {"search.active_force_weight_n", "N", "f_a output weights = this * x (prototype: 200 N).",
      RealField{[](RunConfig& c) -> double& { return c.search.active_force_weight_n; }, 50.0, 1e-9,
                1e9}},

@@ -46,6 +46,14 @@ ParameterLayout::ParameterLayout(const RunConfig& config,
                                          : search.torque_bias_nm;
     const std::string prefix = "layer" + std::to_string(layer);
     add(prefix + ".weights", outputs * inputs, weight_scale, false, 0.0);
+    if (layer == 0 && search.velocity_weight_factor != 1.0) {
+      // Columns 6..11 of the observation are the joint velocities (host/control/observation.h).
+      std::vector<double> factor(std::size_t(inputs), 1.0);
+      for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+        factor[std::size_t(robot::kActuatedJointCount + joint)] = search.velocity_weight_factor;
+      }
+      blocks_.back().column_factor = std::move(factor);
+    }
     add(prefix + ".bias", outputs, bias_scale, false, 0.0);
   }
   if (embodied && !fixed_body_) {
@@ -67,7 +75,8 @@ Eigen::VectorXd ParameterLayout::initial_mean() const {
 Design ParameterLayout::decode(std::span<const double> x) const {
   auto value = [&](const ParameterBlock& block, int index) {
     const double coordinate = x[std::size_t(block.offset + index)];
-    return block.exponential ? block.scale * std::exp(coordinate) : block.scale * coordinate;
+    const double scale = block.scale_of(index);
+    return block.exponential ? scale * std::exp(coordinate) : scale * coordinate;
   };
   std::vector<DenseLayer> layers;
   const int layer_count = int(layer_widths_.size()) - 1;
@@ -118,8 +127,8 @@ Eigen::VectorXd ParameterLayout::encode(const Design& design) const {
                        "] = " + std::to_string(value) +
                        " is not positive, which hard constraints cannot represent");
     }
-    x[block.offset + index] =
-        block.exponential ? std::log(value / block.scale) : value / block.scale;
+    const double scale = block.scale_of(index);
+    x[block.offset + index] = block.exponential ? std::log(value / scale) : value / scale;
   };
   for (int layer = 0; layer < layer_count; ++layer) {
     const DenseLayer& dense = layers[std::size_t(layer)];

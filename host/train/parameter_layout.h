@@ -10,7 +10,9 @@
 //
 // Mapping (settings search.*): value = scale * x, except in hard-constraint mode, where moment
 // arms and stiffnesses are scale * exp(x) and so always positive. Output-layer weight scales are
-// divided by sqrt(fan-in) so that every network size starts with the same output spread.
+// divided by sqrt(fan-in) so that every network size starts with the same output spread. The
+// first layer's weights on joint velocities [rad/s] have their scale times
+// search.velocity_weight_factor (1: the same as the angles' [rad]).
 #pragma once
 
 #include <optional>
@@ -32,6 +34,17 @@ struct ParameterBlock {
   double scale;
   bool exponential;  // value = scale * exp(x) rather than scale * x
   double initial_x;  // the block's entries in the initial mean
+  // A weight matrix's per-input-column factor on `scale` (entry i is in column i % columns);
+  // empty: 1 for every entry. The first layer's velocity columns get
+  // search.velocity_weight_factor.
+  std::vector<double> column_factor = {};
+
+  // The scale of entry `index`.
+  double scale_of(int index) const {
+    return column_factor.empty()
+               ? scale
+               : scale * column_factor[std::size_t(index) % column_factor.size()];
+  }
 };
 
 class ParameterLayout {

@@ -88,6 +88,41 @@ TEST(ParameterLayout, PhaseClockAddsTwoInputs) {
   EXPECT_EQ(layout.blocks()[0].size, 14);
 }
 
+// The velocity inputs' own scale: only the first layer's columns 6..11 change, for both
+// controller kinds, the phase clock's columns keep the angles' scale, and encode still undoes
+// decode.
+TEST(ParameterLayout, VelocityWeightFactorScalesOnlyTheFirstLayersVelocityColumns) {
+  for (const ControllerKind kind : {ControllerKind::embodied, ControllerKind::conventional}) {
+    RunConfig config = default_run_config();
+    config.controller.kind = kind;
+    config.controller.hidden_sizes = kind == ControllerKind::embodied ? std::vector<int>{2}
+                                                                      : std::vector<int>{3, 2};
+    config.observation.phase_clock_hz = 1.0;
+    const ParameterLayout plain_layout(config);
+    const std::vector<double> ones(std::size_t(plain_layout.size()), 1.0);
+    const Design plain = plain_layout.decode(ones);
+    config.search.velocity_weight_factor = 0.1;
+    const ParameterLayout layout(config);
+    ASSERT_EQ(layout.size(), plain_layout.size());
+    const Design scaled = layout.decode(ones);
+    const std::vector<DenseLayer>& before = plain.controller.layers();
+    const std::vector<DenseLayer>& after = scaled.controller.layers();
+    ASSERT_EQ(before.size(), after.size());
+    const int inputs = after[0].inputs;
+    ASSERT_EQ(inputs, 14);
+    for (std::size_t index = 0; index < after[0].weights.size(); ++index) {
+      const int column = int(index) % inputs;
+      const double expected = (column >= 6 && column < 12 ? 0.1 : 1.0) * before[0].weights[index];
+      EXPECT_DOUBLE_EQ(after[0].weights[index], expected) << "column " << column;
+    }
+    for (std::size_t layer = 1; layer < after.size(); ++layer) {
+      EXPECT_EQ(after[layer].weights, before[layer].weights) << "layer " << layer;
+    }
+    const Eigen::VectorXd back = layout.encode(scaled);
+    for (int index = 0; index < layout.size(); ++index) EXPECT_NEAR(back[index], 1.0, 1e-12);
+  }
+}
+
 // A starting design's coordinates: encode undoes decode for every shape and constraint mode,
 // so training from a design starts exactly where that design is.
 TEST(ParameterLayout, EncodeGivesBackTheSearchVectorOfADecodedDesign) {
