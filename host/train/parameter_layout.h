@@ -41,9 +41,8 @@ struct ParameterBlock {
 
   // The scale of entry `index`.
   double scale_of(int index) const {
-    return column_factor.empty()
-               ? scale
-               : scale * column_factor[std::size_t(index) % column_factor.size()];
+    return column_factor.empty() ? scale
+                                 : scale * column_factor[std::size_t(index) % column_factor.size()];
   }
 };
 

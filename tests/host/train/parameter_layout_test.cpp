@@ -95,8 +95,8 @@ TEST(ParameterLayout, VelocityWeightFactorScalesOnlyTheFirstLayersVelocityColumn
   for (const ControllerKind kind : {ControllerKind::embodied, ControllerKind::conventional}) {
     RunConfig config = default_run_config();
     config.controller.kind = kind;
-    config.controller.hidden_sizes = kind == ControllerKind::embodied ? std::vector<int>{2}
-                                                                      : std::vector<int>{3, 2};
+    config.controller.hidden_sizes =
+        kind == ControllerKind::embodied ? std::vector<int>{2} : std::vector<int>{3, 2};
     config.observation.phase_clock_hz = 1.0;
     const ParameterLayout plain_layout(config);
     const std::vector<double> ones(std::size_t(plain_layout.size()), 1.0);
