@@ -14,7 +14,7 @@
 #      walks a short nominal scenario against the HIL plant, publishes telemetry and stops
 #      cleanly (deploy_on_vcan.sh).
 # The pristine trees are cached as tarballs in ${EP_DEPLOY_CACHE:-~/.cache/ep-deploy} (made once:
-# about 1.5 min for amd64, 2.5 min for arm64 here); every run unpacks fresh copies under
+# 54 s for amd64, 167 s for arm64 here); every run unpacks fresh copies under
 # BINARY_DIR/deploy. Needs root (chroot, mount), debootstrap, the Debian archive
 # (EP_DEBIAN_MIRROR, default http://deb.debian.org/debian) and, for arm64, qemu-user-static.
 # ARM64_BUILD_DIR: the arm64 cross build with DDS (cross_build.sh --sysroot). Prints how long
