@@ -60,9 +60,10 @@ constexpr CommandSpec kCommand{
     "               [--threads N] [--record FILE.csv]\n"
     "               [--SETTING VALUE...]\n\n"
     "Runs the design on the model it names, from initial joint angles drawn from seeds\n"
-    "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1), and\n"
-    "with several episodes their summary. With --json, one object: distance_m, reward,\n"
-    "energy_penalty, negative_penalty, l1_penalty, steps, fell, success (over several\n"
+    "S .. S+N-1, and prints q_T and every reward term, r = q_T - (P_E + P_neg + P_L1 + P_T +\n"
+    "P_R), and with several episodes their summary. With --json, one object: distance_m,\n"
+    "reward, energy_penalty, negative_penalty, l1_penalty, torque_penalty,\n"
+    "pulley_ratio_penalty, steps, fell, success (over several\n"
     "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
     "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
     "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
@@ -93,12 +94,14 @@ void print_report(const DesignFile& file, const RunConfig& config, const Episode
                               : "");
   std::printf("success  %s (needs %s m without falling)\n", result.success ? "yes" : "no",
               fixed_text(config.reward.success_distance_m, 1).c_str());
-  if (config.reward.torque_weight > 0) {
+  if (config.reward.torque_weight > 0 || config.reward.pulley_ratio_weight > 0) {
     std::printf(
-        "reward   r = q_T - (P_E + P_neg + P_L1 + P_T) = %s - (%s + %s + %s + %s) = %s\n",
+        "reward   r = q_T - (P_E + P_neg + P_L1 + P_T + P_R) = %s - (%s + %s + %s + %s + %s) = "
+        "%s\n",
         fixed_text(result.distance_m, 3).c_str(), fixed_text(result.energy_penalty, 3).c_str(),
         fixed_text(result.negative_penalty, 3).c_str(), fixed_text(result.l1_penalty, 3).c_str(),
-        fixed_text(result.torque_penalty, 3).c_str(), fixed_text(result.reward, 3).c_str());
+        fixed_text(result.torque_penalty, 3).c_str(),
+        fixed_text(result.pulley_ratio_penalty, 3).c_str(), fixed_text(result.reward, 3).c_str());
   } else {
     std::printf("reward   r = q_T - (P_E + P_neg + P_L1) = %s - (%s + %s + %s) = %s\n",
                 fixed_text(result.distance_m, 3).c_str(),
@@ -322,6 +325,7 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                    {"negative_penalty", results.front().negative_penalty},
                    {"l1_penalty", results.front().l1_penalty},
                    {"torque_penalty", summary.mean_torque_penalty},
+                   {"pulley_ratio_penalty", results.front().pulley_ratio_penalty},
                    {"steps", summary.mean_steps},
                    {"fell", summary.any_fell},
                    {"success", summary.all_succeeded}});

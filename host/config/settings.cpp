@@ -84,7 +84,7 @@ SettingSpec actuator_setting(JointArray& (*access)(RunConfig&)) {
 
 // The table. Defaults and their reasons live here and nowhere else (the actuator's: in
 // shared/motor/actuator_description.h).
-const std::array<SettingSpec, 45> kSettings = {{
+const std::array<SettingSpec, 47> kSettings = {{
     {"episode.control_period_s", "s",
      "Control period: the controller runs and a command is sent once per period (paper: 5 ms).",
      RealField{[](RunConfig& c) -> double& { return c.episode.control_period_s; }, 0.005, 1e-4,
@@ -157,6 +157,19 @@ const std::array<SettingSpec, 45> kSettings = {{
      "5 seeds still ended above rated). 0 gives the paper's reward exactly "
      "(models/configs/paper_reward.toml).",
      RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 20.0, 0.0, 1e6}},
+    {"reward.pulley_ratio_weight", "1/m",
+     "Buildability penalty, not in the paper: P_R = this * sum_i max(0, max_j r_j / "
+     "reward.max_pulley_ratio - r_i) over the magnitudes r_i > 0, so that no pulley is too "
+     "small beside the largest to be made once ep export scales the largest to 30 mm (without "
+     "it refined designs had knee pulleys of 0.78 mm, below the 1 mm the export accepts). "
+     "1000: 1 mm short costs 1 m of reward. 0: off (the paper's reward).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.pulley_ratio_weight; }, 1000.0, 0.0,
+               1e9}},
+    {"reward.max_pulley_ratio", "",
+     "The largest pulley radius over the smallest that P_R allows: ep export's largest and "
+     "smallest pulley radius, 30 mm and 1 mm.",
+     RealField{[](RunConfig& c) -> double& { return c.reward.max_pulley_ratio; }, 30.0, 1.0,
+               1e6}},
     {"reward.success_distance_m", "m",
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
      RealField{[](RunConfig& c) -> double& { return c.reward.success_distance_m; }, 15.0, 0.0,

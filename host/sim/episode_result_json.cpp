@@ -20,6 +20,7 @@ nlohmann::json episode_result_json(const EpisodeResult& result) {
           {"negative_penalty", result.negative_penalty},
           {"l1_penalty", result.l1_penalty},
           {"torque_penalty", result.torque_penalty},
+          {"pulley_ratio_penalty", result.pulley_ratio_penalty},
           {"steps", result.steps},
           {"fell", result.fell},
           {"diverged", result.diverged},
@@ -41,6 +42,8 @@ EpisodeResult episode_result_from_json(const nlohmann::json& json, const std::st
     result.negative_penalty = json.at("negative_penalty").get<double>();
     result.l1_penalty = json.at("l1_penalty").get<double>();
     result.torque_penalty = json.at("torque_penalty").get<double>();
+    // Absent from results written before the term existed, which had none.
+    result.pulley_ratio_penalty = json.value("pulley_ratio_penalty", 0.0);
     result.steps = json.at("steps").get<int>();
     result.fell = json.at("fell").get<bool>();
     result.diverged = json.at("diverged").get<bool>();

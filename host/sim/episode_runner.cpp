@@ -270,6 +270,7 @@ void EpisodeRunner::score(const Design& design, const EpisodeTotals& totals,
     const BodyPenalties penalties = body_penalties(*design.body, config_.reward);
     result.negative_penalty = penalties.negative_penalty;
     result.l1_penalty = penalties.l1_penalty;
+    result.pulley_ratio_penalty = penalties.pulley_ratio_penalty;
   }
   // Optional thermal term (not in the paper): RMS motor torque above the rated torque.
   for (std::size_t joint = 0; joint < result.rms_motor_torque_nm.size(); ++joint) {
@@ -277,8 +278,9 @@ void EpisodeRunner::score(const Design& design, const EpisodeTotals& totals,
         config_.reward.torque_weight *
         std::max(0.0, result.rms_motor_torque_nm[joint] - config_.actuator.rated_torque_nm[joint]);
   }
-  result.reward = result.distance_m - (result.energy_penalty + result.negative_penalty +
-                                       result.l1_penalty + result.torque_penalty);
+  result.reward =
+      result.distance_m - (result.energy_penalty + result.negative_penalty + result.l1_penalty +
+                           result.torque_penalty + result.pulley_ratio_penalty);
   result.success = !result.fell && result.distance_m > config_.reward.success_distance_m;
   result.simulation_warnings = all_warnings(data) - totals.warnings_at_start;
 }

@@ -38,11 +38,12 @@ namespace ep {
 struct EpisodeResult {
   double distance_m = 0;             // q_T: forward (x) displacement of the torso [m]
   double lateral_drift_m = 0;        // sideways (y) displacement of the torso [m]
-  double reward = 0;                 // q_T - (P_E + P_neg + P_L1 + P_T)
+  double reward = 0;                 // q_T - (P_E + P_neg + P_L1 + P_T + P_R)
   double energy_penalty = 0;         // P_E
   double negative_penalty = 0;       // P_neg (0 for conventional designs)
   double l1_penalty = 0;             // P_L1 (0 for conventional designs)
   double torque_penalty = 0;         // P_T = reward.torque_weight * sum_i max(0, RMS_i - rated_i)
+  double pulley_ratio_penalty = 0;   // P_R: pulleys too small to build (0 for conventional)
   int steps = 0;                     // control steps run (< T when it fell)
   bool fell = false;                 // torso too low or too tilted, or the simulation diverged
   bool diverged = false;             // MuJoCo reported a bad qpos/qvel/qacc

@@ -206,6 +206,7 @@ void Trainer::summarize(const Generation& generation, bool best_meets_target,
     summary.best_energy_penalty += result.energy_penalty / episodes;
     summary.best_negative_penalty += result.negative_penalty / episodes;
     summary.best_l1_penalty += result.l1_penalty / episodes;
+    summary.best_pulley_ratio_penalty += result.pulley_ratio_penalty / episodes;
     summary.best_mean_motor_power_w += result.mean_motor_power_w / episodes;
     summary.best_success_rate += result.success ? 1.0 : 0.0;
   }

@@ -37,6 +37,7 @@ struct GenerationSummary {
   double best_energy_penalty = 0;  // reward terms of this generation's best candidate
   double best_negative_penalty = 0;
   double best_l1_penalty = 0;
+  double best_pulley_ratio_penalty = 0;
   double best_mean_motor_power_w = 0;
   double best_success_rate = 0;  // of its episodes
   // Its validation (train.validation_episodes > 0 and a validator): mean reward and distance

@@ -46,6 +46,7 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
           {"best_energy_penalty", summary.best_energy_penalty},
           {"best_negative_penalty", summary.best_negative_penalty},
           {"best_l1_penalty", summary.best_l1_penalty},
+          {"best_pulley_ratio_penalty", summary.best_pulley_ratio_penalty},
           {"best_mean_motor_power_w", summary.best_mean_motor_power_w},
           {"best_success_rate", summary.best_success_rate},
           {"sigma", summary.sigma},

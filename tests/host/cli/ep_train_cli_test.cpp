@@ -54,6 +54,7 @@ TEST(EpTrainCli, WritesBestDesignLogAndCheckpoint) {
     for (const char* key :
          {"best_distance_m", "mean_distance_m", "median_distance_m", "sigma", "evaluations",
           "wall_s", "best_energy_penalty", "best_negative_penalty", "best_l1_penalty",
+          "best_pulley_ratio_penalty",
           "best_ever_meets_target"}) {
       EXPECT_TRUE(log[index].contains(key)) << key;
     }
