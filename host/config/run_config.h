@@ -50,7 +50,7 @@ struct RewardConfig {
   double gamma;          // L1 weight of positive moment-arm magnitudes [1/m]
   double torque_weight;  // thermal penalty weight [1/(N m)]; 0: off (the paper's reward)
   double pulley_ratio_weight;  // [1/m] per metre a magnitude falls short of max r / max ratio
-  double max_pulley_ratio;     // largest over smallest pulley the workshop builds (30 mm / 1 mm)
+  double max_pulley_ratio;     // largest over smallest pulley P_R allows (export: 30 mm / 1 mm)
   double success_distance_m;
 };
 

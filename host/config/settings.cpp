@@ -166,9 +166,10 @@ const std::array<SettingSpec, 47> kSettings = {{
      RealField{[](RunConfig& c) -> double& { return c.reward.pulley_ratio_weight; }, 1000.0, 0.0,
                1e9}},
     {"reward.max_pulley_ratio", "",
-     "The largest pulley radius over the smallest that P_R allows: ep export's largest and "
-     "smallest pulley radius, 30 mm and 1 mm.",
-     RealField{[](RunConfig& c) -> double& { return c.reward.max_pulley_ratio; }, 30.0, 1.0,
+     "The largest pulley radius over the smallest that P_R allows: a tenth inside the 30 of "
+     "ep export's limits (30 mm largest, 1 mm smallest), since the optimum of a soft penalty "
+     "lies a little beyond its limit (at 30, a refinement ended with a 0.96 mm pulley).",
+     RealField{[](RunConfig& c) -> double& { return c.reward.max_pulley_ratio; }, 27.0, 1.0,
                1e6}},
     {"reward.success_distance_m", "m",
      "An episode succeeds when it ends unfallen past this forward distance (paper: 15 m).",
