@@ -283,7 +283,7 @@ const std::array<SettingSpec, 47> kSettings = {{
                  kBodyChoices, 0}},
     {"search.hidden_weight", "", "Hidden-layer weights and biases = this * x.",
      RealField{[](RunConfig& c) -> double& { return c.search.hidden_weight; }, 1.0, 1e-9, 1e9}},
-    {"search.velocity_weight_factor", "s",
+    {"search.velocity_weight_factor", "",
      "The first layer's weights on joint velocities = search.hidden_weight * this * x: the "
      "velocities [rad/s] span about 10 times the angles [rad], so 0.1 puts both inputs on one "
      "footing at the start of the search. 1: the same scale as the angles'.",
