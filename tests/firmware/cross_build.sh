@@ -40,7 +40,16 @@ elif [ -n "$with_sysroot" ]; then
   echo "cross_build.sh: unknown option $with_sysroot" >&2
   exit 2
 fi
+# CMake detects the compiler's include folders once per build folder: a folder first configured
+# with another sysroot (or none) keeps that one's, so it is made again. The stamp names the
+# sysroot the folder was first configured with.
+stamp=$build_dir/ep-cross-sysroot
+if [ -f "$build_dir/CMakeCache.txt" ] && [ "$(cat "$stamp" 2>/dev/null || echo '(unknown)')" != "$sysroot" ]; then
+  echo "cross_build.sh: $build_dir was configured for another sysroot; making it again"
+  rm -rf "$build_dir"
+fi
 mkdir -p "$build_dir"
+[ -f "$stamp" ] || echo "$sysroot" > "$stamp"
 cmake -S "$source_dir" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_TOOLCHAIN_FILE="$source_dir/toolchains/$triple.cmake" -DEP_WARNINGS_AS_ERRORS=ON \
   "${options[@]}" >"$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
@@ -48,10 +57,11 @@ grep "ep: DDS telemetry\|ep: Fast DDS" "$build_dir.configure.log" || true
 cmake --build "$build_dir"
 file "$build_dir/bin/ep-firmware"
 ctest --test-dir "$build_dir" --output-on-failure -j 2 2>&1 | tail -n 15
-"$source_dir/tests/firmware/check_debian_package.sh" "$build_dir" $sysroot
-if [ -n "$sysroot" ]; then
-  # The point of the sysroot: this package publishes telemetry.
-  qemu-$(sed 's/arm64/aarch64/; s/armhf/arm/' <<<"$arch")-static -L "$sysroot" \
-    "$build_dir/bin/ep-firmware" --version | grep -qx "DDS telemetry: yes" ||
-    { echo "FAIL: the $arch program was built without DDS telemetry"; exit 1; }
+check=$("$source_dir/tests/firmware/check_debian_package.sh" "$build_dir" $sysroot) ||
+  { echo "$check"; exit 1; }
+echo "$check"
+# The point of the sysroot: this package publishes telemetry (its --version, run by the check).
+if [ -n "$sysroot" ] && ! grep -qx "  DDS telemetry: yes" <<<"$check"; then
+  echo "FAIL: the $arch program was built without DDS telemetry"
+  exit 1
 fi
