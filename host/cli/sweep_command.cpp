@@ -1,7 +1,9 @@
 // `ep sweep`: the paper's experiments A and C as a resumable grid of training runs
 // (host/experiment/sweep_plan.h, sweep_runner.h).
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <limits>
 
 #include "host/config/command_line.h"
 #include "host/cli/commands.h"
@@ -24,6 +26,8 @@ constexpr OptionSpec kOptions[] = {
      "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 30 iterations."},
     {"seeds", "S", "Seeds per network size (overrides the protocol's)."},
     {"iterations", "I", "CMA-ES generations per run (overrides the protocol's)."},
+    {"sizes", "N[,N...]",
+     "Neurons per hidden layer to train, increasing (default 1,2,4,8,16,32, the paper's)."},
     {"config", "FILE.toml", "Base settings of every run (the controller is set per run)."},
     {"threads", "N", "Worker threads for the episodes; 0 (default) uses every core."},
     {"model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."},
@@ -35,7 +39,7 @@ std::string usage() {
   char text[1024];
   std::snprintf(text, sizeof text,
       "Usage: ep sweep --experiment A|C --protocol reduced|full [--seeds S] [--iterations I]\n"
-      "                [--config FILE.toml] [--threads N] [--model FILE.xml]\n"
+      "                [--sizes N[,N...]] [--config FILE.toml] [--threads N] [--model FILE.xml]\n"
       "                [--SETTING VALUE...] --out DIR\n\n"
       "Trains every network size of the experiment from seeds 1..S, one run after another,\n"
       "each spread over the threads (and, under mpirun, the ranks). Each run's best design is\n"
@@ -52,22 +56,31 @@ std::string usage() {
 
 // The sweep the command line asks for (options read in the order --help lists them).
 struct SweepRequest {
-  experiment::Experiment kind;
-  experiment::Protocol protocol;
+  experiment::Experiment kind = experiment::Experiment::embodied_sizes;
+  experiment::Protocol protocol = experiment::Protocol::reduced;
   std::filesystem::path folder;
-  int seeds = 0;       // 0: the protocol's
-  int iterations = 0;  // 0: the protocol's
-  int threads = 0;     // 0: every hardware thread
+  int seeds = 0;            // 0: the protocol's
+  int iterations = 0;       // 0: the protocol's
+  std::vector<int> widths;  // empty: the paper's 1..32
+  int threads = 0;          // 0: every hardware thread
   RunConfig base;
   std::filesystem::path model;
 };
 
 SweepRequest sweep_request(const ParsedCommandLine& parsed) {
-  SweepRequest request{experiment::parse_experiment(parsed.required("experiment", "A|C")),
-                       experiment::parse_protocol(parsed.required("protocol", "reduced|full")),
-                       parsed.required("out", "DIR"), 0, 0, 0, {}, {}};
+  SweepRequest request;
+  request.kind = experiment::parse_experiment(parsed.required("experiment", "A|C"));
+  request.protocol = experiment::parse_protocol(parsed.required("protocol", "reduced|full"));
+  request.folder = parsed.required("out", "DIR");
   request.seeds = parse_count(parsed, "seeds", 0, 1, 1000);
   request.iterations = parse_count(parsed, "iterations", 0, 1, 1'000'000);
+  if (const std::string* sizes = parsed.value("sizes")) {
+    // make_sweep_plan refuses widths out of range; the clamp only keeps them ints.
+    for (long long width : parse_integer_list("sizes", *sizes, std::nullopt)) {
+      request.widths.push_back(int(std::clamp<long long>(width, std::numeric_limits<int>::min(),
+                                                         std::numeric_limits<int>::max())));
+    }
+  }
   request.threads =
       parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
   request.base = run_config_from_options(parsed, {});
@@ -129,7 +142,8 @@ int run_sweep(std::span<const std::string> arguments) {
   const bool primary = train::is_primary_process();
   const experiment::SweepSetup setup = experiment::open_sweep(
       folder,
-      experiment::make_sweep_plan(request.kind, request.protocol, request.seeds, request.iterations),
+      experiment::make_sweep_plan(request.kind, request.protocol, request.seeds, request.iterations,
+                                  request.widths),
       request.base, request.model, primary);
   const experiment::SweepPlan& plan = setup.plan;
   if (primary) {

@@ -206,7 +206,7 @@ double parse_real(std::string_view option, std::string_view text) {
 }
 
 std::vector<long long> parse_integer_list(std::string_view option, std::string_view text,
-                                          std::size_t count) {
+                                          std::optional<std::size_t> count) {
   std::vector<long long> values;
   bool valid = true;
   std::size_t start = 0;
@@ -221,9 +221,10 @@ std::vector<long long> parse_integer_list(std::string_view option, std::string_v
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  if (!valid || values.size() != count) {
-    throw InputError("option '--" + std::string(option) + "' expects " + std::to_string(count) +
-                     " comma-separated integers, got '" + std::string(text) + "'");
+  if (!valid || (count && values.size() != *count)) {
+    const std::string how_many = count ? std::to_string(*count) + " " : "";
+    throw InputError("option '--" + std::string(option) + "' expects " + how_many +
+                     "comma-separated integers, got '" + std::string(text) + "'");
   }
   return values;
 }

@@ -60,9 +60,9 @@ int parse_count(const ParsedCommandLine& parsed, std::string_view option, int fa
 
 // Parses a finite decimal number option value; throws InputError naming the option.
 double parse_real(std::string_view option, std::string_view text);
-// Parses exactly `count` comma-separated integers, e.g. "1,2,3,4,5,6"; throws InputError naming
-// the option otherwise.
+// Parses exactly `count` comma-separated integers, e.g. "1,2,3,4,5,6", or one or more when
+// `count` is empty; throws InputError naming the option otherwise.
 std::vector<long long> parse_integer_list(std::string_view option, std::string_view text,
-                                          std::size_t count);
+                                          std::optional<std::size_t> count);
 
 }  // namespace ep::cli

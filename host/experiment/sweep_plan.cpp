@@ -48,7 +48,17 @@ Protocol parse_protocol(std::string_view text) {
   throw InputError("--protocol expects reduced or full, got '" + std::string(text) + "'");
 }
 
-SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, int iterations) {
+SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, int iterations,
+                          std::span<const int> widths) {
+  if (widths.empty()) widths = kWidths;
+  for (std::size_t index = 0; index < widths.size(); ++index) {
+    if (widths[index] < 1 || widths[index] > kMaxSweepWidth ||
+        (index > 0 && widths[index] <= widths[index - 1])) {
+      throw InputError("hidden widths of a sweep must increase from 1 to " +
+                       std::to_string(kMaxSweepWidth) + ", got " + std::to_string(widths[index]) +
+                       (index > 0 ? " after " + std::to_string(widths[index - 1]) : ""));
+    }
+  }
   const ProtocolSize size = protocol_size(protocol);
   SweepPlan plan{experiment,
                  protocol,
@@ -56,7 +66,7 @@ SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, i
                  iterations > 0 ? iterations : size.iterations,
                  {},
                  {}};
-  for (int width : kWidths) {
+  for (int width : widths) {
     SweepGroup group;
     if (experiment == Experiment::embodied_sizes) {
       group.kind = ControllerKind::embodied;

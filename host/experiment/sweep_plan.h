@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,8 +57,14 @@ struct SweepPlan {
   std::vector<PlannedRun> runs;  // group-major, seeds 1..seeds within a group
 };
 
-// The plan for an experiment; seeds/iterations override the protocol's when positive.
-SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, int iterations);
+// The largest hidden width a plan may name (the paper's largest is 32).
+constexpr int kMaxSweepWidth = 1024;
+
+// The plan for an experiment; seeds/iterations override the protocol's when positive, and
+// `widths` (neurons per hidden layer, increasing, 1..kMaxSweepWidth) the paper's 1..32 when not
+// empty. InputError for widths out of order or range.
+SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, int iterations,
+                          std::span<const int> widths = {});
 
 // The run's config: `base` with the group's controller and the plan's iteration count.
 RunConfig planned_run_config(const SweepPlan& plan, const PlannedRun& run, const RunConfig& base);

@@ -197,7 +197,27 @@ TEST(EpSweep, NamesMissingOrBadOptions) {
   run = run_ep("sweep --experiment B --protocol reduced --out /tmp/never");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.error.find("A (embodied sizes) or C"), std::string::npos) << run.error;
+  run = run_ep("sweep --experiment C --protocol full --sizes 16,8 --out /tmp/never");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("must increase"), std::string::npos) << run.error;
+  run = run_ep("sweep --experiment C --protocol full --sizes 8,x --out /tmp/never");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.error.find("'--sizes' expects comma-separated integers"), std::string::npos)
+      << run.error;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never"));
+}
+
+TEST(EpSweep, TrainsOnlyTheChosenSizes) {
+  test::TemporaryDirectory directory;
+  const ProgramRun run = run_ep(
+      "sweep --experiment A --protocol reduced --seeds 1 --iterations 1 --sizes 1,4 "
+      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
+      directory.path().string());
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("2 sizes x 1 seeds"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("run 2/2 embodied_4_seed1"), std::string::npos) << run.out;
+  EXPECT_TRUE(std::filesystem::exists(directory.path() / "runs" / "embodied_4_seed1"));
+  EXPECT_FALSE(std::filesystem::exists(directory.path() / "runs" / "embodied_2_seed1"));
 }
 
 }  // namespace

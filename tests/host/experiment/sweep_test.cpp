@@ -44,6 +44,24 @@ TEST(SweepPlan, ExperimentCGridsTwoEqualConventionalLayers) {
   EXPECT_EQ(config.train.iterations, 7);
 }
 
+TEST(SweepPlan, ChosenWidthsReplaceThePapersAndMustIncreaseWithinRange) {
+  const std::vector<int> widths = {4, 8, 16};
+  const SweepPlan plan =
+      make_sweep_plan(Experiment::conventional_sizes, Protocol::full, 1, 300, widths);
+  ASSERT_EQ(plan.groups.size(), 3u);
+  EXPECT_EQ(plan.groups[2].hidden_sizes, (std::vector<int>{16, 16}));
+  ASSERT_EQ(plan.runs.size(), 3u);
+  EXPECT_EQ(plan.runs[0].name, "conventional_4x4_seed1");
+  EXPECT_EQ(plan.runs[2].name, "conventional_16x16_seed1");
+  EXPECT_EQ(sweep_plan_json(sweep_plan_from_json(sweep_plan_json(plan), "test")),
+            sweep_plan_json(plan));
+  for (const std::vector<int>& bad : {std::vector<int>{8, 4}, std::vector<int>{4, 4},
+                                      std::vector<int>{0}, std::vector<int>{kMaxSweepWidth + 1}}) {
+    EXPECT_THROW(make_sweep_plan(Experiment::embodied_sizes, Protocol::full, 1, 1, bad),
+                 InputError);
+  }
+}
+
 TEST(SweepPlan, RoundTripsThroughJsonAndRejectsUnknownNames) {
   const SweepPlan plan = make_sweep_plan(Experiment::conventional_sizes, Protocol::reduced, 0, 0);
   EXPECT_EQ(sweep_plan_json(sweep_plan_from_json(sweep_plan_json(plan), "test")),
