@@ -36,9 +36,12 @@ constexpr CommandSpec kCommand{
     "summary, the best single-neuron design's R and K (Eq. 21), its leg drawing (Fig. 6)\n"
     "and a GIF of it walking; and where DIR has a robustness.json (ep robustness --out),\n"
     "the robustness table and figures. DIR is a sweep folder (ep sweep --out), a folder of\n"
-    "sweeps, or a robustness folder.\n",
+    "sweeps, a folder of such folders (one per condition: sweeps of one experiment are then\n"
+    "labelled by their paths and drawn side by side), or a robustness folder.\n",
     kOptions, false, 1, "one folder"};
 
+// Sweeps in `folder` itself, or in its subfolders and theirs (conditions of sweeps, e.g.
+// DIR/paper/A and DIR/paper/C), in path order.
 std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& folder) {
   if (!std::filesystem::is_directory(folder)) {
     throw InputError("'" + folder.string() + "' is not a folder");
@@ -46,9 +49,16 @@ std::vector<std::filesystem::path> find_sweeps(const std::filesystem::path& fold
   if (std::filesystem::exists(folder / experiment::kSweepFileName)) return {folder};
   std::vector<std::filesystem::path> sweeps;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.is_directory() &&
-        std::filesystem::exists(entry.path() / experiment::kSweepFileName)) {
+    if (!entry.is_directory()) continue;
+    if (std::filesystem::exists(entry.path() / experiment::kSweepFileName)) {
       sweeps.push_back(entry.path());
+      continue;
+    }
+    for (const auto& inner : std::filesystem::directory_iterator(entry.path())) {
+      if (inner.is_directory() &&
+          std::filesystem::exists(inner.path() / experiment::kSweepFileName)) {
+        sweeps.push_back(inner.path());
+      }
     }
   }
   if (sweeps.empty() && !std::filesystem::exists(folder / "robustness.json")) {
@@ -88,22 +98,45 @@ const experiment::RunResult* best_single_neuron(
   return best;
 }
 
-// One experiment's section: its runs, statistics per size and training curves.
+// One experiment's section: its runs, statistics per size and training curves. `label`: see
+// ExperimentSection.
 report::ExperimentSection experiment_section(const std::filesystem::path& sweep,
-                                             double& success_distance_m) {
+                                             const std::string& label, double& success_distance_m) {
   report::ExperimentSection section;
+  section.label = label;
   section.results = experiment::load_sweep_results(sweep);
   section.groups = experiment::group_statistics(section.results);
   const bool embodied =
       section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
-  section.heading = embodied ? "Experiment A: embodied controllers, one hidden layer"
-                             : "Experiment C: conventional controllers, two hidden layers";
+  const std::string suffix = label.empty() ? "" : " (" + label + ")";
+  section.heading = (embodied ? "Experiment A: embodied controllers, one hidden layer"
+                              : "Experiment C: conventional controllers, two hidden layers") +
+                    suffix;
   success_distance_m = section.results.setup.base_config.reward.success_distance_m;
   section.curves_svg = report::training_curves_svg(
       section.groups,
-      (embodied ? "A: embodied, N = hidden neurons" : "C: conventional, N = [n1, n2]"),
+      (embodied ? "A: embodied, N = hidden neurons" : "C: conventional, N = [n1, n2]") + suffix,
       success_distance_m);
   return section;
+}
+
+// The sections of the sweeps in `folder`; a sweep is labelled by its path when another sweep
+// of the same experiment is beside it.
+std::vector<report::ExperimentSection> experiment_sections(const std::filesystem::path& folder,
+                                                           double& success_distance_m) {
+  const std::vector<std::filesystem::path> sweeps = find_sweeps(folder);
+  std::vector<experiment::Experiment> kinds;
+  for (const std::filesystem::path& sweep : sweeps) {
+    kinds.push_back(experiment::read_sweep(sweep).plan.experiment);
+  }
+  std::vector<report::ExperimentSection> sections;
+  for (std::size_t index = 0; index < sweeps.size(); ++index) {
+    const bool alone = std::count(kinds.begin(), kinds.end(), kinds[index]) == 1;
+    sections.push_back(experiment_section(
+        sweeps[index], alone ? "" : sweeps[index].lexically_relative(folder).generic_string(),
+        success_distance_m));
+  }
+  return sections;
 }
 
 // The figures of the sections and of the summary into `figures`.
@@ -112,10 +145,12 @@ void write_figures(const report::ReportInput& input, const std::filesystem::path
   std::filesystem::create_directories(figures, error);
   if (error) throw InputError("cannot create '" + figures.string() + "': " + error.message());
   for (const report::ExperimentSection& section : input.experiments) {
-    const std::string letter(experiment::experiment_letter(section.results.setup.plan.experiment));
-    write_file_atomically(figures / ("training_curves_" + letter + ".svg"), section.curves_svg);
+    write_file_atomically(figures / report::curves_file_name(section), section.curves_svg);
   }
   if (!input.summary_svg.empty()) write_file_atomically(figures / "size_summary.svg", input.summary_svg);
+  if (!input.distance_by_size_svg.empty()) {
+    write_file_atomically(figures / "distance_by_size.svg", input.distance_by_size_svg);
+  }
 }
 
 // Experiment B: the best single-neuron design's body, drawn, and (unless --no-gif) a clip of
@@ -185,17 +220,20 @@ int run_report(std::span<const std::string> arguments) {
   report::ReportInput input;
   input.title = "Embodied Perceptron: experiments A, B and C";
   input.command = "ep report " + folder.string();
-  for (const std::filesystem::path& sweep : find_sweeps(folder)) {
-    input.experiments.push_back(experiment_section(sweep, input.success_distance_m));
-  }
+  input.experiments = experiment_sections(folder, input.success_distance_m);
   std::vector<report::NamedStatistics> named;
   for (const report::ExperimentSection& section : input.experiments) {
-    named.push_back({section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes
-                         ? "A: embodied"
-                         : "C: conventional",
+    const bool embodied =
+        section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
+    named.push_back({section.label.empty()
+                         ? (embodied ? "A: embodied" : "C: conventional")
+                         : section.label + (embodied ? ", embodied" : ", conventional"),
                      section.groups});
   }
-  if (!named.empty()) input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
+  if (!named.empty()) {
+    input.summary_svg = report::size_summary_svg(named, input.success_distance_m);
+    input.distance_by_size_svg = report::distance_by_size_svg(named, input.success_distance_m);
+  }
   const std::filesystem::path figures = folder / "figures";
   write_figures(input, figures);
   input.body = body_section(input, folder, figures, !parsed.has_flag("no-gif"));

@@ -1,5 +1,7 @@
 #include "host/experiment/sweep_plan.h"
 
+#include <algorithm>
+
 #include "host/common/input_error.h"
 #include "host/design/design.h"
 
@@ -128,10 +130,16 @@ SweepPlan sweep_plan_from_json(const nlohmann::json& json, const std::string& wh
       if (kind != "embodied" && kind != "conventional") {
         throw InputError(where + ": unknown controller '" + kind + "'");
       }
+      std::vector<int> hidden_sizes = group.at("hidden_sizes").get<std::vector<int>>();
+      if (hidden_sizes.empty() || std::any_of(hidden_sizes.begin(), hidden_sizes.end(),
+                                              [](int width) { return width < 1; })) {
+        throw InputError(where + ": group '" + group.at("label").get<std::string>() +
+                         "' needs hidden widths of at least 1");
+      }
       plan.groups.push_back(
           {group.at("label").get<std::string>(),
            kind == "embodied" ? ControllerKind::embodied : ControllerKind::conventional,
-           group.at("hidden_sizes").get<std::vector<int>>()});
+           std::move(hidden_sizes)});
     }
     for (const nlohmann::json& run : json.at("runs")) {
       const int group = run.at("group").get<int>();

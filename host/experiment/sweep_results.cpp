@@ -83,6 +83,7 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
   for (std::size_t group = 0; group < results.setup.plan.groups.size(); ++group) {
     GroupStatistics statistics;
     statistics.label = results.setup.plan.groups[group].label;
+    statistics.neurons_per_layer = results.setup.plan.groups[group].hidden_sizes.front();
     std::vector<const RunResult*> members;
     for (const RunResult& run : results.runs) {
       if (run.planned.group == int(group)) members.push_back(&run);
@@ -91,12 +92,17 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
     std::size_t common = members.empty() ? 0 : members.front()->curve.iteration.size();
     for (const RunResult* run : members) common = std::min(common, run->curve.iteration.size());
     for (std::size_t index = 0; index < common; ++index) {
-      std::vector<double> values;
-      for (const RunResult* run : members) values.push_back(run->curve.best_distance_m[index]);
-      const MeanStd figure = mean_std(values);
+      std::vector<double> best;
+      std::vector<double> mean;
+      for (const RunResult* run : members) {
+        best.push_back(run->curve.best_distance_m[index]);
+        mean.push_back(run->curve.mean_distance_m[index]);
+      }
+      const MeanStd figure = mean_std(best);
       statistics.iteration.push_back(members.front()->curve.iteration[index]);
       statistics.best_distance_mean_m.push_back(figure.mean);
       statistics.best_distance_std_m.push_back(figure.std);
+      statistics.generation_mean_distance_m.push_back(mean_std(mean).mean);
     }
     std::vector<double> finals;
     for (const RunResult* run : members) {

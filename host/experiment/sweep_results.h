@@ -39,6 +39,7 @@ struct RunResult {
 // Over the seeds of one network size.
 struct GroupStatistics {
   std::string label;
+  int neurons_per_layer = 0;  // the first hidden layer's width (every layer's, in A and C)
   int runs = 0;            // planned
   int runs_evaluated = 0;  // with evaluation.json
   int parameters = 0;      // of one run (0 if none evaluated)
@@ -47,6 +48,8 @@ struct GroupStatistics {
   std::vector<int> iteration;
   std::vector<double> best_distance_mean_m;
   std::vector<double> best_distance_std_m;
+  // The same iterations: mean over seeds of the generation's mean distance over its candidates.
+  std::vector<double> generation_mean_distance_m;
   // Evaluation on unseen seeds, over the evaluated runs: mean and standard deviation of each
   // run's mean distance, and the mean success rate.
   double final_distance_mean_m = 0;

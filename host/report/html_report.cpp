@@ -1,5 +1,6 @@
 #include "host/report/html_report.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "host/common/number_text.h"
@@ -31,6 +32,13 @@ std::string html_table(const std::vector<std::string>& header, const TableRows& 
 
 }  // namespace
 
+std::string curves_file_name(const ExperimentSection& section) {
+  std::string name = section.label;
+  std::replace(name.begin(), name.end(), '/', '_');
+  if (name.empty()) name = experiment::experiment_letter(section.results.setup.plan.experiment);
+  return "training_curves_" + name + ".svg";
+}
+
 std::string report_html(const ReportInput& input) {
   std::string html =
       "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>" +
@@ -56,6 +64,10 @@ std::string report_html(const ReportInput& input) {
   if (!input.summary_svg.empty()) {
     html +=
         "<h2>Network size summary</h2>\n<figure>" + inline_svg(input.summary_svg) + "</figure>\n";
+  }
+  if (!input.distance_by_size_svg.empty()) {
+    html += "<h2>Distance against neurons per layer</h2>\n<figure>" +
+            inline_svg(input.distance_by_size_svg) + "</figure>\n";
   }
   for (const ExperimentSection& section : input.experiments) {
     const experiment::SweepPlan& plan = section.results.setup.plan;

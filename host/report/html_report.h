@@ -16,6 +16,9 @@ namespace ep::report {
 
 struct ExperimentSection {
   std::string heading;  // "Experiment A: embodied controllers"
+  // The sweep's folder relative to the report's, when the report holds more than one sweep of
+  // this experiment (conditions side by side, e.g. "paper/C"); empty otherwise.
+  std::string label;
   experiment::SweepResults results;
   std::vector<experiment::GroupStatistics> groups;
   std::string curves_svg;  // training_curves_svg
@@ -41,12 +44,17 @@ struct RobustnessSection {
 struct ReportInput {
   std::string title;
   std::vector<ExperimentSection> experiments;
-  std::string summary_svg;  // size_summary_svg
+  std::string summary_svg;           // size_summary_svg
+  std::string distance_by_size_svg;  // distance_by_size_svg
   std::optional<BodySection> body;
   std::optional<RobustnessSection> robustness;
   std::string command;  // how to regenerate the page
   double success_distance_m = 15;
 };
+
+// The file name of a section's training curves in the figures folder: "training_curves_A.svg",
+// or from its label, "training_curves_paper_C.svg".
+std::string curves_file_name(const ExperimentSection& section);
 
 std::string report_html(const ReportInput& input);
 

@@ -34,14 +34,18 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
     text += "## Network size summary\n\n![distance and success per size](" + figures +
             "/size_summary.svg)\n\n";
   }
+  if (!input.distance_by_size_svg.empty()) {
+    text += "## Distance against neurons per layer\n\n![distance against neurons per layer](" +
+            figures + "/distance_by_size.svg)\n\n";
+  }
   for (const ExperimentSection& section : input.experiments) {
     const experiment::SweepPlan& plan = section.results.setup.plan;
     const std::string letter(experiment::experiment_letter(plan.experiment));
     text += "## " + section.heading + "\n\n" + std::string(experiment::protocol_name(plan.protocol)) +
             " protocol: " + std::to_string(plan.seeds) + " seeds x " +
             std::to_string(plan.iterations) + " iterations per network size.\n\n";
-    text += "![training curves " + letter + "](" + figures + "/training_curves_" + letter +
-            ".svg)\n\n";
+    text += "![training curves " + (section.label.empty() ? letter : section.label) + "](" +
+            figures + "/" + curves_file_name(section) + ")\n\n";
     text += markdown_table(group_table_header(), group_table_rows(section.groups)) + "\n";
   }
   if (input.body) {

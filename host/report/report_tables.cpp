@@ -59,7 +59,8 @@ TableRows claims_table_rows(const ReportInput& input) {
     if (section.results.setup.plan.experiment != Experiment::conventional_sizes) continue;
     for (const experiment::GroupStatistics& group : section.groups) {
       if (!group.runs_evaluated) continue;
-      conventional += (conventional.empty() ? "" : "; ") + measured(&group);
+      conventional += (conventional.empty() ? "" : "; ") +
+                      (section.label.empty() ? "" : section.label + " ") + measured(&group);
     }
   }
   std::string embodied_large;

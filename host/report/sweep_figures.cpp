@@ -35,7 +35,8 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
   int x_high = 1;
   for (const experiment::GroupStatistics& group : groups) {
     for (std::size_t index = 0; index < group.iteration.size(); ++index) {
-      y_low = std::min(y_low, group.best_distance_mean_m[index] - group.best_distance_std_m[index]);
+      y_low = std::min({y_low, group.best_distance_mean_m[index] - group.best_distance_std_m[index],
+                        group.generation_mean_distance_m[index]});
       y_high =
           std::max(y_high, group.best_distance_mean_m[index] + group.best_distance_std_m[index]);
       x_high = std::max(x_high, group.iteration[index]);
@@ -59,11 +60,13 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
     }
     std::vector<Point> band;
     std::vector<Point> mean;
+    std::vector<Point> generation_mean;
     for (std::size_t index = 0; index < group.iteration.size(); ++index) {
       const double x = group.iteration[index];
       band.push_back(
           frame.at(x, group.best_distance_mean_m[index] + group.best_distance_std_m[index]));
       mean.push_back(frame.at(x, group.best_distance_mean_m[index]));
+      generation_mean.push_back(frame.at(x, group.generation_mean_distance_m[index]));
     }
     for (std::size_t index = group.iteration.size(); index-- > 0;) {
       band.push_back(frame.at(group.iteration[index], group.best_distance_mean_m[index] -
@@ -71,11 +74,13 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
     }
     const std::string& color = series_color(0);
     svg.polygon(band, color, 0.2);
+    svg.polyline(generation_mean, {color, 1.2, "2,2", 1.0});
     svg.polyline(mean, {color, 1.8, "", 1.0});
   }
   svg.text({kMarginLeft, svg.height() - 14},
            "Best candidate's distance per generation: mean over seeds (line), +-1 standard "
-           "deviation (band); dashed: success, " +
+           "deviation (band); dotted: the generation's mean over its candidates; dashed: "
+           "success, " +
                fixed_text(success_distance_m, 0) + " m.",
            10, TextAnchor::start, "#444");
   return svg.str();
@@ -160,6 +165,80 @@ std::string size_summary_svg(std::span<const NamedStatistics> experiments,
       "episodes that pass " +
           fixed_text(success_distance_m, 0) + " m without falling, averaged over seeds.",
       10, TextAnchor::start, "#444");
+  return svg.str();
+}
+
+std::string distance_by_size_svg(std::span<const NamedStatistics> experiments,
+                                 double success_distance_m) {
+  // x is log2 of the neurons per layer, so that the paper's doubling widths sit evenly.
+  int widest = 1;
+  double y_low = 0;
+  double y_high = 1.2 * success_distance_m;
+  for (const NamedStatistics& named : experiments) {
+    for (const experiment::GroupStatistics& group : named.groups) {
+      widest = std::max(widest, group.neurons_per_layer);
+      if (group.runs_evaluated == 0) continue;
+      y_low = std::min(y_low, group.final_distance_mean_m - group.final_distance_std_m);
+      y_high = std::max(y_high, group.final_distance_mean_m + group.final_distance_std_m);
+    }
+  }
+  const double doublings = std::max(1.0, std::ceil(std::log2(double(widest))));
+  const double plot_width = std::max(520.0, 70.0 * (doublings + 1));
+  const double legend_height = 16.0 * double(experiments.size());
+  SvgDocument svg(kMarginLeft + plot_width + 70, kMarginTop + kPanelHeight + 70 + legend_height);
+  svg.title("Distance at the last iteration against neurons per hidden layer");
+  svg.text({svg.width() / 2, 24},
+           "Distance against neurons per hidden layer (cf. the paper's Fig. 5)", 15,
+           TextAnchor::middle, "#000", 0, true);
+  ChartFrame frame =
+      make_frame(kMarginLeft, kMarginTop, plot_width, kPanelHeight, 0, doublings, y_low, y_high);
+  // Ticks at the widths themselves, not at nice log2 values.
+  frame.x_min = -0.25;
+  frame.x_max = doublings + 0.25;
+  const Stroke grid{"#ddd", 0.8, "", 1.0};
+  const Stroke border{"#444", 1.0, "", 1.0};
+  for (double tick : nice_ticks(frame.y_min, frame.y_max, 5)) {
+    const Point at = frame.at(frame.x_min, tick);
+    svg.line(at, frame.at(frame.x_max, tick), grid);
+    svg.text({at.x - 5, at.y + 3.5}, fixed_text(tick, 0), 10, TextAnchor::end, "#333");
+  }
+  for (int power = 0; power <= int(doublings); ++power) {
+    const Point at = frame.at(power, frame.y_min);
+    svg.text({at.x, at.y + 14}, std::to_string(1 << power), 10, TextAnchor::middle, "#333");
+  }
+  svg.rectangle(frame.left, frame.top, frame.width, frame.height, "none", &border);
+  svg.text({kMarginLeft + plot_width / 2, kMarginTop + kPanelHeight + 32},
+           "neurons per hidden layer", 11, TextAnchor::middle);
+  svg.text({kMarginLeft - 34, kMarginTop + kPanelHeight / 2}, "distance [m]", 11,
+           TextAnchor::middle, "#000", -90);
+  svg.line(frame.at(frame.x_min, success_distance_m), frame.at(frame.x_max, success_distance_m),
+           {"#888", 1.0, "5,4", 1.0});
+  for (std::size_t series = 0; series < experiments.size(); ++series) {
+    const std::string& color = series_color(series);
+    std::vector<Point> line;
+    for (const experiment::GroupStatistics& group : experiments[series].groups) {
+      if (group.runs_evaluated == 0) continue;
+      const Point at =
+          frame.at(std::log2(double(group.neurons_per_layer)), group.final_distance_mean_m);
+      line.push_back(at);
+      if (group.runs_evaluated > 1) {
+        const double x = std::log2(double(group.neurons_per_layer));
+        svg.line(frame.at(x, group.final_distance_mean_m + group.final_distance_std_m),
+                 frame.at(x, group.final_distance_mean_m - group.final_distance_std_m),
+                 {color, 1.0, "", 1.0});
+      }
+      svg.circle(at, 3.5, color);
+    }
+    if (line.size() > 1) svg.polyline(line, {color, 1.6, "", 1.0});
+    const double legend_y = kMarginTop + kPanelHeight + 56 + 16.0 * double(series);
+    svg.rectangle(kMarginLeft, legend_y - 9, 12, 12, color);
+    svg.text({kMarginLeft + 18, legend_y + 1}, experiments[series].name, 11);
+  }
+  svg.text({kMarginLeft, svg.height() - 8},
+           "Each run's best design on 10 unseen initial-angle seeds, mean over seeds (bar: +-1 "
+           "sd); dashed: success, " +
+               fixed_text(success_distance_m, 0) + " m.",
+           10, TextAnchor::start, "#444");
   return svg.str();
 }
 

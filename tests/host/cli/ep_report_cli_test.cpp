@@ -23,12 +23,13 @@ using test::run_ep;
 std::string design_argument() { return test::hand_made_design_path().string(); }
 
 // A sweep folder as `ep sweep` leaves it, with made-up logs and evaluations: 2 seeds of
-// experiment A, 4 iterations; only the first two sizes have finished, and the [1] runs have a
-// best design (the hand-made one).
-void write_synthetic_sweep(const std::filesystem::path& folder) {
+// experiment A (or C), 4 iterations; only the first two sizes have finished, and A's [1] runs
+// have a best design (the hand-made one).
+void write_synthetic_sweep(const std::filesystem::path& folder,
+                           experiment::Experiment kind = experiment::Experiment::embodied_sizes) {
   const RunConfig config = default_run_config();
-  const experiment::SweepPlan plan = experiment::make_sweep_plan(
-      experiment::Experiment::embodied_sizes, experiment::Protocol::reduced, 2, 4);
+  const experiment::SweepPlan plan =
+      experiment::make_sweep_plan(kind, experiment::Protocol::reduced, 2, 4);
   experiment::open_sweep(folder, plan, config, test::model_path(), true);
   for (const experiment::PlannedRun& run : plan.runs) {
     const std::filesystem::path run_folder = folder / "runs" / run.name;
@@ -52,7 +53,7 @@ void write_synthetic_sweep(const std::filesystem::path& folder) {
         {"training_wall_s", 40.0},
         {"iterations_run", 4},
         {"parameters", 87}}.dump();
-    if (run.group == 0) {
+    if (run.group == 0 && kind == experiment::Experiment::embodied_sizes) {
       write_design_file(run_folder / "best_design.json", test::hand_made_design(), config,
                         test::model_path(), sha256_file_hex(test::model_path()), "synthetic", "",
                         nullptr);
@@ -81,11 +82,49 @@ TEST(EpReport, WritesAPageAndFiguresThatParseFromASyntheticSweep) {
     EXPECT_NE(summary.find(text), std::string::npos) << text;
   }
   EXPECT_EQ(page.find("data:image/gif"), std::string::npos);
-  for (const char* figure :
-       {"training_curves_A.svg", "size_summary.svg", "leg_single_neuron.svg"}) {
+  for (const char* figure : {"training_curves_A.svg", "size_summary.svg", "distance_by_size.svg",
+                             "leg_single_neuron.svg"}) {
     const std::string svg = test::read_file(directory.path() / "figures" / figure);
     const test::XmlCheck figure_check = test::check_well_formed(svg);
     EXPECT_TRUE(figure_check.valid) << figure << ": " << figure_check.messages;
+  }
+  // The generation's mean distance beside its best, dotted.
+  EXPECT_NE(test::read_file(directory.path() / "figures" / "training_curves_A.svg")
+                .find("stroke-dasharray=\"2,2\""),
+            std::string::npos);
+}
+
+TEST(EpReport, LabelsSweepsOfOneExperimentByTheirConditionFolders) {
+  test::TemporaryDirectory directory;
+  for (const char* condition : {"lifted", "paper"}) {
+    write_synthetic_sweep(directory.path() / condition / "A");
+    write_synthetic_sweep(directory.path() / condition / "C",
+                          experiment::Experiment::conventional_sizes);
+  }
+  const ProgramRun run = run_ep("report " + directory.path().string() + " --no-gif");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("4 sweeps"), std::string::npos) << run.out;
+  const std::string page = test::read_file(directory.path() / "report.html");
+  EXPECT_TRUE(test::check_well_formed(page).valid);
+  for (const char* text : {"Experiment A: embodied controllers, one hidden layer (lifted/A)",
+                           "Experiment C: conventional controllers, two hidden layers (paper/C)",
+                           "Distance against neurons per layer"}) {
+    EXPECT_NE(page.find(text), std::string::npos) << text;
+  }
+  const std::string summary = test::read_file(directory.path() / "summary.md");
+  EXPECT_NE(summary.find("![training curves paper/C](figures/training_curves_paper_C.svg)"),
+            std::string::npos)
+      << summary;
+  for (const char* figure :
+       {"training_curves_lifted_A.svg", "training_curves_lifted_C.svg",
+        "training_curves_paper_A.svg", "training_curves_paper_C.svg", "distance_by_size.svg"}) {
+    const std::string svg = test::read_file(directory.path() / "figures" / figure);
+    EXPECT_TRUE(test::check_well_formed(svg).valid) << figure;
+  }
+  const std::string by_size =
+      test::read_file(directory.path() / "figures" / "distance_by_size.svg");
+  for (const char* series : {"lifted/A, embodied", "paper/C, conventional"}) {
+    EXPECT_NE(by_size.find(series), std::string::npos) << series;
   }
 }
 

@@ -71,6 +71,9 @@ TEST(SweepPlan, RoundTripsThroughJsonAndRejectsUnknownNames) {
   nlohmann::json broken = sweep_plan_json(plan);
   broken["runs"][0]["group"] = 17;
   EXPECT_THROW(sweep_plan_from_json(broken, "test"), InputError);
+  nlohmann::json no_widths = sweep_plan_json(plan);
+  no_widths["groups"][0]["hidden_sizes"] = nlohmann::json::array();
+  EXPECT_THROW(sweep_plan_from_json(no_widths, "test"), InputError);
 }
 
 TEST(SweepFolder, RefusesToContinueADifferentSweep) {
