@@ -1,11 +1,13 @@
 // Training throughput (issue 3 targets), measured in one run and printed as ratios:
 //   1. evaluation throughput of the thread pool, in physics steps per second, against the bare
-//      mj_step rate of one core times the worker count (target >= 0.9);
+//      mj_step rate of one core times the worker count (target >= 0.9), measured in rounds
+//      back to back and given as the median round; beside it the bare loop on every worker's
+//      core at once (the machine's own scaling, for reference);
 //   2. CMA-ES's own time per generation (ask + tell for the single neuron's 87 parameters,
 //      lambda 17) against the wall time of that generation's episodes (target < 2%).
 // The episodes run on robots drawn from a variations file, as training does by default; the
 // bare loop steps each episode's robot too (its model copy, as built).
-// Flags: --threads=N (default: every core), --generations=G (default 3),
+// Flags: --threads=N (default: every core), --generations=G (rounds, default 5),
 //        --variations=FILE|none (default: the shipped models/variations/default.toml).
 #include <algorithm>
 #include <chrono>
@@ -34,11 +36,18 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The middle value (the upper of the two middle ones for an even count).
+double median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(values.size() / 2),
+                   values.end());
+  return values[values.size() / 2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  int generations = 3;
+  int generations = 5;
   std::string variations_file = ep::test::default_variations_path().string();
   for (int index = 1; index < argc; ++index) {
     if (const auto value = ep::test::flag_value(argv[index], "threads")) {
@@ -91,34 +100,66 @@ int main(int argc, char** argv) {
     physics_steps += long(recording.applied_torque_nm.size());
   }
   const mjModel& model = *built_model;
-  ep::DataHandle data(mj_makeData(&model));
-  double bare_seconds = 1e300;
-  for (int repetition = 0; repetition < generations; ++repetition) {
-    const Clock::time_point start = Clock::now();
+  // Every recorded episode as a bare mj_step loop on `data`.
+  const auto replay = [&](mjData* data) {
     for (const ep::EpisodeRecording& recording : recordings) {
-      mj_resetData(&model, data.get());
+      mj_resetData(&model, data);
       std::copy(recording.initial_qpos.begin(), recording.initial_qpos.end(), data->qpos);
-      mj_forward(&model, data.get());
+      mj_forward(&model, data);
       for (const ep::JointArray& torque : recording.applied_torque_nm) {
         for (std::size_t joint = 0; joint < torque.size(); ++joint) {
           data->qfrc_applied[robot.joints()[joint].dof_address] = torque[joint];
         }
-        mj_step(&model, data.get());
+        mj_step(&model, data);
       }
     }
-    bare_seconds = std::min(bare_seconds, seconds_since(start));
-  }
-  const double bare_rate = double(physics_steps) / bare_seconds;
-
+  };
+  // The same loop on every worker's core at once, without the pool: what the cores themselves
+  // give when they all step (shared caches, memory and clock), to tell the pool's own cost from
+  // the machine's.
+  ep::DataHandle data(mj_makeData(&model));
+  std::vector<ep::DataHandle> worker_data;
+  for (int worker = 0; worker < threads; ++worker) worker_data.emplace_back(mj_makeData(&model));
+  const auto replay_on_every_core = [&] {
+    std::vector<std::thread> workers;
+    for (int worker = 0; worker < threads; ++worker) {
+      workers.emplace_back(
+          [&replay, &worker_data, worker] { replay(worker_data[std::size_t(worker)].get()); });
+    }
+    for (std::thread& worker : workers) worker.join();
+  };
   ep::train::PopulationEvaluator evaluator(robot, config, threads,
                                           variations ? &*variations : nullptr);
+
+  // Rounds of the three measurements back to back, and the ratios within each round: this
+  // shared machine's speed drifts over seconds, and a ratio of figures taken in one round
+  // cancels what the round had in common. Printed: the median round.
+  std::vector<double> bare_rates;
+  std::vector<double> concurrent_rates;
+  std::vector<double> pool_rates;
+  std::vector<double> pool_ratios;
+  std::vector<double> core_scalings;
+  std::vector<double> pool_against_cores;
   double evaluation_seconds = 1e300;
-  for (int repetition = 0; repetition < generations; ++repetition) {
-    const Clock::time_point start = Clock::now();
+  for (int round = 0; round < generations; ++round) {
+    Clock::time_point start = Clock::now();
+    replay(data.get());
+    const double bare_rate = double(physics_steps) / seconds_since(start);
+    start = Clock::now();
+    replay_on_every_core();
+    const double concurrent_rate = double(physics_steps) * threads / seconds_since(start);
+    start = Clock::now();
     evaluator.evaluate(designs, seeds);
-    evaluation_seconds = std::min(evaluation_seconds, seconds_since(start));
+    const double seconds = seconds_since(start);
+    evaluation_seconds = std::min(evaluation_seconds, seconds);
+    const double pool_rate = double(physics_steps) / seconds;
+    bare_rates.push_back(bare_rate);
+    concurrent_rates.push_back(concurrent_rate);
+    pool_rates.push_back(pool_rate);
+    pool_ratios.push_back(pool_rate / (bare_rate * threads));
+    core_scalings.push_back(concurrent_rate / (bare_rate * threads));
+    pool_against_cores.push_back(pool_rate / concurrent_rate);
   }
-  const double evaluation_rate = double(physics_steps) / evaluation_seconds;
 
   // CMA-ES alone: ask + tell on the same problem size, averaged over many generations.
   ep::optimize::CmaEs timing(layout.initial_mean(), config.train.initial_sigma, {}, 2);
@@ -137,11 +178,19 @@ int main(int argc, char** argv) {
       "robots %s\n",
       layout.size(), designs.size(), physics_steps,
       variations ? ("drawn from " + variations_file).c_str() : "as modelled");
-  std::printf("bare mj_step on one core: %.0f steps/s (best of %d)\n", bare_rate, generations);
-  std::printf("thread pool with %d workers: %.0f steps/s (best of %d)\n", threads, evaluation_rate,
+  std::printf("bare mj_step on one core: %.0f steps/s (median of %d rounds)\n", median(bare_rates),
               generations);
-  std::printf("evaluation throughput ratio (pool / (bare x %d)) = %.3f (target >= 0.9)\n", threads,
-              evaluation_rate / (bare_rate * threads));
+  std::printf("thread pool with %d workers: %.0f steps/s\n", threads, median(pool_rates));
+  std::printf(
+      "evaluation throughput ratio (pool / (bare x %d)) = %.3f (target >= 0.9; rounds %.3f to "
+      "%.3f)\n",
+      threads, median(pool_ratios), *std::min_element(pool_ratios.begin(), pool_ratios.end()),
+      *std::max_element(pool_ratios.begin(), pool_ratios.end()));
+  std::printf(
+      "bare mj_step on %d cores at once, no pool: %.0f steps/s: the cores' own scaling "
+      "(/ (bare x %d)) = %.3f, the pool against it = %.3f\n",
+      threads, median(concurrent_rates), threads, median(core_scalings),
+      median(pool_against_cores));
   std::printf(
       "CMA-ES ask+tell: %.3f ms per generation, %.3f%% of the generation's %.2f s of "
       "episodes (target < 2%%)\n",
