@@ -48,7 +48,8 @@ struct GroupStatistics {
   std::vector<int> iteration;
   std::vector<double> best_distance_mean_m;
   std::vector<double> best_distance_std_m;
-  // The same iterations: mean over seeds of the generation's mean distance over its candidates.
+  // The same iterations: mean over seeds of the generation's mean distance over its candidates
+  // (figures draw it where it has a value).
   std::vector<double> generation_mean_distance_m;
   // Evaluation on unseen seeds, over the evaluated runs: mean and standard deviation of each
   // run's mean distance, and the mean success rate.

@@ -35,8 +35,10 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
   int x_high = 1;
   for (const experiment::GroupStatistics& group : groups) {
     for (std::size_t index = 0; index < group.iteration.size(); ++index) {
-      y_low = std::min({y_low, group.best_distance_mean_m[index] - group.best_distance_std_m[index],
-                        group.generation_mean_distance_m[index]});
+      y_low = std::min(y_low, group.best_distance_mean_m[index] - group.best_distance_std_m[index]);
+      if (index < group.generation_mean_distance_m.size()) {
+        y_low = std::min(y_low, group.generation_mean_distance_m[index]);
+      }
       y_high =
           std::max(y_high, group.best_distance_mean_m[index] + group.best_distance_std_m[index]);
       x_high = std::max(x_high, group.iteration[index]);
@@ -66,7 +68,9 @@ std::string training_curves_svg(std::span<const experiment::GroupStatistics> gro
       band.push_back(
           frame.at(x, group.best_distance_mean_m[index] + group.best_distance_std_m[index]));
       mean.push_back(frame.at(x, group.best_distance_mean_m[index]));
-      generation_mean.push_back(frame.at(x, group.generation_mean_distance_m[index]));
+      if (index < group.generation_mean_distance_m.size()) {
+        generation_mean.push_back(frame.at(x, group.generation_mean_distance_m[index]));
+      }
     }
     for (std::size_t index = group.iteration.size(); index-- > 0;) {
       band.push_back(frame.at(group.iteration[index], group.best_distance_mean_m[index] -

@@ -70,9 +70,11 @@ TEST(NiceTicks, CoverTheRangeWithRoundSteps) {
   }
 }
 
-experiment::GroupStatistics synthetic_group(const std::string& label, double slope, int evaluated) {
+experiment::GroupStatistics synthetic_group(const std::string& label, double slope, int evaluated,
+                                            int neurons_per_layer = 1) {
   experiment::GroupStatistics group;
   group.label = label;
+  group.neurons_per_layer = neurons_per_layer;
   group.runs = 3;
   group.runs_evaluated = evaluated;
   group.parameters = 87;
@@ -80,6 +82,7 @@ experiment::GroupStatistics synthetic_group(const std::string& label, double slo
     group.iteration.push_back(iteration);
     group.best_distance_mean_m.push_back(slope * iteration);
     group.best_distance_std_m.push_back(0.5);
+    group.generation_mean_distance_m.push_back(0.5 * slope * iteration);
   }
   group.final_distance_mean_m = slope * 20;
   group.final_distance_std_m = 1.25;
@@ -105,6 +108,50 @@ TEST(TrainingCurves, DrawOnePanelPerSizeAndParse) {
     ++polygons;
   }
   EXPECT_EQ(polygons, 3u);
+  // And the generation's mean, dotted, in each.
+  std::size_t dotted = 0;
+  for (std::size_t at = svg.find("stroke-dasharray=\"2,2\""); at != std::string::npos;
+       at = svg.find("stroke-dasharray=\"2,2\"", at + 1)) {
+    ++dotted;
+  }
+  EXPECT_EQ(dotted, 3u);
+}
+
+TEST(TrainingCurves, DrawWithoutTheGenerationMeanWhenTheLogsHaveNone) {
+  std::vector<experiment::GroupStatistics> groups = {synthetic_group("[1]", 1.0, 3)};
+  groups[0].generation_mean_distance_m.clear();
+  const std::string svg = training_curves_svg(groups, "A", 15);
+  EXPECT_TRUE(test::check_well_formed(svg).valid);
+  EXPECT_EQ(svg.find("stroke-dasharray=\"2,2\""), std::string::npos);
+}
+
+TEST(DistanceBySize, PlacesEachWidthOnALogAxisOneLinePerSweep) {
+  const std::vector<experiment::GroupStatistics> a = {synthetic_group("[1]", 1.0, 1, 1)};
+  const std::vector<experiment::GroupStatistics> c = {synthetic_group("[4,4]", 0.1, 1, 4),
+                                                      synthetic_group("[8,8]", 0.2, 1, 8),
+                                                      synthetic_group("[16,16]", 0.3, 0, 16)};
+  const std::vector<NamedStatistics> named = {{"paper/A, embodied", a},
+                                              {"paper/C, conventional", c}};
+  const std::string svg = distance_by_size_svg(named, 15);
+  const test::XmlCheck check = test::check_well_formed(svg);
+  EXPECT_TRUE(check.valid) << check.messages;
+  for (const char* text : {"paper/A, embodied", "paper/C, conventional", ">1<", ">2<", ">4<",
+                           ">8<", ">16<"}) {
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  }
+  // A marker per evaluated size (1, 4 and 8; 16 has no evaluated run), and one line, C's.
+  std::size_t markers = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos;
+       at = svg.find("<circle", at + 1)) {
+    ++markers;
+  }
+  EXPECT_EQ(markers, 3u);
+  std::size_t lines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
+       at = svg.find("<polyline", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 1u);
 }
 
 TEST(SizeSummary, ShowsBothExperimentsAndParses) {
