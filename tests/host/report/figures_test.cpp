@@ -70,6 +70,16 @@ TEST(NiceTicks, CoverTheRangeWithRoundSteps) {
   }
 }
 
+// How often `needle` occurs in `text` (overlapping occurrences counted).
+std::size_t occurrences(const std::string& text, const std::string& needle) {
+  std::size_t count = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
 experiment::GroupStatistics synthetic_group(const std::string& label, double slope, int evaluated,
                                             int neurons_per_layer = 1) {
   experiment::GroupStatistics group;
@@ -102,18 +112,10 @@ TEST(TrainingCurves, DrawOnePanelPerSizeAndParse) {
     EXPECT_NE(svg.find(heading), std::string::npos) << heading;
   }
   // One band (polygon) and one mean line (polyline) per panel with data.
-  std::size_t polygons = 0;
-  for (std::size_t at = svg.find("<polygon"); at != std::string::npos;
-       at = svg.find("<polygon", at + 1)) {
-    ++polygons;
-  }
+  const std::size_t polygons = occurrences(svg, "<polygon");
   EXPECT_EQ(polygons, 3u);
   // And the generation's mean, dotted, in each.
-  std::size_t dotted = 0;
-  for (std::size_t at = svg.find("stroke-dasharray=\"2,2\""); at != std::string::npos;
-       at = svg.find("stroke-dasharray=\"2,2\"", at + 1)) {
-    ++dotted;
-  }
+  const std::size_t dotted = occurrences(svg, "stroke-dasharray=\"2,2\"");
   EXPECT_EQ(dotted, 3u);
 }
 
@@ -140,17 +142,9 @@ TEST(DistanceBySize, PlacesEachWidthOnALogAxisOneLinePerSweep) {
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   }
   // A marker per evaluated size (1, 4 and 8; 16 has no evaluated run), and one line, C's.
-  std::size_t markers = 0;
-  for (std::size_t at = svg.find("<circle"); at != std::string::npos;
-       at = svg.find("<circle", at + 1)) {
-    ++markers;
-  }
+  const std::size_t markers = occurrences(svg, "<circle");
   EXPECT_EQ(markers, 3u);
-  std::size_t lines = 0;
-  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
-       at = svg.find("<polyline", at + 1)) {
-    ++lines;
-  }
+  const std::size_t lines = occurrences(svg, "<polyline");
   EXPECT_EQ(lines, 1u);
 }
 
@@ -215,11 +209,7 @@ TEST(LegDrawing, DrawsEveryMuscleOnceAndParses) {
   const std::string svg = leg_drawing_svg(geometry, *design.body, "hand-made <body>");
   const test::XmlCheck check = test::check_well_formed(svg);
   EXPECT_TRUE(check.valid) << check.messages;
-  std::size_t lines = 0;
-  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
-       at = svg.find("<polyline", at + 1)) {
-    ++lines;
-  }
+  const std::size_t lines = occurrences(svg, "<polyline");
   EXPECT_EQ(lines, 2u + 10u);  // the bones in each panel, every muscle in one of them
   EXPECT_NE(svg.find("mono-articular muscles"), std::string::npos);
   EXPECT_NE(svg.find("bi-articular muscles"), std::string::npos);
