@@ -98,13 +98,13 @@ const experiment::RunResult* best_single_neuron(
   return best;
 }
 
-// One experiment's section: its runs, statistics per size and training curves. `label`: see
-// ExperimentSection.
-report::ExperimentSection experiment_section(const std::filesystem::path& sweep,
+// One experiment's section from its loaded sweep: statistics per size and training curves.
+// `label`: see ExperimentSection.
+report::ExperimentSection experiment_section(experiment::SweepResults results,
                                              const std::string& label, double& success_distance_m) {
   report::ExperimentSection section;
   section.label = label;
-  section.results = experiment::load_sweep_results(sweep);
+  section.results = std::move(results);
   section.groups = experiment::group_statistics(section.results);
   const bool embodied =
       section.results.setup.plan.experiment == experiment::Experiment::embodied_sizes;
@@ -124,17 +124,21 @@ report::ExperimentSection experiment_section(const std::filesystem::path& sweep,
 // of the same experiment is beside it.
 std::vector<report::ExperimentSection> experiment_sections(const std::filesystem::path& folder,
                                                            double& success_distance_m) {
-  const std::vector<std::filesystem::path> sweeps = find_sweeps(folder);
-  std::vector<experiment::Experiment> kinds;
-  for (const std::filesystem::path& sweep : sweeps) {
-    kinds.push_back(experiment::read_sweep(sweep).plan.experiment);
+  std::vector<experiment::SweepResults> loaded;
+  for (const std::filesystem::path& sweep : find_sweeps(folder)) {
+    loaded.push_back(experiment::load_sweep_results(sweep));
   }
+  const auto same_experiment = [&loaded](const experiment::SweepResults& results) {
+    return std::count_if(loaded.begin(), loaded.end(), [&results](const auto& other) {
+      return other.setup.plan.experiment == results.setup.plan.experiment;
+    });
+  };
   std::vector<report::ExperimentSection> sections;
-  for (std::size_t index = 0; index < sweeps.size(); ++index) {
-    const bool alone = std::count(kinds.begin(), kinds.end(), kinds[index]) == 1;
-    sections.push_back(experiment_section(
-        sweeps[index], alone ? "" : sweeps[index].lexically_relative(folder).generic_string(),
-        success_distance_m));
+  for (experiment::SweepResults& results : loaded) {
+    const std::string label = same_experiment(results) == 1
+                                  ? ""
+                                  : results.folder.lexically_relative(folder).generic_string();
+    sections.push_back(experiment_section(std::move(results), label, success_distance_m));
   }
   return sections;
 }

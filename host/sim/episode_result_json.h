@@ -10,8 +10,8 @@ namespace ep {
 
 // {"distance_m", "lateral_drift_m", "reward", "energy_penalty", "negative_penalty",
 //  "l1_penalty", "torque_penalty", "pulley_ratio_penalty", "steps", "fell", "diverged",
-//  "success", "mean_joint_power_w", "mean_motor_power_w", "peak_motor_power_w", "rms_motor_torque_nm": {"hip_l": ..., ...},
-//  "simulation_warnings"}
+//  "success", "mean_joint_power_w", "mean_motor_power_w", "peak_motor_power_w",
+//  "rms_motor_torque_nm": {"hip_l": ..., ...}, "simulation_warnings"}
 nlohmann::json episode_result_json(const EpisodeResult& result);
 
 // A per-joint array as {"hip_l": ..., "knee_l": ..., ..., "ankle_r": ...}.
