@@ -1,26 +1,35 @@
 #include "host/report/report_tables.h"
 
+#include <algorithm>
+
 #include "host/common/number_text.h"
 
 namespace ep::report {
 namespace {
 
-const experiment::GroupStatistics* find_group(const std::vector<ExperimentSection>& experiments,
-                                              experiment::Experiment kind,
-                                              const std::string& label) {
-  for (const ExperimentSection& section : experiments) {
-    if (section.results.setup.plan.experiment != kind) continue;
-    for (const experiment::GroupStatistics& group : section.groups) {
-      if (group.label == label && group.runs_evaluated > 0) return &group;
-    }
-  }
-  return nullptr;
+std::string measured(const experiment::GroupStatistics& group) {
+  return group.label + ": " + fixed_text(group.final_distance_mean_m, 1) + " m, " +
+         fixed_text(100 * group.success_rate, 0) + "% success";
 }
 
-std::string measured(const experiment::GroupStatistics* group) {
-  if (!group) return "not measured";
-  return group->label + ": " + fixed_text(group->final_distance_mean_m, 1) + " m, " +
-         fixed_text(100 * group->success_rate, 0) + "% success";
+// Every evaluated group of every sweep of one experiment whose size label is among `labels`
+// (all groups when `labels` is empty), each prefixed by its sweep's label so that a report of
+// several conditions keeps them apart; "not measured" when there is none.
+std::string measured_groups(const ReportInput& input, experiment::Experiment kind,
+                            const std::vector<std::string>& labels) {
+  std::string text;
+  for (const ExperimentSection& section : input.experiments) {
+    if (section.results.setup.plan.experiment != kind) continue;
+    for (const experiment::GroupStatistics& group : section.groups) {
+      if (!group.runs_evaluated) continue;
+      if (!labels.empty() && std::find(labels.begin(), labels.end(), group.label) == labels.end()) {
+        continue;
+      }
+      text += (text.empty() ? "" : "; ") + (section.label.empty() ? "" : section.label + " ") +
+              measured(group);
+    }
+  }
+  return text.empty() ? std::string("not measured") : text;
 }
 
 }  // namespace
@@ -54,27 +63,12 @@ std::vector<std::string> claims_table_header() {
 
 TableRows claims_table_rows(const ReportInput& input) {
   using experiment::Experiment;
-  std::string conventional;
-  for (const ExperimentSection& section : input.experiments) {
-    if (section.results.setup.plan.experiment != Experiment::conventional_sizes) continue;
-    for (const experiment::GroupStatistics& group : section.groups) {
-      if (!group.runs_evaluated) continue;
-      conventional += (conventional.empty() ? "" : "; ") +
-                      (section.label.empty() ? "" : section.label + " ") + measured(&group);
-    }
-  }
-  std::string embodied_large;
-  for (const char* label : {"[8]", "[16]", "[32]"}) {
-    const experiment::GroupStatistics* group =
-        find_group(input.experiments, Experiment::embodied_sizes, label);
-    if (group) embodied_large += (embodied_large.empty() ? "" : "; ") + measured(group);
-  }
   return {{"A single neuron with a co-designed body learns to walk (Fig. 3)",
-           measured(find_group(input.experiments, Experiment::embodied_sizes, "[1]"))},
+           measured_groups(input, Experiment::embodied_sizes, {"[1]"})},
           {"Conventional two-layer networks need about 16 or more neurons (Fig. 5)",
-           conventional.empty() ? std::string("not measured") : conventional},
+           measured_groups(input, Experiment::conventional_sizes, {})},
           {"Embodied networks past 16 neurons learn slightly less efficiently",
-           embodied_large.empty() ? std::string("not measured") : embodied_large}};
+           measured_groups(input, Experiment::embodied_sizes, {"[8]", "[16]", "[32]"})}};
 }
 
 double total_training_wall_s(const ReportInput& input) {

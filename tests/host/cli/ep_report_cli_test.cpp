@@ -115,6 +115,11 @@ TEST(EpReport, LabelsSweepsOfOneExperimentByTheirConditionFolders) {
   EXPECT_NE(summary.find("![training curves paper/C](figures/training_curves_paper_C.svg)"),
             std::string::npos)
       << summary;
+  // The claims table names every sweep's single neuron, not only the first sweep's.
+  for (const char* claim :
+       {"lifted/A [1]: 17.5 m, 100% success; paper/A [1]: 17.5 m", "lifted/C [1,1]: 17.5 m"}) {
+    EXPECT_NE(summary.find(claim), std::string::npos) << claim;
+  }
   for (const char* figure :
        {"training_curves_lifted_A.svg", "training_curves_lifted_C.svg",
         "training_curves_paper_A.svg", "training_curves_paper_C.svg", "distance_by_size.svg"}) {
