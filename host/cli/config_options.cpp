@@ -53,11 +53,9 @@ RunConfig run_config_from_options(const ParsedCommandLine& parsed,
 }
 
 RunConfig judging_config(const RunConfig& config, const ParsedCommandLine& parsed) {
-  RunConfig judging = config;
+  RunConfig judging = judging_step_config(config);
   if (const std::string* step = parsed.value("physics-step")) {
     apply_setting_text(judging, "episode.physics_step_s", *step);
-  } else {
-    judging.episode.physics_step_s /= 5.0;
   }
   validate_run_config(judging);
   return judging;

@@ -23,8 +23,8 @@ struct SettingAlias {
 RunConfig run_config_from_options(const ParsedCommandLine& parsed,
                                   std::span<const SettingAlias> aliases);
 
-// `config` at the step its walks are judged at: --physics-step when given, else its own step
-// divided by 5 (DESIGN.md 3a: designs are judged at a 5x finer step than they trained at).
+// `config` at the step its walks are judged at: --physics-step when given, else its own
+// judging step (judging_step_config in host/config/run_config.h).
 RunConfig judging_config(const RunConfig& config, const ParsedCommandLine& parsed);
 
 }  // namespace ep::cli

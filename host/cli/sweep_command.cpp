@@ -94,10 +94,14 @@ SweepRequest sweep_request(const ParsedCommandLine& parsed) {
 experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Progress& progress,
                                          std::size_t& current) {
   experiment::SweepObserver observer;
-  observer.run_started = [&plan, &current](std::size_t index, bool resumed) {
+  observer.run_started = [&plan, &current](std::size_t index, experiment::RunStart start) {
     current = index;
+    const char* how = start == experiment::RunStart::resumed ? " (resumed)"
+                      : start == experiment::RunStart::judged_again
+                          ? " (trained; judged again on the model at the judging step)"
+                          : "";
     std::printf("run %zu/%zu %s%s\n", index + 1, plan.runs.size(), plan.runs[index].name.c_str(),
-                resumed ? " (resumed)" : "");
+                how);
     std::fflush(stdout);
   };
   if (progress.terminal()) {
@@ -118,12 +122,15 @@ experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Prog
   }
   observer.run_finished = [&progress](std::size_t, const nlohmann::json& evaluation) {
     progress.finish();
-    std::printf("  done in %s: unseen seeds mean %.2f m, min %.2f m, success %.0f%%, fell %.0f%%\n",
-                format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
-                evaluation.at("mean_distance_m").get<double>(),
-                evaluation.at("min_distance_m").get<double>(),
-                100.0 * evaluation.at("success_rate").get<double>(),
-                100.0 * evaluation.at("fall_rate").get<double>());
+    std::printf(
+        "  done in %s; judged on %d unseen postures at %g ms: mean %.2f m, min %.2f m, success "
+        "%.0f%%, fell %.0f%%\n",
+        format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
+        evaluation.at("episodes").get<int>(), 1000 * evaluation.at("physics_step_s").get<double>(),
+        evaluation.at("mean_distance_m").get<double>(),
+        evaluation.at("min_distance_m").get<double>(),
+        100.0 * evaluation.at("success_rate").get<double>(),
+        100.0 * evaluation.at("fall_rate").get<double>());
     std::fflush(stdout);
   };
   return observer;

@@ -89,7 +89,7 @@ int train(train::TrainingRun run, int threads, bool primary) {
   std::printf(
       "judge it on unseen seeds at a 5x finer step: ep eval %s --episodes 10 --seed 1000 "
       "--physics-step %g\n",
-      best.c_str(), run.config().episode.physics_step_s / 5.0);
+      best.c_str(), judging_step_config(run.config()).episode.physics_step_s);
   return 0;
 }
 

@@ -133,4 +133,15 @@ struct RunConfig {
   SearchScaleConfig search;
 };
 
+// Designs are judged at a 5x finer physics step than they trained at (DESIGN.md 3a), so that a
+// gait that only works through the training step's integration error does not pass.
+inline constexpr double kJudgingStepDivisor = 5;
+
+// `config` at its judging step: episode.physics_step_s / kJudgingStepDivisor.
+inline RunConfig judging_step_config(const RunConfig& config) {
+  RunConfig judging = config;
+  judging.episode.physics_step_s /= kJudgingStepDivisor;
+  return judging;
+}
+
 }  // namespace ep

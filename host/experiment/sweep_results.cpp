@@ -39,11 +39,27 @@ std::optional<RunEvaluation> read_evaluation(const std::filesystem::path& path) 
   if (!std::filesystem::exists(path)) return std::nullopt;
   const nlohmann::json json = read_json_file(path);
   try {
-    return RunEvaluation{
-        json.at("mean_distance_m").get<double>(), json.at("min_distance_m").get<double>(),
-        json.at("success_rate").get<double>(),    json.at("fall_rate").get<double>(),
-        json.at("mean_power_w").get<double>(),    json.at("training_wall_s").get<double>(),
-        json.at("iterations_run").get<int>(),     json.at("parameters").get<int>()};
+    RunEvaluation evaluation{json.at("mean_distance_m").get<double>(),
+                             json.at("min_distance_m").get<double>(),
+                             json.at("success_rate").get<double>(),
+                             json.at("fall_rate").get<double>(),
+                             json.at("mean_power_w").get<double>(),
+                             json.at("training_wall_s").get<double>(),
+                             json.at("iterations_run").get<int>(),
+                             json.at("parameters").get<int>(),
+                             std::nullopt,
+                             std::nullopt};
+    if (json.contains("rms_torque_nm")) {
+      double largest = 0;
+      for (const nlohmann::json& torque : json.at("rms_torque_nm")) {
+        largest = std::max(largest, torque.get<double>());
+      }
+      evaluation.max_rms_torque_nm = largest;
+    }
+    if (json.contains("physics_step_s")) {
+      evaluation.physics_step_s = json.at("physics_step_s").get<double>();
+    }
+    return evaluation;
   } catch (const nlohmann::json::exception& error) {
     throw InputError("'" + path.string() + "' is not a run evaluation (" + error.what() + ")");
   }
@@ -105,15 +121,39 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
       statistics.generation_mean_distance_m.push_back(mean_std(mean).mean);
     }
     std::vector<double> finals;
+    bool every_torque = true;
+    bool one_step = true;
     for (const RunResult* run : members) {
       if (!run->evaluation) continue;
-      finals.push_back(run->evaluation->mean_distance_m);
-      statistics.success_rate += run->evaluation->success_rate;
-      statistics.training_wall_s += run->evaluation->training_wall_s;
-      statistics.parameters = run->evaluation->parameters;
+      const RunEvaluation& evaluation = *run->evaluation;
+      statistics.final_distance_min_m =
+          finals.empty() ? evaluation.min_distance_m
+                         : std::min(statistics.final_distance_min_m, evaluation.min_distance_m);
+      if (finals.empty()) {
+        statistics.max_rms_torque_nm = evaluation.max_rms_torque_nm;
+        statistics.physics_step_s = evaluation.physics_step_s;
+      }
+      finals.push_back(evaluation.mean_distance_m);
+      statistics.success_rate += evaluation.success_rate;
+      statistics.fall_rate += evaluation.fall_rate;
+      statistics.mean_power_w += evaluation.mean_power_w;
+      statistics.training_wall_s += evaluation.training_wall_s;
+      statistics.parameters = evaluation.parameters;
+      every_torque = every_torque && evaluation.max_rms_torque_nm.has_value();
+      if (every_torque) {
+        statistics.max_rms_torque_nm =
+            std::max(*statistics.max_rms_torque_nm, *evaluation.max_rms_torque_nm);
+      }
+      one_step = one_step && evaluation.physics_step_s == statistics.physics_step_s;
     }
+    if (!every_torque) statistics.max_rms_torque_nm.reset();
+    if (!one_step) statistics.physics_step_s.reset();
     statistics.runs_evaluated = int(finals.size());
-    if (!finals.empty()) statistics.success_rate /= double(finals.size());
+    if (!finals.empty()) {
+      statistics.success_rate /= double(finals.size());
+      statistics.fall_rate /= double(finals.size());
+      statistics.mean_power_w /= double(finals.size());
+    }
     const MeanStd final_figure = mean_std(finals);
     statistics.final_distance_mean_m = final_figure.mean;
     statistics.final_distance_std_m = final_figure.std;

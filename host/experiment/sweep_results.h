@@ -28,6 +28,9 @@ struct RunEvaluation {
   double training_wall_s = 0;
   int iterations_run = 0;
   int parameters = 0;
+  // Absent from evaluations written before they were recorded.
+  std::optional<double> max_rms_torque_nm;  // the largest joint's RMS motor torque [N m]
+  std::optional<double> physics_step_s;     // the step it was judged at [s]
 };
 
 struct RunResult {
@@ -52,10 +55,17 @@ struct GroupStatistics {
   // (figures draw it where it has a value).
   std::vector<double> generation_mean_distance_m;
   // Evaluation on unseen seeds, over the evaluated runs: mean and standard deviation of each
-  // run's mean distance, and the mean success rate.
+  // run's mean distance, the shortest episode of any run, the mean success, fall rate and
+  // motor power, and the largest RMS joint torque of any run (absent when a run lacks it).
   double final_distance_mean_m = 0;
   double final_distance_std_m = 0;
+  double final_distance_min_m = 0;
   double success_rate = 0;
+  double fall_rate = 0;
+  double mean_power_w = 0;
+  std::optional<double> max_rms_torque_nm;
+  // The judging step when every evaluated run was judged at the same recorded step.
+  std::optional<double> physics_step_s;
   double training_wall_s = 0;  // summed over runs
 };
 

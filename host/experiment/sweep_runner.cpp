@@ -1,6 +1,5 @@
 #include "host/experiment/sweep_runner.h"
 
-
 #include "host/common/atomic_file.h"
 #include "host/common/file_hash.h"
 #include "host/common/input_error.h"
@@ -22,17 +21,22 @@ nlohmann::json sweep_json(const SweepSetup& setup) {
           {"config", run_config_to_json(setup.base_config)}};
 }
 
-// Judges the run's best design on the unseen evaluation seeds, through the same evaluator
-// (threads, MPI ranks) that trained it.
-nlohmann::json evaluate_run(const PlannedRun& planned, const train::Trainer& trainer,
-                            const train::TrainingRun& run, train::CandidateEvaluator& evaluator) {
+// Judges the run's best design as `ep eval` and host/train/judge_run.sh do: on the model itself
+// (not on drawn robots, whatever the run trained on) at the judging step, on the unseen
+// evaluation seeds, through this process's threads and MPI ranks.
+nlohmann::json judge_run(const PlannedRun& planned, const train::Trainer& trainer,
+                         const train::TrainingRun& run, const std::filesystem::path& model_path,
+                         int threads) {
+  const RunConfig judging = judging_step_config(run.config());
+  const RobotModel robot = RobotModel::load(model_path, judging);
+  train::ProcessEvaluator evaluator(robot, judging, threads);
   std::vector<std::uint64_t> seeds;
   for (int index = 0; index < kEvaluationEpisodes; ++index) {
     seeds.push_back(kFirstEvaluationSeed + std::uint64_t(index));
   }
   const Design design = trainer.best_design();
   const std::vector<EpisodeResult> results =
-      evaluator.evaluate(std::span<const Design>(&design, 1), seeds);
+      evaluator.get().evaluate(std::span<const Design>(&design, 1), seeds);
   nlohmann::json distances = nlohmann::json::array();
   for (const EpisodeResult& result : results) distances.push_back(result.distance_m);
   nlohmann::json evaluation = {{"name", planned.name},
@@ -40,14 +44,27 @@ nlohmann::json evaluate_run(const PlannedRun& planned, const train::Trainer& tra
                                {"seed", planned.seed},
                                {"first_evaluation_seed", kFirstEvaluationSeed},
                                {"episodes", kEvaluationEpisodes},
-                               {"physics_step_s", run.config().episode.physics_step_s},
+                               {"robot", "model"},
+                               {"physics_step_s", judging.episode.physics_step_s},
                                {"iterations_run", trainer.iteration()},
                                {"best_found_at_iteration", trainer.best_iteration()},
                                {"parameters", trainer.layout().size()},
                                {"training_wall_s", run.wall_s()},
                                {"distances_m", distances}};
-  evaluation.update(episode_summary_json(summarize_episodes(results, run.config().actuator)));
+  evaluation.update(episode_summary_json(summarize_episodes(results, judging.actuator)));
   return evaluation;
+}
+
+// Whether the run's evaluation.json exists and was judged as judge_run judges now. Sweeps
+// before this judged at the training step (on drawn robots when the run trained on them);
+// their runs are judged again.
+bool judged(const std::filesystem::path& run_folder, const RunConfig& run_config) {
+  const std::filesystem::path path = run_folder / kEvaluationFileName;
+  if (!std::filesystem::exists(path)) return false;
+  const nlohmann::json evaluation = read_json_file(path);
+  return evaluation.value("robot", "") == "model" &&
+         evaluation.value("physics_step_s", 0.0) ==
+             judging_step_config(run_config).episode.physics_step_s;
 }
 
 }  // namespace
@@ -127,24 +144,28 @@ SweepProgress run_sweep(const std::filesystem::path& folder, const SweepSetup& s
   for (std::size_t index = 0; index < setup.plan.runs.size(); ++index) {
     const PlannedRun& planned = setup.plan.runs[index];
     const std::filesystem::path run_folder = folder / "runs" / planned.name;
-    if (std::filesystem::exists(run_folder / kEvaluationFileName)) {
+    const RunConfig run_config = planned_run_config(setup.plan, planned, setup.base_config);
+    if (judged(run_folder, run_config)) {
       ++progress.runs_done;
       ++progress.runs_skipped;
       continue;
     }
     const bool resumed = train::TrainingRun::has_checkpoint(run_folder);
+    const RunStart start = !resumed ? RunStart::new_run
+                           : std::filesystem::exists(run_folder / kEvaluationFileName)
+                               ? RunStart::judged_again
+                               : RunStart::resumed;
     train::TrainingRun run =
         resumed ? train::TrainingRun::resume(run_folder, primary)
-                : train::TrainingRun::start(
-                      run_folder, planned_run_config(setup.plan, planned, setup.base_config),
-                      setup.model_path, planned.seed, primary);
+                : train::TrainingRun::start(run_folder, run_config, setup.model_path, planned.seed,
+                                            primary);
     train::RunEvaluators evaluator(setup.model_path, run.config(), threads, run.variations());
     train::Trainer trainer = run.make_trainer(evaluator);
     if (!resumed) run.write_run_file(trainer, evaluator.process_count());
-    if (primary && observer.run_started) observer.run_started(index, resumed);
+    if (primary && observer.run_started) observer.run_started(index, start);
     if (!run.train(trainer, evaluator.training(), stop_requested, observer.generation))
       return progress;
-    const nlohmann::json evaluation = evaluate_run(planned, trainer, run, evaluator.training());
+    const nlohmann::json evaluation = judge_run(planned, trainer, run, setup.model_path, threads);
     if (primary) {
       write_file_atomically(run_folder / kEvaluationFileName, evaluation.dump(2) + "\n");
       if (observer.run_finished) observer.run_finished(index, evaluation);

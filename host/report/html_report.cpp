@@ -69,6 +69,10 @@ std::string report_html(const ReportInput& input) {
     html += "<h2>Distance against neurons per layer</h2>\n<figure>" +
             inline_svg(input.distance_by_size_svg) + "</figure>\n";
   }
+  if (input.experiments.size() > 1) {
+    html += "<h2>Final designs of every sweep</h2>\n" +
+            html_table(all_sweeps_table_header(), all_sweeps_table_rows(input));
+  }
   for (const ExperimentSection& section : input.experiments) {
     const experiment::SweepPlan& plan = section.results.setup.plan;
     html += "<h2>" + xml_escape(section.heading) + "</h2>\n<p>" +
@@ -78,6 +82,8 @@ std::string report_html(const ReportInput& input) {
             xml_escape(section.results.folder.string()) + "</code>.</p>\n";
     html += "<figure>" + inline_svg(section.curves_svg) + "</figure>\n";
     html += html_table(group_table_header(), group_table_rows(section.groups));
+    const std::string judging = judging_text(section.groups);
+    if (!judging.empty()) html += "<p>" + xml_escape(judging) + "</p>\n";
   }
   if (input.body) {
     const BodySection& body = *input.body;

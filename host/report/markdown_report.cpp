@@ -38,6 +38,10 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
     text += "## Distance against neurons per layer\n\n![distance against neurons per layer](" +
             figures + "/distance_by_size.svg)\n\n";
   }
+  if (input.experiments.size() > 1) {
+    text += "## Final designs of every sweep\n\n" +
+            markdown_table(all_sweeps_table_header(), all_sweeps_table_rows(input)) + "\n";
+  }
   for (const ExperimentSection& section : input.experiments) {
     const experiment::SweepPlan& plan = section.results.setup.plan;
     const std::string letter(experiment::experiment_letter(plan.experiment));
@@ -47,6 +51,8 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
     text += "![training curves " + (section.label.empty() ? letter : section.label) + "](" +
             figures + "/" + curves_file_name(section) + ")\n\n";
     text += markdown_table(group_table_header(), group_table_rows(section.groups)) + "\n";
+    const std::string judging = judging_text(section.groups);
+    if (!judging.empty()) text += judging + "\n\n";
   }
   if (input.body) {
     const BodySection& body = *input.body;

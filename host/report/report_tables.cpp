@@ -1,6 +1,7 @@
 #include "host/report/report_tables.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "host/common/number_text.h"
 
@@ -35,7 +36,15 @@ std::string measured_groups(const ReportInput& input, experiment::Experiment kin
 }  // namespace
 
 std::vector<std::string> group_table_header() {
-  return {"N", "parameters", "runs done", "distance [m], mean \u00b1 sd over seeds", "success",
+  return {"N",
+          "parameters",
+          "runs done",
+          "distance [m], mean \u00b1 sd over seeds",
+          "shortest [m]",
+          "success",
+          "fell",
+          "motor power [W]",
+          "largest RMS torque [N m]",
           "training time"};
 }
 
@@ -48,10 +57,49 @@ TableRows group_table_rows(const std::vector<experiment::GroupStatistics>& group
       rows.push_back({group.label, std::to_string(group.parameters), done,
                       fixed_text(group.final_distance_mean_m, 2) + " \u00b1 " +
                           fixed_text(group.final_distance_std_m, 2),
+                      fixed_text(group.final_distance_min_m, 2),
                       fixed_text(100 * group.success_rate, 0) + "%",
+                      fixed_text(100 * group.fall_rate, 0) + "%", fixed_text(group.mean_power_w, 0),
+                      group.max_rms_torque_nm ? fixed_text(*group.max_rms_torque_nm, 2)
+                                              : std::string("\u2013"),
                       fixed_text(group.training_wall_s, 0) + " s"});
     } else {
-      rows.push_back({group.label, "\u2013", done, "\u2013", "\u2013", "\u2013"});
+      std::vector<std::string> row(group_table_header().size(), "\u2013");
+      row[0] = group.label;
+      row[2] = done;
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+std::string judging_text(const std::vector<experiment::GroupStatistics>& groups) {
+  std::optional<double> step;
+  for (const experiment::GroupStatistics& group : groups) {
+    if (!group.runs_evaluated) continue;
+    if (!group.physics_step_s || (step && *step != *group.physics_step_s)) {
+      return "Final designs judged on " + std::to_string(experiment::kEvaluationEpisodes) +
+             " unseen postures at the step each run's evaluation.json records.";
+    }
+    step = group.physics_step_s;
+  }
+  if (!step) return "";
+  return "Final designs judged on " + std::to_string(experiment::kEvaluationEpisodes) +
+         " unseen postures at a " + fixed_text(1000 * *step, 2) + " ms physics step.";
+}
+
+std::vector<std::string> all_sweeps_table_header() {
+  std::vector<std::string> header = group_table_header();
+  header.insert(header.begin(), "sweep");
+  return header;
+}
+
+TableRows all_sweeps_table_rows(const ReportInput& input) {
+  TableRows rows;
+  for (const ExperimentSection& section : input.experiments) {
+    for (std::vector<std::string>& row : group_table_rows(section.groups)) {
+      row.insert(row.begin(), section.label);
+      rows.push_back(std::move(row));
     }
   }
   return rows;

@@ -50,6 +50,8 @@ void write_synthetic_sweep(const std::filesystem::path& folder,
         {"success_rate", 1.0},
         {"fall_rate", 0.0},
         {"mean_power_w", 40.0},
+        {"rms_torque_nm", {{"hip_l", 4.0 + double(run.seed)}, {"knee_l", 5.5}}},
+        {"physics_step_s", 0.0005},
         {"training_wall_s", 40.0},
         {"iterations_run", 4},
         {"parameters", 87}}.dump();
@@ -76,9 +78,13 @@ TEST(EpReport, WritesAPageAndFiguresThatParseFromASyntheticSweep) {
   }
   // The same tables in Markdown, for results documents.
   const std::string summary = test::read_file(directory.path() / "summary.md");
-  for (const char* text : {"## The paper's claims and this report", "| [1] | ",
-                           "17.50 \u00b1 0.71", "![training curves A](figures/training_curves_A.svg)",
-                           "![leg drawing](figures/leg_single_neuron.svg)", "```\nR [m]"}) {
+  for (const char* text :
+       {"## The paper's claims and this report",
+        "| [1] | 87 | 2 / 2 | 17.50 \u00b1 0.71 | 15.50 | 100% | 0% | 40 | 6.00 | 80 s |",
+        "| [4] | \u2013 | 0 / 2 | \u2013 |",
+        "Final designs judged on 10 unseen postures at a 0.50 ms physics step.",
+        "![training curves A](figures/training_curves_A.svg)",
+        "![leg drawing](figures/leg_single_neuron.svg)", "```\nR [m]"}) {
     EXPECT_NE(summary.find(text), std::string::npos) << text;
   }
   EXPECT_EQ(page.find("data:image/gif"), std::string::npos);
@@ -115,6 +121,10 @@ TEST(EpReport, LabelsSweepsOfOneExperimentByTheirConditionFolders) {
   EXPECT_NE(summary.find("![training curves paper/C](figures/training_curves_paper_C.svg)"),
             std::string::npos)
       << summary;
+  // One table of every sweep's final designs, each row led by its sweep.
+  EXPECT_NE(summary.find("## Final designs of every sweep"), std::string::npos);
+  EXPECT_NE(summary.find("| lifted/C | [1,1] | 87 | 2 / 2 | 17.50"), std::string::npos);
+  EXPECT_NE(summary.find("| paper/A | [1] | 87 | 2 / 2 | 17.50"), std::string::npos);
   // The claims table names every sweep's single neuron, not only the first sweep's.
   for (const char* claim :
        {"lifted/A [1]: 17.5 m, 100% success; paper/A [1]: 17.5 m", "lifted/C [1,1]: 17.5 m"}) {
@@ -232,6 +242,50 @@ TEST(EpSweep, RunsAndContinuesAReducedGrid) {
                directory.path().string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.error.find("holds another sweep"), std::string::npos) << run.error;
+}
+
+TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
+  test::TemporaryDirectory directory;
+  const std::string command =
+      "sweep --experiment A --protocol reduced --seeds 1 --iterations 1 --sizes 1 "
+      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
+      directory.path().string();
+  ProgramRun run = run_ep(command);
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::filesystem::path folder = directory.path() / "runs" / "embodied_1_seed1";
+  const nlohmann::json judged = nlohmann::json::parse(test::read_file(folder / "evaluation.json"));
+  const double training_step_s = default_run_config().episode.physics_step_s;
+  EXPECT_EQ(judged.at("robot"), "model");
+  EXPECT_DOUBLE_EQ(judged.at("physics_step_s").get<double>(), training_step_s / 5);
+  EXPECT_EQ(judged.at("episodes"), 10);
+  // The same figures as `ep eval` of the run's best design on the same seeds and step.
+  const ProgramRun eval = run_ep("eval " + (folder / "best_design.json").string() +
+                                 " --episodes 10 --seed 1000 --physics-step " +
+                                 judged.at("physics_step_s").dump() + " --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.error;
+  const nlohmann::json evaluated = nlohmann::json::parse(eval.out);
+  for (const char* key : {"mean_distance_m", "min_distance_m", "mean_power_w"}) {
+    EXPECT_DOUBLE_EQ(judged.at(key).get<double>(), evaluated.at(key).get<double>()) << key;
+  }
+  EXPECT_EQ(judged.at("rms_torque_nm"), evaluated.at("rms_torque_nm"));
+
+  // An evaluation as an older ep wrote it (at the training step) is judged again, without
+  // training further.
+  nlohmann::json older = judged;
+  older.erase("robot");
+  older["physics_step_s"] = training_step_s;
+  older["mean_distance_m"] = -1.0;
+  std::ofstream(folder / "evaluation.json") << older.dump(2);
+  const std::string log_before = test::read_file(folder / "log.jsonl");
+  run = run_ep(command);
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  EXPECT_NE(run.out.find("embodied_1_seed1 (trained; judged again"), std::string::npos) << run.out;
+  EXPECT_EQ(test::read_file(folder / "log.jsonl"), log_before);
+  const nlohmann::json again = nlohmann::json::parse(test::read_file(folder / "evaluation.json"));
+  EXPECT_EQ(again.at("robot"), "model");
+  EXPECT_EQ(again.at("distances_m"), judged.at("distances_m"));
+  EXPECT_DOUBLE_EQ(again.at("mean_distance_m").get<double>(),
+                   judged.at("mean_distance_m").get<double>());
 }
 
 TEST(EpSweep, NamesMissingOrBadOptions) {

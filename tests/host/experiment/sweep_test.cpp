@@ -139,9 +139,9 @@ TEST(SweepRun, StoppedAndStartedAgainEndsAsAnUninterruptedSweep) {
   std::vector<std::size_t> started;
   std::vector<bool> resumed;
   SweepObserver watcher;
-  watcher.run_started = [&](std::size_t index, bool was_resumed) {
+  watcher.run_started = [&](std::size_t index, RunStart start) {
     started.push_back(index);
-    resumed.push_back(was_resumed);
+    resumed.push_back(start == RunStart::resumed);
   };
   const SweepProgress second =
       run_sweep(interrupted.path(), read_sweep(interrupted.path()), 2, true, go_on, watcher);
