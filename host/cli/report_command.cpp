@@ -120,8 +120,8 @@ report::ExperimentSection experiment_section(experiment::SweepResults results,
   return section;
 }
 
-// The sections of the sweeps in `folder`; a sweep is labelled by its path when another sweep
-// of the same experiment is beside it.
+// The sections of the sweeps in `folder`. When two sweeps of one experiment are in it (a folder
+// of conditions), every sweep is labelled by its path, a condition's lone A sweep too.
 std::vector<report::ExperimentSection> experiment_sections(const std::filesystem::path& folder,
                                                            double& success_distance_m) {
   std::vector<experiment::SweepResults> loaded;
@@ -133,11 +133,13 @@ std::vector<report::ExperimentSection> experiment_sections(const std::filesystem
       return other.setup.plan.experiment == results.setup.plan.experiment;
     });
   };
+  const bool conditions = std::any_of(loaded.begin(), loaded.end(), [&](const auto& results) {
+    return same_experiment(results) > 1;
+  });
   std::vector<report::ExperimentSection> sections;
   for (experiment::SweepResults& results : loaded) {
-    const std::string label = same_experiment(results) == 1
-                                  ? ""
-                                  : results.folder.lexically_relative(folder).generic_string();
+    const std::string label =
+        conditions ? results.folder.lexically_relative(folder).generic_string() : "";
     sections.push_back(experiment_section(std::move(results), label, success_distance_m));
   }
   return sections;

@@ -17,7 +17,7 @@ namespace ep::report {
 struct ExperimentSection {
   std::string heading;  // "Experiment A: embodied controllers"
   // The sweep's folder relative to the report's, when the report holds more than one sweep of
-  // this experiment (conditions side by side, e.g. "paper/C"); empty otherwise.
+  // an experiment (conditions side by side, e.g. "paper/C"); empty otherwise.
   std::string label;
   experiment::SweepResults results;
   std::vector<experiment::GroupStatistics> groups;

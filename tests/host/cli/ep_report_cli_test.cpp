@@ -143,6 +143,24 @@ TEST(EpReport, LabelsSweepsOfOneExperimentByTheirConditionFolders) {
   }
 }
 
+TEST(EpReport, LabelsAConditionsLoneSweepOfAnExperimentToo) {
+  test::TemporaryDirectory directory;
+  write_synthetic_sweep(directory.path() / "paper" / "A");
+  for (const char* condition : {"lifted", "paper"}) {
+    write_synthetic_sweep(directory.path() / condition / "C",
+                          experiment::Experiment::conventional_sizes);
+  }
+  const ProgramRun run = run_ep("report " + directory.path().string() + " --no-gif");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::string summary = test::read_file(directory.path() / "summary.md");
+  for (const char* text : {"## Experiment A: embodied controllers, one hidden layer (paper/A)",
+                           "| paper/A | [1] | 87 | 2 / 2 |", "| lifted/C | [1,1] | 87 |"}) {
+    EXPECT_NE(summary.find(text), std::string::npos) << text;
+  }
+  EXPECT_TRUE(
+      std::filesystem::exists(directory.path() / "figures" / "training_curves_paper_A.svg"));
+}
+
 TEST(EpReport, EmbedsAGifOfTheBestSingleNeuronDesign) {
   test::TemporaryDirectory directory;
   write_synthetic_sweep(directory.path());
