@@ -37,20 +37,23 @@ constexpr OptionSpec kOptions[] = {
 // The usage text, with the evaluation seeds it names.
 std::string usage() {
   char text[1024];
-  std::snprintf(text, sizeof text,
+  std::snprintf(
+      text, sizeof text,
       "Usage: ep sweep --experiment A|C --protocol reduced|full [--seeds S] [--iterations I]\n"
       "                [--sizes N[,N...]] [--config FILE.toml] [--threads N] [--model FILE.xml]\n"
       "                [--SETTING VALUE...] --out DIR\n\n"
       "Trains every network size of the experiment from seeds 1..S, one run after another,\n"
       "each spread over the threads (and, under mpirun, the ranks). Each run's best design is\n"
-      "then judged on %d unseen initial-angle seeds (%llu..%llu) at the training physics step.\n"
+      "then judged as 'ep eval' judges it: on the model itself, on %d unseen initial-angle\n"
+      "seeds (%llu..%llu), at the training physics step / %g.\n"
       "DIR gets sweep.json and runs/NAME/ per run (log.jsonl, checkpoints, best_design.json,\n"
       "evaluation.json). Ctrl-C stops after the current generation; the same command\n"
       "continues where it stopped. 'ep report DIR' turns a sweep into plots and a page.\n",
       experiment::kEvaluationEpisodes,
       static_cast<unsigned long long>(experiment::kFirstEvaluationSeed),
       static_cast<unsigned long long>(experiment::kFirstEvaluationSeed +
-                                      experiment::kEvaluationEpisodes - 1));
+                                      experiment::kEvaluationEpisodes - 1),
+      kJudgingStepDivisor);
   return text;
 }
 
