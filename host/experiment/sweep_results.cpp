@@ -120,39 +120,44 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
       statistics.best_distance_std_m.push_back(figure.std);
       statistics.generation_mean_distance_m.push_back(mean_std(mean).mean);
     }
-    std::vector<double> finals;
-    bool every_torque = true;
-    bool one_step = true;
+    std::vector<const RunEvaluation*> evaluated;
     for (const RunResult* run : members) {
-      if (!run->evaluation) continue;
-      const RunEvaluation& evaluation = *run->evaluation;
-      statistics.final_distance_min_m =
-          finals.empty() ? evaluation.min_distance_m
-                         : std::min(statistics.final_distance_min_m, evaluation.min_distance_m);
-      if (finals.empty()) {
-        statistics.max_rms_torque_nm = evaluation.max_rms_torque_nm;
-        statistics.physics_step_s = evaluation.physics_step_s;
-      }
-      finals.push_back(evaluation.mean_distance_m);
-      statistics.success_rate += evaluation.success_rate;
-      statistics.fall_rate += evaluation.fall_rate;
-      statistics.mean_power_w += evaluation.mean_power_w;
-      statistics.training_wall_s += evaluation.training_wall_s;
-      statistics.parameters = evaluation.parameters;
-      every_torque = every_torque && evaluation.max_rms_torque_nm.has_value();
-      if (every_torque) {
-        statistics.max_rms_torque_nm =
-            std::max(*statistics.max_rms_torque_nm, *evaluation.max_rms_torque_nm);
-      }
-      one_step = one_step && evaluation.physics_step_s == statistics.physics_step_s;
+      if (run->evaluation) evaluated.push_back(&*run->evaluation);
     }
-    if (!every_torque) statistics.max_rms_torque_nm.reset();
-    if (!one_step) statistics.physics_step_s.reset();
-    statistics.runs_evaluated = int(finals.size());
-    if (!finals.empty()) {
-      statistics.success_rate /= double(finals.size());
-      statistics.fall_rate /= double(finals.size());
-      statistics.mean_power_w /= double(finals.size());
+    std::vector<double> finals;
+    for (const RunEvaluation* evaluation : evaluated) {
+      finals.push_back(evaluation->mean_distance_m);
+      statistics.final_distance_min_m =
+          finals.size() == 1
+              ? evaluation->min_distance_m
+              : std::min(statistics.final_distance_min_m, evaluation->min_distance_m);
+      statistics.success_rate += evaluation->success_rate;
+      statistics.fall_rate += evaluation->fall_rate;
+      statistics.mean_power_w += evaluation->mean_power_w;
+      statistics.training_wall_s += evaluation->training_wall_s;
+      statistics.parameters = evaluation->parameters;
+    }
+    statistics.runs_evaluated = int(evaluated.size());
+    if (!evaluated.empty()) {
+      statistics.success_rate /= double(evaluated.size());
+      statistics.fall_rate /= double(evaluated.size());
+      statistics.mean_power_w /= double(evaluated.size());
+    }
+    const auto has_torque = [](const RunEvaluation* evaluation) {
+      return evaluation->max_rms_torque_nm.has_value();
+    };
+    if (!evaluated.empty() && std::all_of(evaluated.begin(), evaluated.end(), has_torque)) {
+      statistics.max_rms_torque_nm = 0.0;
+      for (const RunEvaluation* evaluation : evaluated) {
+        statistics.max_rms_torque_nm =
+            std::max(*statistics.max_rms_torque_nm, *evaluation->max_rms_torque_nm);
+      }
+    }
+    const auto same_step = [&evaluated](const RunEvaluation* evaluation) {
+      return evaluation->physics_step_s == evaluated.front()->physics_step_s;
+    };
+    if (!evaluated.empty() && std::all_of(evaluated.begin(), evaluated.end(), same_step)) {
+      statistics.physics_step_s = evaluated.front()->physics_step_s;
     }
     const MeanStd final_figure = mean_std(finals);
     statistics.final_distance_mean_m = final_figure.mean;

@@ -243,12 +243,17 @@ TEST(EpBody, PrintsRAndKAndDrawsTheLeg) {
   EXPECT_NE(latex.out.find("\\begin{bmatrix}"), std::string::npos);
 }
 
+// An `ep sweep` command line of one seed, one iteration and 30-step episodes into `folder`.
+std::string tiny_sweep_command(const std::string& options, const std::filesystem::path& folder) {
+  return "sweep " + options +
+         " --protocol reduced --seeds 1 --iterations 1 --episode.control_steps 30 "
+         "--train.validation_episodes 1 --out " +
+         folder.string();
+}
+
 TEST(EpSweep, RunsAndContinuesAReducedGrid) {
   test::TemporaryDirectory directory;
-  const std::string command =
-      "sweep --experiment C --protocol reduced --seeds 1 --iterations 1 "
-      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
-      directory.path().string();
+  const std::string command = tiny_sweep_command("--experiment C", directory.path());
   ProgramRun run = run_ep(command);
   ASSERT_EQ(run.exit_code, 0) << run.error;
   EXPECT_NE(run.out.find("run 6/6 conventional_32x32_seed1"), std::string::npos) << run.out;
@@ -264,10 +269,7 @@ TEST(EpSweep, RunsAndContinuesAReducedGrid) {
 
 TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
   test::TemporaryDirectory directory;
-  const std::string command =
-      "sweep --experiment A --protocol reduced --seeds 1 --iterations 1 --sizes 1 "
-      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
-      directory.path().string();
+  const std::string command = tiny_sweep_command("--experiment A --sizes 1", directory.path());
   ProgramRun run = run_ep(command);
   ASSERT_EQ(run.exit_code, 0) << run.error;
   const std::filesystem::path folder = directory.path() / "runs" / "embodied_1_seed1";
@@ -325,10 +327,7 @@ TEST(EpSweep, NamesMissingOrBadOptions) {
 
 TEST(EpSweep, TrainsOnlyTheChosenSizes) {
   test::TemporaryDirectory directory;
-  const ProgramRun run = run_ep(
-      "sweep --experiment A --protocol reduced --seeds 1 --iterations 1 --sizes 1,4 "
-      "--episode.control_steps 30 --train.validation_episodes 1 --out " +
-      directory.path().string());
+  const ProgramRun run = run_ep(tiny_sweep_command("--experiment A --sizes 1,4", directory.path()));
   ASSERT_EQ(run.exit_code, 0) << run.error;
   EXPECT_NE(run.out.find("2 sizes x 1 seeds"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("run 2/2 embodied_4_seed1"), std::string::npos) << run.out;
