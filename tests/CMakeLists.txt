@@ -136,12 +136,14 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   endforeach()
   # The board's workflow on fresh Debian 12 trees: the amd64 and arm64 packages installed with
   # apt, the installed program run; on amd64 the unit verified, conffiles kept on upgrade, and
-  # the installed program started as the unit against the HIL plant.
+  # the installed program started as the unit against the HIL plant. Its VM has two CPUs (the
+  # plant and the firmware side by side), so ctest runs nothing beside it.
   add_test(NAME firmware.deploy
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/deploy_test.sh ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/aarch64)
   set_tests_properties(firmware.deploy PROPERTIES
-                       LABELS deploy TIMEOUT 1800 FIXTURES_REQUIRED "hil_weights;arm64_build")
+                       LABELS deploy TIMEOUT 1800 FIXTURES_REQUIRED "hil_weights;arm64_build"
+                       PROCESSORS 2)
   # The firmware issue's end-to-end check: arming, SAFE causes, telemetry, real time. Two VM
   # CPUs: in real time the plant and the firmware must run side by side.
   add_test(NAME firmware.on_vcan

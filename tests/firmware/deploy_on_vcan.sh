@@ -53,7 +53,10 @@ printf '#!/bin/sh\nexec %q %q "$@"\n' "$src/tests/firmware/run_unit_in_tree.sh" 
   > "$work/ep-firmware-unit"
 chmod +x "$work/ep-firmware-unit"
 
-"$bin/bin/ep" telemetry --domain "$domain" --count 1000000 --timeout 600 \
+# The listener runs until the walk is over and is stopped then: a time limit of its own would
+# fail the test on a slow or busy machine (under TCG the walk took 13 s alone here, 17 minutes
+# on a CI machine beside other tests).
+"$bin/bin/ep" telemetry --domain "$domain" --count 1000000 \
   > /dev/null 2> "$work/telemetry.log" & telemetry=$!
 started=$(date +%s)
 set +e
@@ -64,7 +67,8 @@ set +e
   --out "$work/hil" --json > "$work/report.json" 2> "$work/hil.log"
 status=$?
 set -e
-kill -INT $telemetry; wait $telemetry || true
+kill -INT $telemetry 2>/dev/null || true
+wait $telemetry || true
 [ $status -eq 0 ] || fail "ep-hil exited $status: $(head -c 2000 "$work/report.json")"
 jq -e '.passed and .seeds[0].final_state == "RUN" and .seeds[0].firmware_exit_status == 0' \
   "$work/report.json" > /dev/null || fail "the run: $(head -c 2000 "$work/report.json")"
