@@ -176,6 +176,7 @@ if(EP_BUILD_HOST)
                       host/sim/reward_test.cpp
                       host/common/atomic_file_test.cpp
                       host/report/figures_test.cpp
+                      host/report/report_tables_test.cpp
               LABELS unit
               LIBRARIES ep::host_report)
   ep_add_test(NAME host_optimize_test

@@ -27,6 +27,12 @@ RunCurve read_curve(const std::filesystem::path& path) {
       curve.best_distance_m.push_back(json.at("best_distance_m").get<double>());
       curve.mean_distance_m.push_back(json.at("mean_distance_m").get<double>());
       curve.wall_s.push_back(json.at("wall_s").get<double>());
+      if (json.contains("validation_distance_m") &&
+          json.contains("validation_within_rated_torque")) {
+        curve.validation_distance_m.push_back(json.at("validation_distance_m").get<double>());
+        curve.validation_within_rated_torque.push_back(
+            json.at("validation_within_rated_torque").get<bool>());
+      }
     } catch (const nlohmann::json::exception& error) {
       throw InputError("'" + path.string() + "' line " + std::to_string(number) +
                        " is not a training log line (" + error.what() + ")");
@@ -80,6 +86,23 @@ MeanStd mean_std(const std::vector<double>& values) {
   for (double value : values) squares += (value - result.mean) * (value - result.mean);
   result.std = std::sqrt(squares / double(values.size() - 1));
   return result;
+}
+
+// Over the runs' logs, the validated candidate above the rated torque that walked farthest.
+std::optional<PassedOverCandidate> farthest_above_rating(
+    const std::vector<const RunResult*>& runs) {
+  std::optional<PassedOverCandidate> farthest;
+  for (const RunResult* run : runs) {
+    const RunCurve& curve = run->curve;
+    if (curve.validation_distance_m.size() != curve.iteration.size()) continue;
+    for (std::size_t index = 0; index < curve.iteration.size(); ++index) {
+      if (curve.validation_within_rated_torque[index]) continue;
+      if (!farthest || curve.validation_distance_m[index] > farthest->validation_distance_m) {
+        farthest = PassedOverCandidate{curve.validation_distance_m[index], curve.iteration[index]};
+      }
+    }
+  }
+  return farthest;
 }
 
 }  // namespace
@@ -162,6 +185,13 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
     const MeanStd final_figure = mean_std(finals);
     statistics.final_distance_mean_m = final_figure.mean;
     statistics.final_distance_std_m = final_figure.std;
+    if (!evaluated.empty() && results.setup.base_config.train.validation_episodes > 0) {
+      statistics.passed_over = farthest_above_rating(members);
+      if (statistics.passed_over &&
+          statistics.passed_over->validation_distance_m <= statistics.final_distance_mean_m) {
+        statistics.passed_over.reset();
+      }
+    }
     groups.push_back(std::move(statistics));
   }
   return groups;

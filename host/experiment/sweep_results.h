@@ -17,6 +17,18 @@ struct RunCurve {
   std::vector<double> best_distance_m;  // this generation's best candidate
   std::vector<double> mean_distance_m;  // mean over the generation's candidates
   std::vector<double> wall_s;
+  // The validation of the generation's best candidate, where the log records one (empty when
+  // the log lacks the fields): its mean distance on the validation postures, and whether every
+  // joint's RMS torque stayed within the rated torque there.
+  std::vector<double> validation_distance_m;
+  std::vector<bool> validation_within_rated_torque;
+};
+
+// A candidate the validated selection passed over: validated farther than the design it kept,
+// but with a joint's RMS torque above the rated torque.
+struct PassedOverCandidate {
+  double validation_distance_m = 0;
+  int iteration = 0;
 };
 
 struct RunEvaluation {
@@ -67,6 +79,10 @@ struct GroupStatistics {
   // The judging step when every evaluated run was judged at the same recorded step.
   std::optional<double> physics_step_s;
   double training_wall_s = 0;  // summed over runs
+  // Of any run, the farthest validated candidate above the rated torque, when the runs
+  // validated (train.validation_episodes > 0) and it walked farther than the mean final
+  // distance: what the selection, which prefers designs within the rating, set aside.
+  std::optional<PassedOverCandidate> passed_over;
 };
 
 struct SweepResults {

@@ -84,6 +84,8 @@ std::string report_html(const ReportInput& input) {
     html += html_table(group_table_header(), group_table_rows(section.groups));
     const std::string judging = judging_text(section.groups);
     if (!judging.empty()) html += "<p>" + xml_escape(judging) + "</p>\n";
+    const std::string passed_over = passed_over_text(section.groups);
+    if (!passed_over.empty()) html += "<p>" + xml_escape(passed_over) + "</p>\n";
   }
   if (input.body) {
     const BodySection& body = *input.body;

@@ -53,6 +53,8 @@ std::string report_markdown(const ReportInput& input, const std::string& figures
     text += markdown_table(group_table_header(), group_table_rows(section.groups)) + "\n";
     const std::string judging = judging_text(section.groups);
     if (!judging.empty()) text += judging + "\n\n";
+    const std::string passed_over = passed_over_text(section.groups);
+    if (!passed_over.empty()) text += passed_over + "\n\n";
   }
   if (input.body) {
     const BodySection& body = *input.body;

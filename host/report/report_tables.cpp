@@ -88,6 +88,21 @@ std::string judging_text(const std::vector<experiment::GroupStatistics>& groups)
          " unseen postures at a " + fixed_text(1000 * *step, 2) + " ms physics step.";
 }
 
+std::string passed_over_text(const std::vector<experiment::GroupStatistics>& groups) {
+  std::string candidates;
+  for (const experiment::GroupStatistics& group : groups) {
+    if (!group.passed_over) continue;
+    candidates += (candidates.empty() ? "" : "; ") + group.label + ": " +
+                  fixed_text(group.passed_over->validation_distance_m, 2) +
+                  " m on the validation postures (generation " +
+                  std::to_string(group.passed_over->iteration) + ")";
+  }
+  if (candidates.empty()) return "";
+  return "The validated selection prefers a design whose joints stay within the motors' rated "
+         "RMS torque to any above it, and so set aside these farther candidates above it: " +
+         candidates + ".";
+}
+
 std::vector<std::string> all_sweeps_table_header() {
   std::vector<std::string> header = group_table_header();
   header.insert(header.begin(), "sweep");

@@ -18,6 +18,9 @@ TableRows group_table_rows(const std::vector<experiment::GroupStatistics>& group
 // One sentence on how the groups' final designs were judged (episodes, physics step); empty
 // when none is evaluated.
 std::string judging_text(const std::vector<experiment::GroupStatistics>& groups);
+// One sentence naming, per group, the farther candidate above the rated torque that the
+// validated selection set aside (GroupStatistics::passed_over); empty when no group has one.
+std::string passed_over_text(const std::vector<experiment::GroupStatistics>& groups);
 
 // The group tables of every sweep in one, each row led by its sweep's label: for a report of
 // several conditions (size x condition x controller).

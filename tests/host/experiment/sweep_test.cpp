@@ -1,5 +1,6 @@
-// Sweeps: the plans of experiments A and C, a sweep folder's bookkeeping, and a small real
-// sweep that, stopped midway and started again, ends exactly where an uninterrupted one does.
+// Sweeps: the plans of experiments A and C, a sweep folder's bookkeeping, a small real sweep
+// that, stopped midway and started again, ends exactly where an uninterrupted one does, and the
+// statistics read back from run folders.
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include "host/config/settings.h"
 #include "host/experiment/sweep_results.h"
 #include "host/experiment/sweep_runner.h"
+#include "host/train/training_run.h"
 #include "tests/support/paths.h"
 #include "tests/support/temporary_directory.h"
 
@@ -163,6 +165,59 @@ TEST(SweepRun, StoppedAndStartedAgainEndsAsAnUninterruptedSweep) {
   }
   EXPECT_EQ(results.runs[0].curve.iteration.size(), 3u);
   EXPECT_EQ(groups[0].final_distance_mean_m, results.runs[0].evaluation->mean_distance_m);
+}
+
+// A run folder written by hand: one log line per generation, {validated distance [m], within
+// the rated torque}, and an evaluation of the final design that walked `final_m`.
+void write_run(const std::filesystem::path& folder, const PlannedRun& run,
+               const std::vector<std::pair<double, bool>>& validations, double final_m) {
+  const std::filesystem::path run_folder = folder / "runs" / run.name;
+  std::filesystem::create_directories(run_folder);
+  std::ofstream log(run_folder / train::kLogFileName);
+  int iteration = 0;
+  for (const auto& [distance_m, within_rating] : validations) {
+    log << nlohmann::json{{"iteration", ++iteration},
+                          {"best_distance_m", distance_m},
+                          {"mean_distance_m", 0.5},
+                          {"wall_s", iteration},
+                          {"validation_distance_m", distance_m},
+                          {"validation_within_rated_torque", within_rating}}
+               .dump()
+        << "\n";
+  }
+  std::ofstream(run_folder / kEvaluationFileName) << nlohmann::json{
+      {"mean_distance_m", final_m},  {"min_distance_m", final_m},
+      {"success_rate", 0.0},         {"fall_rate", 0.0},
+      {"mean_power_w", 10.0},        {"training_wall_s", 3.0},
+      {"iterations_run", iteration}, {"parameters", 100}}.dump();
+}
+
+TEST(GroupStatistics, NameTheFartherCandidateAboveTheRatingThatTheSelectionSetAside) {
+  const SweepPlan plan = make_sweep_plan(Experiment::conventional_sizes, Protocol::reduced, 1, 3);
+  RunConfig config = default_run_config();
+  config.train.validation_episodes = 2;
+  test::TemporaryDirectory validated;
+  open_sweep(validated.path(), plan, config, test::model_path(), true);
+  // Group 0 kept a 1.5 m design and passed over 9 m and 7 m above the rating; group 1's only
+  // candidate above the rating walked less far than its design; group 2 stayed within it.
+  write_run(validated.path(), plan.runs[0], {{2.0, true}, {9.0, false}, {7.0, false}}, 1.5);
+  write_run(validated.path(), plan.runs[1], {{4.0, true}, {1.0, false}, {3.5, true}}, 3.0);
+  write_run(validated.path(), plan.runs[2], {{4.0, true}, {12.0, true}, {3.5, true}}, 3.0);
+  const std::vector<GroupStatistics> groups =
+      group_statistics(load_sweep_results(validated.path()));
+  ASSERT_TRUE(groups[0].passed_over.has_value());
+  EXPECT_EQ(groups[0].passed_over->validation_distance_m, 9.0);
+  EXPECT_EQ(groups[0].passed_over->iteration, 2);
+  EXPECT_FALSE(groups[1].passed_over.has_value());
+  EXPECT_FALSE(groups[2].passed_over.has_value());
+  EXPECT_FALSE(groups[3].passed_over.has_value());  // not run
+
+  // Chosen by training reward, without validation: the logs' validation fields mean nothing.
+  config.train.validation_episodes = 0;
+  test::TemporaryDirectory unvalidated;
+  open_sweep(unvalidated.path(), plan, config, test::model_path(), true);
+  write_run(unvalidated.path(), plan.runs[0], {{2.0, true}, {9.0, false}, {7.0, false}}, 1.5);
+  EXPECT_FALSE(group_statistics(load_sweep_results(unvalidated.path()))[0].passed_over);
 }
 
 }  // namespace
