@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "host/common/input_error.h"
@@ -95,10 +96,20 @@ std::optional<PassedOverCandidate> farthest_above_rating(
   for (const RunResult* run : runs) {
     const RunCurve& curve = run->curve;
     if (curve.validation_distance_m.size() != curve.iteration.size()) continue;
+    // Like with like: a candidate above the rating counts as passed over only when it walked
+    // farther on the validation postures than every candidate of its run within the rating,
+    // the kept design included (the judged final distance is on other postures and a finer step).
+    double farthest_within_m = -std::numeric_limits<double>::infinity();
     for (std::size_t index = 0; index < curve.iteration.size(); ++index) {
-      if (curve.validation_within_rated_torque[index]) continue;
-      if (!farthest || curve.validation_distance_m[index] > farthest->validation_distance_m) {
-        farthest = PassedOverCandidate{curve.validation_distance_m[index], curve.iteration[index]};
+      if (curve.validation_within_rated_torque[index]) {
+        farthest_within_m = std::max(farthest_within_m, curve.validation_distance_m[index]);
+      }
+    }
+    for (std::size_t index = 0; index < curve.iteration.size(); ++index) {
+      const double distance_m = curve.validation_distance_m[index];
+      if (curve.validation_within_rated_torque[index] || distance_m <= farthest_within_m) continue;
+      if (!farthest || distance_m > farthest->validation_distance_m) {
+        farthest = PassedOverCandidate{distance_m, curve.iteration[index]};
       }
     }
   }
@@ -187,10 +198,6 @@ std::vector<GroupStatistics> group_statistics(const SweepResults& results) {
     statistics.final_distance_std_m = final_figure.std;
     if (!evaluated.empty() && results.setup.base_config.train.validation_episodes > 0) {
       statistics.passed_over = farthest_above_rating(members);
-      if (statistics.passed_over &&
-          statistics.passed_over->validation_distance_m <= statistics.final_distance_mean_m) {
-        statistics.passed_over.reset();
-      }
     }
     groups.push_back(std::move(statistics));
   }

@@ -80,8 +80,9 @@ struct GroupStatistics {
   std::optional<double> physics_step_s;
   double training_wall_s = 0;  // summed over runs
   // Of any run, the farthest validated candidate above the rated torque, when the runs
-  // validated (train.validation_episodes > 0) and it walked farther than the mean final
-  // distance: what the selection, which prefers designs within the rating, set aside.
+  // validated (train.validation_episodes > 0) and it walked farther on the validation postures
+  // than every candidate of its run within the rating: what the selection, which prefers
+  // designs within the rating, set aside.
   std::optional<PassedOverCandidate> passed_over;
 };
 

@@ -200,9 +200,12 @@ TEST(GroupStatistics, NameTheFartherCandidateAboveTheRatingThatTheSelectionSetAs
   open_sweep(validated.path(), plan, config, test::model_path(), true);
   // Group 0 kept a 1.5 m design and passed over 9 m and 7 m above the rating; group 1's only
   // candidate above the rating walked less far than its design; group 2 stayed within it.
+  // Group 3's candidate above the rating validated farther than the kept design was judged
+  // (6 m against 4.6 m) but less far than the kept design validated (7 m): not passed over.
   write_run(validated.path(), plan.runs[0], {{2.0, true}, {9.0, false}, {7.0, false}}, 1.5);
   write_run(validated.path(), plan.runs[1], {{4.0, true}, {1.0, false}, {3.5, true}}, 3.0);
   write_run(validated.path(), plan.runs[2], {{4.0, true}, {12.0, true}, {3.5, true}}, 3.0);
+  write_run(validated.path(), plan.runs[3], {{7.0, true}, {6.0, false}, {5.0, true}}, 4.6);
   const std::vector<GroupStatistics> groups =
       group_statistics(load_sweep_results(validated.path()));
   ASSERT_TRUE(groups[0].passed_over.has_value());
@@ -210,7 +213,8 @@ TEST(GroupStatistics, NameTheFartherCandidateAboveTheRatingThatTheSelectionSetAs
   EXPECT_EQ(groups[0].passed_over->iteration, 2);
   EXPECT_FALSE(groups[1].passed_over.has_value());
   EXPECT_FALSE(groups[2].passed_over.has_value());
-  EXPECT_FALSE(groups[3].passed_over.has_value());  // not run
+  EXPECT_FALSE(groups[3].passed_over.has_value());
+  EXPECT_FALSE(groups[4].passed_over.has_value());  // not run
 
   // Chosen by training reward, without validation: the logs' validation fields mean nothing.
   config.train.validation_episodes = 0;
