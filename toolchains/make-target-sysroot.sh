@@ -48,9 +48,13 @@ rm -rf "$partial"
 mkdir -p "$partial/debs"
 # Every dependency of them, for ARCH (architecture-independent ones come as they are).
 # Architecture-independent packages (headers only, like nlohmann-json) have no :ARCH name.
+# The record is read whole before it is searched: with pipefail, `apt-cache show | grep -q`
+# fails when grep stops reading early and apt-cache dies of SIGPIPE, which made a header-only
+# package look architecture-dependent and left it out of the sysroot.
 requested=()
 for package in "${packages[@]}"; do
-  if apt-cache show "$package" 2>/dev/null | grep -qx 'Architecture: all'; then
+  record=$(apt-cache show --no-all-versions "$package" 2>/dev/null) || record=""
+  if grep -qx 'Architecture: all' <<< "$record"; then
     requested+=("$package")
   else
     requested+=("$package:$arch")
@@ -99,6 +103,12 @@ find "$partial/usr/lib/$triple/cmake" "$partial/usr/share" -name '*.cmake' -type
 # Debian 12 is merged-/usr: /lib and /bin are links into usr.
 for top in lib bin sbin; do
   [ -e "$partial/$top" ] || ln -s "usr/$top" "$partial/$top"
+done
+for package in "${packages[@]}"; do
+  grep -qx "Package: $package" "$admindir/status" || {
+    echo "make-target-sysroot.sh: $package is missing from the unpacked packages" >&2
+    exit 1
+  }
 done
 DPKG_ADMINDIR=$admindir dpkg-query -S "$dir/usr/lib/$triple/libfastrtps.so.2.9" > /dev/null || {
   echo "make-target-sysroot.sh: the sysroot's dpkg database does not know libfastrtps.so.2.9" >&2

@@ -5,7 +5,7 @@
 # Usage: cross_build.sh SOURCE_DIR BUILD_DIR TRIPLE [--sysroot]
 #   --sysroot: build against a target sysroot with Fast DDS (toolchains/make-target-sysroot.sh),
 #   so the program has DDS telemetry and its Depends come from the target's dpkg database. The
-#   sysroot is made once and kept in ${EP_SYSROOT_CACHE:-~/.cache/ep-sysroot}/ARCH-bookworm-v2.
+#   sysroot is made once and kept in ${EP_SYSROOT_CACHE:-~/.cache/ep-sysroot}/ARCH-bookworm-v3.
 #   Without it: the multiarch build (the :ARCH libraries beside the host's), without DDS.
 set -euo pipefail
 source_dir=$1
@@ -26,7 +26,7 @@ sysroot=
 if [ "$with_sysroot" = --sysroot ]; then
   # The layout version (v2: with its dpkg database) names the folder, so an older cache is
   # not mistaken for this one.
-  sysroot=${EP_SYSROOT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ep-sysroot}/$arch-bookworm-v2
+  sysroot=${EP_SYSROOT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ep-sysroot}/$arch-bookworm-v3
   if [ ! -d "$sysroot" ]; then
     started=$(date +%s)
     mkdir -p "$(dirname "$sysroot")"
