@@ -24,8 +24,8 @@ esac
 options=()
 sysroot=
 if [ "$with_sysroot" = --sysroot ]; then
-  # The layout version (v2: with its dpkg database) names the folder, so an older cache is
-  # not mistaken for this one.
+  # The layout version (v2: with its dpkg database; v3: every requested package, checked) names
+  # the folder, so an older cache is not mistaken for this one.
   sysroot=${EP_SYSROOT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ep-sysroot}/$arch-bookworm-v3
   if [ ! -d "$sysroot" ]; then
     started=$(date +%s)
