@@ -6,6 +6,8 @@
 
 #include <memory>
 
+#include <gtest/gtest.h>
+
 #include "host/design/design_file.h"
 #include "host/sim/design_model.h"
 #include "tests/support/paths.h"
@@ -24,5 +26,18 @@ inline std::unique_ptr<ShortWalk> short_walk_of_trained_design() {
   RobotModel robot = load_design_model(file, file.config);
   return std::make_unique<ShortWalk>(ShortWalk{std::move(file), std::move(robot)});
 }
+
+// A suite whose tests share one short walk: the model is loaded once for the suite, not once a
+// test. Suites derive from it and add their own small options.
+class ShortWalkTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { walk_ = short_walk_of_trained_design(); }
+  static void TearDownTestSuite() { walk_.reset(); }
+  static const DesignFile& file() { return walk_->file; }
+  static const RobotModel& robot() { return walk_->robot; }
+
+ private:
+  static inline std::unique_ptr<ShortWalk> walk_;
+};
 
 }  // namespace ep::test

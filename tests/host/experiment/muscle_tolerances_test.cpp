@@ -20,14 +20,8 @@
 namespace ep::experiment {
 namespace {
 
-class MuscleTolerancesTest : public ::testing::Test {
+class MuscleTolerancesTest : public test::ShortWalkTest {
  protected:
-  static void SetUpTestSuite() {
-    walk_ = test::short_walk_of_trained_design().release();
-    file_ = &walk_->file;
-    robot_ = &walk_->robot;
-  }
-  static void TearDownTestSuite() { delete walk_; }
   static ToleranceOptions small() {
     ToleranceOptions options;
     options.postures = 2;
@@ -36,9 +30,6 @@ class MuscleTolerancesTest : public ::testing::Test {
     options.threads = 2;
     return options;
   }
-  static inline test::ShortWalk* walk_ = nullptr;
-  static inline DesignFile* file_ = nullptr;
-  static inline RobotModel* robot_ = nullptr;
 };
 
 TEST_F(MuscleTolerancesTest, DrawsEveryMuscleWithinItsToleranceAndLeavesTheRestAsDrawn) {
@@ -49,7 +40,7 @@ TEST_F(MuscleTolerancesTest, DrawsEveryMuscleWithinItsToleranceAndLeavesTheRestA
     for (MuscleTolerance& muscle : tolerances) {
       muscle = {random.uniform(0, 20), random.uniform(0, 3), random.uniform(0, 0.5)};
     }
-    const BuiltRobot drawn = draw_robot(variations, *robot_, 100 + std::uint64_t(trial));
+    const BuiltRobot drawn = draw_robot(variations, robot(), 100 + std::uint64_t(trial));
     BuiltRobot robot = drawn;
     draw_muscles_within(robot, tolerances, std::uint64_t(trial));
     BuiltRobot again = drawn;
@@ -78,10 +69,10 @@ TEST_F(MuscleTolerancesTest, DrawsEveryMuscleWithinItsToleranceAndLeavesTheRestA
 TEST_F(MuscleTolerancesTest, EachToleranceIsTheLargestLadderValueThatWalksAtBothSigns) {
   const RobotVariations variations = read_variations_file(test::default_variations_path());
   const ToleranceResult result =
-      analyse_muscle_tolerances(file_->design, *robot_, file_->config, variations, small());
-  train::PopulationEvaluator evaluator(*robot_, file_->config, 2);
+      analyse_muscle_tolerances(file().design, robot(), file().config, variations, small());
+  train::PopulationEvaluator evaluator(robot(), file().config, 2);
   const std::vector<std::uint64_t> postures = {1000, 1001};
-  BuiltRobot base = nominal_robot(*robot_);
+  BuiltRobot base = nominal_robot(robot());
   base.quantize_sensing = variations.quantize_sensing;
   auto walks = [&](std::size_t row, double rate, double length) {
     std::vector<BuiltRobot> robots = {base, base};
@@ -91,8 +82,8 @@ TEST_F(MuscleTolerancesTest, EachToleranceIsTheLargestLadderValueThatWalksAtBoth
       robots[1].spring_rate_percent[leg][row] = -rate;
       robots[1].natural_length_mm[leg][row] = -length;
     }
-    return summarize_episodes(evaluator.evaluate_on_robots(file_->design, robots, postures),
-                              file_->config.actuator)
+    return summarize_episodes(evaluator.evaluate_on_robots(file().design, robots, postures),
+                              file().config.actuator)
         .all_succeeded;
   };
   const std::vector<double> rates = spring_rate_ladder_percent();
@@ -129,7 +120,7 @@ TEST_F(MuscleTolerancesTest, StopsWhenExactMusclesFailOnTheRestOfTheRobot) {
   RobotVariations variations;
   variations.ground_friction = {0.02, 0.02};  // ice: nothing walks
   const ToleranceResult result =
-      analyse_muscle_tolerances(file_->design, *robot_, file_->config, variations, small());
+      analyse_muscle_tolerances(file().design, robot(), file().config, variations, small());
   ASSERT_EQ(result.checks.size(), 2u);
   EXPECT_EQ(result.checks[0].factor, 1.0);
   EXPECT_EQ(result.checks[1].factor, 0.0);
@@ -141,13 +132,13 @@ TEST_F(MuscleTolerancesTest, StopsWhenExactMusclesFailOnTheRestOfTheRobot) {
 }
 
 TEST_F(MuscleTolerancesTest, MeetsTheCheckAtOnceWhenEveryRobotWalks) {
-  DesignFile lenient = *file_;
+  DesignFile lenient = file();
   lenient.config.reward.success_distance_m = -100.0;  // any unfallen episode succeeds
   lenient.config.episode.control_steps = 40;
   const RobotVariations nominal =
       read_variations_file(test::source_dir() / "models" / "variations" / "nominal.toml");
   const ToleranceResult result =
-      analyse_muscle_tolerances(lenient.design, *robot_, lenient.config, nominal, small());
+      analyse_muscle_tolerances(lenient.design, robot(), lenient.config, nominal, small());
   ASSERT_EQ(result.checks.size(), 1u);
   EXPECT_TRUE(result.met);
   EXPECT_EQ(result.checks[0].success_rate, 1.0);
@@ -159,12 +150,12 @@ TEST_F(MuscleTolerancesTest, RefusesAConventionalDesignAndOptionsOutOfSense) {
   ToleranceOptions options = small();
   options.tightening_factor = 1.5;
   EXPECT_THROW(
-      analyse_muscle_tolerances(file_->design, *robot_, file_->config, variations, options),
+      analyse_muscle_tolerances(file().design, robot(), file().config, variations, options),
       InputError);
-  Design conventional = file_->design;
+  Design conventional = file().design;
   conventional.kind = ControllerKind::conventional;
   conventional.body.reset();
-  EXPECT_THROW(analyse_muscle_tolerances(conventional, *robot_, file_->config, variations, small()),
+  EXPECT_THROW(analyse_muscle_tolerances(conventional, robot(), file().config, variations, small()),
                InputError);
 }
 

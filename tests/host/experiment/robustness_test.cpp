@@ -18,14 +18,8 @@
 namespace ep::experiment {
 namespace {
 
-class RobustnessTest : public ::testing::Test {
+class RobustnessTest : public test::ShortWalkTest {
  protected:
-  static void SetUpTestSuite() {
-    walk_ = test::short_walk_of_trained_design().release();
-    file_ = &walk_->file;
-    robot_ = &walk_->robot;
-  }
-  static void TearDownTestSuite() { delete walk_; }
   static RobustnessOptions small() {
     RobustnessOptions options;
     options.points = 5;
@@ -34,11 +28,7 @@ class RobustnessTest : public ::testing::Test {
     options.threads = 2;
     return options;
   }
-  static inline test::ShortWalk* walk_ = nullptr;
-  static inline DesignFile* file_ = nullptr;
-  static inline RobotModel* robot_ = nullptr;
 };
-
 
 TEST_F(RobustnessTest, SweepsEachFreeQuantityOverItsRangeWithTheNominalValueAmongThePoints) {
   test::TemporaryDirectory directory;
@@ -47,7 +37,7 @@ TEST_F(RobustnessTest, SweepsEachFreeQuantityOverItsRangeWithTheNominalValueAmon
                       "format = \"ep-variations\"\nversion = 1\n[ground]\nfriction = [0.05, 1.2]\n"
                       "[motors]\nlatency_periods = [0, 2]\n"));
   const RobustnessResult result =
-      run_robustness(file_->design, *robot_, file_->config, variations, small());
+      run_robustness(file().design, robot(), file().config, variations, small());
   ASSERT_EQ(result.parameters.size(), 2u);  // the fixed ones are not swept
   const ParameterSweep& friction = result.parameters[0];
   EXPECT_EQ(friction.name, "ground.friction");
@@ -63,7 +53,7 @@ TEST_F(RobustnessTest, SweepsEachFreeQuantityOverItsRangeWithTheNominalValueAmon
     for (std::size_t index = 0; index < sweep.values.size(); ++index) {
       EXPECT_LE(sweep.min_distance_m[index], sweep.mean_distance_m[index]);
       EXPECT_EQ(sweep.passing[index],
-                sweep.min_distance_m[index] > file_->config.reward.success_distance_m);
+                sweep.min_distance_m[index] > file().config.reward.success_distance_m);
     }
     // The passing range is the run of passing values that holds the nominal one.
     if (sweep.passing_range) {
@@ -90,7 +80,7 @@ TEST_F(RobustnessTest, TheMonteCarloNamesWhatTheFailingRobotsDrew) {
   options.points = 2;
   options.robots = 12;
   const RobustnessResult result =
-      run_robustness(file_->design, *robot_, file_->config, variations, options);
+      run_robustness(file().design, robot(), file().config, variations, options);
   ASSERT_EQ(result.monte_carlo.factors.size(), 1u);  // only the quantity that is drawn
   const MonteCarloFactor& friction = result.monte_carlo.factors[0];
   EXPECT_EQ(friction.name, "ground.friction");
@@ -118,10 +108,10 @@ TEST_F(RobustnessTest, TheSameStudyGivesTheSameFiguresAndReadsBackFromItsJson) {
   RobustnessOptions options = small();
   options.points = 2;
   const RobustnessResult first =
-      run_robustness(file_->design, *robot_, file_->config, variations, options);
+      run_robustness(file().design, robot(), file().config, variations, options);
   options.threads = 1;
   const RobustnessResult second =
-      run_robustness(file_->design, *robot_, file_->config, variations, options);
+      run_robustness(file().design, robot(), file().config, variations, options);
   EXPECT_EQ(robustness_json(first), robustness_json(second));  // any thread count
   EXPECT_EQ(first.parameters.size(), 12u);
   EXPECT_EQ(robustness_json(robustness_from_json(robustness_json(first))), robustness_json(first));
@@ -132,7 +122,9 @@ TEST_F(RobustnessTest, TheSameStudyGivesTheSameFiguresAndReadsBackFromItsJson) {
   const std::string page = report::robustness_markdown(first, "the design", "ep robustness x", 1);
   for (const ParameterSweep& sweep : first.parameters) {
     EXPECT_NE(page.find(sweep.name), std::string::npos) << sweep.name;
-    EXPECT_NE(report::parameter_sweep_svg(sweep, file_->config.reward.success_distance_m).find("<svg"), std::string::npos);
+    EXPECT_NE(
+        report::parameter_sweep_svg(sweep, file().config.reward.success_distance_m).find("<svg"),
+        std::string::npos);
   }
 }
 
