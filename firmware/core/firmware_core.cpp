@@ -124,11 +124,15 @@ FrameVerdict FirmwareCore::on_sync(const can::Frame& frame) {
   // One producer, one SYNC per command cycle. A second producer's SYNC comes before the last one
   // was acted on, or before this firmware's frames of its last tick were on the bus (their
   // echoes back, where the bus echoes), or between the replies and the plant's SYNC; and, where
-  // frames carry time, too soon after the last.
-  bool early = sync_since_tick_ || (bus_echoes_ && unechoed_frames_ > 0);
+  // frames carry time, too soon after the last. Not before the first tick: the SYNCs that came
+  // while the firmware was still starting (its bus was open, its loop not yet running) are the
+  // producer's ticks it was not there for, however many queued up; the first tick starts at the
+  // oldest of them.
+  const bool before_first_tick = ticks_ == 0;
+  bool early = !before_first_tick && (sync_since_tick_ || (bus_echoes_ && unechoed_frames_ > 0));
   early |= unanswered_between_answered();
   if (frame.timestamp_ns != 0) {
-    if (last_sync_ns_ != 0 && weights_ != nullptr) {
+    if (last_sync_ns_ != 0 && weights_ != nullptr && !before_first_tick) {
       const double interval_ns = double(frame.timestamp_ns - last_sync_ns_);
       const double period_ns = 1e3 * double(weights_->control_period_us);
       early |= interval_ns < config_.early_sync_fraction * period_ns;

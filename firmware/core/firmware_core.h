@@ -123,7 +123,8 @@ class FirmwareCore {
   // the bus (their echoes back, where the bus echoes); in RUN, the second SYNC in a while that
   // no motor had answered since the tick before, coming after one that had been answered; or
   // one sooner than config.early_sync_fraction of the period after the last (by the frames'
-  // timestamps).
+  // timestamps). SYNCs before the first tick (queued while the firmware started) are none of
+  // these.
   // A command to one of the motors that is not this firmware's own echo: foreign_master.
   // Causes raised here take effect at the next tick.
   FrameVerdict on_frame(const can::Frame& frame);

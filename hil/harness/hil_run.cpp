@@ -218,12 +218,15 @@ void record_safe_state(SeedOutcome& result, const BusPlant& plant, bool ticks_di
 void check_recording(SeedOutcome& result, const Bench& bench,
                      const std::vector<LoggedFrame>& recording) {
   result.bit_exact = check_bit_exact(recording, bench.weights, bench.motors);
-  if (!result.bit_exact->passed()) {
+  const BitExactResult& bit_exact = *result.bit_exact;
+  if (bit_exact.ticks_checked == 0) {
+    result.failures.push_back(seed_failure(
+        result, "bit-exact check: no tick to check (the firmware never commanded every motor)"));
+  } else if (!bit_exact.passed()) {
     result.failures.push_back(seed_failure(
         result,
-        "bit-exact check: " +
-            std::to_string(result.bit_exact->ticks_checked - result.bit_exact->ticks_matching) +
-            " of " + std::to_string(result.bit_exact->ticks_checked) +
+        "bit-exact check: " + std::to_string(bit_exact.ticks_checked - bit_exact.ticks_matching) +
+            " of " + std::to_string(bit_exact.ticks_checked) +
             " ticks differ from the fixed-point reference"));
   }
 }

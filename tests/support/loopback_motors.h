@@ -62,12 +62,17 @@ class LoopbackMotors final : public firmware::FrameBus {
 
   void wait_readable(std::int64_t /*timeout_ns*/) override {
     if (sync_every_wait && (sync_frame_limit == 0 || sync_frames_sent < sync_frame_limit)) {
-      ++sync_frames_sent;
-      can::Frame sync;
-      sync.id = motor::kSyncCanId;
-      sync.size = sync_size;
-      push(sync);
+      send_sync();
     }
+  }
+
+  // A SYNC onto the bus now (also before the loop runs: a producer already ticking).
+  void send_sync() {
+    ++sync_frames_sent;
+    can::Frame sync;
+    sync.id = motor::kSyncCanId;
+    sync.size = sync_size;
+    push(sync);
   }
 
   std::array<bool, 6> armed{};

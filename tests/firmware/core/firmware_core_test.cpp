@@ -506,6 +506,37 @@ TEST_F(FirmwareCoreTest, ASecondSyncBeforeTheTickOrItsFramesWereOnTheBusIsASecon
   EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
 }
 
+// A producer that was ticking before the firmware's loop ran (its bus open, the loop still
+// starting): the SYNCs queued meanwhile, close together in time, start one tick, and the rules
+// apply from that tick on.
+TEST_F(FirmwareCoreTest, SyncsQueuedBeforeTheFirstTickStartItAndAreNoSecondProducer) {
+  const std::int64_t period_ns = 1000 * std::int64_t(weights_.control_period_us);
+  for (const double early_sync_fraction : {0.25, 0.0}) {
+    config_.early_sync_fraction = early_sync_fraction;
+    ASSERT_EQ(core_.start(&weights_, config_), State::arming);
+    std::int64_t now_ns = 1'000'000'000;
+    for (int queued = 0; queued < 5; ++queued) {
+      EXPECT_EQ(core_.on_frame(sync_frame(now_ns + queued * 1000)), FrameVerdict::sync);
+    }
+    now_ns += 4 * 1000;
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::arming);
+    now_ns += period_ns;
+    EXPECT_EQ(core_.on_frame(sync_frame(now_ns)), FrameVerdict::sync);
+    reply_all();
+    core_.tick();
+    ASSERT_EQ(core_.state(), State::run);
+    EXPECT_EQ(core_.bus_counters().early_syncs, 0u);
+    // Once ticking, two SYNCs before one tick are a second producer again.
+    now_ns += period_ns;
+    EXPECT_EQ(core_.on_frame(sync_frame(now_ns)), FrameVerdict::sync);
+    EXPECT_EQ(core_.on_frame(sync_frame(now_ns + period_ns / 2)), FrameVerdict::sync);
+    reply_all();
+    expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+    EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
+  }
+}
+
 // Lockstep's order: the replies to the last tick's commands, then SYNC, then the tick. A second
 // producer's SYNCs fall between, where no motor has answered yet.
 TEST_F(FirmwareCoreTest, SyncsNoMotorAnsweredBetweenAnsweredOnesAreASecondProducer) {

@@ -109,6 +109,20 @@ TEST_F(ControlLoopTest, FollowsSyncFramesInLockstep) {
   EXPECT_EQ(core_.state(), State::run);
 }
 
+// The bus opens before the loop runs (DDS, memory locking in between): a producer's SYNCs of
+// that time wait in the queue, and the loop's first tick finds them all.
+TEST_F(ControlLoopTest, SyncsQueuedBeforeTheLoopRanStartItsFirstTickWithoutSafe) {
+  options_.source = TickSource::sync;
+  options_.max_ticks = 50;
+  for (int queued = 0; queued < 3; ++queued) motors_.send_sync();
+  motors_.sync_every_wait = true;
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(statistics_.ticks, 50u);
+  EXPECT_EQ(statistics_.sync_timeouts, 0u);
+  EXPECT_EQ(core_.bus_counters().early_syncs, 0u);
+  EXPECT_EQ(core_.state(), State::run);
+}
+
 TEST_F(ControlLoopTest, FramesOnTheSyncIdThatAreNotEmptyStartNoTickAndGoSafe) {
   options_.source = TickSource::sync;
   options_.sync_timeout_ns = 2000000;
