@@ -3,14 +3,12 @@
 # runs the firmware as a separate program and never links it.
 add_library(ep_hil STATIC
   check/bit_exact_check.cpp
-  check/candump_file.cpp
   check/release_check.cpp
   harness/bench_drivers.cpp
   harness/firmware_process.cpp
   harness/hil_judgement.cpp
   harness/hil_run.cpp
   plant/bus_plant.cpp
-  plant/candump_log.cpp
   plant/emulated_motor.cpp
   rogue/rogue_node.cpp
   scenario/scenario.cpp

@@ -14,7 +14,7 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # (tests/architecture/check_dependency_rule.sh checks the same on the #include lines):
 #   common <- config <- control <- design <- sim <- train <- experiment <- report <- export
 #   common <- optimize <- train;  common <- weights <- export;  sim, report <- render
-#   common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
+#   sim <- identify;  common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
 # ep_host_add(NAME <folder> SOURCES <files...> PUBLIC <targets...> PRIVATE <targets...>)
 function(ep_host_add)
   cmake_parse_arguments(LIBRARY "" "NAME" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
@@ -26,8 +26,8 @@ function(ep_host_add)
 endfunction()
 
 ep_host_add(NAME common
-  SOURCES common/atomic_file.cpp common/file_hash.cpp common/json_file.cpp
-          common/number_text.cpp
+  SOURCES common/atomic_file.cpp common/candump_file.cpp common/candump_log.cpp
+          common/file_hash.cpp common/json_file.cpp common/number_text.cpp
   PUBLIC nlohmann_json::nlohmann_json)
 ep_host_add(NAME config
   SOURCES config/command_line.cpp config/settings.cpp config/toml_config.cpp
@@ -55,6 +55,11 @@ ep_host_add(NAME experiment
           experiment/sweep_results.cpp
           experiment/sweep_runner.cpp
   PUBLIC ep::host_train)
+# The robot on its calibration stand: the plan's design and checks, and the identification of a
+# built robot from a stand recording.
+ep_host_add(NAME identify
+  SOURCES identify/plan_command_source.cpp identify/plan_design.cpp identify/plan_file.cpp
+  PUBLIC ep::host_sim)
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
           report/html_report.cpp report/leg_drawing.cpp report/markdown_report.cpp
@@ -102,6 +107,7 @@ endif()
 
 add_executable(ep
   cli/body_command.cpp
+  cli/calibration_plan_command.cpp
   cli/config_options.cpp
   cli/default_model.cpp
   cli/ep_main.cpp
@@ -125,7 +131,8 @@ if(TARGET ep_host_telemetry)
   target_link_libraries(ep PRIVATE ep::host_telemetry)
 endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(ep PRIVATE ep::host_export ep::host_render ep::host_report ep_warnings)
+target_link_libraries(ep PRIVATE ep::host_export ep::host_render ep::host_report ep::host_identify
+                      ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models
         COMPONENT host)

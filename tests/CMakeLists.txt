@@ -25,6 +25,8 @@ ep_add_test(NAME shared_test
                     shared/motor/torque_speed_envelope_test.cpp
                     shared/motor/mit_protocol_test.cpp shared/motor/actuators_file_test.cpp
                     shared/fixed/actuators_fit_test.cpp shared/util/json_reader_test.cpp
+                    shared/calibration/calibration_plan_test.cpp
+                    shared/calibration/calibration_plan_file_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 
@@ -89,7 +91,7 @@ if(EP_BUILD_HOST)
   # The HIL harness's parts that need no CAN bus: drivers, scenarios, recordings, checks.
   ep_add_test(NAME hil_unit_test
               SOURCES hil/plant/emulated_motor_test.cpp hil/scenario/scenario_test.cpp
-                      hil/check/candump_file_test.cpp hil/check/bit_exact_check_test.cpp
+                      hil/check/bit_exact_check_test.cpp
                       hil/check/release_check_test.cpp hil/dbc/dbc_file_test.cpp
                       hil/harness/hil_judgement_test.cpp hil/harness/bench_drivers_test.cpp
               LABELS unit
@@ -175,6 +177,7 @@ if(EP_BUILD_HOST)
                       host/design/design_file_test.cpp
                       host/sim/reward_test.cpp
                       host/common/atomic_file_test.cpp
+                      host/common/candump_file_test.cpp
                       host/report/figures_test.cpp
                       host/report/report_tables_test.cpp
               LABELS unit
@@ -213,6 +216,10 @@ if(EP_BUILD_HOST)
                       host/sim/leg_geometry_test.cpp
               LABELS integration
               LIBRARIES ep::host_sim)
+  ep_add_test(NAME host_identify_test
+              SOURCES host/identify/stand_test.cpp
+              LABELS integration
+              LIBRARIES ep::host_identify)
   # Tests that run the built `ep` program (tests/support/run_ep.h).
   function(ep_add_cli_test name source)
     ep_add_test(NAME ${name} SOURCES ${source} LABELS integration LIBRARIES ep::host_experiment)

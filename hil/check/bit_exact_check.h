@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "hil/check/candump_file.h"
+#include "host/common/candump_file.h"
 #include "hil/plant/emulated_motor.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/robot_controller_step.h"

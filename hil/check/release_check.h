@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "hil/check/candump_file.h"
+#include "host/common/candump_file.h"
 #include "hil/plant/emulated_motor.h"
 #include "shared/robot/robot_layout.h"
 

@@ -14,7 +14,7 @@
 #include "hil/harness/firmware_process.h"
 #include "hil/harness/hil_judgement.h"
 #include "hil/plant/bus_plant.h"
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_log.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 #include "host/config/settings.h"

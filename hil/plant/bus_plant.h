@@ -25,7 +25,7 @@
 #include <random>
 #include <vector>
 
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_log.h"
 #include "hil/plant/emulated_motor.h"
 #include "hil/rogue/rogue_node.h"
 #include "hil/scenario/scenario.h"

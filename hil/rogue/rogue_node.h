@@ -14,7 +14,7 @@
 #include <optional>
 #include <span>
 
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_log.h"
 #include "hil/plant/emulated_motor.h"
 #include "hil/scenario/scenario.h"
 #include "shared/can/can_socket.h"

@@ -27,5 +27,6 @@ int run_telemetry(std::span<const std::string> arguments);
 int run_hil(std::span<const std::string> arguments);
 int run_robustness(std::span<const std::string> arguments);
 int run_retune(std::span<const std::string> arguments);
+int run_calibration_plan(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

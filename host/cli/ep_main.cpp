@@ -19,6 +19,8 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_robustness},
     {"retune", "Re-train a design's controller for the body as it was built (measured).",
      ep::cli::run_retune},
+    {"calibration-plan", "Write the stand excitation a built robot plays for ep identify.",
+     ep::cli::run_calibration_plan},
     {"sweep", "Run the paper's experiment A or C: a resumable grid of training runs.",
      ep::cli::run_sweep},
     {"report", "Write a sweep's plots, tables, leg drawing and gait GIF as one HTML page.",
@@ -43,7 +45,7 @@ void print_usage() {
       "ep: the Embodied Perceptron co-design toolchain\n\n"
       "Usage: ep COMMAND [ARGS...]\n       ep COMMAND --help\n\nCommands:\n");
   for (const ep::cli::Command& command : kCommands) {
-    std::printf("  %-9s %s\n", std::string(command.name).c_str(),
+    std::printf("  %-16s %s\n", std::string(command.name).c_str(),
                 std::string(command.summary).c_str());
   }
   std::printf(

@@ -4,8 +4,8 @@
 
 namespace ep {
 
-RobotModel load_design_model(const DesignFile& file, const RunConfig& config) {
-  RobotModel robot = RobotModel::load(file.model_path, config);
+RobotModel load_design_model(const DesignFile& file, const RunConfig& config, Mount mount) {
+  RobotModel robot = RobotModel::load(file.model_path, config, mount);
   check_model_hash(file, sha256_file_hex(file.model_path));
   return robot;
 }

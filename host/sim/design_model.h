@@ -8,6 +8,7 @@
 namespace ep {
 
 // Throws InputError when the model cannot be loaded or its SHA-256 differs from the design's.
-RobotModel load_design_model(const DesignFile& file, const RunConfig& config);
+RobotModel load_design_model(const DesignFile& file, const RunConfig& config,
+                             Mount mount = Mount::floor);
 
 }  // namespace ep

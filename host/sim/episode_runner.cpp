@@ -60,8 +60,9 @@ void EpisodeRunner::reset(std::uint64_t seed) {
         random.uniform(config_.episode.initial_angle_min_rad[std::size_t(joint)],
                        config_.episode.initial_angle_max_rad[std::size_t(joint)]);
   }
-  // Bent legs can reach below the floor: lift the whole robot so it starts just above it.
   mj_forward(&model, &data);
+  if (robot_.on_stand()) return;  // the feet hang above the floor
+  // Bent legs can reach below the floor: lift the whole robot so it starts just above it.
   double deepest_m = 0.0;
   for (int contact = 0; contact < data.ncon; ++contact) {
     deepest_m = std::min(deepest_m, data.contact[contact].dist);
@@ -294,15 +295,18 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
   if (!command_source) command_source = &design_command;
   const EpisodeSetup setup = set_up(design, built);
   const mjModel& model = *model_;
+  // On the stand the torso does not move: no distance, no fall.
   const int root = robot_.root_qpos_address();
+  auto torso_x_m = [&] { return root < 0 ? 0.0 : data.qpos[root]; };
+  auto torso_y_m = [&] { return root < 0 ? 0.0 : data.qpos[root + 1]; };
 
   reset(seed);
   EpisodeTotals totals;
   totals.warnings_at_start = all_warnings(data);
   const int divergence_at_start = divergence_warnings(data);
   if (recording) start_recording(*recording);
-  totals.start_x_m = totals.last_x_m = data.qpos[root];
-  totals.start_y_m = totals.last_y_m = data.qpos[root + 1];
+  totals.start_x_m = totals.last_x_m = torso_x_m();
+  totals.start_y_m = totals.last_y_m = torso_y_m();
 
   EpisodeResult result;
   JointState joints;
@@ -339,9 +343,9 @@ EpisodeResult EpisodeRunner::run(const Design& design, std::uint64_t seed,
       result.fell = true;
       break;
     }
-    totals.last_x_m = data.qpos[root];
-    totals.last_y_m = data.qpos[root + 1];
-    if (fell(result)) break;
+    totals.last_x_m = torso_x_m();
+    totals.last_y_m = torso_y_m();
+    if (root >= 0 && fell(result)) break;
   }
   score(design, totals, result);
   return result;

@@ -1,6 +1,7 @@
 #include "host/sim/robot_model.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -32,6 +33,14 @@ std::string describe(double value) {
   return stream.str();
 }
 
+// A number as MJCF text that reads back to the same double.
+std::string describe_exactly(double value) {
+  std::ostringstream stream;
+  stream.precision(17);
+  stream << value;
+  return stream.str();
+}
+
 class Binder {
  public:
   Binder(const mjModel& model, const std::filesystem::path& path) : model_(model), path_(path) {}
@@ -57,12 +66,14 @@ class Binder {
   const std::filesystem::path& path_;
 };
 
-ModelHandle load_mjcf(const std::filesystem::path& path) {
-  install_mujoco_message_handlers();
+void require_model_file(const std::filesystem::path& path) {
   std::error_code error_code;
   if (!std::filesystem::is_regular_file(path, error_code)) {
     throw InputError("model '" + path.string() + "' does not exist or is not a file");
   }
+}
+
+ModelHandle load_mjcf(const std::filesystem::path& path) {
   char error[1024] = "";
   ModelHandle model(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   if (!model) throw InputError("cannot load model '" + path.string() + "': " + error);
@@ -90,37 +101,86 @@ bool tendons_carry_no_force(const mjModel& m) {
   return true;
 }
 
-// The MJCF at `path` compiled again without its top-level <tendon> sections, from memory; null
-// when the file includes others (their tendons would come back) or does not compile so.
-ModelHandle compile_without_tendons(const std::filesystem::path& path) {
-  tinyxml2::XMLDocument document;
-  if (document.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return nullptr;
-  tinyxml2::XMLElement* root = document.RootElement();
-  if (!root || root->FirstChildElement("include")) return nullptr;
-  while (tinyxml2::XMLElement* tendons = root->FirstChildElement("tendon")) {
-    root->DeleteChild(tendons);
-  }
+// An MJCF document compiled from memory under `name`; null when it does not compile, with
+// MuJoCo's message in `error`.
+ModelHandle compile_document(const tinyxml2::XMLDocument& document, const std::string& name,
+                             std::string& error) {
   tinyxml2::XMLPrinter printer;
   document.Print(&printer);
   // mjVFS holds 2000 file names of 1000 characters: too large for the stack.
   auto files = std::make_unique<mjVFS>();
   mj_defaultVFS(files.get());
-  const std::string name = path.filename().string();
   const int size = printer.CStrSize() - 1;  // without the terminating zero
-  if (mj_makeEmptyFileVFS(files.get(), name.c_str(), size) != 0) return nullptr;
+  if (mj_makeEmptyFileVFS(files.get(), name.c_str(), size) != 0) {
+    error = "cannot hold the model in memory";
+    return nullptr;
+  }
   std::memcpy(files->filedata[mj_findFileVFS(files.get(), name.c_str())], printer.CStr(),
               std::size_t(size));
-  char error[1024] = "";
-  ModelHandle model(mj_loadXML(name.c_str(), files.get(), error, sizeof error));
+  char message[1024] = "";
+  ModelHandle model(mj_loadXML(name.c_str(), files.get(), message, sizeof message));
   mj_deleteVFS(files.get());
+  error = message;
   return model;
 }
 
-// The model episodes step (RobotModel::physics_model): `full` without its tendons when they
-// carry no force and the rest compiles identically, else a copy of `full`.
-ModelHandle physics_model_of(const std::filesystem::path& path, const mjModel& full) {
-  if (full.ntendon > 0 && tendons_carry_no_force(full)) {
-    ModelHandle stripped = compile_without_tendons(path);
+// The MJCF at `path` as a document; null when it does not parse or includes other files
+// (their contents would be lost when it is compiled from memory).
+std::unique_ptr<tinyxml2::XMLDocument> self_contained_document(const std::filesystem::path& path) {
+  auto document = std::make_unique<tinyxml2::XMLDocument>();
+  if (document->LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return nullptr;
+  const tinyxml2::XMLElement* root = document->RootElement();
+  if (!root || root->FirstChildElement("include")) return nullptr;
+  return document;
+}
+
+// The body element named `name` anywhere below `element`; null when there is none.
+tinyxml2::XMLElement* find_body(tinyxml2::XMLElement* element, const char* name) {
+  for (tinyxml2::XMLElement* child = element->FirstChildElement(); child;
+       child = child->NextSiblingElement()) {
+    if (std::strcmp(child->Name(), "body") == 0 && child->Attribute("name", name)) return child;
+    if (tinyxml2::XMLElement* found = find_body(child, name)) return found;
+  }
+  return nullptr;
+}
+
+// The document on the stand: the torso's free joint removed (a body without a joint is welded
+// to its parent, the world) and the torso raised by kStandLiftM. Throws InputError naming what
+// is missing.
+void mount_on_stand(tinyxml2::XMLDocument& document, const std::filesystem::path& path) {
+  tinyxml2::XMLElement* world = document.RootElement()->FirstChildElement("worldbody");
+  tinyxml2::XMLElement* torso = world ? find_body(world, "torso") : nullptr;
+  tinyxml2::XMLElement* root = torso ? torso->FirstChildElement("freejoint") : nullptr;
+  if (!root) {
+    throw InputError("model '" + path.string() +
+                     "': the stand needs body 'torso' with a <freejoint> in its MJCF");
+  }
+  torso->DeleteChild(root);
+  double x = 0, y = 0, z = 0;
+  if (const char* position = torso->Attribute("pos")) {
+    if (std::sscanf(position, "%lf %lf %lf", &x, &y, &z) != 3) {
+      throw InputError("model '" + path.string() + "': body 'torso' has pos \"" +
+                       std::string(position) + "\", not three numbers");
+    }
+  }
+  const std::string raised = describe_exactly(x) + " " + describe_exactly(y) + " " +
+                             describe_exactly(z + kStandLiftM);
+  torso->SetAttribute("pos", raised.c_str());
+}
+
+// The model episodes step (RobotModel::physics_model): `full` compiled again from `document`
+// (the MJCF it was compiled from; null when it could not be read so) without its top-level
+// <tendon> sections, when they carry no force and the rest compiles identically; else a copy
+// of `full`. Takes the tendons out of `document`.
+ModelHandle physics_model_of(tinyxml2::XMLDocument* document, const std::string& name,
+                             const mjModel& full) {
+  if (document && full.ntendon > 0 && tendons_carry_no_force(full)) {
+    tinyxml2::XMLElement* root = document->RootElement();
+    while (tinyxml2::XMLElement* tendons = root->FirstChildElement("tendon")) {
+      root->DeleteChild(tendons);
+    }
+    std::string error;
+    ModelHandle stripped = compile_document(*document, name, error);
     if (stripped && stripped->ntendon == 0 && stripped->nq == full.nq && stripped->nv == full.nv &&
         stripped->nbody == full.nbody && stripped->njnt == full.njnt &&
         stripped->ngeom == full.ngeom && stripped->nsite == full.nsite && stripped->nu == full.nu &&
@@ -216,15 +276,34 @@ void check_muscle_topology(const mjModel& m, const mjData& data, const Binder& b
 
 }  // namespace
 
-RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& config) {
-  ModelHandle model = load_mjcf(path);
+RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& config,
+                            Mount mount) {
+  install_mujoco_message_handlers();
+  require_model_file(path);
+  std::unique_ptr<tinyxml2::XMLDocument> document = self_contained_document(path);
+  const std::string name = path.filename().string();
+  ModelHandle model;
+  if (mount == Mount::stand) {
+    if (!document) {
+      throw InputError("model '" + path.string() +
+                       "': the stand needs an MJCF that parses and includes no other files");
+    }
+    mount_on_stand(*document, path);
+    std::string error;
+    model = compile_document(*document, name, error);
+    if (!model) throw InputError("cannot load model '" + path.string() + "' on the stand: " + error);
+  } else {
+    model = load_mjcf(path);
+  }
   model->opt.timestep = config.episode.physics_step_s;
   const mjModel& m = *model;
   const Binder binder(m, path);
   RobotModel robot;
   robot.path_ = path;
+  robot.mount_ = mount;
   robot.torso_body_ = binder.require(mjOBJ_BODY, "torso", "body");
-  robot.root_qpos_address_ = bind_root(m, binder, robot.torso_body_);
+  robot.root_qpos_address_ =
+      mount == Mount::stand ? -1 : bind_root(m, binder, robot.torso_body_);
   robot.joints_ = bind_joints(m, binder);
   if (m.nuser_tendon < kTendonUserValues) {
     binder.fail("tendons carry " + std::to_string(m.nuser_tendon) +
@@ -243,7 +322,7 @@ RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& 
       robot.route_length_m_[leg][muscle] = data->ten_length[tendon];
     }
   }
-  robot.physics_model_ = physics_model_of(path, m);
+  robot.physics_model_ = physics_model_of(document.get(), name, m);
   robot.model_ = std::move(model);
   return robot;
 }

@@ -24,12 +24,24 @@ struct JointBinding {
 
 using MuscleLengths = std::array<double, body::kMusclesPerLeg>;  // (10) [m], row order
 
+// Where the robot is: free on the floor (walking), or on a calibration stand that clamps its
+// torso in the world with the feet off the ground (ep calibration-plan, ep identify, the HIL's
+// stand scenarios).
+enum class Mount { floor, stand };
+
+// How high the stand holds the torso above where the model draws it [m]: the legs hang free,
+// fully stretched, with room to spare (they are 0.38 m long).
+inline constexpr double kStandLiftM = 0.3;
+
 class RobotModel {
  public:
   // Loads and binds the MJCF at `path`, at the physics step of `config`: the one place
   // MuJoCo's time step is set, so a model and the config it runs with cannot disagree. Throws
   // InputError naming the problem.
-  static RobotModel load(const std::filesystem::path& path, const RunConfig& config);
+  // On the stand the torso's free joint is removed before compiling (the torso is welded to the
+  // world, kStandLiftM higher); every other body, joint, geom and site is the model's.
+  static RobotModel load(const std::filesystem::path& path, const RunConfig& config,
+                         Mount mount = Mount::floor);
 
   RobotModel(RobotModel&&) = default;
   RobotModel& operator=(RobotModel&&) = default;
@@ -56,7 +68,10 @@ class RobotModel {
   // The 6 actuated joints in actuated order (hip_l knee_l ankle_l hip_r knee_r ankle_r).
   const std::array<JointBinding, robot::kActuatedJointCount>& joints() const { return joints_; }
   int torso_body() const { return torso_body_; }
-  int root_qpos_address() const { return root_qpos_address_; }  // x y z, then quaternion w x y z
+  // x y z, then quaternion w x y z; -1 on the stand (no free joint).
+  int root_qpos_address() const { return root_qpos_address_; }
+  Mount mount() const { return mount_; }
+  bool on_stand() const { return mount_ == Mount::stand; }
 
   // l(0) [m]: each muscle's route length at the zero posture, per leg (0 left, 1 right).
   const MuscleLengths& route_length_at_zero_m(int leg) const { return route_length_m_[leg]; }
@@ -67,6 +82,7 @@ class RobotModel {
   RobotModel() = default;
 
   std::filesystem::path path_;
+  Mount mount_ = Mount::floor;
   ModelHandle model_;
   ModelHandle physics_model_;
   std::array<JointBinding, robot::kActuatedJointCount> joints_{};

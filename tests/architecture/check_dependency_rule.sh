@@ -45,7 +45,8 @@ declare -A allowed=(
   [export]="common config control design sim optimize train experiment report weights"
   [render]="common config control design sim optimize train experiment report"
   [telemetry]="common"
-  [cli]="common config control design sim optimize train experiment report weights export render telemetry"
+  [identify]="common config control design sim"
+  [cli]="common config control design sim optimize train experiment report weights export render telemetry identify"
 )
 check_folders() {  # check_folders DIR ALLOWED_FOLDERS WHO
   local dir=$1 permitted=" $2 " who=$3 line file target

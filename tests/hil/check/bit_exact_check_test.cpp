@@ -8,7 +8,7 @@
 #include <random>
 
 #include "hil/plant/bus_plant.h"
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_log.h"
 #include "tests/support/random_weights.h"
 #include "tests/support/temporary_directory.h"
 

@@ -1,16 +1,16 @@
-// The bus recording (hil/plant/candump_log.h) in candump -L format, read back
-// (hil/check/candump_file.h); malformed lines are refused by number.
+// The bus recording (host/common/candump_log.h) in candump -L format, read back
+// (host/common/candump_file.h); malformed lines are refused by number.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <string>
 
-#include "hil/check/candump_file.h"
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_file.h"
+#include "host/common/candump_log.h"
 #include "host/common/input_error.h"
 #include "tests/support/temporary_directory.h"
 
-namespace ep::hil {
+namespace ep {
 namespace {
 
 TEST(CandumpLog, WritesCanplayerLinesThatReadBackExactly) {
@@ -67,4 +67,4 @@ TEST(CandumpFile, RefusesMalformedLinesByNumber) {
 }
 
 }  // namespace
-}  // namespace ep::hil
+}  // namespace ep

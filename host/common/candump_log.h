@@ -12,7 +12,7 @@
 
 #include "host/common/atomic_file.h"
 
-namespace ep::hil {
+namespace ep {
 
 class CandumpLog {
  public:
@@ -30,4 +30,4 @@ class CandumpLog {
   std::uint64_t frames_ = 0;
 };
 
-}  // namespace ep::hil
+}  // namespace ep

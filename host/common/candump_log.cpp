@@ -1,8 +1,8 @@
-#include "hil/plant/candump_log.h"
+#include "host/common/candump_log.h"
 
 #include <cstdio>
 
-namespace ep::hil {
+namespace ep {
 
 CandumpLog::CandumpLog(const std::filesystem::path& path, std::string interface)
     : file_(path), interface_(std::move(interface)) {}
@@ -29,4 +29,4 @@ void CandumpLog::finish() {
   file_.commit();
 }
 
-}  // namespace ep::hil
+}  // namespace ep

@@ -1,4 +1,4 @@
-// Reading a candump log (candump -L, as hil/plant/candump_log.h writes and canplayer replays):
+// Reading a candump log (candump -L, as host/common/candump_log.h writes and canplayer replays):
 //   (1700000000.123456) vcan0 123#DEADBEEF
 #pragma once
 
@@ -9,7 +9,7 @@
 
 #include "shared/can/can_socket.h"
 
-namespace ep::hil {
+namespace ep {
 
 struct LoggedFrame {
   double time_s = 0;
@@ -20,4 +20,4 @@ struct LoggedFrame {
 // Throws InputError naming the file and line of anything that is not a classic data frame.
 std::vector<LoggedFrame> read_candump_file(const std::filesystem::path& path);
 
-}  // namespace ep::hil
+}  // namespace ep

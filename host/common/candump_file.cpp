@@ -1,11 +1,11 @@
-#include "hil/check/candump_file.h"
+#include "host/common/candump_file.h"
 
 #include <charconv>
 #include <fstream>
 
 #include "host/common/input_error.h"
 
-namespace ep::hil {
+namespace ep {
 namespace {
 
 int hex_digit(char character) {
@@ -62,4 +62,4 @@ std::vector<LoggedFrame> read_candump_file(const std::filesystem::path& path) {
   return frames;
 }
 
-}  // namespace ep::hil
+}  // namespace ep
