@@ -16,6 +16,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   find_package(Threads REQUIRED)
   add_library(ep_firmware_linux STATIC
     linux/actuators_file.cpp
+    linux/plan_file.cpp
     linux/can_buses.cpp
     linux/control_loop.cpp
     linux/firmware_version.cpp

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "shared/calibration/plan_fit.h"
 #include "shared/fixed/actuators_fit.h"
 #include "shared/fixed/scale_conversion.h"
 #include "shared/motor/bus_load.h"
@@ -21,6 +22,7 @@ const char* weights_reload_name(WeightsReload result) {
     case WeightsReload::different_actuators: return "a different actuator map or limits";
     case WeightsReload::different_mode: return "a different muscle mode";
     case WeightsReload::different_period: return "a different control period";
+    case WeightsReload::calibrating: return "a calibration plan is playing";
   }
   return "?";
 }
@@ -44,9 +46,12 @@ SafeCause check_weights(const fixed::ControllerWeights& weights) {
 }
 
 State FirmwareCore::start(const fixed::ControllerWeights* weights,
-                          const motor::ActuatorsConfig& config) {
+                          const motor::ActuatorsConfig& config,
+                          const calibration::CalibrationPlan* plan) {
   config_ = config;
   weights_ = weights;
+  plan_ = plan;
+  plan_ticks_ = 0;
   ticks_ = 0;
   state_since_tick_ = 0;
   feedback_ = {};
@@ -84,7 +89,8 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
   bus_load_ = motor::bus_load(busiest, rate_hz, config.reply_bytes, config.bitrate_bps);
   if (!(bus_load_ <= config.max_bus_load) ||
       (config.reply_bytes != motor::kReplySize && config.reply_bytes != motor::kReplyWithStatusSize) ||
-      !fixed::check_actuators_fit(*weights, config).fits()) {
+      !fixed::check_actuators_fit(*weights, config).fits() ||
+      (plan != nullptr && !calibration::check_plan_fit(*plan, *weights).fits())) {
     enter_safe(SafeCause::config_rejected);
     return state_;
   }
@@ -296,6 +302,32 @@ void FirmwareCore::run_controller_step() {
   }
   fixed::robot_controller_step(*weights_, scales_, angle, velocity, observation_, step_,
                                commanded_nm_);
+  send_commanded_torques();
+}
+
+void FirmwareCore::run_plan_step() {
+  if (plan_ticks_ >= plan_->total_ticks()) {
+    enter_safe(SafeCause::plan_complete);
+    return;
+  }
+  fixed::JointFloats angle{}, velocity{};
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    angle[std::size_t(joint)] = feedback_[std::size_t(joint)].angle_rad;
+    velocity[std::size_t(joint)] = feedback_[std::size_t(joint)].velocity_rad_s;
+  }
+  // Within the envelope the weights carry, as the controller's torques are.
+  std::array<motor::TorqueSpeedLimits<float>, kJointCount> limits{};
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const fixed::JointActuator& actuator = weights_->actuators[std::size_t(joint)];
+    limits[std::size_t(joint)] = {float(actuator.torque_limit) * scales_.torque_nm_per_step,
+                                  actuator.no_load_speed_rad_s};
+  }
+  calibration::plan_command(*plan_, plan_ticks_, limits, angle, velocity, commanded_nm_);
+  ++plan_ticks_;
+  send_commanded_torques();
+}
+
+void FirmwareCore::send_commanded_torques() {
   for (int joint = 0; joint < kJointCount; ++joint) {
     motor::MotorCommand command;
     command.torque_nm =
@@ -336,7 +368,11 @@ const TickFrames& FirmwareCore::tick() {
   if (state_ == State::run) {
     const SafeCause cause = run_checks();
     if (cause == SafeCause::none) {
-      run_controller_step();
+      if (plan_ != nullptr) {
+        run_plan_step();
+      } else {
+        run_controller_step();
+      }
     } else {
       enter_safe(cause);
     }
@@ -359,6 +395,7 @@ const TickFrames& FirmwareCore::tick() {
 
 WeightsReload FirmwareCore::replace_weights(const fixed::ControllerWeights* weights) {
   if (state_ != State::run && state_ != State::arming) return WeightsReload::not_running;
+  if (plan_ != nullptr) return WeightsReload::calibrating;
   if (weights == nullptr || check_weights(*weights) != SafeCause::none) {
     return WeightsReload::unusable;
   }

@@ -19,6 +19,7 @@
 #include <span>
 
 #include "firmware/core/safety.h"
+#include "shared/calibration/calibration_plan.h"
 #include "shared/can/can_frame.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/fixed/fixed_controller.h"
@@ -91,6 +92,7 @@ enum class WeightsReload : std::uint8_t {
   different_actuators, // the CAN map, directions or limits changed: restart instead
   different_mode,      // physical <-> emulated changes what the robot needs: restart instead
   different_period,    // the loop rate would change: restart instead
+  calibrating,         // a calibration plan is playing: the weights only bound it
 };
 
 const char* weights_reload_name(WeightsReload result);
@@ -107,10 +109,14 @@ class FirmwareCore {
   FirmwareCore(const FirmwareCore&) = delete;
   FirmwareCore& operator=(const FirmwareCore&) = delete;
 
-  // BOOT -> ARMING, or SAFE (weights_rejected; config_rejected: a bus load above the limit, or
-  // drivers that cannot carry the weights' limits, fixed::check_actuators_fit). `weights`
-  // (already verified by the reader) must outlive the core.
-  State start(const fixed::ControllerWeights* weights, const motor::ActuatorsConfig& config);
+  // BOOT -> ARMING, or SAFE (weights_rejected; config_rejected: a bus load above the limit,
+  // drivers that cannot carry the weights' limits, fixed::check_actuators_fit, or a plan that
+  // does not fit the weights, calibration::check_plan_fit). `weights` (already verified by the
+  // reader) must outlive the core, and so must `plan`: with one, RUN plays the plan (calibrate
+  // mode: its PD torques within the weights' envelope, every check and SAFE cause as with the
+  // controller) and ends in SAFE plan_complete after its last tick.
+  State start(const fixed::ControllerWeights* weights, const motor::ActuatorsConfig& config,
+              const calibration::CalibrationPlan* plan = nullptr);
 
   // A frame received from the bus (ids as listened_ids). Replies are matched to joints by the
   // motor id in their first byte and checked before they are believed: a reply with a position
@@ -141,6 +147,9 @@ class FirmwareCore {
   WeightsReload replace_weights(const fixed::ControllerWeights* weights);
 
   State state() const { return state_; }
+  Mode mode() const { return plan_ != nullptr ? Mode::calibrate : Mode::control; }
+  // Calibrate mode: the plan's ticks played so far.
+  std::uint64_t plan_ticks() const { return plan_ticks_; }
   SafeCause cause() const { return cause_; }
   std::uint64_t ticks() const { return ticks_; }
   double bus_load() const { return bus_load_; }
@@ -174,8 +183,14 @@ class FirmwareCore {
   void send(int joint, const motor::CommandFrame& data);
   SafeCause run_checks() const;
   void run_controller_step();
+  // Calibrate mode's step in place of the controller's: the plan's torque for this tick.
+  void run_plan_step();
+  // The torques of commanded_nm_ (joint frame) as one command frame per motor.
+  void send_commanded_torques();
 
   const fixed::ControllerWeights* weights_ = nullptr;
+  const calibration::CalibrationPlan* plan_ = nullptr;
+  std::uint64_t plan_ticks_ = 0;
   motor::ActuatorsConfig config_{};
   State state_ = State::boot;
   SafeCause cause_ = SafeCause::none;

@@ -1,6 +1,7 @@
 // The firmware's states and the causes that end in SAFE (DESIGN.md section 5):
 //
 //   BOOT --(weights verified, configuration possible)--> ARMING --(every motor replied)--> RUN
+//   RUN in calibrate mode --(the plan's last tick played)--> SAFE plan_complete
 //   any state --(a cause below)--> SAFE: zero torque, exit motor mode, keep reporting the cause
 //
 // SAFE is latched: only a restart leaves it, so a fault is never papered over.
@@ -28,7 +29,21 @@ enum class SafeCause : std::uint8_t {
   duplicate_feedback,   // a motor answered more often than it was asked, tick after tick
   bad_sync,             // frames on the SYNC id that are no SYNC, or a second SYNC producer
   foreign_master,       // another node sent a command to one of this robot's motors
+  plan_complete,        // calibration: the plan was played to its end (no fault: it stops)
 };
+
+// What RUN drives the motors with: the weights' controller, or a calibration plan on the stand
+// (shared/calibration/calibration_plan.h) with the weights' envelope and joint ranges.
+enum class Mode : std::uint8_t { control = 0, calibrate = 1 };
+
+constexpr const char* mode_name(Mode mode) {
+  return mode == Mode::calibrate ? "calibrate" : "control";
+}
+
+// The causes a program ends on without a fault: an operator's stop, a plan played out.
+constexpr bool is_orderly_stop(SafeCause cause) {
+  return cause == SafeCause::stop_requested || cause == SafeCause::plan_complete;
+}
 
 constexpr const char* state_name(State state) {
   switch (state) {
@@ -57,6 +72,7 @@ constexpr const char* safe_cause_name(SafeCause cause) {
     case SafeCause::duplicate_feedback: return "duplicate_feedback";
     case SafeCause::bad_sync: return "bad_sync";
     case SafeCause::foreign_master: return "foreign_master";
+    case SafeCause::plan_complete: return "plan_complete";
   }
   return "?";
 }

@@ -15,6 +15,7 @@ struct TelemetrySample {
   std::int64_t time_ns = 0;  // CLOCK_MONOTONIC at the tick
   State state = State::boot;
   SafeCause cause = SafeCause::none;
+  Mode mode = Mode::control;
   std::uint32_t overruns = 0;      // ticks that started after their deadline, so far
   std::int32_t jitter_ns = 0;      // this tick's start minus its deadline
   std::array<float, kJointCount> angle_rad{};
@@ -35,6 +36,7 @@ inline TelemetrySample telemetry_sample(const FirmwareCore& core) {
   sample.tick = core.ticks();
   sample.state = core.state();
   sample.cause = core.cause();
+  sample.mode = core.mode();
   sample.bus = core.bus_counters();
   for (int joint = 0; joint < kJointCount; ++joint) {
     const JointFeedback& feedback = core.feedback()[std::size_t(joint)];

@@ -109,12 +109,15 @@ void send_frames(FirmwareCore& core, FrameBus& bus, const TickFrames& frames,
   }
 }
 
-// Done once the stop was asked for and the zero-torque and exit frames have gone out.
+// Done once the stop was asked for (or the plan played out) and the zero-torque and exit
+// frames have gone out.
 bool stop_sequence_sent(const FirmwareCore& core, LoopState& state,
                         const LoopStatistics& statistics) {
   if (core.state() != State::safe) return false;
   if (state.safe_since_ticks == 0) state.safe_since_ticks = statistics.ticks;
-  return state.stop_passed && statistics.ticks - state.safe_since_ticks > kExitMotorModeTicks;
+  // A plan played to its end stops the program as an operator's stop does.
+  const bool stopping = state.stop_passed || core.cause() == SafeCause::plan_complete;
+  return stopping && statistics.ticks - state.safe_since_ticks > kExitMotorModeTicks;
 }
 
 }  // namespace

@@ -179,6 +179,8 @@ void DdsTelemetry::publish(const TelemetrySample& sample, std::int64_t wall_time
   telemetry.state_name(state_name(sample.state));
   telemetry.safe_cause(std::uint8_t(sample.cause));
   telemetry.safe_cause_name(safe_cause_name(sample.cause));
+  telemetry.mode(std::uint8_t(sample.mode));
+  telemetry.mode_name(mode_name(sample.mode));
   telemetry.overruns(sample.overruns);
   telemetry.jitter_ns(sample.jitter_ns);
   telemetry.neuron_activation(sample.neuron_activation);

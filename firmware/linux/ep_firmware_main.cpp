@@ -26,8 +26,10 @@
 #endif
 #include "firmware/linux/firmware_error.h"
 #include "firmware/linux/firmware_version.h"
+#include "firmware/linux/plan_file.h"
 #include "firmware/linux/realtime.h"
 #include "firmware/linux/weights_loader.h"
+#include "shared/calibration/plan_fit.h"
 #include "shared/fixed/actuators_fit.h"
 
 namespace {
@@ -38,14 +40,17 @@ constexpr const char* kUsage =
     "Usage: ep-firmware --weights FILE.epw --can IFACE[,IFACE...] [--tick timer|sync]\n"
     "                   [--actuators FILE.json] [--dds-domain N] [--dds-profile FILE.xml]\n"
     "                   [--no-dds] [--key signing.pub] [--priority N] [--cpu N]\n"
-    "                   [--max-ticks N] [--status-every S]\n"
+    "                   [--max-ticks N] [--status-every S] [--calibrate PLAN.json]\n"
     "       ep-firmware --version | --help\n\n"
     "Runs the controller in the weights file at its control period: BOOT (weights verified)\n"
     "-> ARMING (motors enter motor mode) -> RUN; any fault -> SAFE (zero torque, exit motor\n"
     "mode, the cause is reported), including a bus that says what a healthy one cannot:\n"
     "implausible or duplicate replies, a bad SYNC or a second SYNC producer, another master's\n"
     "commands. SIGTERM/SIGINT stop the same way and exit; SIGHUP reloads\n"
-    "the weights file between ticks when it is compatible, else keeps the running one.\n\n"
+    "the weights file between ticks when it is compatible, else keeps the running one.\n"
+    "With --calibrate, RUN plays a calibration plan on the robot on its stand instead of the\n"
+    "controller (every check and SAFE cause as in RUN; the weights bound its torques and\n"
+    "joint ranges), then stops the motors and exits 0.\n\n"
     "  --weights FILE.epw   controller weights from ep export\n"
     "  --can LIST           SocketCAN interfaces, e.g. can0 or can0,can1 (actuators file\n"
     "                       bus_of_joint says which motor is on which)\n"
@@ -65,11 +70,15 @@ constexpr const char* kUsage =
     "  --priority N         SCHED_FIFO priority of the loop (default 80; 0: none)\n"
     "  --cpu N              pin the loop to CPU N\n"
     "  --max-ticks N        stop after N ticks (tests)\n"
+    "  --calibrate PLAN     play this calibration plan (ep calibration-plan) in RUN; a plan\n"
+    "                       whose control period, torques or joint references the weights\n"
+    "                       do not allow is refused (exit 2, naming the field)\n"
     "  --status-every S     seconds between status lines on stderr (default 1)\n"
     "  --version            the package version, source revision and the file formats\n"
     "                       this program reads (also published once on rt/ep/firmware_info)\n"
     "  --help               this text\n\n"
-    "Exit status: 0 stopped on request, 2 bad input or missing device, 3 stopped after a fault.\n";
+    "Exit status: 0 stopped on request or the plan played out, 2 bad input or missing device,\n"
+    "3 stopped after a fault.\n";
 
 struct Options {
   std::string weights;
@@ -84,6 +93,7 @@ struct Options {
   int dds_domain = 0;
   bool dds_domain_given = false;
   std::optional<std::string> dds_profile;
+  std::optional<std::string> plan;
 };
 
 long long parse_integer(std::string_view option, std::string_view text, long long low,
@@ -156,6 +166,8 @@ Options parse_options(int argc, char** argv) {
       options.realtime.cpu = int(parse_integer(name, value, 0, 1023));
     } else if (name == "max-ticks") {
       options.max_ticks = std::uint64_t(parse_integer(name, value, 1, 1LL << 62));
+    } else if (name == "calibrate") {
+      options.plan = value;
     } else if (name == "status-every") {
       options.status_every_s = double(parse_integer(name, value, 1, 3600));
     } else {
@@ -178,6 +190,7 @@ Options parse_options(int argc, char** argv) {
 // Static storage: the loop's data never comes from the heap. Two weights buffers so a reload
 // can be verified into one while the loop runs the other.
 ep::fixed::ControllerWeights g_weights[2];
+ep::calibration::CalibrationPlan g_plan;
 FirmwareCore g_core;
 TelemetryQueue g_telemetry;
 LoopControl g_control;
@@ -212,6 +225,16 @@ Inputs read_inputs(int argc, char** argv) {
   if (inputs.options.actuators) inputs.actuators = read_actuators_file(*inputs.options.actuators);
   if (inputs.options.key) inputs.key = read_public_key_file(*inputs.options.key);
   load_weights_file(inputs.options.weights, inputs.key, g_weights[0]);
+  if (inputs.options.plan) {
+    read_plan_file(*inputs.options.plan, g_plan);
+    // Refused before the bus is touched, naming the plan's field.
+    if (const ep::calibration::PlanFit fit = ep::calibration::check_plan_fit(g_plan, g_weights[0]);
+        !fit.fits()) {
+      std::array<char, 200> problem{};
+      ep::calibration::describe_plan_fit(fit, problem);
+      throw FirmwareError("calibration plan '" + *inputs.options.plan + "' " + problem.data());
+    }
+  }
   for (const int bus : inputs.actuators.bus_of_joint) {
     if (std::size_t(bus) >= inputs.options.interfaces.size()) {
       throw FirmwareError("the actuators file puts a motor on bus " + std::to_string(bus) +
@@ -274,9 +297,10 @@ void handle_signals(const sigset_t& signals, const Inputs& inputs, const std::at
 
 void print_status(const TelemetrySample& sample) {
   std::fprintf(stderr,
-               "ep-firmware: tick %llu %s%s%s, overruns %u, jitter %.1f us, neuron %.3f, "
+               "ep-firmware: tick %llu %s%s%s%s, overruns %u, jitter %.1f us, neuron %.3f, "
                "torque hip_l %.2f N m\n",
                (unsigned long long)sample.tick, state_name(sample.state),
+               sample.mode == Mode::calibrate ? " (calibrate)" : "",
                sample.state == State::safe ? " cause " : "",
                sample.state == State::safe ? safe_cause_name(sample.cause) : "", sample.overruns,
                sample.jitter_ns / 1000.0, double(sample.neuron_activation),
@@ -362,6 +386,11 @@ LoopOptions activate(const Options& options) {
            (options.tick == TickSource::timer ? "timer" : "sync") + ", bus load " +
            std::to_string(int(100 * g_core.bus_load() + 0.5)) + "%, telemetry " +
            (options.dds ? "on DDS domain " + std::to_string(options.dds_domain) : std::string("off")));
+  if (options.plan) {
+    log_line("calibrating: RUN plays " + *options.plan + " (" +
+             std::to_string(g_plan.total_ticks()) + " ticks, " +
+             std::to_string(int(g_plan.duration_s() + 0.5)) + " s), then stops");
+  }
   return loop;
 }
 
@@ -400,7 +429,8 @@ int main(int argc, char** argv) {
     log_line(std::string("error: ") + error.what());
     return 2;
   }
-  if (g_core.start(&g_weights[0], inputs.actuators) == State::safe) {
+  if (g_core.start(&g_weights[0], inputs.actuators, inputs.options.plan ? &g_plan : nullptr) ==
+      State::safe) {
     log_line("error: " + refusal(inputs.actuators));
     return 2;
   }
@@ -423,7 +453,6 @@ int main(int argc, char** argv) {
   signal_thread.join();
   telemetry_thread.join();
   print_final_report();
-  const bool requested =
-      g_core.cause() == SafeCause::stop_requested || g_core.cause() == SafeCause::none;
+  const bool requested = is_orderly_stop(g_core.cause()) || g_core.cause() == SafeCause::none;
   return requested ? 0 : 3;
 }

@@ -34,6 +34,7 @@ TelemetryRecord record_of(const ep_msgs::msg::Telemetry& message) {
   record.state_name = message.state_name();
   record.safe_cause = message.safe_cause();
   record.safe_cause_name = message.safe_cause_name();
+  record.mode_name = message.mode_name();
   record.overruns = message.overruns();
   record.jitter_ns = message.jitter_ns();
   record.neuron_activation = message.neuron_activation();

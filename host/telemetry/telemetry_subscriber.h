@@ -34,6 +34,7 @@ struct TelemetryRecord {
   std::string state_name;
   std::uint8_t safe_cause = 0;
   std::string safe_cause_name;
+  std::string mode_name;  // "control", or "calibrate" while a plan plays
   std::uint32_t overruns = 0;
   std::int32_t jitter_ns = 0;
   float neuron_activation = 0;

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "shared/motor/torque_speed_envelope.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep::calibration {
@@ -187,6 +188,20 @@ inline void plan_torque(const CalibrationPlan& plan, std::uint64_t tick,
                 plan.damping_nm_s_per_rad[j] * (reference.velocity_rad_s[j] - velocity_rad_s[j]));
     const float limit = plan.torque_limit_nm[j];
     torque_nm[j] = torque > limit ? limit : (torque < -limit ? -limit : torque);
+  }
+}
+
+// What the robot commands at `tick`: the plan's torque within each motor's torque-speed
+// envelope at its sensed velocity, as the firmware sends it and a host replays it.
+inline void plan_command(const CalibrationPlan& plan, std::uint64_t tick,
+                         const std::array<motor::TorqueSpeedLimits<float>, kJointCount>& limits,
+                         const std::array<float, kJointCount>& angle_rad,
+                         const std::array<float, kJointCount>& velocity_rad_s,
+                         std::array<float, kJointCount>& torque_nm) {
+  plan_torque(plan, tick, angle_rad, velocity_rad_s, torque_nm);
+  for (std::size_t joint = 0; joint < std::size_t(kJointCount); ++joint) {
+    torque_nm[joint] =
+        motor::deliverable_torque_nm(limits[joint], torque_nm[joint], velocity_rad_s[joint]);
   }
 }
 

@@ -621,5 +621,100 @@ TEST_F(FirmwareCoreTest, ReloadsOnlyCompatibleWeightsBetweenTicks) {
   EXPECT_EQ(core_.weights(), &next);  // the refused ones never replaced the running ones
 }
 
+// Calibrate mode: RUN plays a calibration plan (shared/calibration) instead of the controller.
+
+// A plan of `ticks` ticks with a chirp on every joint about 0.2 rad, within the weights' +-1 rad
+// and 12 N m.
+calibration::CalibrationPlan chirp_plan(std::uint32_t ticks) {
+  calibration::CalibrationPlan plan;
+  plan.control_period_us = 5000;
+  plan.ramp_s = 0.05f;
+  plan.segment_count = 1;
+  plan.segments[0].ticks = ticks;
+  for (int joint = 0; joint < kJointCount; ++joint) {
+    const std::size_t j = std::size_t(joint);
+    plan.centre_rad[j] = 0.2f;
+    plan.stiffness_nm_per_rad[j] = 20.0f;
+    plan.damping_nm_s_per_rad[j] = 0.5f;
+    plan.torque_limit_nm[j] = 6.0f;
+    plan.segments[0].joints[j].kind = calibration::SignalKind::chirp;
+    plan.segments[0].joints[j].amplitude_rad = 0.3f;
+    plan.segments[0].joints[j].start_frequency_hz = 0.5f;
+    plan.segments[0].joints[j].end_frequency_hz = 4.0f;
+  }
+  return plan;
+}
+
+TEST_F(FirmwareCoreTest, CalibrateModeRefusesAPlanTheWeightsDoNotAllow) {
+  calibration::CalibrationPlan plan = chirp_plan(100);
+  plan.torque_limit_nm[4] = 13.0f;  // above the weights' 12 N m peak
+  EXPECT_EQ(core_.start(&weights_, config_, &plan), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::config_rejected);
+  plan = chirp_plan(100);
+  plan.segments[0].joints[2].amplitude_rad = 0.9f;  // 0.2 + 0.9 leaves the +-1 rad range
+  EXPECT_EQ(core_.start(&weights_, config_, &plan), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::config_rejected);
+}
+
+TEST_F(FirmwareCoreTest, CalibrateModePlaysThePlanThenStopsTheMotors) {
+  const calibration::CalibrationPlan plan = chirp_plan(40);
+  ASSERT_EQ(core_.start(&weights_, config_, &plan), State::arming);
+  EXPECT_EQ(core_.mode(), Mode::calibrate);
+  core_.tick();
+  reply_all();
+  std::array<motor::TorqueSpeedLimits<float>, kJointCount> limits{};
+  for (auto& limit : limits) limit = {12.0f, float(motor::kNoLoadSpeed.default_value)};
+  float position = 0.0f;
+  for (std::uint32_t tick = 0; tick < plan.total_ticks(); ++tick) {
+    const TickFrames& frames = core_.tick();
+    ASSERT_EQ(core_.state(), State::run) << "tick " << tick;
+    EXPECT_EQ(core_.plan_ticks(), tick + 1);
+    // What the plan asks for the state the replies said, within the envelope.
+    std::array<float, kJointCount> angle{}, velocity{}, expected{};
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      angle[std::size_t(joint)] = core_.feedback()[std::size_t(joint)].angle_rad;
+      velocity[std::size_t(joint)] = core_.feedback()[std::size_t(joint)].velocity_rad_s;
+    }
+    calibration::plan_command(plan, tick, limits, angle, velocity, expected);
+    ASSERT_EQ(frames.count, std::size_t(kJointCount));
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      EXPECT_EQ(core_.commanded_torque_nm()[std::size_t(joint)], expected[std::size_t(joint)]);
+      EXPECT_NEAR(decoded(frames.frames[std::size_t(joint)], config_.ranges).torque_nm,
+                  expected[std::size_t(joint)], motor::value_step(config_.ranges.torque_nm, 12));
+    }
+    position += 0.01f;
+    reply_all(position);
+  }
+  // The tick after the plan's last: zero torque, then exit motor mode, latched.
+  expect_safe_sequence(core_.tick(), SafeCause::plan_complete);
+  EXPECT_TRUE(is_orderly_stop(core_.cause()));
+  EXPECT_EQ(telemetry_sample(core_).mode, Mode::calibrate);
+}
+
+TEST_F(FirmwareCoreTest, CalibrateModeKeepsEverySafetyCheckOfRun) {
+  const calibration::CalibrationPlan plan = chirp_plan(1000);
+  ASSERT_EQ(core_.start(&weights_, config_, &plan), State::arming);
+  core_.tick();
+  reply_all();
+  core_.tick();
+  ASSERT_EQ(core_.state(), State::run);
+  // A motor that stops answering: the watchdog ends the plan as it ends a walk.
+  for (std::uint32_t tick = 0; tick < config_.feedback_timeout_ticks + 1; ++tick) {
+    reply_all_but(1);
+    core_.tick();
+  }
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::feedback_timeout);
+  EXPECT_FALSE(is_orderly_stop(core_.cause()));
+}
+
+TEST_F(FirmwareCoreTest, CalibrateModeRefusesAWeightsReload) {
+  const calibration::CalibrationPlan plan = chirp_plan(1000);
+  ASSERT_EQ(core_.start(&weights_, config_, &plan), State::arming);
+  fixed::ControllerWeights next = constant_torque_weights(-2.0f);
+  EXPECT_EQ(core_.replace_weights(&next), WeightsReload::calibrating);
+  EXPECT_EQ(core_.weights(), &weights_);
+}
+
 }  // namespace
 }  // namespace ep::firmware

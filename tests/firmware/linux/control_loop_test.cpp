@@ -243,5 +243,23 @@ TEST(JitterHistogram, QuantilesNeverContradictTheMaximum) {
   }
 }
 
+TEST_F(ControlLoopTest, ACalibrationPlanPlayedOutStopsTheMotorsAndEndsTheLoop) {
+  calibration::CalibrationPlan plan;
+  plan.control_period_us = 2500;
+  plan.segment_count = 1;
+  plan.segments[0].ticks = 50;
+  plan.torque_limit_nm.fill(1.0f);
+  plan.stiffness_nm_per_rad.fill(2.0f);
+  ASSERT_EQ(core_.start(&weights_, config_, &plan), State::arming);
+  options_.max_ticks = 1000;  // a safety net: the plan must end the loop long before
+  run_control_loop(core_, motors_, telemetry_, control_, options_, statistics_);
+  EXPECT_EQ(core_.state(), State::safe);
+  EXPECT_EQ(core_.cause(), SafeCause::plan_complete);
+  // Arming, the plan's 50 ticks, its zero-torque tick, the exit frames, and the quiet tick after
+  // them on which the loop ends (as after an operator's stop).
+  EXPECT_EQ(statistics_.ticks, 1u + 50u + 1u + kExitMotorModeTicks + 1u);
+  for (int motor = 0; motor < 6; ++motor) EXPECT_FALSE(motors_.armed[std::size_t(motor)]);
+}
+
 }  // namespace
 }  // namespace ep::firmware

@@ -100,5 +100,44 @@ TEST_F(EpFirmwareCli, VersionNamesThePackageTheSourceAndTheFormatsItReads) {
   EXPECT_NE(result.out.find("actuators file format: 2\n"), std::string::npos) << result.out;
 }
 
+// A plan for the constant-torque weights (+-1 rad, 12 N m peak, 5 ms) with `edit` applied.
+std::string plan_text(const std::string& torque_limits, const std::string& amplitude) {
+  return R"({"format": "ep-calibration-plan", "version": 1, "control_period_us": 5000,
+    "ramp_s": 0.5, "centre_rad": [0, 0, 0, 0, 0, 0], "stiffness_nm_per_rad": [5, 5, 5, 5, 5, 5],
+    "damping_nm_s_per_rad": [0.1, 0.1, 0.1, 0.1, 0.1, 0.1], "torque_limit_nm": )" +
+         torque_limits + R"(, "segments": [{"name": "knees", "duration_s": 2, "joints":
+    {"knee_r": {"chirp": {"amplitude_rad": )" + amplitude +
+         R"(, "start_frequency_hz": 0.2, "end_frequency_hz": 2}}}}]})";
+}
+
+TEST_F(EpFirmwareCli, RefusesACalibrationPlanThatLeavesTheWeightsEnvelopeOrRanges) {
+  const auto actuators = directory_.write("actuators.json", std::string(kHeader) + "}");
+  const auto attempt = [&](const std::string& plan) {
+    const auto path = directory_.write("plan.json", plan);
+    return test::run_program(EP_FIRMWARE_PROGRAM,
+                             "--weights " + weights_path_ + " --actuators " + actuators.string() +
+                                 " --calibrate " + path.string() + " --can ep-no-such-can --no-dds");
+  };
+  const test::ProgramRun torque = attempt(plan_text("[6, 6, 6, 6, 13, 6]", "0.3"));
+  EXPECT_EQ(torque.exit_code, 2) << torque.error;
+  EXPECT_NE(torque.error.find("torque_limit_nm: knee_r's 13 N m exceeds"), std::string::npos)
+      << torque.error;
+  const test::ProgramRun range = attempt(plan_text("[6, 6, 6, 6, 6, 6]", "1.5"));
+  EXPECT_EQ(range.exit_code, 2) << range.error;
+  EXPECT_NE(range.error.find("segments[0].joints.knee_r"), std::string::npos) << range.error;
+  const test::ProgramRun malformed = attempt(R"({"format": "ep-calibration-plan", "version": 1})");
+  EXPECT_EQ(malformed.exit_code, 2) << malformed.error;
+  EXPECT_NE(malformed.error.find("control_period_us: is missing"), std::string::npos)
+      << malformed.error;
+  // A plan that fits gets past every check to the bus, which does not exist here (or, on a
+  // kernel without SocketCAN, cannot be opened at all).
+  const test::ProgramRun fitting = attempt(plan_text("[6, 6, 6, 6, 6, 6]", "0.3"));
+  EXPECT_EQ(fitting.exit_code, 2) << fitting.error;
+  EXPECT_EQ(fitting.error.find("calibration plan"), std::string::npos) << fitting.error;
+  EXPECT_TRUE(fitting.error.find("ep-no-such-can") != std::string::npos ||
+              fitting.error.find("SocketCAN") != std::string::npos)
+      << fitting.error;
+}
+
 }  // namespace
 }  // namespace ep::firmware
