@@ -59,7 +59,8 @@ ep_host_add(NAME experiment
 # built robot from a stand recording.
 ep_host_add(NAME identify
   SOURCES identify/plan_command_source.cpp identify/plan_design.cpp identify/plan_file.cpp
-  PUBLIC ep::host_sim)
+          identify/stand_log.cpp
+  PUBLIC ep::host_sim ep::host_weights Eigen3::Eigen)
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
           report/html_report.cpp report/leg_drawing.cpp report/markdown_report.cpp

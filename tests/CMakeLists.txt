@@ -216,10 +216,12 @@ if(EP_BUILD_HOST)
                       host/sim/leg_geometry_test.cpp
               LABELS integration
               LIBRARIES ep::host_sim)
+  # The stand: plans, recordings of the firmware's core playing them (tests/support/
+  # stand_bench.h links the core and the HIL's emulated drivers), identification.
   ep_add_test(NAME host_identify_test
-              SOURCES host/identify/stand_test.cpp
+              SOURCES host/identify/stand_test.cpp host/identify/stand_log_test.cpp
               LABELS integration
-              LIBRARIES ep::host_identify)
+              LIBRARIES ep::host_identify ep_hil ep::firmware_core)
   # Tests that run the built `ep` program (tests/support/run_ep.h).
   function(ep_add_cli_test name source)
     ep_add_test(NAME ${name} SOURCES ${source} LABELS integration LIBRARIES ep::host_experiment)

@@ -45,7 +45,7 @@ declare -A allowed=(
   [export]="common config control design sim optimize train experiment report weights"
   [render]="common config control design sim optimize train experiment report"
   [telemetry]="common"
-  [identify]="common config control design sim"
+  [identify]="common config control design sim weights"
   [cli]="common config control design sim optimize train experiment report weights export render telemetry identify"
 )
 check_folders() {  # check_folders DIR ALLOWED_FOLDERS WHO
