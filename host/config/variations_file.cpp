@@ -4,6 +4,8 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <utility>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -88,6 +90,47 @@ double measured_number(const json& entry, const char* key, std::string_view path
   return entry.at(key).get<double>();
 }
 
+// A measured quantity given as a number, or as a range [min, max] about its value: the value
+// (the range's middle) and its spread (half its width).
+std::pair<double, double> measured_value(const json& entry, const char* key,
+                                         std::string_view path, const std::string& muscle) {
+  if (entry.contains(key) && entry.at(key).is_array()) {
+    const json& range = entry.at(key);
+    if (range.size() != 2 || !range[0].is_number() || !range[1].is_number() ||
+        !std::isfinite(range[0].get<double>()) || !std::isfinite(range[1].get<double>()) ||
+        !(range[0].get<double>() <= range[1].get<double>())) {
+      refuse(path, "muscles.measured: " + muscle + " " + key +
+                       " must be a number or a range [min, max] with min <= max");
+    }
+    const double low = range[0].get<double>(), high = range[1].get<double>();
+    return {0.5 * (low + high), 0.5 * (high - low)};
+  }
+  return {measured_number(entry, key, path, muscle), 0.0};
+}
+
+// A joint's own table ([joints.hip_l], [motors.hip_l]): the keys of its section only.
+void read_joint_ranges(const json& table, const std::map<std::string, SpanKey>& keys,
+                       JointRanges& ranges, std::string_view path, const std::string& name) {
+  for (const auto& [key, item] : table.items()) {
+    const std::string full = name + "." + key;
+    if (keys.find(key) == keys.end() || key == "latency_periods") {
+      refuse(path, "unknown key '" + full + "'");
+    }
+    const ValueSpan span = read_span(item, keys.at(key), path, full);
+    if (key == "damping_scale") ranges.damping_scale = span;
+    if (key == "coulomb_friction_nm") ranges.coulomb_friction_nm = span;
+    if (key == "armature_scale") ranges.armature_scale = span;
+    if (key == "torque_scale") ranges.torque_scale = span;
+  }
+}
+
+int joint_index(std::string_view name) {
+  for (int joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    if (robot::kActuatedJointNames[std::size_t(joint)] == name) return joint;
+  }
+  return -1;
+}
+
 // All 20 muscles, each once, by name.
 MeasuredMuscles read_measured(const json& value, std::string_view path) {
   if (!value.is_array()) refuse(path, "muscles.measured must be an array of muscles");
@@ -112,11 +155,13 @@ MeasuredMuscles read_measured(const json& value, std::string_view path) {
           }
         }
         MeasuredMuscle& muscle = muscles[leg][row];
-        muscle.spring_rate_percent = measured_number(entry, "spring_rate_percent", path, name);
-        if (!(muscle.spring_rate_percent > -100.0)) {
+        std::tie(muscle.spring_rate_percent, muscle.spring_rate_spread_percent) =
+            measured_value(entry, "spring_rate_percent", path, name);
+        if (!(muscle.spring_rate_percent - muscle.spring_rate_spread_percent > -100.0)) {
           refuse(path, "muscles.measured: " + name + " spring_rate_percent must be above -100");
         }
-        muscle.natural_length_mm = measured_number(entry, "natural_length_mm", path, name);
+        std::tie(muscle.natural_length_mm, muscle.natural_length_spread_mm) =
+            measured_value(entry, "natural_length_mm", path, name);
         const json radii = entry.value("pulley_radius_mm", json());
         if (!radii.is_array() || radii.size() != body::kJointsPerLeg) {
           refuse(path, "muscles.measured: " + name +
@@ -172,6 +217,20 @@ RobotVariations read_variations_document(const json& document, std::string_view 
         variations.measured_muscles = read_measured(item, path);
         continue;
       }
+      if ((section == "joints" || section == "motors") && joint_index(key) >= 0) {
+        if (!item.is_object()) refuse(path, name + " must be a table of that joint's ranges");
+        read_joint_ranges(item, found->second,
+                          variations.joint_ranges[std::size_t(joint_index(key))], path, name);
+        continue;
+      }
+      if (name == "mass.links") {
+        if (!item.is_object()) refuse(path, name + " must be a table of body = [min, max]");
+        for (const auto& [body, span] : item.items()) {
+          variations.link_mass_scale_of_body[body] =
+              read_span(span, found->second.at("link_scale"), path, name + "." + body);
+        }
+        continue;
+      }
       if (name == "muscles.max_pulley_radius_mm") {
         if (!item.is_number() || !(item.get<double>() > 0.0 && item.get<double>() <= 1000.0)) {
           refuse(path, name + " must be a radius above 0 and at most 1000 mm");
@@ -202,9 +261,22 @@ std::string variations_toml(const RobotVariations& variations) {
     for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
       for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
         const MeasuredMuscle& muscle = measured[leg][row];
-        out << "  {muscle = \"" << measured_muscle_name(leg, row)
-            << "\", spring_rate_percent = " << muscle.spring_rate_percent
-            << ", natural_length_mm = " << muscle.natural_length_mm << ", pulley_radius_mm = ["
+        // A number, or the range about it when the value is uncertain.
+        auto value = [&](double center, double spread) {
+          std::ostringstream text;
+          text.precision(17);
+          if (spread > 0.0) {
+            text << "[" << center - spread << ", " << center + spread << "]";
+          } else {
+            text << center;
+          }
+          return text.str();
+        };
+        out << "  {muscle = \"" << measured_muscle_name(leg, row) << "\", spring_rate_percent = "
+            << value(muscle.spring_rate_percent, muscle.spring_rate_spread_percent)
+            << ", natural_length_mm = "
+            << value(muscle.natural_length_mm, muscle.natural_length_spread_mm)
+            << ", pulley_radius_mm = ["
             << muscle.pulley_radius_mm[0] << ", " << muscle.pulley_radius_mm[1] << ", "
             << muscle.pulley_radius_mm[2] << "]},\n";
       }
@@ -229,6 +301,30 @@ std::string variations_toml(const RobotVariations& variations) {
     for (const auto& [key, span_key] : keys) {
       const ValueSpan& value = variations.*span_key.span;
       out << key << " = [" << value.min << ", " << value.max << "]\n";
+    }
+  }
+  // The joints', motors' and links' own ranges, as sub-tables after the sections.
+  auto write_span = [&](const char* key, const std::optional<ValueSpan>& span) {
+    if (span) out << key << " = [" << span->min << ", " << span->max << "]\n";
+  };
+  for (std::size_t joint = 0; joint < variations.joint_ranges.size(); ++joint) {
+    const JointRanges& ranges = variations.joint_ranges[joint];
+    const std::string name(robot::kActuatedJointNames[joint]);
+    if (ranges.damping_scale || ranges.coulomb_friction_nm || ranges.armature_scale) {
+      out << "\n[joints." << name << "]\n";
+      write_span("armature_scale", ranges.armature_scale);
+      write_span("coulomb_friction_nm", ranges.coulomb_friction_nm);
+      write_span("damping_scale", ranges.damping_scale);
+    }
+    if (ranges.torque_scale) {
+      out << "\n[motors." << name << "]\n";
+      write_span("torque_scale", ranges.torque_scale);
+    }
+  }
+  if (!variations.link_mass_scale_of_body.empty()) {
+    out << "\n[mass.links]\n";
+    for (const auto& [body, span] : variations.link_mass_scale_of_body) {
+      out << body << " = [" << span.min << ", " << span.max << "]\n";
     }
   }
   return out.str();

@@ -21,9 +21,19 @@
 //             measured = [ {muscle = "hip_extensor_l", spring_rate_percent = 3.1,
 //                           natural_length_mm = -0.4, pulley_radius_mm = [0.05, 0, 0]}, ... ]
 //                                                  one built robot's muscles as measured (ep
-//                                                  retune): all 20, each off the spec in the
-//                                                  same built units; in place of the three
+//                                                  retune) or identified (ep identify): all 20,
+//                                                  each off the spec in the same built units; a
+//                                                  spring's rate or natural length may be a
+//                                                  range [min, max] (each robot draws it) in
+//                                                  place of a number; in place of the three
 //                                                  ranges above, which must then be absent
+//
+// One joint's, motor's or link's own range, in place of the common one (ep identify writes
+// them; joints and motors by their names hip_l knee_l ankle_l hip_r knee_r ankle_r, links by the
+// model's body names):
+//   [joints.hip_l]   damping_scale = [1.21, 1.25]  and coulomb_friction_nm, armature_scale
+//   [motors.hip_l]   torque_scale = [0.86, 0.87]
+//   [mass.links]     thigh_l = [0.93, 0.95]        that body's link_scale
 //
 // Every key is optional (missing: the nominal value). The muscles' ranges are in built units,
 // the exported spec's, and mapped back through a (host/sim/built_robot.h).
@@ -31,6 +41,8 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,11 +55,15 @@
 namespace ep {
 
 // One built muscle as measured, off the spec in built units: its spring's rate [%], its natural
-// length [mm] and its pulleys' radii [mm] at hip, knee and ankle (0 where it has none).
+// length [mm] and its pulleys' radii [mm] at hip, knee and ankle (0 where it has none). The
+// spreads, when not 0, make the rate and the length ranges about these values (an
+// identification's uncertainty): each robot draws them uniformly within value +- spread.
 struct MeasuredMuscle {
   double spring_rate_percent = 0;
   double natural_length_mm = 0;
   std::array<double, body::kJointsPerLeg> pulley_radius_mm{};
+  double spring_rate_spread_percent = 0;
+  double natural_length_spread_mm = 0;
 };
 
 // Per leg (left, right) and muscle row.
@@ -59,6 +75,15 @@ struct ValueSpan {
   double min = 0;
   double max = 0;
   bool fixed() const { return min == max; }
+  bool operator==(const ValueSpan&) const = default;
+};
+
+// One joint's own ranges (joints and motors sections), where given in place of the common ones.
+struct JointRanges {
+  std::optional<ValueSpan> damping_scale;
+  std::optional<ValueSpan> coulomb_friction_nm;
+  std::optional<ValueSpan> armature_scale;
+  std::optional<ValueSpan> torque_scale;
 };
 
 struct RobotVariations {
@@ -78,6 +103,27 @@ struct RobotVariations {
   ValueSpan pulley_radius_mm{0.0, 0.0};
   // One robot's muscles as measured: every drawn robot has exactly these.
   std::optional<MeasuredMuscles> measured_muscles;
+  // Per joint (actuated order), and per link by body name: in place of the common ranges.
+  std::array<JointRanges, robot::kActuatedJointCount> joint_ranges{};
+  std::map<std::string, ValueSpan, std::less<>> link_mass_scale_of_body;
+
+  // The range each joint's quantity is drawn from: its own, else the common one.
+  ValueSpan joint_damping_scale_of(std::size_t joint) const {
+    return joint_ranges[joint].damping_scale.value_or(joint_damping_scale);
+  }
+  ValueSpan joint_coulomb_friction_nm_of(std::size_t joint) const {
+    return joint_ranges[joint].coulomb_friction_nm.value_or(joint_coulomb_friction_nm);
+  }
+  ValueSpan rotor_armature_scale_of(std::size_t joint) const {
+    return joint_ranges[joint].armature_scale.value_or(rotor_armature_scale);
+  }
+  ValueSpan motor_torque_scale_of(std::size_t joint) const {
+    return joint_ranges[joint].torque_scale.value_or(motor_torque_scale);
+  }
+  ValueSpan link_mass_scale_of(std::string_view body) const {
+    const auto found = link_mass_scale_of_body.find(body);
+    return found == link_mass_scale_of_body.end() ? link_mass_scale : found->second;
+  }
 };
 
 // The largest latency a variations file may ask for [control periods].

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "host/common/input_error.h"
 #include "host/common/random.h"
 #include "host/design/pulley_scale.h"
 #include "host/sim/episode_result_json.h"
@@ -12,9 +13,14 @@ namespace {
 
 double draw(Random& random, const ValueSpan& span) { return random.uniform(span.min, span.max); }
 
-JointArray draw_per_joint(Random& random, const ValueSpan& span) {
+// One value per joint, each from its own range (`span_of(joint)`): one draw a joint, so the
+// rest of the stream does not depend on which joints have their own ranges.
+template <typename SpanOf>
+JointArray draw_per_joint(Random& random, SpanOf span_of) {
   JointArray values{};
-  for (double& value : values) value = draw(random, span);
+  for (std::size_t joint = 0; joint < values.size(); ++joint) {
+    values[joint] = draw(random, span_of(joint));
+  }
   return values;
 }
 
@@ -45,40 +51,51 @@ BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot
   Random random(seed);
   BuiltRobot built = nominal_robot(robot);
   built.ground_friction = draw(random, variations.ground_friction);
+  for (const auto& [name, span] : variations.link_mass_scale_of_body) {
+    if (mj_name2id(&robot.model(), mjOBJ_BODY, name.c_str()) <= 0) {
+      throw InputError("variations: mass.links names body '" + name +
+                       "', which model '" + robot.path().string() + "' does not have");
+    }
+  }
   for (std::size_t body = 1; body < built.link_mass_scale.size(); ++body) {
-    built.link_mass_scale[body] = draw(random, variations.link_mass_scale);
+    const char* name = mj_id2name(&robot.model(), mjOBJ_BODY, int(body));
+    built.link_mass_scale[body] =
+        draw(random, name ? variations.link_mass_scale_of(name) : variations.link_mass_scale);
   }
   built.torso_payload_kg = draw(random, variations.torso_payload_kg);
-  built.joint_damping_scale = draw_per_joint(random, variations.joint_damping_scale);
-  built.joint_coulomb_friction_nm = draw_per_joint(random, variations.joint_coulomb_friction_nm);
-  built.rotor_armature_scale = draw_per_joint(random, variations.rotor_armature_scale);
-  built.motor_torque_scale = draw_per_joint(random, variations.motor_torque_scale);
+  built.joint_damping_scale = draw_per_joint(
+      random, [&](std::size_t joint) { return variations.joint_damping_scale_of(joint); });
+  built.joint_coulomb_friction_nm = draw_per_joint(
+      random, [&](std::size_t joint) { return variations.joint_coulomb_friction_nm_of(joint); });
+  built.rotor_armature_scale = draw_per_joint(
+      random, [&](std::size_t joint) { return variations.rotor_armature_scale_of(joint); });
+  built.motor_torque_scale = draw_per_joint(
+      random, [&](std::size_t joint) { return variations.motor_torque_scale_of(joint); });
   built.latency_periods = draw_periods(random, variations.latency_periods);
   built.quantize_sensing = variations.quantize_sensing;
   built.velocity_noise_rad_s = draw(random, variations.velocity_noise_rad_s);
   built.noise_seed = random.next_u64();
   built.max_pulley_radius_mm = variations.max_pulley_radius_mm;
-  for (int leg = 0; leg < robot::kLegCount; ++leg) {
-    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
-      built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)] =
-          draw(random, variations.spring_rate_percent);
-      built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)] =
-          draw(random, variations.natural_length_mm);
-      for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
-        built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)][std::size_t(joint)] =
-            draw(random, variations.pulley_radius_mm);
-      }
-    }
-  }
-  // Muscles as measured replace the drawn ones (drawn all the same, so that the rest of the
-  // stream, and with it the rest of a robot, does not depend on whether they are given).
-  if (variations.measured_muscles) {
-    for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
-      for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
-        const MeasuredMuscle& measured = (*variations.measured_muscles)[leg][row];
-        built.spring_rate_percent[leg][row] = measured.spring_rate_percent;
-        built.natural_length_mm[leg][row] = measured.natural_length_mm;
-        built.pulley_radius_mm[leg][row] = measured.pulley_radius_mm;
+  // Muscles as measured take the place of the ranges' draws, but are drawn all the same (a
+  // measured value with a spread takes the same draw within its own range), so that the rest of
+  // the stream, and with it the rest of a robot, does not depend on whether they are given.
+  for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+    for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
+      const MeasuredMuscle* measured =
+          variations.measured_muscles ? &(*variations.measured_muscles)[leg][row] : nullptr;
+      auto about = [](double value, double spread) -> ValueSpan {
+        return {value - spread, value + spread};
+      };
+      built.spring_rate_percent[leg][row] = draw(
+          random, measured ? about(measured->spring_rate_percent, measured->spring_rate_spread_percent)
+                           : variations.spring_rate_percent);
+      built.natural_length_mm[leg][row] = draw(
+          random, measured ? about(measured->natural_length_mm, measured->natural_length_spread_mm)
+                           : variations.natural_length_mm);
+      for (std::size_t joint = 0; joint < body::kJointsPerLeg; ++joint) {
+        const double drawn = draw(random, variations.pulley_radius_mm);
+        built.pulley_radius_mm[leg][row][joint] =
+            measured ? measured->pulley_radius_mm[joint] : drawn;
       }
     }
   }

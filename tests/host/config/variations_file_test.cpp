@@ -162,5 +162,63 @@ TEST(VariationsFile, RefusesMeasuredMusclesThatAreIncompleteUnknownOrBesideRange
   expect_refused(kHeader + "[muscles]\nmeasured = [\n" + twice + "\n]\n", "given twice");
 }
 
+TEST(VariationsFile, ReadsEachJointsMotorsAndLinksOwnRanges) {
+  test::TemporaryDirectory directory;
+  const RobotVariations variations = read_variations_file(directory.write(
+      "own.toml", kHeader +
+                      "[joints]\ndamping_scale = [0.5, 2.0]\n"
+                      "[joints.knee_r]\ndamping_scale = [1.2, 1.3]\ncoulomb_friction_nm = "
+                      "[0.07, 0.08]\n[motors]\ntorque_scale = [0.8, 1.2]\n"
+                      "[motors.hip_l]\ntorque_scale = [0.86, 0.87]\n"
+                      "[mass.links]\nthigh_l = [0.93, 0.95]\n"));
+  EXPECT_EQ(variations.joint_damping_scale_of(4).min, 1.2);
+  EXPECT_EQ(variations.joint_damping_scale_of(0).min, 0.5);  // the common range
+  EXPECT_EQ(variations.joint_coulomb_friction_nm_of(4).max, 0.08);
+  EXPECT_EQ(variations.joint_coulomb_friction_nm_of(3).max, 0.0);
+  EXPECT_EQ(variations.motor_torque_scale_of(0).max, 0.87);
+  EXPECT_EQ(variations.motor_torque_scale_of(1).max, 1.2);
+  EXPECT_EQ(variations.link_mass_scale_of("thigh_l").min, 0.93);
+  EXPECT_EQ(variations.link_mass_scale_of("torso").min, 1.0);
+  // Written and read back to the same ranges.
+  const RobotVariations again =
+      read_variations_file(directory.write("again.toml", variations_toml(variations)));
+  for (std::size_t joint = 0; joint < robot::kActuatedJointCount; ++joint) {
+    EXPECT_EQ(again.joint_ranges[joint].damping_scale.has_value(),
+              variations.joint_ranges[joint].damping_scale.has_value());
+    EXPECT_EQ(again.joint_damping_scale_of(joint).max, variations.joint_damping_scale_of(joint).max);
+    EXPECT_EQ(again.motor_torque_scale_of(joint).min, variations.motor_torque_scale_of(joint).min);
+  }
+  EXPECT_EQ(again.link_mass_scale_of_body, variations.link_mass_scale_of_body);
+}
+
+TEST(VariationsFile, RefusesOwnRangesOfUnknownKeysOrOutOfBounds) {
+  expect_refused(kHeader + "[joints.knee_r]\ntorque_scale = [1, 1]\n",
+                 "unknown key 'joints.knee_r.torque_scale'");
+  expect_refused(kHeader + "[motors.knee_r]\nlatency_periods = [1, 1]\n",
+                 "unknown key 'motors.knee_r.latency_periods'");
+  expect_refused(kHeader + "[joints.elbow_l]\ndamping_scale = [1, 1]\n",
+                 "unknown key 'joints.elbow_l'");
+  expect_refused(kHeader + "[joints.knee_r]\ndamping_scale = [-1, 1]\n",
+                 "joints.knee_r.damping_scale must lie");
+  expect_refused(kHeader + "[mass.links]\nthigh_l = [1.2, 0.9]\n", "mass.links.thigh_l has min");
+}
+
+TEST(VariationsFile, MeasuredMusclesMayGiveARangeAboutTheirValue) {
+  RobotVariations written;
+  MeasuredMuscles measured{};
+  measured[1][3] = {2.0, -0.25, {0.1, 0.0, 0.0}, 0.5, 0.125};
+  written.measured_muscles = measured;
+  test::TemporaryDirectory directory;
+  const std::string text = variations_toml(written);
+  EXPECT_NE(text.find("spring_rate_percent = [1.5, 2.5]"), std::string::npos) << text;
+  const RobotVariations read = read_variations_file(directory.write("spread.toml", text));
+  const MeasuredMuscle& got = (*read.measured_muscles)[1][3];
+  EXPECT_EQ(got.spring_rate_percent, 2.0);
+  EXPECT_EQ(got.spring_rate_spread_percent, 0.5);
+  EXPECT_EQ(got.natural_length_mm, -0.25);
+  EXPECT_EQ(got.natural_length_spread_mm, 0.125);
+  EXPECT_EQ((*read.measured_muscles)[0][0].spring_rate_spread_percent, 0.0);
+}
+
 }  // namespace
 }  // namespace ep

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "host/common/input_error.h"
 #include "host/design/design_file.h"
 #include "host/design/pulley_scale.h"
 #include "host/sim/design_model.h"
@@ -180,6 +181,65 @@ TEST_F(BuiltRobotTest, EachVariationReachesTheEpisodeAndLeavesNoTraceInTheNext) 
     const EpisodeResult again = runner.run(file_->design, 1000, nullptr, nullptr, &base);
     EXPECT_EQ(again.distance_m, nominal.distance_m);
   }
+}
+
+TEST_F(BuiltRobotTest, OwnRangesChangeOnlyTheirJointOrLinkAndNothingElseOfTheRobot) {
+  const RobotVariations common = read_variations_file(kVariations / "default.toml");
+  RobotVariations own = common;
+  own.joint_ranges[4].damping_scale = ValueSpan{1.5, 1.5};
+  own.joint_ranges[0].torque_scale = ValueSpan{0.9, 0.95};
+  own.link_mass_scale_of_body["shank_l"] = ValueSpan{1.1, 1.1};
+  const int shank = mj_name2id(&robot_->model(), mjOBJ_BODY, "shank_l");
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const BuiltRobot a = draw_robot(common, *robot_, seed);
+    const BuiltRobot b = draw_robot(own, *robot_, seed);
+    EXPECT_EQ(b.joint_damping_scale[4], 1.5);
+    EXPECT_GE(b.motor_torque_scale[0], 0.9);
+    EXPECT_LE(b.motor_torque_scale[0], 0.95);
+    EXPECT_EQ(b.link_mass_scale[std::size_t(shank)], 1.1);
+    for (std::size_t joint = 0; joint < 6; ++joint) {
+      if (joint != 4) {
+        EXPECT_EQ(b.joint_damping_scale[joint], a.joint_damping_scale[joint]);
+      }
+      if (joint != 0) {
+        EXPECT_EQ(b.motor_torque_scale[joint], a.motor_torque_scale[joint]);
+      }
+      EXPECT_EQ(b.joint_coulomb_friction_nm[joint], a.joint_coulomb_friction_nm[joint]);
+    }
+    for (std::size_t body = 1; body < a.link_mass_scale.size(); ++body) {
+      if (int(body) != shank) {
+        EXPECT_EQ(b.link_mass_scale[body], a.link_mass_scale[body]);
+      }
+    }
+    EXPECT_EQ(b.latency_periods, a.latency_periods);
+    EXPECT_EQ(b.spring_rate_percent, a.spring_rate_percent);
+    EXPECT_EQ(b.noise_seed, a.noise_seed);
+  }
+  RobotVariations unknown = common;
+  unknown.link_mass_scale_of_body["tail"] = ValueSpan{1.0, 1.0};
+  EXPECT_THROW(draw_robot(unknown, *robot_, 1), InputError);
+}
+
+TEST_F(BuiltRobotTest, AMeasuredMuscleWithASpreadIsDrawnWithinIt) {
+  RobotVariations variations;
+  MeasuredMuscles measured{};
+  measured[0][2] = {3.0, -0.5, {0.05, 0.0, 0.0}, 1.0, 0.25};
+  variations.measured_muscles = measured;
+  double lowest = 1e9, highest = -1e9;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const BuiltRobot robot = draw_robot(variations, *robot_, seed);
+    const double rate = robot.spring_rate_percent[0][2];
+    EXPECT_GE(rate, 2.0);
+    EXPECT_LE(rate, 4.0);
+    EXPECT_GE(robot.natural_length_mm[0][2], -0.75);
+    EXPECT_LE(robot.natural_length_mm[0][2], -0.25);
+    EXPECT_EQ(robot.pulley_radius_mm[0][2][0], 0.05);
+    EXPECT_EQ(robot.spring_rate_percent[0][3], 0.0);  // measured exactly
+    lowest = std::min(lowest, rate);
+    highest = std::max(highest, rate);
+  }
+  EXPECT_LT(lowest, 2.2);
+  EXPECT_GT(highest, 3.8);
 }
 
 }  // namespace
