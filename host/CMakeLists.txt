@@ -59,7 +59,7 @@ ep_host_add(NAME experiment
 # built robot from a stand recording.
 ep_host_add(NAME identify
   SOURCES identify/plan_command_source.cpp identify/plan_design.cpp identify/plan_file.cpp
-          identify/stand_log.cpp
+          identify/identification.cpp identify/stand_log.cpp identify/stand_simulator.cpp
   PUBLIC ep::host_sim ep::host_weights Eigen3::Eigen)
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp

@@ -220,6 +220,8 @@ if(EP_BUILD_HOST)
   # stand_bench.h links the core and the HIL's emulated drivers), identification.
   ep_add_test(NAME host_identify_test
               SOURCES host/identify/stand_test.cpp host/identify/stand_log_test.cpp
+                      host/identify/stand_simulator_test.cpp
+                      host/identify/identification_test.cpp
               LABELS integration
               LIBRARIES ep::host_identify ep_hil ep::firmware_core)
   # Tests that run the built `ep` program (tests/support/run_ep.h).

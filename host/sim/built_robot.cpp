@@ -155,10 +155,13 @@ void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& m
   }
   bool constants_changed = false;
   const int torso = robot.torso_body();
+  const int feet[robot::kLegCount] = {mj_name2id(&model, mjOBJ_BODY, "foot_l"),
+                                      mj_name2id(&model, mjOBJ_BODY, "foot_r")};
   for (int body = 1; body < model.nbody; ++body) {
     const double mass_kg = original.body_mass[body];
     double built_mass_kg = mass_kg * built.link_mass_scale[std::size_t(body)];
     if (body == torso) built_mass_kg += built.torso_payload_kg;
+    if (body == feet[0] || body == feet[1]) built_mass_kg += built.foot_load_kg;
     // The inertia follows the mass: the part is heavier throughout, a payload sits at its centre.
     const double inertia_scale = mass_kg > 0.0 ? built_mass_kg / mass_kg : 1.0;
     model.body_mass[body] = built_mass_kg;

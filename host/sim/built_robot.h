@@ -32,6 +32,9 @@ struct BuiltRobot {
   double ground_friction = 1.0;
   std::vector<double> link_mass_scale;  // per model body (the world's unused) [x]
   double torso_payload_kg = 0.0;
+  // A known mass hung at each foot's centre on the calibration stand [kg]: the absolute
+  // reference of an identification (ep identify --loaded). 0 on a robot that walks.
+  double foot_load_kg = 0.0;
   JointArray joint_damping_scale{1, 1, 1, 1, 1, 1};
   JointArray joint_coulomb_friction_nm{};
   JointArray rotor_armature_scale{1, 1, 1, 1, 1, 1};
@@ -78,8 +81,9 @@ void set_built_muscles(BuiltRobot& built, BuiltMuscleQuantity quantity, std::siz
                        double value);
 
 // `built`'s physical quantities on `model` (a copy of `robot`'s physics model), from `robot`'s own
-// values: every contact's friction, masses and inertias, the leg joints' damping, dry friction
-// and armature; then mj_setConst when a mass or an armature changed. `data` is scratch for it.
+// values: every contact's friction, masses and inertias (the torso's payload and the feet's
+// loads included), the leg joints' damping, dry friction and armature; then mj_setConst when a
+// mass or an armature changed. `data` is scratch for it.
 void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& model, mjData& data);
 
 // The drawn values, for a report: names and units in the keys.

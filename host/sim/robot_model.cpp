@@ -296,6 +296,9 @@ RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& 
     model = load_mjcf(path);
   }
   model->opt.timestep = config.episode.physics_step_s;
+  // On the stand nothing touches anything (the feet hang above the floor, the robot's parts do
+  // not collide): no contact to detect at each step.
+  if (mount == Mount::stand) model->opt.disableflags |= mjDSBL_CONTACT;
   const mjModel& m = *model;
   const Binder binder(m, path);
   RobotModel robot;
