@@ -63,12 +63,13 @@ ep_host_add(NAME identify
   PUBLIC ep::host_sim ep::host_weights Eigen3::Eigen)
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
-          report/html_report.cpp report/leg_drawing.cpp report/markdown_report.cpp
+          report/html_report.cpp report/identification_figures.cpp report/leg_drawing.cpp report/markdown_report.cpp
           report/muscle_color.cpp report/report_tables.cpp report/robustness_figures.cpp
           report/svg_document.cpp
           report/sweep_figures.cpp
-  PUBLIC ep::host_experiment)
-ep_host_add(NAME weights SOURCES weights/signing.cpp weights/weights_file_reader.cpp
+  PUBLIC ep::host_experiment ep::host_identify)
+ep_host_add(NAME weights SOURCES weights/actuators_file_io.cpp weights/signing.cpp
+          weights/weights_file_reader.cpp
   PUBLIC ep::host_common PRIVATE PkgConfig::SODIUM)
 ep_host_add(NAME export
   SOURCES export/built_muscle_checks.cpp export/calibration.cpp export/controller_quantizer.cpp
@@ -115,6 +116,7 @@ add_executable(ep
   cli/eval_command.cpp
   cli/export_command.cpp
   cli/hil_command.cpp
+  cli/identify_command.cpp
   cli/inspect_command.cpp
   cli/keygen_command.cpp
   cli/progress.cpp

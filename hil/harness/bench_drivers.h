@@ -9,19 +9,12 @@
 #include <string>
 
 #include "hil/plant/emulated_motor.h"
+#include "host/weights/actuators_file_io.h"
 #include "hil/scenario/scenario.h"
 #include "shared/fixed/controller_weights.h"
 #include "shared/motor/actuators_config.h"
 
 namespace ep::hil {
-
-// Reads and checks an actuators file with the firmware's parser (shared/motor/actuators_file.h).
-// Throws InputError naming the file and the key.
-motor::ActuatorsConfig read_actuators_file(const std::filesystem::path& path);
-
-// The actuators file text that describes `actuators` (every key, so the firmware reads exactly
-// these values).
-std::string actuators_file_text(const motor::ActuatorsConfig& actuators);
 
 // The six emulated drivers: CAN ids and mounting direction from the weights' actuator map,
 // ranges, reply size and zero offsets from `actuators`, the drivers' own timeout from the

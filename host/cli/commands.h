@@ -28,5 +28,6 @@ int run_hil(std::span<const std::string> arguments);
 int run_robustness(std::span<const std::string> arguments);
 int run_retune(std::span<const std::string> arguments);
 int run_calibration_plan(std::span<const std::string> arguments);
+int run_identify(std::span<const std::string> arguments);
 
 }  // namespace ep::cli

@@ -21,6 +21,8 @@ constexpr ep::cli::Command kCommands[] = {
      ep::cli::run_retune},
     {"calibration-plan", "Write the stand excitation a built robot plays for ep identify.",
      ep::cli::run_calibration_plan},
+    {"identify", "Fit the model to a built robot's stand recordings; write its variations.",
+     ep::cli::run_identify},
     {"sweep", "Run the paper's experiment A or C: a resumable grid of training runs.",
      ep::cli::run_sweep},
     {"report", "Write a sweep's plots, tables, leg drawing and gait GIF as one HTML page.",

@@ -26,7 +26,13 @@ std::vector<LoggedFrame> read_candump_file(const std::filesystem::path& path) {
   while (std::getline(stream, line)) {
     ++number;
     if (line.empty()) continue;
+    // The last line without its newline: a recording cut off as it was written or copied.
+    const bool cut_short = stream.eof();
     auto refuse = [&](const std::string& why) {
+      if (cut_short) {
+        throw InputError("candump log '" + path.string() + "' line " + std::to_string(number) +
+                         " is cut short (" + why + "): the recording is truncated");
+      }
       throw InputError("candump log '" + path.string() + "' line " + std::to_string(number) +
                        ": " + why + " (expected '(SECONDS) IFACE ID#HEXDATA')");
     };

@@ -66,5 +66,18 @@ TEST(CandumpFile, RefusesMalformedLinesByNumber) {
   }
 }
 
+TEST(CandumpFile, SaysARecordingCutOffMidLineIsTruncated) {
+  test::TemporaryDirectory directory;
+  const auto path = directory.write("cut.log", "(0.5) vcan0 080#\n(0.5) vcan0 00");
+  try {
+    read_candump_file(path);
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("line 2 is cut short"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("truncated"), std::string::npos) << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace ep
