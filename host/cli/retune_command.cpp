@@ -1,10 +1,12 @@
-// `ep retune DESIGN --measured MEASURED.csv --out DIR`: the controller re-trained for the body
-// that was built. The measured muscles (host/export/measured_muscles.h) become a variations
-// file, DIR/robot.toml, whose every robot has exactly those muscles and the rest drawn as the
-// variations file says; CMA-ES then searches the controller alone (train.body fixed), starting
+// `ep retune DESIGN --variations ROBOT.toml --out DIR` (a robot identified by ep identify) or
+// `ep retune DESIGN --measured MEASURED.csv --out DIR` (muscles measured by hand), or both: the
+// controller re-trained for the robot that was built. DIR/robot.toml is the variations file of
+// that robot: --variations (default the shipped file) with the measured muscles, when given, in
+// place of its muscles. CMA-ES then searches the controller alone (train.body fixed), starting
 // from the design's, in a training run in DIR/training, and the best controller with the spec's
-// body is DIR/best_design.json. Before and after: the design and the re-tuned one on the
-// measured robot, the rest as modelled, from unseen postures at the judging step.
+// body is DIR/best_design.json. Before and after: the design and the re-tuned one on robots
+// drawn from DIR/robot.toml (each unseen posture its own robot, as ep eval --variations draws
+// them), at the judging step.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,13 +44,14 @@ namespace {
 
 constexpr OptionSpec kOptions[] = {
     {"measured", "MEASURED.csv",
-     "The built muscles: the export's measured_template.csv filled in (pulley radii [mm], "
-     "spring coefficient kappa' [N/m^2], natural length [mm] of every muscle)."},
+     "The built muscles measured by hand: the export's measured_template.csv filled in (pulley "
+     "radii [mm], spring coefficient kappa' [N/m^2], natural length [mm] of every muscle)."},
     {"out", "DIR", "Output folder: robot.toml, training/, best_design.json, retune.json."},
     {"iterations", "N", "CMA-ES generations of the controller (default 40)."},
     {"variations", "FILE.toml",
-     "How the rest of the robot may differ while re-tuning (default: the shipped "
-     "models/variations/default.toml); its muscles are replaced by the measured ones."},
+     "The robot as built: ep identify's robot.toml, or how it may differ from the model "
+     "(default: the shipped models/variations/default.toml); with --measured its muscles are "
+     "replaced by the measured ones."},
     {"max-pulley-radius", "M",
      "The largest pulley radius [m] the spec was exported with (default 0.03)."},
     {"seed", "N", "Seed of the training run (default 0)."},
@@ -59,20 +62,22 @@ constexpr OptionSpec kOptions[] = {
 
 constexpr CommandSpec kCommand{
     "retune",
-    "Usage: ep retune DESIGN.json --measured MEASURED.csv --out DIR [--iterations N]\n"
-    "                 [--variations FILE.toml] [--max-pulley-radius M] [--seed N]\n"
-    "                 [--SETTING VALUE...]\n\n"
-    "Re-trains the controller of a design for the robot as it was built. The builder measures\n"
-    "every spring and pulley into the template ep export wrote (measured_template.csv); the\n"
-    "measurements, mapped back through the pulley scale a, become DIR/robot.toml, a variations\n"
-    "file of that robot (usable with ep eval --variations). CMA-ES then trains the controller\n"
-    "alone, from the design's, on robots with those muscles and the rest drawn from\n"
-    "--variations (a training run in DIR/training; run the same command again to continue a\n"
-    "stopped one). DIR/best_design.json is the re-tuned controller with the spec's body:\n"
-    "judge it with ep eval DIR/best_design.json --variations DIR/robot.toml, export it with\n"
-    "ep export. Prints the distances before and after on the measured robot. A muscle missing\n"
-    "from the CSV, a value that is not a positive number, or measurements so far from the spec\n"
-    "that the robot cannot stand are refused (exit 2) before anything is written.\n",
+    "Usage: ep retune DESIGN.json --variations ROBOT.toml --out DIR [--measured MEASURED.csv]\n"
+    "       ep retune DESIGN.json --measured MEASURED.csv --out DIR [--variations FILE.toml]\n"
+    "                 [--iterations N] [--max-pulley-radius M] [--seed N] [--SETTING VALUE...]\n\n"
+    "Re-trains the controller of a design for the robot as it was built: the robot that ep\n"
+    "identify fitted to its stand recordings (its robot.toml as --variations), or whose\n"
+    "springs and pulleys the builder measured into the template ep export wrote\n"
+    "(measured_template.csv, mapped back through the pulley scale a), or both. DIR/robot.toml\n"
+    "is the variations file of that robot (usable with ep eval --variations). CMA-ES then\n"
+    "trains the controller alone, from the design's, on robots drawn from it (a training run\n"
+    "in DIR/training; run the same command again to continue a stopped one).\n"
+    "DIR/best_design.json is the re-tuned controller with the spec's body: judge it with ep\n"
+    "eval DIR/best_design.json --variations DIR/robot.toml, export it with ep export. Prints\n"
+    "the distances before and after on robots drawn from DIR/robot.toml, each unseen posture\n"
+    "on its own robot as ep eval --variations draws them. A muscle missing from the CSV, a\n"
+    "value that is not a positive number, or a robot so far from the spec that it cannot stand\n"
+    "are refused (exit 2) before anything is written.\n",
     kOptions,
     true,
     1,
@@ -89,15 +94,25 @@ struct Judgement {
   std::vector<double> distances_m;
 };
 
+// The robots of the judgement: one for each unseen posture, drawn from `variations` by the
+// posture's seed (ep eval --variations draws the same).
+std::vector<BuiltRobot> judging_robots(const RobotVariations& variations, const RobotModel& robot) {
+  std::vector<BuiltRobot> robots;
+  for (int index = 0; index < kJudgingEpisodes; ++index) {
+    robots.push_back(
+        draw_robot(variations, robot, robot_seed(kFirstJudgingSeed + std::uint64_t(index))));
+  }
+  return robots;
+}
+
 Judgement judge(const Design& design, const RobotModel& robot, const RunConfig& config,
-                const BuiltRobot& built, int threads) {
+                const std::vector<BuiltRobot>& robots, int threads) {
   std::vector<std::uint64_t> seeds;
   for (int index = 0; index < kJudgingEpisodes; ++index) {
     seeds.push_back(kFirstJudgingSeed + std::uint64_t(index));
   }
   train::PopulationEvaluator evaluator(robot, config, threads);
-  const std::vector<EpisodeResult> results =
-      evaluator.evaluate_on_robots(design, std::span(&built, 1), seeds);
+  const std::vector<EpisodeResult> results = evaluator.evaluate_each_robot(design, robots, seeds);
   Judgement judgement{summarize_episodes(results, config.actuator), {}};
   for (const EpisodeResult& result : results) judgement.distances_m.push_back(result.distance_m);
   return judgement;
@@ -125,7 +140,12 @@ int run_retune(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::filesystem::path out = parsed.required("out", "DIR");
-  const std::filesystem::path measured_path = parsed.required("measured", "MEASURED.csv");
+  const std::string* measured_text = parsed.value("measured");
+  const std::string* variations_text = parsed.value("variations");
+  if (!measured_text && !variations_text) {
+    throw InputError("ep retune needs the robot as built: --variations ROBOT.toml (ep "
+                     "identify's) or --measured MEASURED.csv, or both");
+  }
   const DesignFile file = load_design_file(parsed.positional[0]);
   if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
     throw InputError(
@@ -144,41 +164,43 @@ int run_retune(std::span<const std::string> arguments) {
   for (const auto& [key, text] : parsed.settings) apply_setting_text(base, key, text);
   validate_run_config(base);
 
-  // The spec the robot was built from, and the measurements as deviations from it.
   const RobotModel robot = load_design_model(file, base);
-  const double scale = pulley_scale_for_radius(*file.design.body, max_pulley_radius_m);
-  SpringLimits limits;
-  limits.max_pulley_radius_m = max_pulley_radius_m;
-  const ManufacturingSpec spec =
-      manufacturing_spec(*scaled_design(file.design, scale).body, scale, robot, limits);
-  const MeasuredMuscles measured = read_measured_muscles_csv(measured_path, spec);
-
   RobotVariations variations = read_variations_file(
-      parsed.value("variations") ? std::filesystem::path(*parsed.value("variations"))
-                                 : default_variations_path());
-  variations.spring_rate_percent = variations.natural_length_mm =
-      variations.pulley_radius_mm = {0.0, 0.0};
-  variations.max_pulley_radius_mm = 1e3 * max_pulley_radius_m;
-  variations.measured_muscles = measured;
-  // The measured robot with the rest as modelled: what the standing check and the judgement
-  // run on.
-  RobotVariations as_measured;
-  as_measured.max_pulley_radius_mm = variations.max_pulley_radius_mm;
-  as_measured.quantize_sensing = variations.quantize_sensing;
-  as_measured.measured_muscles = measured;
-  const BuiltRobot built = draw_robot(as_measured, robot, 0);
+      variations_text ? std::filesystem::path(*variations_text) : default_variations_path());
+  if (measured_text) {
+    // The spec the robot was built from, and the measurements as deviations from it.
+    const std::filesystem::path measured_path = *measured_text;
+    const double scale = pulley_scale_for_radius(*file.design.body, max_pulley_radius_m);
+    SpringLimits limits;
+    limits.max_pulley_radius_m = max_pulley_radius_m;
+    const ManufacturingSpec spec =
+        manufacturing_spec(*scaled_design(file.design, scale).body, scale, robot, limits);
+    variations.measured_muscles = read_measured_muscles_csv(measured_path, spec);
+    variations.spring_rate_percent = variations.natural_length_mm =
+        variations.pulley_radius_mm = {0.0, 0.0};
+    variations.max_pulley_radius_mm = 1e3 * max_pulley_radius_m;
+  }
+  const std::string robot_source =
+      measured_text && variations_text
+          ? std::filesystem::path(*variations_text).filename().string() + " with the muscles of " +
+                std::filesystem::path(*measured_text).filename().string()
+      : measured_text ? "the measured muscles of " +
+                            std::filesystem::path(*measured_text).filename().string()
+                      : std::filesystem::path(*variations_text).filename().string();
 
   {
+    // The robot must stand: the design on the robot of the first judging posture.
     RunConfig standing = base;
     standing.episode.control_steps = std::min(base.episode.control_steps, kStandingControlSteps);
     EpisodeRunner runner(robot, standing);
+    const BuiltRobot built = draw_robot(variations, robot, robot_seed(kStandingSeed));
     const EpisodeResult result = runner.run(file.design, kStandingSeed, nullptr, nullptr, &built);
     if (result.fell) {
       throw InputError(
-          "with the measured muscles of '" + measured_path.string() +
-          "' the robot cannot stand: the design falls after " +
+          "on the robot of " + robot_source + " the design cannot stand: it falls after " +
           fixed_text(double(result.steps) * standing.episode.control_period_s, 2) +
-          " s; check the measurements against the spec (muscles.csv), nothing was written");
+          " s; check the measurements or the identification against the spec (muscles.csv), "
+          "nothing was written");
     }
   }
 
@@ -201,8 +223,9 @@ int run_retune(std::span<const std::string> arguments) {
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
 
-  const Judgement before = judge(file.design, judging_robot, judging, built, threads);
-  print_judgement("before: the design on the measured robot:", before);
+  const std::vector<BuiltRobot> robots = judging_robots(variations, judging_robot);
+  const Judgement before = judge(file.design, judging_robot, judging, robots, threads);
+  print_judgement("before: the design on the robot as built:", before);
 
   const std::filesystem::path folder = out / "training";
   const bool primary = train::is_primary_process();
@@ -218,9 +241,9 @@ int run_retune(std::span<const std::string> arguments) {
   train::Trainer trainer = run.make_trainer(evaluators);
   if (!resumed) run.write_run_file(trainer, evaluators.process_count());
   std::printf(
-      "re-tuning the controller: %d parameters, %d iterations, robots with the measured "
-      "muscles -> %s\n",
-      trainer.layout().size(), run.config().train.iterations, folder.string().c_str());
+      "re-tuning the controller: %d parameters, %d iterations, robots of %s -> %s\n",
+      trainer.layout().size(), run.config().train.iterations, robot_source.c_str(),
+      folder.string().c_str());
   Progress progress(stdout);
   TrainingProgress lines(trainer, run.config().train.episodes_per_candidate, run.wall_before_s());
   const bool finished =
@@ -238,14 +261,15 @@ int run_retune(std::span<const std::string> arguments) {
   const std::filesystem::path best_path = out / train::kBestDesignFileName;
   write_design_file(best_path, best.design, file.config, file.model_path, file.model_sha256,
                     (file.name.empty() ? std::string("design") : file.name) + ", re-tuned",
-                    "The controller re-tuned by `ep retune` for the robot in robot.toml (the "
-                    "measured muscles of " +
-                        measured_path.filename().string() + "), the spec's body.",
+                    "The controller re-tuned by `ep retune` for the robot in robot.toml (" +
+                        robot_source + "), the spec's body.",
                     best.training);
-  const Judgement after = judge(best.design, judging_robot, judging, built, threads);
-  print_judgement("after: the re-tuned design on the measured robot:", after);
+  const Judgement after = judge(best.design, judging_robot, judging, robots, threads);
+  print_judgement("after: the re-tuned design on the robot as built:", after);
   const nlohmann::json report = {
-      {"design", file.path.string()},    {"measured", measured_path.string()},
+      {"design", file.path.string()},
+      {"measured", measured_text ? nlohmann::json(*measured_text) : nlohmann::json()},
+      {"variations", variations_text ? nlohmann::json(*variations_text) : nlohmann::json()},
       {"robot", robot_file.string()},    {"physics_step_s", judging.episode.physics_step_s},
       {"first_seed", kFirstJudgingSeed}, {"before", judgement_json(before)},
       {"after", judgement_json(after)}};

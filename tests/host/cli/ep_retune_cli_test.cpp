@@ -69,8 +69,8 @@ TEST_F(EpRetuneCli, RetrainsTheControllerForTheMeasuredMusclesAndKeepsTheSpecsBo
       run_ep("retune " + test::trained_design_path().string() + " --measured " +
              measured("built.csv", 1.15, 0.8).string() + " --out " + out.string() + kSmall);
   ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
-  EXPECT_NE(run.out.find("before: the design on the measured robot: mean"), std::string::npos);
-  EXPECT_NE(run.out.find("after: the re-tuned design on the measured robot: mean"),
+  EXPECT_NE(run.out.find("before: the design on the robot as built: mean"), std::string::npos);
+  EXPECT_NE(run.out.find("after: the re-tuned design on the robot as built: mean"),
             std::string::npos);
   // Each generation's progress line gives the episodes it ran per second, not a placeholder.
   const std::size_t rate = run.out.find("evaluations_per_s ");
@@ -93,6 +93,46 @@ TEST_F(EpRetuneCli, RetrainsTheControllerForTheMeasuredMusclesAndKeepsTheSpecsBo
       run_ep("eval " + (out / "best_design.json").string() + " --variations " +
              (out / "robot.toml").string() + " --episode.control_steps 120 --json");
   EXPECT_EQ(eval.exit_code, 0) << eval.error;
+}
+
+// An identified robot (ep identify's robot.toml) needs no measurements, and the before and
+// after lines judge on the robots that file describes: what ep eval --variations gives.
+TEST_F(EpRetuneCli, RetunesForAnIdentifiedRobotAndJudgesOnTheRobotsItsFileDescribes) {
+  const auto robot_file = directory_->write("identified.toml", R"(format = "ep-variations"
+version = 1
+[joints]
+damping_scale = [1.7, 1.9]
+coulomb_friction_nm = [0.07, 0.08]
+[motors]
+torque_scale = [0.8, 0.85]
+latency_periods = [1, 1]
+[motors.knee_l]
+torque_scale = [0.9, 0.91]
+[mass]
+torso_payload_kg = [0.5, 0.8]
+[sensing]
+quantize = true
+)");
+  const auto out = directory_->path() / "identified";
+  const ProgramRun run = run_ep("retune " + test::trained_design_path().string() +
+                                " --variations " + robot_file.string() + " --out " +
+                                out.string() + kSmall);
+  ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
+  EXPECT_NE(run.out.find("robots of identified.toml"), std::string::npos) << run.out;
+  const nlohmann::json report = read_json_file(out / "retune.json");
+  const ProgramRun eval = run_ep("eval " + test::trained_design_path().string() + " --variations " +
+                                 (out / "robot.toml").string() +
+                                 " --episodes 10 --seed 1000 --physics-step 0.0025"
+                                 " --episode.control_steps 120 --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.error;
+  const nlohmann::json judged = nlohmann::json::parse(eval.out);
+  ASSERT_EQ(judged["episodes"].size(), 10u);
+  for (std::size_t episode = 0; episode < 10; ++episode) {
+    EXPECT_DOUBLE_EQ(report["before"]["distances_m"][episode].get<double>(),
+                     judged["episodes"][episode]["distance_m"].get<double>())
+        << "episode " << episode;
+  }
+  EXPECT_EQ(test::read_file(out / "robot.toml").find("measured"), std::string::npos);
 }
 
 TEST_F(EpRetuneCli, RefusesIncompleteOrImpossibleMeasurementsWritingNothing) {
@@ -118,7 +158,8 @@ TEST_F(EpRetuneCli, RefusesIncompleteOrImpossibleMeasurementsWritingNothing) {
   const ProgramRun no_measured =
       run_ep("retune " + test::trained_design_path().string() + " --out /tmp/x" + kSmall);
   EXPECT_EQ(no_measured.exit_code, 2);
-  EXPECT_NE(no_measured.error.find("--measured"), std::string::npos) << no_measured.error;
+  EXPECT_NE(no_measured.error.find("--variations ROBOT.toml"), std::string::npos)
+      << no_measured.error;
 }
 
 }  // namespace
