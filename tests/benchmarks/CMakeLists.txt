@@ -36,3 +36,11 @@ if(TARGET ep_firmware_linux)
   ep_add_benchmark(NAME firmware_loop_jitter SOURCE firmware_loop_jitter.cpp
                    LIBRARIES ep_firmware_linux SMOKE 1 200)
 endif()
+# Identify and re-tune hidden robots (docs/identification.md); runs the built `ep`.
+if(TARGET ep_firmware_core AND TARGET ep_hil)
+  ep_add_benchmark(NAME identification_benchmark SOURCE identification_benchmark.cpp
+                   LIBRARIES ep::host_identify ep_hil ep::firmware_core
+                   SMOKE --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/identification-smoke)
+  target_compile_definitions(identification_benchmark PRIVATE EP_PROGRAM="$<TARGET_FILE:ep>")
+  add_dependencies(identification_benchmark ep)
+endif()
