@@ -241,9 +241,9 @@ if(EP_BUILD_HOST)
     ep_add_cli_test(ep_hil_cli_test hil/ep_hil_cli_test.cpp)
     add_dependencies(ep_hil_cli_test ep-hil)
   endif()
-  # The weights-file reader and the firmware core's CAN path under libFuzzer, 30 s each
-  # (clang, see the script).
-  foreach(_ep_fuzz_target weights_reader firmware_core)
+  # The weights-file reader, the firmware core's CAN path and the calibration plan parser under
+  # libFuzzer, 30 s each (clang, see the script).
+  foreach(_ep_fuzz_target weights_reader firmware_core calibration_plan)
     add_test(NAME fuzz.${_ep_fuzz_target}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${_ep_fuzz_target}
                      ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ep> ${CMAKE_CURRENT_BINARY_DIR}/fuzz 30)

@@ -4,6 +4,7 @@
 # Usage: run_fuzz.sh TARGET SOURCE_DIR EP_PROGRAM WORK_DIR [SECONDS]
 #   weights_reader  the weights-file reader; seeds: exports of the shipped trained design
 #   firmware_core   the firmware core's CAN path; seeds: an arming-and-running event stream
+#   calibration_plan  the calibration plan parser; seeds: the plan ep calibration-plan writes
 # Fails on any crash, sanitizer report or broken property; a finding is left in WORK_DIR as
 # crash-* / leak-* for `WORK_DIR/TARGET_fuzz FILE` to replay.
 set -euo pipefail
@@ -48,6 +49,13 @@ case "$target" in
         for _ in $(seq 40); do printf '\x03\x01\x02\x03\x04\x05\x06\x00'; done
       } > "$corpus/arm_and_run_$setup"
     done
+    ;;
+  calibration_plan)
+    sources=("$source_dir/tests/fuzz/calibration_plan_fuzz.cpp")
+    max_len=65536
+    # Seed: the shipped trained design's plan as ep calibration-plan writes it.
+    "$ep" calibration-plan "$source_dir/models/designs/trained_single_neuron.json" --robots 0 \
+      --out "$corpus/trained_plan.json" >/dev/null
     ;;
   *) echo "unknown fuzz target '$target'" >&2; exit 2 ;;
 esac
