@@ -16,8 +16,10 @@ add_library(ep_hil STATIC
 if(TARGET ep_telemetry_types)
   target_sources(ep_hil PRIVATE check/telemetry_check.cpp)
 endif()
-# The host's simulation, configuration and weights-file reader; its telemetry reader with DDS.
-target_link_libraries(ep_hil PUBLIC ep::host_sim ep::host_weights PRIVATE ep_warnings)
+# The host's simulation, configuration and weights-file reader, the stand's plan and recording
+# reader; its telemetry reader with DDS.
+target_link_libraries(ep_hil PUBLIC ep::host_sim ep::host_weights ep::host_identify
+                      PRIVATE ep_warnings)
 if(TARGET ep_host_telemetry)
   target_link_libraries(ep_hil PUBLIC ep::host_telemetry)
 endif()

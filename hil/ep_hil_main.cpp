@@ -208,6 +208,7 @@ json report_json(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& outc
   report["frames_sent"] = sent;
   report["frames_lost"] = lost;
   report["seeds"] = seeds;
+  if (!outcome.robot.is_null()) report["robot"] = outcome.robot;
   return report;
 }
 

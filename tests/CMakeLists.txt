@@ -119,7 +119,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   # vcan9 and DDS domain 49 are firmware.on_vcan's.
   foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
                        bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
-                       flood bus_noise built_robot)
+                       flood bus_noise built_robot stand stand_loaded)
     if(_ep_interface EQUAL 9)
       set(_ep_interface 10)
     endif()
@@ -134,8 +134,25 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES
                          LABELS hil FIXTURES_REQUIRED hil_weights SKIP_RETURN_CODE 77
                          TIMEOUT 1500)
+    if(_ep_scenario MATCHES "^stand")
+      # The stand's recordings are what hil.stand_identification identifies.
+      set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES FIXTURES_SETUP hil_stand)
+    endif()
     math(EXPR _ep_interface "${_ep_interface} + 1")
   endforeach()
+  # ep identify on the firmware's stand recordings: the plant's robot within the targets. One
+  # ctest entry (not discovered case by case) so that it can wait for the stand's recordings.
+  add_executable(hil_stand_identification_test hil/stand_identification_test.cpp)
+  target_link_libraries(hil_stand_identification_test PRIVATE ep::host_common GTest::gtest_main
+                        ep_warnings)
+  target_include_directories(hil_stand_identification_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(hil_stand_identification_test PRIVATE
+                             EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EP_PROGRAM="$<TARGET_FILE:ep>"
+                             EP_HIL_RUNS_DIR="${PROJECT_BINARY_DIR}/hil-runs")
+  add_dependencies(hil_stand_identification_test ep)
+  add_test(NAME hil.stand_identification COMMAND hil_stand_identification_test)
+  set_tests_properties(hil.stand_identification PROPERTIES
+                       LABELS hil FIXTURES_REQUIRED "hil_stand;hil_weights" TIMEOUT 600)
   # The board's workflow on fresh Debian 12 trees: the amd64 and arm64 packages installed with
   # apt, the installed program run; on amd64 the unit verified, conffiles kept on upgrade, and
   # the installed program started as the unit against the HIL plant. Its VM has two CPUs (the

@@ -20,6 +20,9 @@
 #include "host/config/settings.h"
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
+#include "host/identify/plan_file.h"
+#include "host/identify/stand_log.h"
+#include "shared/calibration/plan_fit.h"
 #include "host/weights/weights_file_reader.h"
 #include "host/sim/design_model.h"
 #include "host/sim/built_robot.h"
@@ -46,6 +49,9 @@ struct Bench {
   double period_s = 0;
   // The robot the plant is, when the scenario names one built differently from the model.
   std::optional<BuiltRobot> built;
+  // The stand: the plan the firmware plays (its file, and as read).
+  std::optional<std::filesystem::path> plan_path;
+  std::optional<calibration::CalibrationPlan> plan;
 };
 
 double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
@@ -113,6 +119,7 @@ std::unique_ptr<FirmwareProcess> start_firmware(const HilSetup& setup, const Ben
   } else {
     arguments.push_back("--no-dds");
   }
+  if (bench.plan_path) arguments.insert(arguments.end(), {"--calibrate", bench.plan_path->string()});
   return std::make_unique<FirmwareProcess>(setup.firmware_path, arguments, log_path);
 }
 
@@ -231,6 +238,37 @@ void check_recording(SeedOutcome& result, const Bench& bench,
   }
 }
 
+// On the stand: every tick's commands in the recording are the plan's, recomputed from the
+// replies the firmware had; the recording reads as ep identify reads it.
+void check_plan_played(SeedOutcome& result, const Bench& bench) {
+  identify::BusMap map;
+  for (std::size_t joint = 0; joint < bench.motors.size(); ++joint) {
+    map.can_id[joint] = bench.motors[joint].can_id;
+    map.direction[joint] = bench.motors[joint].direction;
+  }
+  map.actuators = bench.options.actuators;
+  try {
+    const identify::StandLog log = identify::read_stand_log(result.candump_path, map, *bench.plan);
+    RunConfig envelope;
+    for (std::size_t joint = 0; joint < bench.motors.size(); ++joint) {
+      envelope.actuator.peak_torque_nm[joint] =
+          fixed::dequantize(bench.weights.actuators[joint].torque_limit, bench.weights.torque_scale);
+      envelope.actuator.no_load_speed_rad_s[joint] = bench.weights.actuators[joint].no_load_speed_rad_s;
+    }
+    const identify::PlanReplay replay =
+        identify::replay_plan(log, *bench.plan, envelope.actuator, map.actuators.ranges);
+    if (replay.first_mismatch_tick >= 0) {
+      result.failures.push_back(seed_failure(
+          result, "plan check: tick " + std::to_string(replay.first_mismatch_tick) + " commands " +
+                      std::to_string(replay.logged_nm) + " N m to " +
+                      std::string(robot::kActuatedJointNames[std::size_t(replay.joint)]) +
+                      ", the plan " + std::to_string(replay.replayed_nm) + " N m"));
+    }
+  } catch (const InputError& error) {
+    result.failures.push_back(seed_failure(result, std::string("plan check: ") + error.what()));
+  }
+}
+
 // The recording must end with every motor released (zero torque, then exit motor mode).
 void check_release_of_motors(SeedOutcome& result, const Bench& bench,
                              const std::vector<LoggedFrame>& recording) {
@@ -322,6 +360,10 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   result.ticks = plant.tick_count();
   result.counters = plant.counters();
   result.detectable_tick = plant.detectable_tick();
+  if (bench.plan && plant.first_run_tick()) {
+    // The plan's end is what the firmware must act on: the tick after its last.
+    result.detectable_tick = *plant.first_run_tick() + bench.plan->total_ticks();
+  }
   if (firmware) {
     // Stopped as a service manager stops it; its stop sequence goes into the recording too.
     firmware->request_stop();
@@ -340,9 +382,13 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   result.telemetry = telemetry.check(plant, bench.motors, setup.lockstep, firmware != nullptr,
                                      second_producer ? plant.detectable_tick() : std::nullopt);
   record_safe_state(result, plant, second_producer);
-  if (setup.lockstep) check_recording(result, bench, recording);
-  // The host's own run of the same design and seed: what the HIL is measured against.
-  result.host_distance_m = runner.run(design, seed, nullptr, nullptr, built).distance_m;
+  if (bench.plan) {
+    check_plan_played(result, bench);
+  } else {
+    if (setup.lockstep) check_recording(result, bench, recording);
+    // The host's own run of the same design and seed: what the HIL is measured against.
+    result.host_distance_m = runner.run(design, seed, nullptr, nullptr, built).distance_m;
+  }
   judge_seed(result, setup.scenario.expect);
   return result;
 }
@@ -369,11 +415,31 @@ HilOutcome run_hil(const HilSetup& setup) {
                      " us but the design's control period is " +
                      std::to_string(config.episode.control_period_s) + " s: not the same design");
   }
+  if (scenario.calibration_plan) {
+    bench.plan_path = std::filesystem::absolute(*scenario.calibration_plan);
+    bench.plan = identify::read_plan_file(*bench.plan_path);
+    if (const calibration::PlanFit fit = calibration::check_plan_fit(*bench.plan, bench.weights);
+        !fit.fits()) {
+      std::array<char, 200> problem{};
+      calibration::describe_plan_fit(fit, problem);
+      throw InputError("scenario '" + scenario.name + "': the calibration plan " + problem.data());
+    }
+    if (std::uint64_t(scenario.control_steps) < bench.plan->total_ticks() + 1) {
+      throw InputError("scenario '" + scenario.name + "': control_steps " +
+                       std::to_string(scenario.control_steps) + " do not cover the plan's " +
+                       std::to_string(bench.plan->total_ticks()) + " ticks");
+    }
+  }
   validate_run_config(config);
-  const RobotModel robot = load_design_model(design_file, config);
+  const RobotModel robot =
+      load_design_model(design_file, config, bench.plan ? Mount::stand : Mount::floor);
   if (scenario.variations) {
     bench.built = draw_robot(read_variations_file(*scenario.variations), robot,
                              robot_seed(scenario.robot_seed));
+  }
+  if (scenario.foot_load_kg > 0) {
+    if (!bench.built) bench.built = nominal_robot(robot);
+    bench.built->foot_load_kg = scenario.foot_load_kg;
   }
 
   const motor::ActuatorsConfig actuators = bench_actuators(setup, bench.weights);
@@ -385,6 +451,8 @@ HilOutcome run_hil(const HilSetup& setup) {
 
   HilOutcome outcome;
   outcome.torque_limit_nm = largest_torque_limit_nm(bench.weights);
+  // The robot the plant was, for scoring what is identified from its recordings.
+  if (bench.built) outcome.robot = built_robot_json(*bench.built, robot);
   EpisodeRunner runner(robot, config);
   for (const std::uint64_t seed : scenario.seeds) {
     outcome.seeds.push_back(run_seed(seed, setup, bench, design_file.design, runner));

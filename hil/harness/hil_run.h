@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "hil/check/bit_exact_check.h"
 #include "hil/check/release_check.h"
 #include "hil/check/telemetry_check.h"
@@ -60,6 +62,8 @@ struct SeedOutcome {
 
 struct HilOutcome {
   std::vector<SeedOutcome> seeds;
+  // The robot the plant was when the scenario builds one (host/sim/built_robot.h's report).
+  nlohmann::json robot;
   double distance_m = 0;         // means over seeds
   double host_distance_m = 0;
   double max_command_nm = 0;

@@ -163,8 +163,8 @@ Scenario read_scenario_file(const std::filesystem::path& path) {
   const json document = read_json_file(path);
   check_keys(document,
              {"format", "version", "name", "description", "control_steps", "seeds", "reply_bytes",
-              "driver_timeout_ticks", "after_safe_ticks", "variations", "robot_seed", "faults",
-              "expect"},
+              "driver_timeout_ticks", "after_safe_ticks", "variations", "robot_seed",
+              "calibration_plan", "foot_load_kg", "faults", "expect"},
              path, "");
   if (document.value("format", "") != "ep-hil-scenario" || document.value("version", 0) != 1) {
     refuse(path, "must have \"format\": \"ep-hil-scenario\" and \"version\": 1");
@@ -210,6 +210,14 @@ Scenario read_scenario_file(const std::filesystem::path& path) {
   if (document.contains("robot_seed")) {
     if (!scenario.variations) refuse(path, "robot_seed needs a variations file");
     scenario.robot_seed = std::uint64_t(integer(document["robot_seed"], path, "robot_seed", 0, 1LL << 62));
+  }
+  if (document.contains("calibration_plan")) {
+    if (!document["calibration_plan"].is_string()) refuse(path, "calibration_plan must be a file name");
+    scenario.calibration_plan = path.parent_path() / document["calibration_plan"].get<std::string>();
+  }
+  if (document.contains("foot_load_kg")) {
+    if (!scenario.calibration_plan) refuse(path, "foot_load_kg needs a calibration_plan (the stand)");
+    scenario.foot_load_kg = real(document["foot_load_kg"], path, "foot_load_kg", 0.0, 20.0);
   }
   if (document.contains("faults")) {
     const json& faults = document["faults"];

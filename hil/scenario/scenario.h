@@ -17,6 +17,13 @@
 //                                     --variations FILE --seed 7 draws it) from the file
 //                                     (relative to the scenario file), as built
 //                                     (host/sim/built_robot.h); the host's run beside it too
+//     "calibration_plan": "stand_plan.json",  the robot on its stand (torso clamped, feet in the
+//                                     air) and the firmware started with --calibrate this plan
+//                                     (relative to the scenario file): its commands are checked
+//                                     against the plan replayed from the recorded replies, and it
+//                                     must end in SAFE plan_complete; control_steps must cover
+//                                     the plan
+//     "foot_load_kg": 0.5,            on the stand, a known mass hung at each foot
 //     "faults": [
 //       {"type": "frame_loss", "start_step": 0, "rate": 0.01},
 //       {"type": "delay", "start_step": 0, "ticks": 1},
@@ -108,6 +115,9 @@ struct Scenario {
   // The robot as built, when the scenario names one: drawn from this file with robot_seed.
   std::optional<std::filesystem::path> variations;
   std::uint64_t robot_seed = 0;
+  // The stand: the plan the firmware plays, and the mass hung at each foot [kg].
+  std::optional<std::filesystem::path> calibration_plan;
+  double foot_load_kg = 0.0;
   std::vector<Fault> faults;
   Expectation expect;
 };

@@ -71,7 +71,7 @@ for folder in host/*/; do
   fi
   check_folders "host/$folder" "$folder ${allowed[$folder]}" "host/$folder/"
 done
-check_folders hil "common config control design sim weights telemetry" "hil/"
+check_folders hil "common config control design sim weights telemetry identify" "hil/"
 
 # shared/ and firmware/core must not reach for MuJoCo, Eigen, JSON or OS headers.
 hits=$(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(mujoco|Eigen|nlohmann|fastdds|fastrtps|unistd|pthread|sys/)' \

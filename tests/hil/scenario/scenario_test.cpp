@@ -30,10 +30,23 @@ TEST(Scenario, EveryShippedScenarioReadsAndNamesItsExpectation) {
                                   scenario.faults[0].type != FaultType::delay &&
                                   scenario.faults[0].type != FaultType::flood &&
                                   scenario.faults[0].type != FaultType::bus_noise;
-    EXPECT_EQ(scenario.expect.safe_cause.has_value(), detectable_fault);
+    // A plan on the stand ends in SAFE plan_complete.
+    EXPECT_EQ(scenario.expect.safe_cause.has_value(),
+              detectable_fault || scenario.calibration_plan.has_value());
     ++count;
   }
-  EXPECT_EQ(count, 16);
+  EXPECT_EQ(count, 18);
+}
+
+TEST(Scenario, AStandScenarioNamesItsPlanBesideTheScenarioAndItsFootLoad) {
+  const Scenario stand = read_scenario_file(kScenarios / "stand.json");
+  ASSERT_TRUE(stand.calibration_plan.has_value());
+  EXPECT_TRUE(std::filesystem::is_regular_file(*stand.calibration_plan));
+  EXPECT_EQ(stand.foot_load_kg, 0.0);
+  EXPECT_EQ(stand.expect.safe_cause, "plan_complete");
+  const Scenario loaded = read_scenario_file(kScenarios / "stand_loaded.json");
+  EXPECT_EQ(loaded.foot_load_kg, 0.5);
+  EXPECT_EQ(loaded.robot_seed, stand.robot_seed);
 }
 
 TEST(Scenario, ABuiltRobotIsNamedByAVariationsFileBesideTheScenarioAndARobotSeed) {
