@@ -22,7 +22,7 @@ const double kSqrt3 = std::sqrt(3.0);
 // joint's encoder and the model's small errors leave, so the prior weighs little against data.
 constexpr double kFitScaleRad = 0.002;
 // A finite-difference step in a normalized parameter.
-constexpr double kStepZ = 0.02;
+constexpr double kStepZ = 0.005;
 // An estimate within this of its prior's edge (normalized) sits at the edge.
 constexpr double kEdgeZ = 0.02;
 // The full fit's Jacobians sample every this many windows.
@@ -208,6 +208,21 @@ std::vector<Window> windows_of(const calibration::CalibrationPlan& plan, calibra
   return windows;
 }
 
+// One window rolled out on `simulator`'s robot: from the state logged at its first tick, the
+// logged commands applied `latency` ticks late (none before the plan's first); `angles[k]` the
+// joint angles at the start of tick start + k + 1. `commands` is scratch.
+void roll_out(const StandLog& log, const Window& window, int latency, StandSimulator& simulator,
+              std::vector<JointArray>& commands, std::vector<JointArray>& angles) {
+  commands.resize(window.length);
+  angles.resize(window.length);
+  for (std::size_t step = 0; step < window.length; ++step) {
+    const long source = long(window.start + step) - long(latency);
+    commands[step] = source >= 0 ? log.ticks[std::size_t(source)].command_nm : JointArray{};
+  }
+  const StandTick& first = log.ticks[window.start];
+  simulator.rollout(first.angle_rad, first.velocity_rad_s, commands, angles);
+}
+
 // The fit's arithmetic over one recording: rollouts of a normalized parameter vector, on as
 // many threads as asked, each with its own simulator.
 class Problem {
@@ -275,14 +290,7 @@ class Problem {
         loaded_for = window.recording;
       }
       const StandLog& recorded = recording.log;
-      commands.resize(window.length);
-      angles.resize(window.length);
-      for (std::size_t step = 0; step < window.length; ++step) {
-        const long source = long(window.start + step) - long(latency);
-        commands[step] = source >= 0 ? recorded.ticks[std::size_t(source)].command_nm : JointArray{};
-      }
-      const StandTick& first = recorded.ticks[window.start];
-      simulator.rollout(first.angle_rad, first.velocity_rad_s, commands, angles);
+      roll_out(recorded, window, latency, simulator, commands, angles);
       for (std::size_t step = 0; step < window.length; ++step) {
         const JointArray& logged = recorded.ticks[window.start + step + 1].angle_rad;
         for (int joint = 0; joint < kJoints; ++joint) {
@@ -388,7 +396,22 @@ struct FitState {
   double damping = 1e-3;  // Levenberg-Marquardt's lambda
   bool converged = false;
   int iterations = 0;
+  int flat_iterations = 0;  // accepted steps in a row that lowered the cost by next to nothing
 };
+
+// The cost's unit of noise at `residuals` (angle rows, then `mass_rows` weighed-mass rows):
+// the angle residuals' mean square, times the number of residuals that make one independent
+// sample (from their lag-one correlation in time, each joint's residual `kJoints` rows apart).
+double residual_noise(const Eigen::VectorXd& residuals, Eigen::Index mass_rows) {
+  const Eigen::Index rows = residuals.size() - mass_rows;
+  if (rows <= kJoints) return 1.0;
+  const double mean_square = residuals.head(rows).squaredNorm() / double(rows);
+  double lag = 0;
+  for (Eigen::Index row = kJoints; row < rows; ++row) lag += residuals[row] * residuals[row - kJoints];
+  const double correlation =
+      std::clamp(lag / std::max(residuals.head(rows).squaredNorm(), 1e-300), 0.0, 0.99);
+  return mean_square * (1.0 + correlation) / (1.0 - correlation);
+}
 
 // Every `stride`-th of `windows`: the Jacobian's sample (its rows stand for `stride` times as
 // many residuals).
@@ -409,17 +432,27 @@ void fit(const Problem& problem, int latency, const std::vector<Window>& windows
   const Eigen::Index count = Eigen::Index(problem.size());
   const std::vector<Window> sample = every(windows, stride);
   for (int iteration = 0; iteration < iterations; ++iteration) {
+    const std::vector<Window>& used = stride == 1 ? windows : sample;
+    const std::size_t weight_stride = stride;
     const Eigen::VectorXd sample_residuals =
         stride == 1 ? state.residuals : problem.residuals(state.z, latency, sample);
-    Eigen::MatrixXd jacobian = problem.jacobian(state.z, latency, sample, sample_residuals);
+    Eigen::MatrixXd jacobian = problem.jacobian(state.z, latency, used, sample_residuals);
     Eigen::VectorXd weighted = sample_residuals;
     // The sample's angle rows stand for `stride` times as many; the weighed masses' for once.
     const Eigen::Index angle_rows = jacobian.rows() - problem.mass_rows();
-    jacobian.topRows(angle_rows) *= std::sqrt(double(stride));
-    weighted.head(angle_rows) *= std::sqrt(double(stride));
+    jacobian.topRows(angle_rows) *= std::sqrt(double(weight_stride));
+    weighted.head(angle_rows) *= std::sqrt(double(weight_stride));
     const Eigen::MatrixXd normal =
         jacobian.transpose() * jacobian + Eigen::MatrixXd::Identity(count, count);
     const Eigen::VectorXd gradient = jacobian.transpose() * weighted + state.z;
+    // Each parameter's posterior sigma at this point (the residuals' noise, their correlation in
+    // time discounted, through the normal equations): a step far smaller than it changes
+    // nothing the data can tell.
+    const double noise = residual_noise(state.residuals, problem.mass_rows());
+    const Eigen::VectorXd sigma =
+        (noise * normal.ldlt().solve(Eigen::MatrixXd::Identity(count, count)).diagonal())
+            .cwiseMax(0.0)
+            .cwiseSqrt();
     bool accepted = false;
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::MatrixXd damped = normal;
@@ -455,14 +488,19 @@ void fit(const Problem& problem, int latency, const std::vector<Window>& windows
       const Eigen::VectorXd residuals = problem.residuals(candidate, latency, windows);
       const double cost = cost_of(residuals, candidate);
       if (cost < state.cost) {
-        const double decrease = (state.cost - cost) / std::max(state.cost, 1e-300);
+        const double decrease = state.cost - cost;
+        const double moved = ((candidate - state.z).cwiseAbs().array() /
+                              sigma.array().max(1e-12)).maxCoeff();
         state.z = candidate;
         state.residuals = residuals;
         state.cost = cost;
         state.damping = std::max(state.damping / 10.0, 1e-9);
         accepted = true;
-        // A step that lowers the cost by less than this is the noise's, not the model's.
-        if (decrease < 1e-5) state.converged = true;
+        // Converged when no estimate moved by a fifth of its posterior sigma, or when three
+        // steps in a row lowered the cost by less than 1e-4 of it (what is left is below what
+        // finite-difference steps can resolve).
+        state.flat_iterations = decrease < 1e-4 * (state.cost + decrease) ? state.flat_iterations + 1 : 0;
+        if (moved < 0.2 || state.flat_iterations >= 3) state.converged = true;
       } else {
         state.damping *= 10.0;
       }
@@ -483,14 +521,7 @@ std::vector<JointArray> predict(const StandLog& log, const std::vector<Window>& 
   simulator.set_robot(robot);
   std::vector<JointArray> predicted, commands, angles;
   for (const Window& window : windows) {
-    commands.resize(window.length);
-    angles.resize(window.length);
-    for (std::size_t step = 0; step < window.length; ++step) {
-      const long source = long(window.start + step) - long(latency);
-      commands[step] = source >= 0 ? log.ticks[std::size_t(source)].command_nm : JointArray{};
-    }
-    const StandTick& first = log.ticks[window.start];
-    simulator.rollout(first.angle_rad, first.velocity_rad_s, commands, angles);
+    roll_out(log, window, latency, simulator, commands, angles);
     predicted.insert(predicted.end(), angles.begin(), angles.end());
   }
   return predicted;
