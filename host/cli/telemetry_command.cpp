@@ -59,7 +59,7 @@ std::string firmware_description(const telemetry::FirmwareInfoRecord& info) {
 
 std::string csv_header() {
   std::string header =
-      "stamp_ns,tick,state,mode,safe_cause,overruns,jitter_ns,neuron_activation,saturated_joints,"
+      "stamp_ns,tick,state,safe_cause,mode,overruns,jitter_ns,neuron_activation,saturated_joints,"
       "telemetry_dropped,ignored_frames,implausible_replies,duplicate_replies,bad_sync_frames,"
       "early_syncs,foreign_commands";
   for (const char* quantity : {"angle_rad", "velocity_rad_s", "measured_torque_nm",
@@ -75,8 +75,8 @@ std::string csv_row(const telemetry::TelemetryRecord& record) {
   char text[240];
   std::snprintf(text, sizeof text, "%lld,%llu,%s,%s,%s,%u,%d,%.6g,%u,%llu,%u,%u,%u,%u,%u,%u",
                 (long long)record.stamp_ns, (unsigned long long)record.tick,
-                record.state_name.c_str(), record.mode_name.c_str(),
-                record.safe_cause_name.c_str(), record.overruns,
+                record.state_name.c_str(), record.safe_cause_name.c_str(),
+                record.mode_name.c_str(), record.overruns,
                 record.jitter_ns, double(record.neuron_activation),
                 unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped,
                 record.not_believed.ignored_frames, record.not_believed.implausible_replies,
