@@ -432,16 +432,14 @@ void fit(const Problem& problem, int latency, const std::vector<Window>& windows
   const Eigen::Index count = Eigen::Index(problem.size());
   const std::vector<Window> sample = every(windows, stride);
   for (int iteration = 0; iteration < iterations; ++iteration) {
-    const std::vector<Window>& used = stride == 1 ? windows : sample;
-    const std::size_t weight_stride = stride;
     const Eigen::VectorXd sample_residuals =
         stride == 1 ? state.residuals : problem.residuals(state.z, latency, sample);
-    Eigen::MatrixXd jacobian = problem.jacobian(state.z, latency, used, sample_residuals);
+    Eigen::MatrixXd jacobian = problem.jacobian(state.z, latency, sample, sample_residuals);
     Eigen::VectorXd weighted = sample_residuals;
     // The sample's angle rows stand for `stride` times as many; the weighed masses' for once.
     const Eigen::Index angle_rows = jacobian.rows() - problem.mass_rows();
-    jacobian.topRows(angle_rows) *= std::sqrt(double(weight_stride));
-    weighted.head(angle_rows) *= std::sqrt(double(weight_stride));
+    jacobian.topRows(angle_rows) *= std::sqrt(double(stride));
+    weighted.head(angle_rows) *= std::sqrt(double(stride));
     const Eigen::MatrixXd normal =
         jacobian.transpose() * jacobian + Eigen::MatrixXd::Identity(count, count);
     const Eigen::VectorXd gradient = jacobian.transpose() * weighted + state.z;
