@@ -61,7 +61,7 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
   last_sync_ns_ = 0;
   sync_since_tick_ = false;
   bus_echoes_ = false;
-  unechoed_frames_ = 0;
+  unseen_frames_ = 0;
   replies_since_tick_ = false;
   last_sync_answered_ = true;
   unanswered_sync_gaps_ = 0;
@@ -103,11 +103,11 @@ State FirmwareCore::start(const fixed::ControllerWeights* weights,
 FrameVerdict FirmwareCore::on_frame(const can::Frame& frame) {
   if (frame.id == motor::kSyncCanId) return on_sync(frame);
   if (weights_ != nullptr) {
-    for (const fixed::JointActuator& actuator : weights_->actuators) {
-      if (frame.id != actuator.can_id) continue;
+    for (int joint = 0; joint < kJointCount; ++joint) {
+      if (frame.id != weights_->actuators[std::size_t(joint)].can_id) continue;
       if (frame.echo) {
         bus_echoes_ = true;
-        if (unechoed_frames_ > 0) --unechoed_frames_;
+        unseen_frames_ &= ~(1u << joint);
         return FrameVerdict::own_command;
       }
       ++counters_.foreign_commands;
@@ -130,12 +130,14 @@ FrameVerdict FirmwareCore::on_sync(const can::Frame& frame) {
   // One producer, one SYNC per command cycle. A second producer's SYNC comes before the last one
   // was acted on, or before this firmware's frames of its last tick were on the bus (their
   // echoes back, where the bus echoes), or between the replies and the plant's SYNC; and, where
-  // frames carry time, too soon after the last. Not before the first tick: the SYNCs that came
-  // while the firmware was still starting (its bus was open, its loop not yet running) are the
-  // producer's ticks it was not there for, however many queued up; the first tick starts at the
-  // oldest of them.
+  // frames carry time, too soon after the last. A motor's reply shows that its frame was on the
+  // bus as well as the echo does: where the kernel loops frames back in software (vcan) on more
+  // than one CPU, the answer to a frame can reach this socket before the frame's own echo.
+  // Not before the first tick: the SYNCs that came while the firmware was still starting (its
+  // bus was open, its loop not yet running) are the producer's ticks it was not there for,
+  // however many queued up; the first tick starts at the oldest of them.
   const bool before_first_tick = ticks_ == 0;
-  bool early = !before_first_tick && (sync_since_tick_ || (bus_echoes_ && unechoed_frames_ > 0));
+  bool early = !before_first_tick && (sync_since_tick_ || (bus_echoes_ && unseen_frames_ != 0));
   early |= unanswered_between_answered();
   if (frame.timestamp_ns != 0) {
     if (last_sync_ns_ != 0 && weights_ != nullptr && !before_first_tick) {
@@ -195,6 +197,7 @@ FrameVerdict FirmwareCore::on_reply(const can::Frame& frame) {
     account.unanswered &= account.unanswered - 1;
     take_reply(joint, reply);
     replies_since_tick_ = true;
+    unseen_frames_ &= ~(1u << joint);
     return FrameVerdict::reply;
   }
   ++counters_.ignored_frames;
@@ -389,7 +392,10 @@ const TickFrames& FirmwareCore::tick() {
       }
     }
   }
-  unechoed_frames_ = std::uint32_t(frames_.count);
+  unseen_frames_ = 0;
+  for (std::size_t index = 0; index < frames_.count; ++index) {
+    unseen_frames_ |= 1u << frames_.frames[index].joint;
+  }
   return frames_;
 }
 

@@ -126,7 +126,7 @@ class FirmwareCore {
   // goes SAFE implausible_feedback or duplicate_feedback. A frame on the SYNC id that is not
   // empty counts towards bad_sync (config.bad_sync_frames). A SYNC from a second producer is
   // bad_sync: one that comes before the last SYNC's tick, or before that tick's frames were on
-  // the bus (their echoes back, where the bus echoes); in RUN, the second SYNC in a while that
+  // the bus (where the bus echoes: a frame neither echoed nor answered by its motor yet); in RUN, the second SYNC in a while that
   // no motor had answered since the tick before, coming after one that had been answered; or
   // one sooner than config.early_sync_fraction of the period after the last (by the frames'
   // timestamps). SYNCs before the first tick (queued while the firmware started) are none of
@@ -225,7 +225,9 @@ class FirmwareCore {
   std::int64_t last_sync_ns_ = 0;        // timestamp of the last SYNC (0: none yet)
   bool sync_since_tick_ = false;         // a SYNC came since the last tick
   bool bus_echoes_ = false;              // the bus loops this firmware's frames back
-  std::uint32_t unechoed_frames_ = 0;    // frames of the last tick not yet seen back
+  // Bit j: joint j's frame of the last tick is not known to have been on the bus yet (neither
+  // its echo nor a reply from its motor came).
+  std::uint32_t unseen_frames_ = 0;
   bool replies_since_tick_ = false;      // a reply was believed since the last tick
   bool last_sync_answered_ = true;       // RUN: replies had come before the last SYNC
   std::uint32_t unanswered_sync_gaps_ = 0;   // unanswered SYNCs after answered ones, lately

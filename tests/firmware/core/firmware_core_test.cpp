@@ -506,6 +506,46 @@ TEST_F(FirmwareCoreTest, ASecondSyncBeforeTheTickOrItsFramesWereOnTheBusIsASecon
   EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
 }
 
+// vcan on a machine with more than one CPU: the kernel loops each frame back to every socket in
+// software, and the plant, woken by a command on one CPU, can answer and SYNC on another before
+// the command's echo reaches the firmware's socket. The replies show the frames were on the bus;
+// a SYNC before both the echo and the reply of a frame is still a second producer's.
+TEST_F(FirmwareCoreTest, AReplyShowsItsFrameWasOnTheBusWhenTheEchoComesAfterTheSync) {
+  config_.early_sync_fraction = 0.0;
+  const auto echo = [&](const OutgoingFrame& outgoing) {
+    can::Frame frame = can::make_frame(outgoing.can_id, outgoing.data);
+    frame.echo = true;
+    ASSERT_EQ(core_.on_frame(frame), FrameVerdict::own_command);
+  };
+  run();
+  for (int tick = 0; tick < 5; ++tick) {  // the healthy order: tick, echoes, replies, SYNC
+    const TickFrames& frames = core_.tick();
+    for (std::size_t index = 0; index < frames.count; ++index) echo(frames.frames[index]);
+    reply_all();
+    ASSERT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  }
+  for (int tick = 0; tick < 20; ++tick) {  // the last frame's echo after the replies and SYNC
+    const TickFrames& frames = core_.tick();
+    ASSERT_EQ(frames.count, std::size_t(kJointCount));
+    const OutgoingFrame late = frames.frames[frames.count - 1];
+    for (std::size_t index = 0; index + 1 < frames.count; ++index) echo(frames.frames[index]);
+    reply_all();
+    ASSERT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+    echo(late);
+    ASSERT_EQ(core_.state(), State::run) << "tick " << tick;
+  }
+  EXPECT_EQ(core_.bus_counters().early_syncs, 0u);
+  // One motor neither echoed nor answered when the SYNC comes: a second producer.
+  const TickFrames& frames = core_.tick();
+  const OutgoingFrame late = frames.frames[frames.count - 1];
+  for (std::size_t index = 0; index + 1 < frames.count; ++index) echo(frames.frames[index]);
+  reply_all_but(int(late.joint));
+  EXPECT_EQ(core_.on_frame(sync_frame(0)), FrameVerdict::sync);
+  echo(late);
+  expect_safe_sequence(core_.tick(), SafeCause::bad_sync);
+  EXPECT_EQ(core_.bus_counters().early_syncs, 1u);
+}
+
 // A producer that was ticking before the firmware's loop ran (its bus open, the loop still
 // starting): the SYNCs queued meanwhile, close together in time, start one tick, and the rules
 // apply from that tick on.
