@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "host/common/input_error.h"
+#include "host/design/pulley_scale.h"
 #include "host/identify/stand_simulator.h"
 #include "shared/body/two_legs.h"
 
@@ -21,8 +22,12 @@ const double kSqrt3 = std::sqrt(3.0);
 // The angle scale the residuals are divided by while fitting [rad]: of the order of what a
 // joint's encoder and the model's small errors leave, so the prior weighs little against data.
 constexpr double kFitScaleRad = 0.002;
-// A finite-difference step in a normalized parameter.
+// A finite-difference step in a normalized parameter: at most this, and once the fit knows a
+// parameter's posterior sigma, a tenth of it (a step wider than the posterior measures the
+// slope over a stretch where it bends, and the steps built on it crawl), at least the least.
 constexpr double kStepZ = 0.005;
+constexpr double kLeastStepZ = 1e-5;
+constexpr double kStepPerSigma = 0.1;
 // An estimate within this of its prior's edge (normalized) sits at the edge.
 constexpr double kEdgeZ = 0.02;
 // The full fit's Jacobians sample every this many windows.
@@ -67,6 +72,12 @@ std::vector<Parameter> stand_parameters(const RobotModel& stand, const RobotVari
     parameter.prior = span;
     parameters.push_back(std::move(parameter));
   };
+  // Built units of the design's pulleys and slack: a design length times this is the robot's.
+  const double built_scale_mm =
+      1e3 * pulley_scale_for_radius(design_body, 1e-3 * prior.max_pulley_radius_mm);
+  const bool pulleys_vary = !prior.measured_muscles && !prior.pulley_radius_mm.fixed();
+  const double pulley_reach_mm =
+      std::max(std::abs(prior.pulley_radius_mm.min), std::abs(prior.pulley_radius_mm.max));
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     const std::string suffix(robot::kLegSuffixes[std::size_t(leg)]);
     for (int in_leg = 0; in_leg < robot::kJointsPerLeg; ++in_leg) {
@@ -98,6 +109,28 @@ std::vector<Parameter> stand_parameters(const RobotModel& stand, const RobotVari
         length = {measured.natural_length_mm - measured.natural_length_spread_mm,
                   measured.natural_length_mm + measured.natural_length_spread_mm};
       }
+      int first = -1, second = -1;
+      for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
+        if (body::moment_arm_sign(row, joint) == 0) continue;
+        (first < 0 ? first : second) = joint;
+      }
+      if (pulleys_vary && first >= 0) {
+        // The muscle's (first) pulley, r (1 + e), acts on its joints as the pulley as specified
+        // with the spring's rate times (1 + e)^3 and its slack b / (1 + e): tau = r (1 + e)
+        // (k (r (1 + e) theta + b))^2 = r (1 + e)^3 k^2 (r theta + b / (1 + e))^2. The fit
+        // holds the pulley as specified, so the rate's and length's priors widen to hold e.
+        const double radius_mm =
+            std::abs(arms[std::size_t(row)][std::size_t(first)]) * built_scale_mm;
+        const double e = std::min(pulley_reach_mm / std::max(radius_mm, 1e-12), 0.5);
+        rate = {100.0 * ((1.0 + 0.01 * rate.min) * std::pow(1.0 - e, 3) - 1.0),
+                100.0 * ((1.0 + 0.01 * rate.max) * std::pow(1.0 + e, 3) - 1.0)};
+        // Natural length adds to b as -length: b / (1 + e) - b lies between -b e / (1 + e)
+        // and b e / (1 - e).
+        const double slack_mm = design_body.bias_m[std::size_t(row)] * built_scale_mm;
+        const double low = slack_mm * e / (1.0 + e), high = slack_mm * e / (1.0 - e);
+        length = {length.min - std::max(std::abs(low), std::abs(high)),
+                  length.max + std::max(std::abs(low), std::abs(high))};
+      }
       add(Quantity::spring_rate, leg, row, row, "muscles." + muscle + ".spring_rate_percent", "%", rate);
       add(Quantity::natural_length, leg, row, row, "muscles." + muscle + ".natural_length_mm",
           "mm", length);
@@ -106,17 +139,10 @@ std::vector<Parameter> stand_parameters(const RobotModel& stand, const RobotVari
       // as a whole) takes up both pulleys' deviations, r2' = (r2 + d2) r1 / (r1 + d1) about
       // r2, so its prior reaches d2 - (r2 / r1) d1 at the ends of both ranges.
       if (body::spanned_joint_count(row) == 2 && !prior.pulley_radius_mm.fixed()) {
-        int first = -1, second = -1;
-        for (int joint = 0; joint < robot::kJointsPerLeg; ++joint) {
-          if (body::moment_arm_sign(row, joint) == 0) continue;
-          (first < 0 ? first : second) = joint;
-        }
         const double ratio = std::abs(arms[std::size_t(row)][std::size_t(second)]) /
                              std::max(std::abs(arms[std::size_t(row)][std::size_t(first)]), 1e-12);
-        const double reach = std::max(std::abs(prior.pulley_radius_mm.min),
-                                      std::abs(prior.pulley_radius_mm.max));
-        const ValueSpan pulley{prior.pulley_radius_mm.min - ratio * reach,
-                               prior.pulley_radius_mm.max + ratio * reach};
+        const ValueSpan pulley{prior.pulley_radius_mm.min - ratio * pulley_reach_mm,
+                               prior.pulley_radius_mm.max + ratio * pulley_reach_mm};
         add(Quantity::pulley_radius, leg, row, body::kMusclesPerLeg + row,
             "muscles." + muscle + ".pulley_radius_mm." +
                 std::string(robot::kLegJointNames[std::size_t(second)]),
@@ -320,10 +346,11 @@ class Problem {
     return out;
   }
 
-  // Forward-difference Jacobian of residuals() at `z` (whose residuals are `at`): one rollout
-  // per group of a left and a right parameter of the same kind, spread over the threads.
+  // Forward-difference Jacobian of residuals() at `z` (whose residuals are `at`) with the
+  // normalized `steps`: one rollout per group of a left and a right parameter of the same kind,
+  // spread over the threads.
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, int latency, const std::vector<Window>& windows,
-                           const Eigen::VectorXd& at) const {
+                           const Eigen::VectorXd& at, const Eigen::VectorXd& steps) const {
     // Groups: a left parameter and the right one of the same quantity and place in the leg.
     std::vector<std::vector<std::size_t>> groups;
     std::vector<bool> grouped(parameters_.size(), false);
@@ -353,7 +380,8 @@ class Problem {
         Eigen::VectorXd moved = z;
         for (const std::size_t index : groups[group]) {
           // Step inward at the upper bound, so the rollout stays within the prior.
-          const double step = z[Eigen::Index(index)] + kStepZ > kSqrt3 ? -kStepZ : kStepZ;
+          const double size = steps[Eigen::Index(index)];
+          const double step = z[Eigen::Index(index)] + size > kSqrt3 ? -size : size;
           moved[Eigen::Index(index)] += step;
         }
         residuals(moved, latency, windows, simulator, perturbed);
@@ -391,6 +419,7 @@ double cost_of(const Eigen::VectorXd& residuals, const Eigen::VectorXd& z) {
 
 struct FitState {
   Eigen::VectorXd z;
+  Eigen::VectorXd steps;  // each parameter's finite-difference step (normalized)
   Eigen::VectorXd residuals;
   double cost = 0;
   double damping = 1e-3;  // Levenberg-Marquardt's lambda
@@ -434,7 +463,9 @@ void fit(const Problem& problem, int latency, const std::vector<Window>& windows
   for (int iteration = 0; iteration < iterations; ++iteration) {
     const Eigen::VectorXd sample_residuals =
         stride == 1 ? state.residuals : problem.residuals(state.z, latency, sample);
-    Eigen::MatrixXd jacobian = problem.jacobian(state.z, latency, sample, sample_residuals);
+    if (state.steps.size() != count) state.steps = Eigen::VectorXd::Constant(count, kStepZ);
+    Eigen::MatrixXd jacobian =
+        problem.jacobian(state.z, latency, sample, sample_residuals, state.steps);
     Eigen::VectorXd weighted = sample_residuals;
     // The sample's angle rows stand for `stride` times as many; the weighed masses' for once.
     const Eigen::Index angle_rows = jacobian.rows() - problem.mass_rows();
@@ -451,6 +482,7 @@ void fit(const Problem& problem, int latency, const std::vector<Window>& windows
         (noise * normal.ldlt().solve(Eigen::MatrixXd::Identity(count, count)).diagonal())
             .cwiseMax(0.0)
             .cwiseSqrt();
+    state.steps = (kStepPerSigma * sigma).cwiseMax(kLeastStepZ).cwiseMin(kStepZ);
     bool accepted = false;
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::MatrixXd damped = normal;
@@ -631,6 +663,7 @@ Identification identify_robot(const std::vector<StandRecording>& recordings,
   // The full fit from the chosen latency's estimate.
   FitState state;
   state.z = best.z;
+  state.steps = best.steps;
   state.residuals = problem.residuals(state.z, best_latency, fit_windows);
   state.cost = cost_of(state.residuals, state.z);
   fit(problem, best_latency, fit_windows, kJacobianStride, options.max_iterations, state, options,
@@ -652,7 +685,8 @@ Identification identify_robot(const std::vector<StandRecording>& recordings,
   const double discount = (1.0 + correlation) / (1.0 - correlation);
   const std::vector<Window> sample = every(fit_windows, kJacobianStride);
   const Eigen::VectorXd sample_residuals = problem.residuals(state.z, best_latency, sample);
-  const Eigen::MatrixXd jacobian = problem.jacobian(state.z, best_latency, sample, sample_residuals);
+  const Eigen::MatrixXd jacobian =
+      problem.jacobian(state.z, best_latency, sample, sample_residuals, state.steps);
   const Eigen::Index sample_rows = jacobian.rows() - mass_rows;
   const Eigen::Index count = Eigen::Index(problem.size());
   Eigen::MatrixXd information = Eigen::MatrixXd::Identity(count, count);

@@ -5,12 +5,15 @@
 // records the plan a second time with 0.5 kg hung at each foot.
 #include "host/identify/identification.h"
 
+#include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
+#include "host/design/pulley_scale.h"
 #include "host/identify/plan_design.h"
 #include "tests/support/paths.h"
 #include "tests/support/stand_bench.h"
@@ -18,6 +21,65 @@
 
 namespace ep::identify {
 namespace {
+
+// The fit holds each muscle's (first) pulley as specified: a pulley off by a fraction e acts on
+// the joints exactly as the pulley as specified with the spring's rate times (1 + e)^3 and the
+// slack divided by (1 + e). Drawn muscles, pulleys and postures on the shipped design.
+TEST(Identification, AMusclesPulleyErrorActsAsItsSpringRateAndSlack) {
+  const DesignFile file = load_design_file(test::trained_design_path());
+  const RobotModel stand = RobotModel::load(file.model_path, file.config, Mount::stand);
+  const body::BodyDesign<double>& design = *file.design.body;
+  const BuiltRobot nominal = nominal_robot(stand);
+  const double scale_mm = 1e3 * pulley_scale_for_radius(design, 1e-3 * nominal.max_pulley_radius_mm);
+  const body::MomentArmMatrix<double> arms = body::moment_arm_matrix(design.moment_arm_m);
+  std::mt19937_64 random(20261222);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int draw = 0; draw < 200; ++draw) {
+    const int row = int(random() % std::uint64_t(body::kMusclesPerLeg));
+    int first = -1;
+    for (int joint = 0; joint < body::kJointsPerLeg && first < 0; ++joint) {
+      if (body::moment_arm_sign(row, joint) != 0) first = joint;
+    }
+    const double radius_mm = std::abs(arms[std::size_t(row)][std::size_t(first)]) * scale_mm;
+    const double e = 0.3 * unit(random);
+    BuiltRobot built = nominal, equivalent = nominal;
+    built.spring_rate_percent[0][std::size_t(row)] = 10.0 * unit(random);
+    built.natural_length_mm[0][std::size_t(row)] = unit(random);
+    built.pulley_radius_mm[0][std::size_t(row)][std::size_t(first)] = e * radius_mm;
+    equivalent.spring_rate_percent[0][std::size_t(row)] =
+        100.0 * ((1.0 + 0.01 * built.spring_rate_percent[0][std::size_t(row)]) * std::pow(1.0 + e, 3) - 1.0);
+    const double slack_mm = design.bias_m[std::size_t(row)] * scale_mm -
+                            built.natural_length_mm[0][std::size_t(row)];
+    equivalent.natural_length_mm[0][std::size_t(row)] =
+        design.bias_m[std::size_t(row)] * scale_mm - slack_mm / (1.0 + e);
+    // The other pulleys of a two-joint muscle scale with the first: r2 (1 + e) as well.
+    for (int joint = first + 1; joint < body::kJointsPerLeg; ++joint) {
+      if (body::moment_arm_sign(row, joint) == 0) continue;
+      const double other_mm = std::abs(arms[std::size_t(row)][std::size_t(joint)]) * scale_mm;
+      built.pulley_radius_mm[0][std::size_t(row)][std::size_t(joint)] = e * other_mm;
+    }
+    const LegBodies built_body = built_leg_bodies(design, built);
+    const LegBodies equivalent_body = built_leg_bodies(design, equivalent);
+    body::JointVector<double> angle{};
+    for (double& value : angle) value = unit(random);
+    // A posture where the muscle is stretched (a slack one shows nothing).
+    for (int tries = 0; tries < 1000 &&
+                        body::muscle_extension_m(equivalent_body[0], angle)[std::size_t(row)] <= 0.0;
+         ++tries) {
+      for (double& value : angle) value = unit(random);
+    }
+    const body::JointVector<double> torque = body::passive_joint_torque_nm(built_body[0], angle);
+    const body::JointVector<double> expected = body::passive_joint_torque_nm(equivalent_body[0], angle);
+    ASSERT_GT(body::passive_tension_n(equivalent_body[0],
+                                      body::muscle_extension_m(equivalent_body[0], angle))[std::size_t(row)],
+              0.0);
+    for (int joint = 0; joint < body::kJointsPerLeg; ++joint) {
+      EXPECT_NEAR(torque[std::size_t(joint)], expected[std::size_t(joint)],
+                  1e-9 * (1.0 + std::abs(expected[std::size_t(joint)])))
+          << "muscle " << row << " joint " << joint << " e " << e;
+    }
+  }
+}
 
 TEST(Identification, AHiddenRobotIsIdentifiedFromItsStandRecordingAlone) {
   const DesignFile file = load_design_file(test::trained_design_path());
