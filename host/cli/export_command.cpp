@@ -41,10 +41,11 @@ constexpr OptionSpec kOptions[] = {
      "+1 or -1 per joint in the same order: -1 where the motor turns against the joint's "
      "positive (extension) direction (default all 1)."},
     {"variations", "FILE.toml",
-     "How the rest of the built robot may differ, for the tolerances' joint check (default: "
-     "the shipped models/variations/default.toml)."},
+     "How the rest of the built robot may differ, for what the tolerances cost on drawn "
+     "robots (default: the shipped models/variations/default.toml)."},
     {"tolerance-robots", "N",
-     "Robots of the tolerances' joint check (default 100); 0 leaves the tolerances out."},
+     "Robots of the tolerances' joint check and of their cost on drawn robots (default 100); "
+     "0 leaves the tolerances out."},
     {"tolerance-postures", "N",
      "Unseen postures each muscle's sweep walks from at every value (default 4)."},
     {"linear-fit-postures", "N",
@@ -70,8 +71,10 @@ constexpr CommandSpec kCommand{
     "linear spring (rate, preload, free length) nearest it, with the distance the design\n"
     "walks on those; and each muscle's tolerances (+- spring rate, natural length, pulley\n"
     "radius) within which it still walks, swept muscle by muscle and checked jointly on\n"
-    "--tolerance-robots robots drawn from --variations: at least 95% must walk, else the\n"
-    "tolerances are tightened and the spec says so. That takes minutes (progress on stderr).\n"
+    "--tolerance-robots robots as modelled with every muscle within them: at least 95%\n"
+    "must walk, else the tolerances are tightened and the spec says so. Beside it, what the\n"
+    "tolerances cost on as many robots drawn from --variations (exact muscles against\n"
+    "muscles within the tolerances). That takes minutes (progress on stderr).\n"
     "The body is first scaled so its largest pulley has --max-pulley-radius (the\n"
     "equivalence transform: R' = aR, K' = a^-3/2 K, b' = ab, f_a' = f_a/a). The integer\n"
     "controller is calibrated on simulated walks and checked against the float design:\n"
@@ -131,12 +134,18 @@ void print_built_muscle_checks(const ManufacturingSpec& spec) {
                 fixed_text(tolerance.pulley_radius_mm, 3).c_str());
   }
   for (const experiment::ToleranceCheck& check : tolerances.checks) {
-    std::printf("joint check at %s of the single-muscle tolerances: %s of %d robots walk\n",
+    std::printf("joint check at %s of the single-muscle tolerances: %s of %d robots as "
+                "modelled walk\n",
                 (fixed_text(100 * check.factor, 0) + "%").c_str(),
                 (fixed_text(100 * check.success_rate, 0) + "%").c_str(), tolerances.robots);
   }
   std::printf("tolerances %s (required %s)\n", tolerances.met ? "met" : "NOT met",
               (fixed_text(100 * tolerances.required_success_rate, 0) + "%").c_str());
+  std::printf("on %d robots drawn from the variations file: %s walk with exact muscles, %s "
+              "within the stated tolerances\n",
+              tolerances.robots,
+              (fixed_text(100 * tolerances.drawn_exact_muscles.success_rate, 0) + "%").c_str(),
+              (fixed_text(100 * tolerances.drawn_stated_tolerances.success_rate, 0) + "%").c_str());
 }
 
 }  // namespace

@@ -85,7 +85,7 @@ std::vector<double> natural_length_ladder_mm() { return {0.1, 0.25, 0.5, 0.75, 1
 std::vector<double> pulley_radius_ladder_mm() { return {0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 1}; }
 
 void draw_muscles_within(BuiltRobot& robot, const LegTolerances& tolerances, std::uint64_t seed) {
-  // A stream apart from the robot's own: the rest of the robot stays as drawn.
+  // A stream apart from the robot's own: the rest of the robot stays as it is.
   Random random(seed ^ 0x7011E2A3CEull);
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int row = 0; row < body::kMusclesPerLeg; ++row) {
@@ -192,17 +192,17 @@ ToleranceResult analyse_muscle_tolerances(const Design& design, const RobotModel
     }
   }
 
-  // 2. Jointly, tightening until the check passes.
-  std::vector<BuiltRobot> drawn;
+  // 2. Jointly on robots as modelled, tightening until the check passes. Each robot its own
+  // posture and its own muscles.
   std::vector<std::uint64_t> seeds;
   for (int index = 0; index < options.robots; ++index) {
     seeds.push_back(options.first_robot_seed + std::uint64_t(index));
-    drawn.push_back(draw_robot(variations, robot, robot_seed(seeds.back())));
   }
-  // One joint check of the single-muscle tolerances times `factor`, on the same robots.
-  auto passes = [&](double factor) {
+  // The success of `base_robots` with every muscle within the single-muscle tolerances times
+  // `factor` (0: exact muscles).
+  auto check_on = [&](const std::vector<BuiltRobot>& base_robots, double factor) {
     const LegTolerances stated = scaled(result.swept, factor);
-    std::vector<BuiltRobot> robots = drawn;
+    std::vector<BuiltRobot> robots = base_robots;
     for (std::size_t index = 0; index < robots.size(); ++index) {
       draw_muscles_within(robots[index], stated, robot_seed(seeds[index]));
     }
@@ -210,14 +210,18 @@ ToleranceResult analyse_muscle_tolerances(const Design& design, const RobotModel
         evaluator.evaluate_each_robot(design, robots, seeds);
     result.episodes += long(episodes.size());
     const EpisodeSummary summary = summarize_episodes(episodes, config.actuator);
-    result.checks.push_back(
-        {factor, summary.success_rate, summary.mean_distance_m, summary.min_distance_m});
+    return ToleranceCheck{factor, summary.success_rate, summary.mean_distance_m,
+                          summary.min_distance_m};
+  };
+  const std::vector<BuiltRobot> as_modelled(seeds.size(), base);
+  auto passes = [&](double factor) {
+    result.checks.push_back(check_on(as_modelled, factor));
     if (progress) {
       progress("joint check at " + std::to_string(int(std::lround(100 * factor))) +
                    "% of the single-muscle tolerances",
                result.episodes);
     }
-    return summary.success_rate >= options.required_success_rate;
+    return result.checks.back().success_rate >= options.required_success_rate;
   };
   double factor = 1.0;
   if (passes(factor)) {
@@ -229,23 +233,34 @@ ToleranceResult analyse_muscle_tolerances(const Design& design, const RobotModel
       result.met = passes(factor);
     }
   } else {
-    factor = 1.0;  // exact muscles fail on these robots: no tolerance can pass
+    factor = 1.0;  // exact muscles fail from these postures: no tolerance can pass
   }
   result.stated = scaled(result.swept, factor);
+
+  // 3. What the stated tolerances cost on robots drawn from the variations file.
+  std::vector<BuiltRobot> drawn;
+  for (const std::uint64_t seed : seeds) drawn.push_back(draw_robot(variations, robot, robot_seed(seed)));
+  result.drawn_exact_muscles = check_on(drawn, 0.0);
+  result.drawn_stated_tolerances = check_on(drawn, factor);
+  if (progress) progress("the stated tolerances on drawn robots", result.episodes);
   return result;
 }
 
 nlohmann::json tolerance_result_json(const ToleranceResult& result) {
+  const auto check_json = [](const ToleranceCheck& check) {
+    return nlohmann::json{{"factor", check.factor},
+                          {"success_rate", check.success_rate},
+                          {"mean_distance_m", check.mean_distance_m},
+                          {"min_distance_m", check.min_distance_m}};
+  };
   nlohmann::json checks = nlohmann::json::array();
-  for (const ToleranceCheck& check : result.checks) {
-    checks.push_back({{"factor", check.factor},
-                      {"success_rate", check.success_rate},
-                      {"mean_distance_m", check.mean_distance_m},
-                      {"min_distance_m", check.min_distance_m}});
-  }
+  for (const ToleranceCheck& check : result.checks) checks.push_back(check_json(check));
   return {{"swept", tolerances_json(result.swept)},
           {"stated", tolerances_json(result.stated)},
           {"checks", checks},
+          {"on_drawn_robots",
+           {{"exact_muscles", check_json(result.drawn_exact_muscles)},
+            {"stated_tolerances", check_json(result.drawn_stated_tolerances)}}},
           {"postures", result.postures},
           {"robots", result.robots},
           {"first_robot_seed", result.first_robot_seed},

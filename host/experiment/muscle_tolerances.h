@@ -7,13 +7,17 @@
 //      same initial postures; t climbs a ladder of workshop tolerances while the design walks
 //      past the success distance from every posture at both signs, and the tolerance is the
 //      largest such t (0: the part must be exact, the design failing at the ladder's finest).
-//   2. Jointly: a Monte Carlo of robots drawn from the variations file (everything else as it
-//      says) with every muscle of both legs drawn uniformly and independently within its
-//      stated tolerances. When fewer than the required share walk, the check runs with exact
-//      muscles (factor 0): if those fail too, no tolerance can pass (the rest of the robot is
-//      what fails) and the swept tolerances are stated as not met; else every tolerance is
-//      tightened by the same factor and checked again, on the same robots, until it passes or
+//   2. Jointly: a Monte Carlo of robots as modelled (the design's own robot, as a spring maker's
+//      tolerance is stated: the parts within it, the rest as specified) with every muscle of
+//      both legs drawn uniformly and independently within its stated tolerances, each from its
+//      own initial posture. When fewer than the required share walk, the check runs with exact
+//      muscles (factor 0): if those fail too, no tolerance can pass (the design fails from
+//      those postures) and the swept tolerances are stated as not met; else every tolerance is
+//      tightened by the same factor and checked again, on the same postures, until it passes or
 //      the tightening reaches its limit. The result says which.
+//   3. Beside it, what the stated tolerances cost where everything else varies too: robots
+//      drawn from the variations file, once with exact muscles and once with every muscle
+//      within the stated tolerances.
 #pragma once
 
 #include <array>
@@ -53,7 +57,7 @@ struct ToleranceOptions {
   int threads = 0;  // 0: every core
 };
 
-// One run of the joint check.
+// One run of the joint check (or of its comparison on drawn robots).
 struct ToleranceCheck {
   double factor = 1;  // of the single-muscle tolerances (0: exact muscles)
   double success_rate = 0;
@@ -64,7 +68,12 @@ struct ToleranceCheck {
 struct ToleranceResult {
   LegTolerances swept{};   // from the single-muscle sweeps
   LegTolerances stated{};  // swept x the last factor checked (1 when exact muscles fail)
-  std::vector<ToleranceCheck> checks;  // in order; the last one is the stated tolerances'
+  // The joint check on robots as modelled, in order; the last one is the stated tolerances'.
+  std::vector<ToleranceCheck> checks;
+  // On the same number of robots drawn from the variations file: exact muscles (factor 0), and
+  // every muscle within the stated tolerances (the last check's factor).
+  ToleranceCheck drawn_exact_muscles;
+  ToleranceCheck drawn_stated_tolerances;
   int postures = 0;  // per swept value
   int robots = 0;
   std::uint64_t first_robot_seed = 0;
@@ -86,8 +95,8 @@ void draw_muscles_within(BuiltRobot& robot, const LegTolerances& tolerances, std
 using ToleranceProgress = std::function<void(const std::string& what, long episodes)>;
 
 // `design` and `config` as the design walks (its judging physics step); `variations` for the
-// rest of the robot and the pulley scale a (max_pulley_radius_mm). Throws InputError for a
-// design without a body or options out of sense.
+// pulley scale a (max_pulley_radius_mm), the sensing, and the drawn robots of the comparison.
+// Throws InputError for a design without a body or options out of sense.
 ToleranceResult analyse_muscle_tolerances(const Design& design, const RobotModel& robot,
                                           const RunConfig& config,
                                           const RobotVariations& variations,
@@ -96,7 +105,9 @@ ToleranceResult analyse_muscle_tolerances(const Design& design, const RobotModel
 
 // {"swept": [...], "stated": [...] (per muscle row: name, spring_rate_percent,
 // natural_length_mm, pulley_radius_mm), "checks": [{factor, success_rate, mean_distance_m,
-// min_distance_m}], "robots", "first_robot_seed", "required_success_rate", "met"}
+// min_distance_m}] (robots as modelled), "on_drawn_robots": {"exact_muscles": {...},
+// "stated_tolerances": {...}} (each as a check), "robots", "first_robot_seed",
+// "required_success_rate", "met"}
 nlohmann::json tolerance_result_json(const ToleranceResult& result);
 
 }  // namespace ep::experiment

@@ -48,35 +48,42 @@ nlohmann::json tolerance_check_json(const experiment::ToleranceResult& result) {
   return check;
 }
 
-// What the sheet says of the tolerances' joint check, in one paragraph.
+// What the sheet says of the tolerances' joint check, in one paragraph: the check on robots as
+// modelled, then what the stated tolerances cost on robots drawn from the variations file.
 std::string tolerance_statement(const experiment::ToleranceResult& result) {
   const experiment::ToleranceCheck& first = result.checks.front();
   const experiment::ToleranceCheck& last = result.checks.back();
-  const std::string robots = std::to_string(result.robots) + " robots drawn from the variations "
-                             "file with every muscle uniformly within its tolerances";
+  const std::string count = std::to_string(result.robots);
+  const std::string robots = count + " robots as modelled with every muscle uniformly within its "
+                             "tolerances, each from its own posture,";
+  const std::string cost =
+      " On " + count + " robots drawn from the variations file (everything else varies as it "
+      "says), " + percent_text(result.drawn_exact_muscles.success_rate) +
+      " walk with exact muscles and " + percent_text(result.drawn_stated_tolerances.success_rate) +
+      " with every muscle within the stated tolerances.";
+  std::string check;
   if (result.met && result.checks.size() == 1) {
-    return "**Tolerances checked jointly:** " + percent_text(last.success_rate) + " of " + robots +
-           " walk past the success distance (required " +
-           percent_text(result.required_success_rate) + ").";
+    check = "**Tolerances checked jointly:** " + percent_text(last.success_rate) + " of " +
+            robots + " walk past the success distance (required " +
+            percent_text(result.required_success_rate) + ").";
+  } else if (result.met) {
+    check = "**Tolerances tightened:** at the single-muscle tolerances " +
+            percent_text(first.success_rate) + " of " + robots + " walked (required " +
+            percent_text(result.required_success_rate) + "); every tolerance is tightened to " +
+            percent_text(last.factor) + " of its single-muscle value, where " +
+            percent_text(last.success_rate) + " walk.";
+  } else if (result.checks.size() == 2 && result.checks[1].factor == 0.0) {
+    check = "**Tolerances not met:** " + percent_text(first.success_rate) + " of " + robots +
+            " walk, and with exact muscles " + percent_text(result.checks[1].success_rate) +
+            " (required " + percent_text(result.required_success_rate) +
+            "): the design fails from these postures on the robot as modelled, so no muscle "
+            "tolerance can meet the requirement. The tolerances below are the single-muscle ones.";
+  } else {
+    check = "**Tolerances not met:** tightened to " + percent_text(last.factor) +
+            " of the single-muscle values, " + percent_text(last.success_rate) + " of " + robots +
+            " walk (required " + percent_text(result.required_success_rate) + ").";
   }
-  if (result.met) {
-    return "**Tolerances tightened:** at the single-muscle tolerances " +
-           percent_text(first.success_rate) + " of " + robots + " walked (required " +
-           percent_text(result.required_success_rate) + "); every tolerance is tightened to " +
-           percent_text(last.factor) + " of its single-muscle value, where " +
-           percent_text(last.success_rate) + " walk.";
-  }
-  const bool exact_failed = result.checks.size() == 2 && result.checks[1].factor == 0.0;
-  if (exact_failed) {
-    return "**Tolerances not met:** " + percent_text(first.success_rate) + " of " + robots +
-           " walk, and with exact muscles " + percent_text(result.checks[1].success_rate) +
-           " (required " + percent_text(result.required_success_rate) +
-           "): the rest of the robot's variations defeat the design, so no muscle tolerance can "
-           "meet the requirement. The tolerances below are the single-muscle ones.";
-  }
-  return "**Tolerances not met:** tightened to " + percent_text(last.factor) +
-         " of the single-muscle values, " + percent_text(last.success_rate) + " of " + robots +
-         " walk (required " + percent_text(result.required_success_rate) + ").";
+  return check + cost;
 }
 
 }  // namespace

@@ -99,6 +99,16 @@ TEST(EpExport, StatesEachMusclesToleranceAndTheirJointCheck) {
   const double rate = check["success_rate"].get<double>();
   EXPECT_TRUE(rate == 0.0 || rate == 0.25 || rate == 0.5 || rate == 0.75 || rate == 1.0) << rate;
   EXPECT_EQ(check["met"].get<bool>(), rate >= 0.95);
+  // Beside the check on robots as modelled: the same count drawn from the variations file.
+  for (const char* key : {"exact_muscles", "stated_tolerances"}) {
+    const double drawn = check["on_drawn_robots"][key]["success_rate"].get<double>();
+    EXPECT_TRUE(drawn == 0.0 || drawn == 0.25 || drawn == 0.5 || drawn == 0.75 || drawn == 1.0)
+        << key << " " << drawn;
+  }
+  EXPECT_EQ(check["on_drawn_robots"]["stated_tolerances"]["factor"], check["factor"]);
+  EXPECT_EQ(check["on_drawn_robots"]["exact_muscles"]["factor"], 0.0);
+  EXPECT_NE(run.out.find("on 4 robots drawn from the variations file: "), std::string::npos)
+      << run.out;
   ASSERT_EQ(spec["muscles"].size(), 20u);
   for (std::size_t row = 0; row < 10; ++row) {
     const nlohmann::json& left = spec["muscles"][row]["tolerance"];

@@ -1,7 +1,8 @@
 // Muscle tolerances (host/experiment/muscle_tolerances.h): each muscle's tolerance is the
 // largest ladder value the design walks at with that muscle off by + and by -, the joint check
-// draws every muscle within its tolerance and leaves the rest of the robot as drawn, and the
-// analysis stops tightening when exact muscles fail too.
+// draws every muscle within its tolerance on robots as modelled, the cost of the tolerances is
+// measured on robots drawn from the variations file, and the analysis stops tightening when
+// exact muscles fail too.
 #include "host/experiment/muscle_tolerances.h"
 
 #include <algorithm>
@@ -32,7 +33,7 @@ class MuscleTolerancesTest : public test::ShortWalkTest {
   }
 };
 
-TEST_F(MuscleTolerancesTest, DrawsEveryMuscleWithinItsToleranceAndLeavesTheRestAsDrawn) {
+TEST_F(MuscleTolerancesTest, DrawsEveryMuscleWithinItsToleranceAndLeavesTheRestAsItIs) {
   const RobotVariations variations = read_variations_file(test::default_variations_path());
   Random random(11);
   for (int trial = 0; trial < 50; ++trial) {
@@ -74,6 +75,7 @@ TEST_F(MuscleTolerancesTest, EachToleranceIsTheLargestLadderValueThatWalksAtBoth
   const std::vector<std::uint64_t> postures = {1000, 1001};
   BuiltRobot base = nominal_robot(robot());
   base.quantize_sensing = variations.quantize_sensing;
+  base.max_pulley_radius_mm = variations.max_pulley_radius_mm;
   auto walks = [&](std::size_t row, double rate, double length) {
     std::vector<BuiltRobot> robots = {base, base};
     for (std::size_t leg = 0; leg < 2; ++leg) {
@@ -114,13 +116,42 @@ TEST_F(MuscleTolerancesTest, EachToleranceIsTheLargestLadderValueThatWalksAtBoth
   EXPECT_EQ(result.checks.front().factor, 1.0);
   EXPECT_EQ(result.postures, 2);
   EXPECT_EQ(result.robots, 6);
+
+  // The joint checks and their cost, run here again: the check on robots as modelled (each
+  // its own posture, its muscles within the tolerances), the cost on robots drawn from the
+  // variations file with exact muscles and with muscles within the stated tolerances.
+  std::vector<std::uint64_t> seeds;
+  for (int index = 0; index < result.robots; ++index) seeds.push_back(5000 + std::uint64_t(index));
+  const auto success = [&](bool drawn_rest, double factor) {
+    std::vector<BuiltRobot> robots;
+    for (const std::uint64_t seed : seeds) {
+      BuiltRobot built = drawn_rest ? draw_robot(variations, robot(), robot_seed(seed)) : base;
+      LegTolerances tolerances = result.swept;
+      for (MuscleTolerance& muscle : tolerances) {
+        muscle = {muscle.spring_rate_percent * factor, muscle.natural_length_mm * factor,
+                  muscle.pulley_radius_mm * factor};
+      }
+      draw_muscles_within(built, tolerances, robot_seed(seed));
+      robots.push_back(built);
+    }
+    return summarize_episodes(evaluator.evaluate_each_robot(file().design, robots, seeds),
+                              file().config.actuator)
+        .success_rate;
+  };
+  const ToleranceCheck& last = result.checks.back();
+  EXPECT_EQ(success(false, last.factor), last.success_rate);
+  EXPECT_EQ(success(true, 0.0), result.drawn_exact_muscles.success_rate);
+  EXPECT_EQ(result.drawn_exact_muscles.factor, 0.0);
+  EXPECT_EQ(success(true, last.factor), result.drawn_stated_tolerances.success_rate);
+  EXPECT_EQ(result.drawn_stated_tolerances.factor, last.factor);
 }
 
-TEST_F(MuscleTolerancesTest, StopsWhenExactMusclesFailOnTheRestOfTheRobot) {
-  RobotVariations variations;
-  variations.ground_friction = {0.02, 0.02};  // ice: nothing walks
-  const ToleranceResult result =
-      analyse_muscle_tolerances(file().design, robot(), file().config, variations, small());
+TEST_F(MuscleTolerancesTest, StopsWhenExactMusclesFailOnTheRobotAsModelled) {
+  DesignFile unreachable = file();
+  unreachable.config.reward.success_distance_m = 1000.0;  // nothing walks that far
+  const RobotVariations variations;
+  const ToleranceResult result = analyse_muscle_tolerances(
+      unreachable.design, robot(), unreachable.config, variations, small());
   ASSERT_EQ(result.checks.size(), 2u);
   EXPECT_EQ(result.checks[0].factor, 1.0);
   EXPECT_EQ(result.checks[1].factor, 0.0);
