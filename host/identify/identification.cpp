@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "host/common/input_error.h"
+#include "host/common/number_text.h"
 #include "host/design/pulley_scale.h"
 #include "host/identify/stand_simulator.h"
 #include "shared/body/two_legs.h"
@@ -847,12 +848,12 @@ Identification identify_robot(const std::vector<StandRecording>& recordings,
   std::string references;
   for (std::size_t index = 1; index < recordings.size(); ++index) {
     references += (references.empty() ? "" : "; ") + std::string("a recording with ") +
-                  std::to_string(recordings[index].foot_load_kg) + " kg hung at each foot";
+                  fixed_text(recordings[index].foot_load_kg, 3) + " kg hung at each foot";
   }
   if (options.leg_mass_kg) {
     references += (references.empty() ? "" : "; ") + std::string("each leg's weighed mass (") +
-                  std::to_string((*options.leg_mass_kg)[0]) + " and " +
-                  std::to_string((*options.leg_mass_kg)[1]) + " kg)";
+                  fixed_text((*options.leg_mass_kg)[0], 3) + " and " +
+                  fixed_text((*options.leg_mass_kg)[1], 3) + " kg)";
   }
   result.scale_reference =
       references.empty()
