@@ -54,7 +54,7 @@ EOF
 hil() {
   "$source_dir/hil/can_environment.sh" --share "$source_dir" --share "$build" --share "$out" -- \
     "$build/bin/ep-hil" --design "$3" --weights "$4" --can vcan0 --scenario "$2" \
-    --firmware "$build/bin/ep-firmware" --out "$1" --json > "$1.json" 2> "$1.log"
+    --firmware "$build/bin/ep-firmware" --out "$1" > "$1.out" 2> "$1.log"
 }
 
 all_passed=1
@@ -71,13 +71,13 @@ for index in "$@"; do
   started=$(date +%s)
   # 1. The two stand recordings.
   calibration=$(printf ',\n  "calibration_plan": "%s",\n  "expect": {"safe_cause": "plan_complete", "safe_within_ticks": 1}' "$plan")
-  scenario "$folder/stand.json" stand "$seed" 18050 "[1000]" "$calibration"
-  scenario "$folder/stand_loaded.json" stand_loaded "$seed" 18050 "[1000]" "$calibration,
+  scenario "$folder/stand.scenario.json" stand "$seed" 18050 "[1000]" "$calibration"
+  scenario "$folder/stand_loaded.scenario.json" stand_loaded "$seed" 18050 "[1000]" "$calibration,
   \"foot_load_kg\": 0.5"
   for name in stand stand_loaded; do
-    [ -f "$folder/$name/seed-1000.log" ] && [ -f "$folder/$name.json" ] && continue
+    [ -f "$folder/$name/seed-1000.log" ] && [ -f "$folder/$name/report.json" ] && continue
     rm -rf "${folder:?}/$name"
-    hil "$folder/$name" "$folder/$name.json" "$design" "$weights" ||
+    hil "$folder/$name" "$folder/$name.scenario.json" "$design" "$weights" ||
       { echo "robot $index: the $name run failed: $folder/$name.log" >&2; exit 1; }
   done
   stand_s=$(($(date +%s) - started))
@@ -104,12 +104,12 @@ for index in "$@"; do
       { echo "robot $index: ep export failed: $folder/export.out" >&2; exit 1; }
   fi
   # 4. The firmware walks the re-tuned weights on the same hidden robot.
-  scenario "$folder/walk.json" walk "$seed" 5000 "[1000, 1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009]" \
+  scenario "$folder/walk.scenario.json" walk "$seed" 5000 "[1000, 1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009]" \
     ',
   "expect": {"safe_cause": null, "min_distance_ratio": 0.9}'
   if [ ! -f "$folder/walk/report.json" ]; then
     rm -rf "${folder:?}/walk"
-    hil "$folder/walk" "$folder/walk.json" "$folder/retuned/best_design.json" \
+    hil "$folder/walk" "$folder/walk.scenario.json" "$folder/retuned/best_design.json" \
       "$folder/export/controller.epw" || true
   fi
   report=$folder/walk/report.json
