@@ -1,5 +1,5 @@
 # firmware/core: the robot's controller logic, portable C++ with no heap, no exceptions, no RTTI
-# and no OS calls (DESIGN.md section 5). The flags enforce exceptions and RTTI;
+# and no OS calls (docs/design.md section 8.1). The flags enforce exceptions and RTTI;
 # tests/firmware/check_core_symbols.sh checks the library references no allocator, exception
 # runtime or OS function.
 add_library(ep_firmware_core STATIC core/firmware_core.cpp)
@@ -54,8 +54,9 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_compile_definitions(ep_firmware_linux PRIVATE $<$<CONFIG:Release>:_FORTIFY_SOURCE=2>)
   target_compile_definitions(ep-firmware PRIVATE $<$<CONFIG:Release>:_FORTIFY_SOURCE=2>)
   target_link_options(ep-firmware PRIVATE -Wl,-z,relro,-z,now)
-  # Deployment (DESIGN.md section 5): the program, its systemd unit and its settings; packaged
-  # alone as the ep-firmware Debian package (cpack -G DEB, see the top-level CMakeLists.txt).
+  # Deployment (firmware/README.md, "On the robot"): the program, its systemd unit and its
+  # settings; packaged alone as the ep-firmware Debian package (cpack -G DEB, see the top-level
+  # CMakeLists.txt).
   include(GNUInstallDirs)
   install(TARGETS ep-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT firmware)
   install(FILES linux/deploy/ep-firmware.service DESTINATION lib/systemd/system

@@ -1,4 +1,4 @@
-# hil/: the hardware-in-the-loop harness (DESIGN.md section 6). Uses shared/ and the host's
+# hil/: the hardware-in-the-loop harness (docs/design.md section 9). Uses shared/ and the host's
 # simulation (with its configuration and the host's weights-file reader and telemetry reader);
 # runs the firmware as a separate program and never links it.
 add_library(ep_hil STATIC

@@ -1,4 +1,4 @@
-// ep-hil (also `ep hil`): the hardware-in-the-loop harness (DESIGN.md section 6). Plays the
+// ep-hil (also `ep hil`): the hardware-in-the-loop harness (docs/design.md 9). Plays the
 // robot on a CAN interface with the simulator behind it, starts the unmodified firmware against
 // it, runs a scenario and judges it; prints a summary or one JSON object.
 #include <unistd.h>

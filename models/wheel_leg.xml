@@ -1,21 +1,21 @@
 <!--
-  Embodied Perceptron robot: front-wheeled, rear-legged hybrid (DESIGN.md section 2), about the
+  Embodied Perceptron robot: front-wheeled, rear-legged hybrid (docs/design.md section 5.1), about the
   size of a small dog: 0.44 m torso, 0.38 m hip height, 6.8 kg.
 
-  Contract with the code (host/sim/robot_binding.cpp checks all of it at load time):
+  Contract with the code (host/sim/robot_model.cpp checks all of it at load time):
   - body "torso" with a free joint;
   - hinge joints hip_l knee_l ankle_l hip_r knee_r ankle_r, axes chosen so that a positive angle
     is extension (hip: leg swings back; knee and ankle: the joint opens), zero = this drawing;
   - passive wheel hinges wheel_l wheel_r;
-  - per leg 10 spatial tendons named <muscle>_<side> in the row order of DESIGN.md, each routed
-    from site <muscle>_<side>_origin (via <muscle>_<side>_via1/2 for bi-articular muscles) to
-    <muscle>_<side>_insertion. Their length at qpos0 is the route length l(0) the exporter uses.
+  - per leg 10 spatial tendons named <muscle>_<side> in the row order of docs/design.md 5.2,
+    each routed from site <muscle>_<side>_origin (via <muscle>_<side>_via1/2 for bi-articular
+    muscles) to <muscle>_<side>_insertion. Their length at qpos0 is the route length l(0) the exporter uses.
     The tendon user data is "row sign_hip sign_knee sign_ankle", the muscle's row of R and the
     sign pattern; the routing lengthens with a joint exactly where the sign is +1.
   The tendons carry no stiffness: muscle forces come from the body network (shared/body), applied
   as joint torques, so the tendons only measure geometry and show the muscles when rendered.
 
-  Physics: 2.5 ms step (DESIGN.md section 3a: at most 2.5 ms; the control period is held over
+  Physics: 2.5 ms step (docs/design.md section 7.1: at most 2.5 ms; the control period is held over
   several steps). Joint damping 1 N m s/rad and armature 0.01 kg m^2 (about an AK80-6 rotor
   reflected through its 6:1 gear). No self-collision: robot geoms touch only the floor.
   <size> keeps mjData about 1 MB; the tests check that no stack or contact overflow occurs.
@@ -167,7 +167,7 @@
   </worldbody>
 
   <tendon>
-    <!-- l leg. user = "row sign_hip sign_knee sign_ankle" (DESIGN.md section 2). -->
+    <!-- l leg. user = "row sign_hip sign_knee sign_ankle" (docs/design.md section 5.2). -->
     <spatial name="hip_extensor_l" user="0 1 0 0">
       <site site="hip_extensor_l_origin"/><site site="hip_extensor_l_insertion"/>
     </spatial>
@@ -206,7 +206,7 @@
       <site site="ankle_flexor_l_origin"/><site site="ankle_flexor_l_via1"/>
       <site site="ankle_flexor_l_insertion"/>
     </spatial>
-    <!-- r leg. user = "row sign_hip sign_knee sign_ankle" (DESIGN.md section 2). -->
+    <!-- r leg. user = "row sign_hip sign_knee sign_ankle" (docs/design.md section 5.2). -->
     <spatial name="hip_extensor_r" user="0 1 0 0">
       <site site="hip_extensor_r_origin"/><site site="hip_extensor_r_insertion"/>
     </spatial>

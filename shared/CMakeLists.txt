@@ -6,7 +6,7 @@ add_library(ep::shared ALIAS ep_shared)
 target_include_directories(ep_shared INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_features(ep_shared INTERFACE cxx_std_20)
 
-# Telemetry types (DESIGN.md section 5): the IDL in shared/telemetry/, compiled by fastddsgen
+# Telemetry types (docs/design.md section 8.8): the IDL in shared/telemetry/, compiled by fastddsgen
 # -typeros2 at build time into ep_telemetry_types (ROS 2 type names, Fast CDR 1 as Fast DDS 2.9
 # expects). Optional: without Fast DDS (e.g. a cross build with no target sysroot) the firmware
 # builds without telemetry over DDS.

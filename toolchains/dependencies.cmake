@@ -1,5 +1,6 @@
 # Finds the Debian packages the host side needs (toolchains/install-dependencies.sh installs
-# them) and works around the packaging bugs of Debian's MuJoCo 2.2.2 listed in NOTES.md.
+# them) and works around the packaging bugs of Debian's MuJoCo 2.2.2 (docs/dependencies.md
+# section 1).
 
 # ep_find_mujoco(): defines the imported target mujoco::mujoco, usable with or without the
 # packages its config file wrongly drags in.

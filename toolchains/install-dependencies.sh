@@ -5,7 +5,7 @@
 set -euo pipefail
 
 # One package list, grouped by what needs it. libqhull-dev and libgl-dev/libopengl-dev are
-# here only because Debian's mujocoConfig.cmake references them (see shared recipes NOTES.md).
+# here only because Debian's mujocoConfig.cmake references them (docs/dependencies.md section 1).
 packages=(
   # build
   cmake ninja-build g++ pkg-config

@@ -4,9 +4,9 @@
 # A target sysroot for a DDS-enabled cross build of the firmware. The default cross build uses
 # the target's libraries through multiarch (toolchains/install-dependencies.sh installs
 # libsodium-dev:arm64 and libgtest-dev:arm64 beside the host's), but Debian's libfastrtps-dev is
-# not Multi-Arch co-installable with its amd64 twin (shared recipes NOTES.md), so DDS needs the
-# target's own tree. This downloads Debian's packages for ARCH, with their dependencies, and
-# unpacks them into DIR; nothing is installed on the host. Then:
+# not Multi-Arch co-installable with its amd64 twin (docs/dependencies.md section 4), so DDS
+# needs the target's own tree. This downloads Debian's packages for ARCH, with their
+# dependencies, and unpacks them into DIR; nothing is installed on the host. Then:
 #
 #   cmake -S . -B build/arm64-dds -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/aarch64-linux-gnu.cmake \
 #         -DEP_SYSROOT=DIR && cmake --build build/arm64-dds

@@ -1,5 +1,5 @@
-// The robot's controller between the bus and the motors, one tick at a time (DESIGN.md
-// section 5): the state machine, the watchdog and limits around the fixed-point controller of
+// The robot's controller between the bus and the motors, one tick at a time (docs/design.md
+// section 8): the state machine, the watchdog and limits around the fixed-point controller of
 // shared/fixed. Portable C++: no heap, no exceptions, no RTTI, no OS calls; the Linux program
 // (firmware/linux) owns the sockets, the clock and the threads, and calls this.
 //

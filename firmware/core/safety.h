@@ -1,4 +1,4 @@
-// The firmware's states and the causes that end in SAFE (DESIGN.md section 5):
+// The firmware's states and the causes that end in SAFE (docs/design.md section 8.4):
 //
 //   BOOT --(weights verified, configuration possible)--> ARMING --(every motor replied)--> RUN
 //   RUN in calibrate mode --(the plan's last tick played)--> SAFE plan_complete

@@ -1,5 +1,5 @@
 // A lock-free single-producer single-consumer queue of fixed capacity: how telemetry leaves the
-// real-time loop (DESIGN.md section 5) without a lock, an allocation or a system call. The
+// real-time loop (docs/design.md 8.3) without a lock, an allocation or a system call. The
 // loop pushes; a normal thread pops. A full queue drops the incoming item and counts it, so
 // the loop never waits.
 #pragma once

@@ -1,4 +1,4 @@
-// One tick as telemetry reports it (DESIGN.md section 5: tick, state, fault cause, overruns,
+// One tick as telemetry reports it (docs/design.md 8.8: tick, state, fault cause, overruns,
 // jitter, neuron activation, commands), filled on the loop thread and carried out through the
 // SPSC queue. Plain data, fixed size.
 #pragma once

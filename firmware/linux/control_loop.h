@@ -1,4 +1,4 @@
-// The fixed-rate loop of the firmware (DESIGN.md section 5), on its own thread: wait for the
+// The fixed-rate loop of the firmware (docs/design.md 8.3), on its own thread: wait for the
 // tick (absolute-deadline timer, or a SYNC frame from the bus), take the newest motor replies,
 // run the core, send one frame per motor, hand a telemetry sample to the SPSC queue. No
 // allocation, lock or logging on this thread once run() has started; the bus is behind an

@@ -50,7 +50,8 @@ builtin_interfaces::msg::Time stamp_of(std::int64_t wall_time_ns) {
 }
 
 // Late joiners get the last kHistoryDepth samples; a slow reader loses old ones instead of
-// holding the writer up. Data sharing off: it crashed subscribers under overload (NOTES.md).
+// holding the writer up. Data sharing off: it crashed subscribers under overload
+// (docs/dependencies.md section 2).
 dds::DataWriterQos writer_qos(const dds::Publisher& publisher) {
   dds::DataWriterQos qos = publisher.get_default_datawriter_qos();
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;

@@ -1,4 +1,4 @@
-// The firmware's telemetry over Fast DDS 2.9 (DESIGN.md section 5): each sample the loop queued
+// The firmware's telemetry over Fast DDS 2.9 (docs/design.md 8.8): each sample the loop queued
 // becomes a sensor_msgs/JointState on rt/ep/joint_states and an ep_msgs/Telemetry on
 // rt/ep/telemetry. Runs on the telemetry thread, never on the loop thread (DDS allocates and
 // locks). The DDS types stay behind this interface so the program builds without Fast DDS.

@@ -1,4 +1,4 @@
-// ep-firmware: the robot's controller program (DESIGN.md section 5). Loads and verifies the
+// ep-firmware: the robot's controller program (docs/design.md 8). Loads and verifies the
 // weights file, opens the CAN buses, and runs the fixed-rate loop on the main thread; a signal
 // thread turns SIGTERM/SIGINT into a stop (zero torque, exit motor mode, exit) and SIGHUP into a
 // reload of the weights file between ticks; a telemetry thread takes the loop's samples from the
@@ -417,7 +417,7 @@ void print_final_report() {
 
 }  // namespace
 
-// Lifecycle (ros2_control's, DESIGN.md section 5): parse the inputs (no I/O beyond reading
+// Lifecycle (ros2_control's, docs/design.md 8.2): parse the inputs (no I/O beyond reading
 // them), configure (the buses, DDS), activate (real time), run the loop on this thread with
 // the signal and telemetry threads beside it, then report.
 int main(int argc, char** argv) {

@@ -1,5 +1,5 @@
 // Tick-start lateness, binned by microsecond in fixed storage: the loop records into it with no
-// allocation; p50, p99 and the maximum come out at the end (DESIGN.md section 5: count overruns
+// allocation; p50, p99 and the maximum come out at the end (docs/design.md 8.3: count overruns
 // and jitter).
 #pragma once
 

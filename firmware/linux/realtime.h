@@ -1,4 +1,4 @@
-// Real-time setup of the loop thread (DESIGN.md section 5): SCHED_FIFO, locked memory, a CPU of
+// Real-time setup of the loop thread (docs/design.md 8.3): SCHED_FIFO, locked memory, a CPU of
 // its own, each when permitted. What could not be had is said, not hidden: the loop still runs,
 // with more jitter.
 #pragma once

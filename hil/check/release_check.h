@@ -1,5 +1,5 @@
-// Whether a recording ends with every motor released: the firmware's stop (DESIGN.md section 5,
-// SAFE) is one tick of zero torque, then "exit motor mode". Read from the whole bus recording,
+// Whether a recording ends with every motor released: the firmware's stop (docs/design.md
+// 8.4, SAFE) is one tick of zero torque, then "exit motor mode". Read from the whole bus recording,
 // the frames after the last lockstep tick included, since the firmware sends its stop sequence
 // when the harness stops it, after the plant's last SYNC.
 #pragma once

@@ -1,4 +1,4 @@
-// One HIL run (DESIGN.md section 6): for each of the scenario's seeds, the plant on the CAN
+// One HIL run (docs/design.md 9): for each of the scenario's seeds, the plant on the CAN
 // interface, the firmware started against it (or already running elsewhere), the episode
 // walked, the firmware stopped, and the run judged: distance against the host's, SAFE cause and
 // latency against the faults, command limits, the bit-exact and telemetry checks.

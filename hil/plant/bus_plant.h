@@ -1,4 +1,4 @@
-// The robot's side of the CAN bus for the HIL harness (DESIGN.md section 6): six emulated motor
+// The robot's side of the CAN bus for the HIL harness (docs/design.md 9.1): six emulated motor
 // drivers answering the firmware, faults injected as the scenario says, every frame recorded.
 // It is the episode's command source (host/sim/command_source.h): the host's episode runner
 // steps MuJoCo with the physical muscle network and asks this plant, once per control period,

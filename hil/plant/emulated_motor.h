@@ -1,4 +1,4 @@
-// One motor driver as the MIT Mini Cheetah protocol says it behaves (DESIGN.md section 6), for
+// One motor driver as the MIT Mini Cheetah protocol says it behaves (docs/design.md 9.1), for
 // the HIL plant: motor mode entered and left by the special frames, a reply to every frame it
 // receives, the MIT law tau = kp (p_des - p) + kd (v_des - v) + t_ff clamped to the torque
 // range in motor mode, zero torque outside it or when commands stop for longer than the driver

@@ -1,5 +1,5 @@
 // A HIL scenario file: how long the robot walks and from which initial postures, the faults to
-// inject and when, and what must hold for the run to pass (DESIGN.md section 6).
+// inject and when, and what must hold for the run to pass (docs/design.md 9.3).
 //
 //   {
 //     "format": "ep-hil-scenario", "version": 1,

@@ -34,7 +34,7 @@ constexpr OptionSpec kOptions[] = {
     {"seed", "N", "Seed of the (first) episode's initial joint angles (default 0)."},
     {"episodes", "N",
      "Evaluate N episodes, seeds S .. S+N-1, and summarize them: mean and minimum distance, "
-     "success and fall rates, drift, power, RMS torques (DESIGN.md 3a: judge a design on at "
+     "success and fall rates, drift, power, RMS torques (docs/design.md 7.3: judge a design on at "
      "least 10 unseen seeds). Default 1."},
     {"physics-step", "DT",
      "MuJoCo time step [s] (the setting episode.physics_step_s); re-evaluate at a 5x finer "

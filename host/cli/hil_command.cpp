@@ -1,6 +1,6 @@
 // `ep hil ...`: runs the HIL harness, the program ep-hil installed beside ep. The harness lives
 // in hil/ (it plays the robot and runs the firmware as a program), so ep hands over to it
-// rather than linking it: host/ never depends on hil/ (DESIGN.md section 4).
+// rather than linking it: host/ never depends on hil/ (docs/design.md section 4.2).
 #include <unistd.h>
 
 #include <cerrno>

@@ -35,7 +35,7 @@ struct ObservationConfig {
   double phase_clock_hz;  // 0: no clock input
 };
 
-// Torque-speed envelope per joint (DESIGN.md section 3a): available motoring torque falls
+// Torque-speed envelope per joint (docs/design.md 7.2): available motoring torque falls
 // linearly from peak at rest to zero at the no-load speed; braking may use the full peak.
 struct ActuatorConfig {
   JointArray peak_torque_nm;
@@ -109,8 +109,8 @@ struct TrainConfig {
   BodyTraining body;  // fixed: initial_design's body, the controller alone searched
 };
 
-// Search coordinates x map to physical values by these scales (DESIGN.md 3a / NOTES.md: the
-// scaling that worked in the prototype). x0 is 1 for moment arms in soft mode and 0 otherwise.
+// Search coordinates x map to physical values by these scales (docs/design.md 6.4: the
+// scaling that worked in a prototype). x0 is 1 for moment arms in soft mode and 0 otherwise.
 struct SearchScaleConfig {
   double hidden_weight;          // hidden-layer weights and biases = scale * x
   double velocity_weight_factor;  // first-layer weights on velocities: hidden_weight * this * x
@@ -133,8 +133,8 @@ struct RunConfig {
   SearchScaleConfig search;
 };
 
-// Designs are judged at a 5x finer physics step than they trained at (DESIGN.md 3a), so that a
-// gait that only works through the training step's integration error does not pass.
+// Designs are judged at a 5x finer physics step than they trained at (docs/design.md 7.1), so
+// that a gait that only works through the training step's integration error does not pass.
 inline constexpr double kJudgingStepDivisor = 5;
 
 // `config` at its judging step: episode.physics_step_s / kJudgingStepDivisor.

@@ -91,7 +91,7 @@ const std::array<SettingSpec, 47> kSettings = {{
                0.1}},
     {"episode.physics_step_s", "s",
      "MuJoCo time step; must divide the control period. At most 2.5 ms by default: coarser "
-     "steps let the optimizer exploit the integrator (DESIGN.md 3a).",
+     "steps let the optimizer exploit the integrator (docs/design.md 7.1).",
      RealField{[](RunConfig& c) -> double& { return c.episode.physics_step_s; }, 0.0025, 1e-5,
                0.01}},
     {"episode.control_steps", "",
@@ -136,7 +136,7 @@ const std::array<SettingSpec, 47> kSettings = {{
         [](RunConfig& c) -> JointArray& { return c.actuator.no_load_speed_rad_s; }),
     {"reward.alpha", "1/W",
      "Energy penalty weight: P_E = alpha/T * sum_t sum_i |tau_i v_i| (paper Eq. 12). 0.01 as "
-     "in the prototype; 0.1 made standing still a trap (DESIGN.md 3a).",
+     "in the prototype; 0.1 made standing still a trap (docs/design.md 7.4).",
      RealField{[](RunConfig& c) -> double& { return c.reward.alpha; }, 0.01, 0.0, 1000.0}},
     {"reward.beta1", "1/m",
      "Penalty per metre of negative moment-arm magnitude r_i < 0 (paper Eq. 13); 10 makes a "
@@ -153,8 +153,8 @@ const std::array<SettingSpec, 47> kSettings = {{
     {"reward.torque_weight", "1/(N m)",
      "Thermal penalty, not in the paper: P_T = this * sum_i max(0, RMS torque_i - rated "
      "torque_i) is added to the penalties so that trained gaits respect the motors' thermal "
-     "limit (DESIGN.md 3a; without it designs run the motors at about 10 N m RMS; with 5, 3 of "
-     "5 seeds still ended above rated). 0 gives the paper's reward exactly "
+     "limit (docs/design.md 7.2; without it designs run the motors at about 10 N m RMS; with "
+     "5, 3 of 5 seeds still ended above rated). 0 gives the paper's reward exactly "
      "(models/configs/paper_reward.toml).",
      RealField{[](RunConfig& c) -> double& { return c.reward.torque_weight; }, 20.0, 0.0, 1e6}},
     {"reward.pulley_ratio_weight", "1/m",

@@ -1,5 +1,6 @@
-// The declaration of every configurable value (STYLE.md rule 9): key, type, default, range, unit,
-// description. Config files, command-line flags, --help and the docs all come from this table.
+// The declaration of every configurable value (docs/design.md 10, rule 9): key, type, default,
+// range, unit, description. Config files, command-line flags, --help and the docs all come from
+// this table.
 //
 // Keys are dotted paths ("episode.control_period_s"); in a JSON config they are nested objects
 // ({"episode": {"control_period_s": 0.005}}). Per-joint settings take one number for all six

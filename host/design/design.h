@@ -1,4 +1,4 @@
-// A design: a controller and, for the embodied kind, the body it drives (DESIGN.md section 3).
+// A design: a controller and, for the embodied kind, the body it drives (docs/design.md 6.2).
 #pragma once
 
 #include <optional>

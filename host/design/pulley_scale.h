@@ -1,4 +1,4 @@
-// The pulley scale a of the equivalence transform (DESIGN.md section 2): the factor that makes a
+// The pulley scale a of the equivalence transform (docs/design.md 5.6): the factor that makes a
 // design's largest pulley a given radius. The exporter scales a design by it, and a built
 // robot's tolerances, stated in built units, map back to the design through it.
 #pragma once

@@ -22,7 +22,7 @@ namespace ep {
 inline constexpr double kCalibrationHeadroom = 2.0;
 inline constexpr double kTorqueFullScaleOfPeak = 1.25;
 
-// Where each joint's motor is on the CAN bus (DESIGN.md section 5), actuated order.
+// Where each joint's motor is on the CAN bus (docs/design.md 8.6), actuated order.
 struct ActuatorMap {
   std::array<int, robot::kActuatedJointCount> can_id{1, 2, 3, 4, 5, 6};
   std::array<int, robot::kActuatedJointCount> direction{1, 1, 1, 1, 1, 1};

@@ -1,4 +1,4 @@
-// `ep export`: a trained design turned into what leaves the workstation (DESIGN.md section 1):
+// `ep export`: a trained design turned into what leaves the workstation (docs/design.md 2.2):
 // the fixed-point controller weights for the robot, the same as a C header, and for embodied
 // designs the manufacturing spec of muscles and pulleys.
 //

@@ -1,4 +1,4 @@
-// The manufacturing spec of a scaled body (DESIGN.md section 2): per built muscle, its pulleys,
+// The manufacturing spec of a scaled body (docs/design.md 5.7): per built muscle, its pulleys,
 // its quadratic spring and its lengths, and whether the whole can be built within stated limits.
 //
 // Conventions. Extension z1 = R' theta + b' [m] (positive: stretched). A muscle's side at a

@@ -1,4 +1,4 @@
-// One episode of the co-design problem (DESIGN.md section 3): a design walks for T control
+// One episode of the co-design problem (docs/design.md 6.1): a design walks for T control
 // steps from seeded initial joint angles, and every reward term comes back separately.
 //
 // Data flow per control step (period = substeps physics steps):

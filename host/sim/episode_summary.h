@@ -1,4 +1,4 @@
-// A design's figures over several episodes (DESIGN.md 3a: judge a design by the mean and the
+// A design's figures over several episodes (docs/design.md 7.3: judge a design by the mean and the
 // minimum over at least 10 unseen initial-angle seeds, with its power and thermal load).
 #pragma once
 

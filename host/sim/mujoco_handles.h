@@ -1,4 +1,5 @@
-// Owning handles for MuJoCo's C objects (STYLE.md rule 8) and the process-wide MuJoCo setup.
+// Owning handles for MuJoCo's C objects (docs/design.md 10, rule 8) and the process-wide MuJoCo
+// setup.
 #pragma once
 
 #include <memory>

@@ -241,7 +241,7 @@ int bind_muscle_route(const mjModel& m, const Binder& binder, const std::string&
 }
 
 // The tendon's user values (its row of R and the signs of that row) against the topology of
-// DESIGN.md section 2, and its moment arms at the zero posture (`data` after mj_fwdPosition)
+// docs/design.md 5.2, and its moment arms at the zero posture (`data` after mj_fwdPosition)
 // against those signs: at least 1 mm where it spans a joint, none where it does not.
 void check_muscle_topology(const mjModel& m, const mjData& data, const Binder& binder,
                            const std::array<JointBinding, robot::kActuatedJointCount>& joints,
@@ -256,7 +256,7 @@ void check_muscle_topology(const mjModel& m, const mjData& data, const Binder& b
     const int expected = body::moment_arm_sign(muscle, joint);
     if (user[1 + joint] != expected) {
       binder.fail("muscle tendon '" + name + "' gives sign " + describe(user[1 + joint]) +
-                  " for " + joint_name(leg, joint) + "; the topology (DESIGN.md section 2) has " +
+                  " for " + joint_name(leg, joint) + "; the topology (docs/design.md 5.2) has " +
                   std::to_string(expected));
     }
     const int dof = joints[std::size_t(robot::actuated_joint_index(leg, joint))].dof_address;

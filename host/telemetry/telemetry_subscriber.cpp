@@ -61,7 +61,8 @@ FirmwareInfoRecord info_record_of(const ep_msgs::msg::FirmwareInfo& message) {
 }
 
 // Matches the firmware's writers: reliable, and TRANSIENT_LOCAL so the samples written before
-// this reader was discovered still arrive. Data sharing off (NOTES.md: it crashed readers).
+// this reader was discovered still arrive. Data sharing off: it crashed readers
+// (docs/dependencies.md section 2).
 dds::DataReaderQos reader_qos(const dds::Subscriber& subscriber) {
   dds::DataReaderQos qos = subscriber.get_default_datareader_qos();
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;

@@ -1,4 +1,4 @@
-// Reads the firmware's DDS telemetry (DESIGN.md section 5): the ep_msgs/Telemetry samples on
+// Reads the firmware's DDS telemetry (docs/design.md 8.8): the ep_msgs/Telemetry samples on
 // rt/ep/telemetry, a count and the joint names of the sensor_msgs/JointState samples on
 // rt/ep/joint_states, and the firmware's ep_msgs/FirmwareInfo on rt/ep/firmware_info.
 // Used by `ep telemetry` and by the HIL harness to check what the firmware says it did. The

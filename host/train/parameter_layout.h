@@ -1,4 +1,4 @@
-// The one layout of the CMA-ES search vector x for a controller shape (DESIGN.md section 3):
+// The one layout of the CMA-ES search vector x for a controller shape (docs/design.md 6.4):
 // named blocks, each a physical tensor times a scale, so that logs, checkpoints and design files
 // say which number is which.
 //

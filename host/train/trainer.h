@@ -1,5 +1,5 @@
 // The co-design training loop: CMA-ES (with optional IPOP restarts) over the parameter layout's
-// search vector, each candidate scored by the mean reward of its episodes (DESIGN.md section 3).
+// search vector, each candidate scored by the mean reward of its episodes (docs/design.md 6.3).
 //
 // Per generation: ask lambda candidates -> decode each into a design -> evaluate them all on the
 // generation's initial-angle seeds (shared by all candidates, new every generation) -> fitness

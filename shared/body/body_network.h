@@ -1,4 +1,4 @@
-// The musculoskeletal body of one leg as a network layer (DESIGN.md section 2):
+// The musculoskeletal body of one leg as a network layer (docs/design.md section 5):
 //
 //   z1  = R theta + b                 muscle extension from natural length [m]      (Eq. 8)
 //   z2  = -ReLU2(K z1) + f_a          muscle force [N]; a slack muscle has none     (Eq. 9)

@@ -1,4 +1,4 @@
-// The equivalence transform of the body network (paper Eq. 17-20, corrected; DESIGN.md sec. 2).
+// The equivalence transform of the body network (paper Eq. 17-20, corrected; docs/design.md 5.5).
 //
 // For any a > 0:  R' = a R,  K' = a^(-3/2) K,  b' = a b,  f_a' = f_a / a  leaves tau unchanged
 // for every theta. Proof: ReLU2(c x) = c^2 ReLU2(x) for c > 0, so

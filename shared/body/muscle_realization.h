@@ -1,4 +1,4 @@
-// Where a robot's passive muscle forces come from (DESIGN.md section 5, the modes): the one
+// Where a robot's passive muscle forces come from (docs/design.md section 5.8): the one
 // name of this choice for the host's episodes, the weights file and the firmware.
 #pragma once
 

@@ -1,8 +1,8 @@
 // A SocketCAN raw socket (Linux): the one way the firmware and the HIL plant reach a CAN bus.
 // Classic frames, standard 11-bit ids, non-blocking; a large receive buffer because bursts are
-// otherwise dropped silently (NOTES.md); every received frame carries the kernel's timestamp and
-// whether this socket sent it. Errors come back as text that says what to do, never
-// as exceptions, so both sides can decide how to fail.
+// otherwise dropped silently (docs/dependencies.md section 3); every received frame carries the
+// kernel's timestamp and whether this socket sent it. Errors come back as text that says what to
+// do, never as exceptions, so both sides can decide how to fail.
 #pragma once
 
 #include <linux/can.h>

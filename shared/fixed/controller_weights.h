@@ -79,7 +79,7 @@ struct JointActuator {
 struct ControllerWeights {
   std::uint16_t format_version = 0;
   ControllerOutput output = ControllerOutput::muscle_forces;
-  // With muscle forces: who renders the passive part (DESIGN.md section 5 modes).
+  // With muscle forces: who renders the passive part (docs/design.md section 5.8).
   body::MuscleRealization muscles = body::MuscleRealization::physical;
   std::uint8_t layer_count = 0;
   std::uint8_t input_count = 0;  // 12 (angles, velocities) or 14 (+ phase clock sin, cos)

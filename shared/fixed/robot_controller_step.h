@@ -1,5 +1,5 @@
 // The controller step as the robot computes it, from motor feedback to motor torques: the
-// firmware's per-tick arithmetic at the edges of the integer controller (DESIGN.md section 5),
+// firmware's per-tick arithmetic at the edges of the integer controller (docs/design.md 8.3),
 // in one place so that the firmware, the HIL harness's bit-exact reference and the exporter's
 // parity check (host/export) compute the same bits from the same joint states.
 //

@@ -1,4 +1,4 @@
-// The joint actuator, declared once (DESIGN.md sections 3a and 5): an AK80-6-class motor with an
+// The joint actuator, declared once (docs/design.md 7.2 and 8.6): an AK80-6-class motor with an
 // MIT-protocol driver. The host trains within its torque-speed envelope, the exporter writes
 // the envelope into the weights file, the firmware limits the motors to it, and the HIL plant
 // emulates the same drivers. Every value has its unit, default, range and meaning here and

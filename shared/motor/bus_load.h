@@ -1,4 +1,4 @@
-// Load of a classic CAN bus (DESIGN.md section 5 bus budget): worst-case bits per frame with
+// Load of a classic CAN bus (docs/design.md section 8.7): worst-case bits per frame with
 // bit stuffing, and the share of the bitrate a control loop uses. The firmware refuses a
 // configuration whose load is impossible.
 #pragma once

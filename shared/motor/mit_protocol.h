@@ -1,5 +1,5 @@
 // The MIT Mini Cheetah CAN protocol of T-Motor AK and CubeMars actuators (bgkatz motorcontrol,
-// "MIT mode"), DESIGN.md section 5. Classic CAN frames, standard 11-bit ids; values are
+// "MIT mode"), docs/design.md 8.6. Classic CAN frames, standard 11-bit ids; values are
 // unsigned fixed-point over configured ranges, packed big-endian:
 //
 //   command, host -> motor id (8 bytes):  [p 16 | v 12 | kp 12 | kd 12 | t 12]

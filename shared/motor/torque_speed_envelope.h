@@ -1,5 +1,5 @@
-// The joint motors' torque-speed envelope (DESIGN.md section 3a): one definition for training,
-// the HIL plant and the firmware's limits.
+// The joint motors' torque-speed envelope (docs/design.md section 7.2): one definition for
+// training, the HIL plant and the firmware's limits.
 //
 // Motoring (torque and velocity of the same sign): the available torque falls linearly from the
 // peak at rest to zero at the no-load speed. Braking (opposite signs): the driver can hold the

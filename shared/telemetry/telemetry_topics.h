@@ -1,4 +1,4 @@
-// The DDS topics the firmware publishes and their ROS 2 names (DESIGN.md section 5). The IDL
+// The DDS topics the firmware publishes and their ROS 2 names (docs/design.md section 8.8). The IDL
 // types beside this file are compiled by fastddsgen -typeros2 at build time into the
 // ep_telemetry_types library; this header is plain C++ so both sides agree on the names.
 #pragma once

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks DESIGN.md section 4's dependency rule on every project #include:
+# Checks the dependency rule of docs/design.md section 4 on every project #include:
 #   shared <- host, shared <- firmware/core <- firmware/linux, shared + host's simulation <- hil.
 # shared/ includes only shared/ (and system headers); firmware/ never includes host/ or hil/;
 # host/ never includes firmware/ or hil/; firmware/core never includes firmware/linux; host/

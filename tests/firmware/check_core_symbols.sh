@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# firmware/core must run without a heap, exceptions, RTTI or an OS (DESIGN.md section 4): its
+# firmware/core must run without a heap, exceptions, RTTI or an OS (docs/design.md section 4): its
 # library may reference only the maths and memory functions below. Anything else it needs from
 # outside (malloc, operator new, __cxa_throw, typeinfo, pthread, clock_gettime, ...) fails.
 # The sines and cosines are the calibration plan's references (shared/calibration): pure maths,

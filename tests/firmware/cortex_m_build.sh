@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds firmware/core for a Cortex-M4F with toolchains/arm-none-eabi.cmake and checks what
-# DESIGN.md asks of it: the library references no allocator, exception runtime or OS function,
-# and the linked bare-metal image contains no heap (malloc, sbrk) and no exception tables.
+# docs/design.md section 4.3 asks of it: the library references no allocator, exception runtime
+# or OS function, and the linked bare-metal image contains no heap (malloc, sbrk) and no exception
+# tables.
 # Usage: cortex_m_build.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 source_dir=$1

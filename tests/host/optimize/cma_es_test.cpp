@@ -1,7 +1,7 @@
 // CMA-ES (host/optimize/cma_es.h) against published behaviour on standard test functions, and
 // its determinism and checkpointing.
 //
-// Published figures (DESIGN.md section 3; Hansen's tutorial, arXiv:1604.00772): the default
+// Published figures (docs/design.md 6.3; Hansen's tutorial, arXiv:1604.00772): the default
 // (active) CMA-ES reaches f = 1e-8 on the sphere in about 1500 evaluations in 10-D and about 3000
 // in 20-D. Started here from x0 = (3, ..., 3) with sigma0 = 2; medians over 51 seeds must fall
 // within +-25% of those figures.
@@ -89,7 +89,7 @@ TEST(CmaEs, DefaultPopulationAndParentsFollowTheTutorial) {
   EXPECT_EQ(ten.population_size(), 10);  // 4 + floor(3 ln 10)
   EXPECT_EQ(ten.parent_count(), 5);
   const CmaEs ninety(Eigen::VectorXd::Zero(90), 1.0, {}, 1);
-  EXPECT_EQ(ninety.population_size(), 17);  // as in the prototype (NOTES.md)
+  EXPECT_EQ(ninety.population_size(), 17);  // 4 + floor(3 ln 90), docs/design.md 6.3
 }
 
 TEST(CmaEs, SphereTenDimensionsMatchesThePublishedEvaluationCount) {

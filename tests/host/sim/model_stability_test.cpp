@@ -1,4 +1,4 @@
-// The robot model is stable at its physics step (models/wheel_leg.xml, DESIGN.md section 3a):
+// The robot model is stable at its physics step (models/wheel_leg.xml, docs/design.md 7.1):
 // passive settling is clean, agrees with a 5x finer step, and random bounded torques never
 // make the simulation diverge or overflow its fixed-size buffers.
 #include <cmath>
