@@ -98,9 +98,9 @@ if(EP_BUILD_HOST)
               LIBRARIES ep_hil)
 endif()
 
-# HIL (DESIGN.md section 6): the unmodified firmware program against the simulated robot on real
-# SocketCAN: natively where vcan exists, otherwise inside the VM of hil/vm/run (this project's CI
-# machines); hil/can_environment.sh decides, and under CI=true never skips. Each test has
+# HIL (docs/design.md section 9): the unmodified firmware program against the simulated robot on
+# real SocketCAN: natively where vcan exists, otherwise inside the VM of hil/vm/run (this project's
+# CI machines); hil/can_environment.sh decides, and under CI=true never skips. Each test has
 # its own vcan interface and DDS domain so that native runs in parallel do not hear each other.
 if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   set(_ep_can_environment ${PROJECT_SOURCE_DIR}/hil/can_environment.sh
@@ -174,7 +174,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
                        SKIP_RETURN_CODE 77 TIMEOUT 1500 PROCESSORS 2)
 endif()
 
-# The dependency rule of DESIGN.md section 4, checked on the sources' #include lines.
+# The dependency rule of docs/design.md section 4, checked on the sources' #include lines.
 add_test(NAME architecture.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule.sh
                  ${PROJECT_SOURCE_DIR})
@@ -184,6 +184,19 @@ add_test(NAME architecture.dependency_rule_catches_violations
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependency_rule_test.sh
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.dependency_rule_catches_violations PROPERTIES LABELS unit)
+# Every document a tracked file names (a Markdown file, a docs/ path, a Markdown link target) is
+# in the repository (docs/design.md section 4.3); skipped (77) outside a git work tree.
+add_test(NAME architecture.document_references
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_document_references.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.document_references PROPERTIES LABELS unit
+                     SKIP_RETURN_CODE 77)
+# ... and that check on a made-up git tree: good references pass, each dangling kind is caught.
+add_test(NAME architecture.document_references_catches_dangling
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_document_references_test.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.document_references_catches_dangling PROPERTIES LABELS unit
+                     SKIP_RETURN_CODE 77)
 
 if(EP_BUILD_HOST)
   ep_add_test(NAME host_unit_test
