@@ -163,7 +163,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(firmware.deploy PROPERTIES
                        LABELS deploy TIMEOUT 1800 FIXTURES_REQUIRED "hil_weights;arm64_build"
                        PROCESSORS 2)
-  # The firmware issue's end-to-end check: arming, SAFE causes, telemetry, real time. Two VM
+  # The firmware's end-to-end check on CAN: arming, SAFE causes, telemetry, real time. Two VM
   # CPUs: in real time the plant and the firmware must run side by side.
   add_test(NAME firmware.on_vcan
            COMMAND ${_ep_can_environment} --cpus 2 --

@@ -1,4 +1,4 @@
-// The HIL issue's bit-exact control check: for every lockstep tick in which the firmware ran its
+// The HIL's bit-exact control check: for every lockstep tick in which the firmware ran its
 // controller, the command frames it sent must equal what shared/fixed/robot_controller_step.h
 // computes from the replies it had received by that tick's SYNC, taken from the bus recording.
 // Equal bytes: the only difference allowed is none at all, since the reference quantizes the

@@ -1,4 +1,4 @@
-// The HIL issue's telemetry check: what the firmware says over DDS it did (state, commanded
+// The HIL's telemetry check: what the firmware says over DDS it did (state, commanded
 // torques, fault cause) must match what the plant saw on the bus. Lockstep runs are compared
 // tick by tick: the firmware's tick counter and the plant's SYNC count differ by a constant,
 // found from the first tick in which the firmware commanded every motor.

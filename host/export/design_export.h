@@ -23,7 +23,7 @@
 
 namespace ep {
 
-// Targets of the parity checks (issue 5): torques within 1% of each actuator's range, and at
+// Targets of the parity checks: torques within 1% of each actuator's range, and at
 // least 95% of the float design's distance walked with the integer controller.
 inline constexpr double kTorqueParityTarget = 0.01;
 inline constexpr double kDistanceParityTarget = 0.95;

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Judges a finished `ep train` run against issue 3's walking target, generation by generation:
-# each saved best design (DIR/history/, one per checkpoint) is re-evaluated on 10 unseen
-# initial-angle seeds (1000..1009) at a 5x finer physics step; it passes when every episode
+# Judges a finished `ep train` run against the walking target (docs/training-targets.md), generation
+# by generation: each saved best design (DIR/history/, one per checkpoint) is re-evaluated on 10
+# unseen initial-angle seeds (1000..1009) at a 5x finer physics step; it passes when every episode
 # walks more than 15 m without falling and every joint's RMS motor torque is within its rated
-# torque. Prints one line per checkpoint and the first passing one, with the wall time the
-# run had spent by then (from log.jsonl). Ten postures are a small sample (a design that fails
-# from 15% of them passes ten with p = 0.20), so the run's final design is also run on 50
-# further unseen seeds (2000..2049) and its success rate there printed.
+# torque. Prints one line per checkpoint and the first passing one, with the wall time the run had
+# spent by then (from log.jsonl). Ten postures are a small sample (a design that fails from 15% of
+# them passes ten with p = 0.20), so the run's final design is also run on 50 further unseen seeds
+# (2000..2049) and its success rate there printed.
 #
 # usage: host/train/judge_run.sh EP_PROGRAM RUN_DIR [SEED_COUNT]
 set -euo pipefail

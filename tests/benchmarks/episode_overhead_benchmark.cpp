@@ -1,5 +1,5 @@
 // Cost of an episode with the body network and a 1-neuron controller, against a bare loop of
-// mj_step on the same model and the same physics steps (issue 2 target: overhead <= 5%).
+// mj_step on the same model and the same physics steps (target: overhead <= 5%).
 //
 // "The same physics steps": the bare loop replays the torques the episode applied, step by
 // step, from the episode's initial state, so both integrate the identical trajectory (the

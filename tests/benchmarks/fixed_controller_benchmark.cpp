@@ -1,4 +1,4 @@
-// One control step of the exported fixed-point controller (issue 5 target: under 1 us for the
+// One control step of the exported fixed-point controller (target: under 1 us for the
 // single neuron), next to the float design it came from. The shipped trained design is exported
 // as `ep export` does; each iteration runs the integer controller on the next observation of a
 // simulated walk, so branches and table lookups see real data. Prints the time per step;

@@ -1,4 +1,4 @@
-// Offscreen rendering rate of `ep render` (issue 4 target: at least 20 frames/s of 640x480 on
+// Offscreen rendering rate of `ep render` (target: at least 20 frames/s of 640x480 on
 // one core). Mesa's llvmpipe is held to one thread (LP_NUM_THREADS=1, set before the GL
 // context exists); each frame redraws a recorded state of the shipped trained design walking
 // and reads the pixels back, as `ep render` does. Prints frames_per_s; asserts nothing.

@@ -1,4 +1,4 @@
-// Training throughput (issue 3 targets), measured in one run and printed as ratios:
+// Training throughput (its targets), measured in one run and printed as ratios:
 //   1. evaluation throughput of the thread pool, in physics steps per second, against the bare
 //      mj_step rate of one core times the worker count (target >= 0.9), measured in rounds
 //      back to back and given as the median round; beside it the bare loop on every worker's

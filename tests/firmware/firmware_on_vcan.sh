@@ -2,7 +2,7 @@
 # firmware_on_vcan.sh BINARY_DIR SOURCE_DIR INTERFACE DDS_DOMAIN
 #
 # ep-firmware on real SocketCAN (run it through hil/can_environment.sh, which gives it a
-# vcan natively or in the VM): the firmware issue's "done when" beyond what the HIL scenarios
+# vcan natively or in the VM): the firmware's checks beyond what the HIL scenarios
 # check. Needs the weights ctest's hil.export_weights made in BINARY_DIR/hil-runs/weights.
 #   1. no motor answers: ARMING sends one well-formed "enter motor mode" frame to every motor
 #      each tick for the arming timeout, then SAFE with cause arming_timeout: one zero-torque

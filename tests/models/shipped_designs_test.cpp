@@ -1,5 +1,5 @@
 // The designs shipped in models/designs: they load, match the shipped model, and the trained
-// single-neuron designs still meet issue 3's walking target on the model (more than 15 m on each
+// single-neuron designs still meet the walking target on the model (more than 15 m on each
 // of 10 unseen seeds at a 5x finer physics step, every joint within its rated RMS torque): the
 // shipped one, refined on robots drawn from models/variations/default.toml, and the nominal one
 // it was refined from. A change to the model or the simulation that breaks this needs the

@@ -1,4 +1,4 @@
-// The exported fixed-point controller against the float design it came from (issue 5 targets):
+// The exported fixed-point controller against the float design it came from (the export's targets):
 // on at least 100k observations of simulated walks its torques are within 1% of each actuator's
 // range, and in closed loop it walks at least 95% of the float distance over 5000 steps. Both
 // figures are printed. Also: the design-level equivalence transform keeps every torque.

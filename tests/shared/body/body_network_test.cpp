@@ -127,8 +127,8 @@ TEST(BodyNetwork, AnalyticJacobianMatchesFiniteDifferences) {
   }
 }
 
-// The issue text wrote the Jacobian as -R^T diag(2 K ReLU(K z1)) K R, with K twice. That form
-// is off by a factor k_i per muscle; this test keeps the discrepancy visible.
+// A first statement of the Jacobian wrote it as -R^T diag(2 K ReLU(K z1)) K R, with K twice.
+// That form is off by a factor k_i per muscle; this test keeps the discrepancy visible.
 TEST(BodyNetwork, JacobianWithStiffnessAppliedTwiceDisagreesWithFiniteDifferences) {
   std::mt19937_64 generator(20260105);
   int disagreements = 0;
