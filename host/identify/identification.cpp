@@ -675,15 +675,9 @@ Identification identify_robot(const std::vector<StandRecording>& recordings,
   // Uncertainty: the residuals' own scale and their correlation in time.
   const Eigen::Index mass_rows = problem.mass_rows();
   const Eigen::Index angle_rows = state.residuals.size() - mass_rows;
-  const Eigen::VectorXd angle_residuals = state.residuals.head(angle_rows) * kFitScaleRad;
-  const double rms_rad = std::sqrt(angle_residuals.squaredNorm() / double(std::max<Eigen::Index>(angle_rows, 1)));
-  result.fit_rms_rad = rms_rad;
-  double lag_sum = 0, zero_sum = angle_residuals.squaredNorm();
-  for (Eigen::Index row = kJoints; row < angle_rows; ++row) {
-    lag_sum += angle_residuals[row] * angle_residuals[row - kJoints];
-  }
-  const double correlation = zero_sum > 0 ? std::clamp(lag_sum / zero_sum, 0.0, 0.99) : 0.0;
-  const double discount = (1.0 + correlation) / (1.0 - correlation);
+  result.fit_rms_rad =
+      kFitScaleRad * std::sqrt(state.residuals.head(angle_rows).squaredNorm() /
+                               double(std::max<Eigen::Index>(angle_rows, 1)));
   const std::vector<Window> sample = every(fit_windows, kJacobianStride);
   const Eigen::VectorXd sample_residuals = problem.residuals(state.z, best_latency, sample);
   const Eigen::MatrixXd jacobian =
@@ -691,9 +685,11 @@ Identification identify_robot(const std::vector<StandRecording>& recordings,
   const Eigen::Index sample_rows = jacobian.rows() - mass_rows;
   const Eigen::Index count = Eigen::Index(problem.size());
   Eigen::MatrixXd information = Eigen::MatrixXd::Identity(count, count);
-  // The sample's rows stand for kJacobianStride times as many, each worth 1 / discount.
-  const double angle_weight = double(kJacobianStride) * kFitScaleRad * kFitScaleRad /
-                              std::max(rms_rad * rms_rad, 1e-12) / discount;
+  // The sample's rows stand for kJacobianStride times as many, each worth one over the noise
+  // (the residuals' mean square with their correlation in time discounted, as the fit weighs it).
+  const double noise = residual_noise(state.residuals, mass_rows);
+  const double angle_weight =
+      double(kJacobianStride) / std::max(noise, 1e-12 / (kFitScaleRad * kFitScaleRad));
   information += angle_weight * jacobian.topRows(sample_rows).transpose() * jacobian.topRows(sample_rows);
   if (mass_rows > 0) {
     information += jacobian.bottomRows(mass_rows).transpose() * jacobian.bottomRows(mass_rows);
