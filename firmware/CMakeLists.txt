@@ -19,6 +19,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     linux/plan_file.cpp
     linux/can_buses.cpp
     linux/control_loop.cpp
+    linux/firmware_options.cpp
     linux/firmware_version.cpp
     linux/realtime.cpp
     linux/weights_loader.cpp

@@ -35,25 +35,35 @@ constexpr const char* kUsage =
     "bus, and the distance walked against the host's run of the same design and seeds.\n"
     "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n";
 
+using ep::cli::flag_option;
+using ep::cli::integer_option;
+using ep::cli::text_option;
+
 constexpr ep::cli::OptionSpec kOptions[] = {
-    {"design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."},
-    {"weights", "FILE.epw", "The weights the firmware runs (ep export)."},
-    {"actuators", "FILE.json",
-     "The drivers fitted to the robot (firmware/linux/deploy/actuators.json's format): the "
-     "plant emulates them and the firmware is given the same (default: AK80-6 class)."},
-    {"can", "IFACE", "The CAN interface to play the robot on (default vcan0)."},
-    {"scenario", "FILE",
-     "hil/scenarios/*.json (default: a nominal 5000-step walk from seed 1000)."},
-    {"lockstep", "", "The plant sends SYNC and steps one period per tick (the default)."},
-    {"realtime", "", "The firmware ticks on its timer; the plant runs in wall-clock time."},
-    {"firmware", "PATH", "The firmware program (default: ep-firmware beside this program)."},
-    {"firmware-elsewhere", "", "Do not start the firmware: it runs elsewhere on the same bus."},
-    {"out", "DIR", "Recordings, firmware logs, report.json (default hil-out/SCENARIO)."},
-    {"dds-domain", "N", "The firmware's telemetry domain (default 0)."},
-    {"no-dds", "", "No telemetry check (the firmware runs --no-dds)."},
-    {"frame-wait-ms", "N", "Lockstep: how long a tick waits for the firmware (default 500)."},
-    {"json", "", "Print one JSON object instead of the summary."},
+    text_option("design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."),
+    text_option("weights", "FILE.epw", "The weights the firmware runs (ep export)."),
+    text_option("actuators", "FILE.json",
+                "The drivers fitted to the robot (firmware/linux/deploy/actuators.json's format): "
+                "the plant emulates them and the firmware is given the same (default: AK80-6 "
+                "class)."),
+    text_option("can", "IFACE", "The CAN interface to play the robot on.", ep::hil::kDefaultInterface),
+    text_option("scenario", "FILE",
+                "hil/scenarios/*.json (default: a nominal 5000-step walk from seed 1000)."),
+    flag_option("lockstep", "The plant sends SYNC and steps one period per tick (the default)."),
+    flag_option("realtime", "The firmware ticks on its timer; the plant runs in wall-clock time."),
+    text_option("firmware", "PATH", "The firmware program (default: ep-firmware beside this program)."),
+    flag_option("firmware-elsewhere", "Do not start the firmware: it runs elsewhere on the same bus."),
+    text_option("out", "DIR", "Recordings, firmware logs, report.json (default hil-out/SCENARIO)."),
+    integer_option("dds-domain", "N", "The firmware's telemetry domain.", 0,
+                   ep::telemetry::kLargestDomain, ep::telemetry::kDefaultDomain),
+    flag_option("no-dds", "No telemetry check (the firmware runs --no-dds)."),
+    ep::cli::with_unit(integer_option("frame-wait-ms", "N",
+                                      "Lockstep: how long a tick waits for the firmware.", 1,
+                                      60000, ep::hil::kDefaultFrameWaitMs),
+                       "ms"),
+    flag_option("json", "Print one JSON object instead of the summary."),
 };
+
 
 constexpr ep::cli::CommandSpec kCommand{"hil", kUsage, kOptions, false, 0};
 
@@ -62,15 +72,6 @@ std::filesystem::path default_firmware(const char* argv0) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
   const std::filesystem::path beside = (error ? std::filesystem::path(argv0) : self).parent_path() / "ep-firmware";
   return beside;
-}
-
-int bounded_option(std::string_view option, const std::string& text, unsigned long long high) {
-  const unsigned long long value = ep::cli::parse_unsigned(option, text);
-  if (value > high) {
-    throw InputError("option '--" + std::string(option) + "' expects at most " +
-                     std::to_string(high) + ", got " + text);
-  }
-  return int(value);
 }
 
 json seed_json(const ep::hil::SeedOutcome& seed) {
@@ -151,21 +152,16 @@ std::optional<Request> parse_request(int argc, char** argv) {
   if (const std::string* value = parsed.value("design")) setup.design_path = *value;
   if (const std::string* value = parsed.value("weights")) setup.weights_path = *value;
   if (const std::string* value = parsed.value("actuators")) setup.actuators_path = *value;
-  if (const std::string* value = parsed.value("can")) setup.interface = *value;
+  setup.interface = parsed.text("can");
   if (const std::string* value = parsed.value("scenario")) scenario_path = *value;
   setup.lockstep = !parsed.has_flag("realtime");
   setup.firmware_path = default_firmware(argv[0]);
   if (const std::string* value = parsed.value("firmware")) setup.firmware_path = *value;
   if (parsed.has_flag("firmware-elsewhere")) setup.firmware_path.clear();
   if (const std::string* value = parsed.value("out")) out_dir = *value;
-  if (const std::string* value = parsed.value("dds-domain")) {
-    setup.dds_domain = bounded_option("dds-domain", *value, 232);
-  }
+  setup.dds_domain = int(parsed.integer("dds-domain"));
   if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
-  if (const std::string* value = parsed.value("frame-wait-ms")) {
-    setup.frame_wait_ms = bounded_option("frame-wait-ms", *value, 60000);
-    if (setup.frame_wait_ms < 1) throw InputError("option '--frame-wait-ms' expects at least 1");
-  }
+  setup.frame_wait_ms = int(parsed.integer("frame-wait-ms"));
   request.print_json = parsed.has_flag("json");
   if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
   if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");

@@ -27,6 +27,7 @@ ep_add_test(NAME shared_test
                     shared/fixed/actuators_fit_test.cpp shared/util/json_reader_test.cpp
                     shared/calibration/calibration_plan_test.cpp
                     shared/calibration/calibration_plan_file_test.cpp
+                    shared/util/option_spec_test.cpp
             LABELS unit
             LIBRARIES ep::shared)
 
@@ -36,7 +37,7 @@ ep_add_test(NAME firmware_core_test
             LIBRARIES ep::firmware_core)
 if(TARGET ep_firmware_linux)
   ep_add_test(NAME firmware_linux_test
-              SOURCES firmware/linux/control_loop_test.cpp
+              SOURCES firmware/linux/control_loop_test.cpp firmware/linux/firmware_options_test.cpp
               LABELS unit
               LIBRARIES ep_firmware_linux)
   # The built ep-firmware program's refusals (no CAN needed: they come before the bus). Not in
@@ -197,10 +198,23 @@ add_test(NAME architecture.document_references_catches_dangling
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.document_references_catches_dangling PROPERTIES LABELS unit
                      SKIP_RETURN_CODE 77)
+# The command reference pages hold exactly what ep, ep-firmware and ep-hil print for --help
+# (docs/commands/; tests/docs/command_pages.sh write BUILD_DIR SOURCE_DIR rewrites them).
+if(TARGET ep AND TARGET ep-firmware AND TARGET ep-hil)
+  add_test(NAME docs.command_pages
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/command_pages.sh check ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.command_pages PROPERTIES LABELS integration)
+endif()
+# ... and that check on a made-up page: drift of each kind is caught, write mends it.
+add_test(NAME docs.command_pages_catches_drift
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/command_pages_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.command_pages_catches_drift PROPERTIES LABELS unit)
 
 if(EP_BUILD_HOST)
   ep_add_test(NAME host_unit_test
               SOURCES host/config/settings_test.cpp
+                      host/config/command_line_test.cpp
                       host/config/toml_config_test.cpp
                       host/config/variations_file_test.cpp
                       host/control/mlp_controller_test.cpp

@@ -7,7 +7,7 @@
 
 #include <array>
 #include <atomic>
-#include <charconv>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -25,6 +25,7 @@
 #include "firmware/linux/dds_telemetry.h"
 #endif
 #include "firmware/linux/firmware_error.h"
+#include "firmware/linux/firmware_options.h"
 #include "firmware/linux/firmware_version.h"
 #include "firmware/linux/plan_file.h"
 #include "firmware/linux/realtime.h"
@@ -35,157 +36,6 @@
 namespace {
 
 using namespace ep::firmware;
-
-constexpr const char* kUsage =
-    "Usage: ep-firmware --weights FILE.epw --can IFACE[,IFACE...] [--tick timer|sync]\n"
-    "                   [--actuators FILE.json] [--dds-domain N] [--dds-profile FILE.xml]\n"
-    "                   [--no-dds] [--key signing.pub] [--priority N] [--cpu N]\n"
-    "                   [--max-ticks N] [--status-every S] [--calibrate PLAN.json]\n"
-    "       ep-firmware --version | --help\n\n"
-    "Runs the controller in the weights file at its control period: BOOT (weights verified)\n"
-    "-> ARMING (motors enter motor mode) -> RUN; any fault -> SAFE (zero torque, exit motor\n"
-    "mode, the cause is reported), including a bus that says what a healthy one cannot:\n"
-    "implausible or duplicate replies, a bad SYNC or a second SYNC producer, another master's\n"
-    "commands. SIGTERM/SIGINT stop the same way and exit; SIGHUP reloads\n"
-    "the weights file between ticks when it is compatible, else keeps the running one.\n"
-    "With --calibrate, RUN plays a calibration plan on the robot on its stand instead of the\n"
-    "controller (every check and SAFE cause as in RUN; the weights bound its torques and\n"
-    "joint ranges), then stops the motors and exits 0.\n\n"
-    "  --weights FILE.epw   controller weights from ep export\n"
-    "  --can LIST           SocketCAN interfaces, e.g. can0 or can0,can1 (actuators file\n"
-    "                       bus_of_joint says which motor is on which)\n"
-    "  --tick timer|sync    absolute-deadline timer (default), or one tick per SYNC (an\n"
-    "                       empty frame on id 0x080) from the bus, for a plant in lockstep\n"
-    "  --actuators FILE     how the motors are fitted: buses, mounting, the drivers' MIT\n"
-    "                       ranges and timing (JSON; see shared/motor/actuators_file.h);\n"
-    "                       default AK80-6-class. Its ranges must carry the weights' peak\n"
-    "                       torque, no-load speed and joint ranges, or the program exits 2\n"
-    "  --dds-domain N       publish telemetry on DDS domain N (default 0): JointState on\n"
-    "                       rt/ep/joint_states, ep_msgs/Telemetry on rt/ep/telemetry,\n"
-    "                       ep_msgs/FirmwareInfo once on rt/ep/firmware_info\n"
-    "  --dds-profile FILE   Fast DDS XML profiles; the participant profile \"ep_firmware\"\n"
-    "                       is used (e.g. DDS Security: firmware/linux/deploy/dds-security)\n"
-    "  --no-dds             no DDS telemetry (status lines on stderr only)\n"
-    "  --key FILE           require weights signed by this key (ep keygen's signing.pub)\n"
-    "  --priority N         SCHED_FIFO priority of the loop (default 80; 0: none)\n"
-    "  --cpu N              pin the loop to CPU N\n"
-    "  --max-ticks N        stop after N ticks (tests)\n"
-    "  --calibrate PLAN     play this calibration plan (ep calibration-plan) in RUN; a plan\n"
-    "                       whose control period, torques or joint references the weights\n"
-    "                       do not allow is refused (exit 2, naming the field)\n"
-    "  --status-every S     seconds between status lines on stderr (default 1)\n"
-    "  --version            the package version, source revision and the file formats\n"
-    "                       this program reads (also published once on rt/ep/firmware_info)\n"
-    "  --help               this text\n\n"
-    "Exit status: 0 stopped on request or the plan played out, 2 bad input or missing device,\n"
-    "3 stopped after a fault.\n";
-
-struct Options {
-  std::string weights;
-  std::vector<std::string> interfaces;
-  TickSource tick = TickSource::timer;
-  std::optional<std::string> actuators;
-  std::optional<std::string> key;
-  RealtimeRequest realtime;
-  std::uint64_t max_ticks = 0;
-  double status_every_s = 1.0;
-  bool dds = true;
-  int dds_domain = 0;
-  bool dds_domain_given = false;
-  std::optional<std::string> dds_profile;
-  std::optional<std::string> plan;
-};
-
-long long parse_integer(std::string_view option, std::string_view text, long long low,
-                        long long high) {
-  long long value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || value < low || value > high) {
-    throw FirmwareError("--" + std::string(option) + " expects an integer from " +
-                        std::to_string(low) + " to " + std::to_string(high) + ", got '" +
-                        std::string(text) + "'");
-  }
-  return value;
-}
-
-Options parse_options(int argc, char** argv) {
-  Options options;
-  for (int index = 1; index < argc; ++index) {
-    const std::string_view argument = argv[index];
-    if (argument == "--help" || argument == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    }
-    if (argument == "--version") {
-      std::fputs(version_text(firmware_version()).c_str(), stdout);
-      std::exit(0);
-    }
-    if (argument == "--no-dds") {
-      options.dds = false;
-      continue;
-    }
-    if (!argument.starts_with("--") || index + 1 >= argc) {
-      throw FirmwareError("unexpected argument '" + std::string(argument) +
-                          "' (options take a value; see --help)");
-    }
-    const std::string_view name = argument.substr(2);
-    const std::string value = argv[++index];
-    if (name == "weights") {
-      options.weights = value;
-    } else if (name == "can") {
-      std::size_t start = 0;
-      while (start <= value.size()) {
-        const std::size_t comma = value.find(',', start);
-        const std::string interface =
-            value.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (interface.empty()) throw FirmwareError("--can has an empty interface name");
-        options.interfaces.push_back(interface);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    } else if (name == "tick") {
-      if (value == "timer") {
-        options.tick = TickSource::timer;
-      } else if (value == "sync") {
-        options.tick = TickSource::sync;
-      } else {
-        throw FirmwareError("--tick expects timer or sync, got '" + value + "'");
-      }
-    } else if (name == "actuators") {
-      options.actuators = value;
-    } else if (name == "dds-domain") {
-      options.dds_domain = int(parse_integer(name, value, 0, 232));
-      options.dds_domain_given = true;
-    } else if (name == "dds-profile") {
-      options.dds_profile = value;
-    } else if (name == "key") {
-      options.key = value;
-    } else if (name == "priority") {
-      options.realtime.priority = int(parse_integer(name, value, 0, 99));
-    } else if (name == "cpu") {
-      options.realtime.cpu = int(parse_integer(name, value, 0, 1023));
-    } else if (name == "max-ticks") {
-      options.max_ticks = std::uint64_t(parse_integer(name, value, 1, 1LL << 62));
-    } else if (name == "calibrate") {
-      options.plan = value;
-    } else if (name == "status-every") {
-      options.status_every_s = double(parse_integer(name, value, 1, 3600));
-    } else {
-      throw FirmwareError("unknown option '--" + std::string(name) + "' (see --help)");
-    }
-  }
-  if (options.weights.empty()) throw FirmwareError("--weights FILE.epw is required");
-  if (options.interfaces.empty()) throw FirmwareError("--can IFACE is required");
-#ifndef EP_HAVE_DDS
-  if (options.dds_profile || options.dds_domain_given) {
-    throw FirmwareError(std::string(options.dds_profile ? "--dds-profile" : "--dds-domain") +
-                        ": this ep-firmware was built without DDS telemetry (Fast DDS was not "
-                        "found at build time)");
-  }
-  options.dds = false;
-#endif
-  return options;
-}
 
 // Static storage: the loop's data never comes from the heap. Two weights buffers so a reload
 // can be verified into one while the loop runs the other.
@@ -212,7 +62,7 @@ sigset_t block_stop_signals() {
 
 // What the program runs with once its inputs are checked (no device opened yet).
 struct Inputs {
-  Options options;
+  FirmwareOptions options;
   ep::motor::ActuatorsConfig actuators;
   std::optional<PublicKey> key;
 };
@@ -221,7 +71,15 @@ struct Inputs {
 // other. Throws FirmwareError.
 Inputs read_inputs(int argc, char** argv) {
   Inputs inputs;
-  inputs.options = parse_options(argc, argv);
+  inputs.options = parse_firmware_options(argc, argv);
+  if (inputs.options.help) {
+    std::fputs(usage_text().c_str(), stdout);
+    std::exit(0);
+  }
+  if (inputs.options.version) {
+    std::fputs(version_text(firmware_version()).c_str(), stdout);
+    std::exit(0);
+  }
   if (inputs.options.actuators) inputs.actuators = read_actuators_file(*inputs.options.actuators);
   if (inputs.options.key) inputs.key = read_public_key_file(*inputs.options.key);
   load_weights_file(inputs.options.weights, inputs.key, g_weights[0]);
@@ -311,7 +169,7 @@ void print_status(const TelemetrySample& sample) {
 // status line on stderr at each state change and every status_every_s.
 class TelemetryOutput {
  public:
-  explicit TelemetryOutput(const Options& options) : status_every_s_(options.status_every_s) {
+  explicit TelemetryOutput(const FirmwareOptions& options) : status_every_s_(options.status_every_s) {
 #ifdef EP_HAVE_DDS
     if (options.dds) dds_.emplace(DdsOptions{options.dds_domain, options.dds_profile});
     // ROS stamps are wall-clock times; the loop stamps ticks on the monotonic clock.
@@ -369,7 +227,7 @@ void forward_telemetry(TelemetryOutput& output, const std::atomic<bool>& done) {
 }
 
 // Activate: real-time scheduling when permitted (said either way), then the loop's options.
-LoopOptions activate(const Options& options) {
+LoopOptions activate(const FirmwareOptions& options) {
   const RealtimeReport realtime = enter_realtime(options.realtime);
   for (std::size_t start = 0; start < realtime.text.size();) {
     const std::size_t end = realtime.text.find('\n', start);

@@ -66,7 +66,7 @@ double largest_torque_limit_nm(const fixed::ControllerWeights& weights) {
 // reply size. In real time the plant is not a real-time system: its state changes once per its
 // own period, unsynchronized with the firmware's ticks, and on a general-purpose host (more so
 // under qemu) it stalls for tens of ms now and then. The firmware it starts is told so: its
-// watchdog and stuck-encoder checks get 40 ticks (200 ms at 200 Hz) instead of the ones meant
+// watchdog and stuck-encoder checks get kRealTimeBenchThresholdTicks instead of the ones meant
 // for real drivers, which answer within a millisecond. Lockstep keeps the real ones.
 motor::ActuatorsConfig bench_actuators(const HilSetup& setup,
                                        const fixed::ControllerWeights& weights) {
@@ -74,9 +74,9 @@ motor::ActuatorsConfig bench_actuators(const HilSetup& setup,
       setup.actuators_path ? read_actuators_file(*setup.actuators_path) : motor::ActuatorsConfig{};
   if (setup.scenario.reply_bytes) actuators.reply_bytes = std::size_t(*setup.scenario.reply_bytes);
   if (!setup.lockstep) {
-    actuators.feedback_timeout_ticks = 40;
-    actuators.encoder_stuck_replies = 40;
-    actuators.rejected_feedback_ticks = 40;
+    actuators.feedback_timeout_ticks = kRealTimeBenchThresholdTicks;
+    actuators.encoder_stuck_replies = kRealTimeBenchThresholdTicks;
+    actuators.rejected_feedback_ticks = kRealTimeBenchThresholdTicks;
   } else {
     // Lockstep's SYNCs come as soon as the plant's tick is done, not once a real-time period:
     // the early-SYNC rule by time does not apply. A second producer is still caught by order

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -16,22 +17,33 @@
 #include "hil/check/release_check.h"
 #include "hil/check/telemetry_check.h"
 #include "hil/scenario/scenario.h"
+#include "shared/telemetry/telemetry_topics.h"
 
 namespace ep::hil {
+
+// The interface the robot is played on when none is given.
+inline constexpr std::string_view kDefaultInterface = "vcan0";
+// Lockstep: how long a plant tick waits for the firmware's frames when nothing else is said.
+inline constexpr int kDefaultFrameWaitMs = 500;
+// Real time: the firmware's feedback watchdog, stuck-encoder and rejected-feedback thresholds
+// on the bench, in ticks (200 ms at 200 Hz): the plant is no real-time system (see
+// bench_actuators in hil_run.cpp).
+inline constexpr int kRealTimeBenchThresholdTicks = 40;
 
 struct HilSetup {
   std::filesystem::path design_path;
   std::filesystem::path weights_path;
-  std::string interface = "vcan0";
+  std::string interface = std::string(kDefaultInterface);
   bool lockstep = true;
   // The firmware program; empty: it runs elsewhere (started by the user on the same bus).
   std::filesystem::path firmware_path;
-  int dds_domain = 0;       // telemetry; -1: do not subscribe (and start the firmware --no-dds)
+  // Telemetry; -1: do not subscribe (and start the firmware --no-dds).
+  int dds_domain = telemetry::kDefaultDomain;
   std::filesystem::path out_dir;  // per-seed recordings, logs and the actuators file
   // The drivers fitted to the robot (an actuators file); none: the AK80-6-class defaults.
   std::optional<std::filesystem::path> actuators_path;
   Scenario scenario;
-  int frame_wait_ms = 500;
+  int frame_wait_ms = kDefaultFrameWaitMs;
 };
 
 struct SeedOutcome {

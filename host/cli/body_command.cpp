@@ -15,8 +15,8 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"svg", "FILE.svg", "Also draw the leg with its muscles, colored by stiffness (Fig. 6)."},
-    {"latex", "", "Print R and K as LaTeX instead of a table."},
+    text_option("svg", "FILE.svg", "Also draw the leg with its muscles, colored by stiffness (Fig. 6)."),
+    flag_option("latex", "Print R and K as LaTeX instead of a table."),
 };
 
 constexpr CommandSpec kCommand{

@@ -23,15 +23,16 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"out", "PLAN.json", "The plan file to write."},
-    {"variations", "FILE.toml",
-     "The robots the plan must be safe on (default: the shipped "
-     "models/variations/default.toml)."},
-    {"margin", "RAD",
-     "Least distance [rad] every joint keeps to its range's ends on every checked robot "
-     "(default 0.1)."},
-    {"robots", "N", "Robots drawn from the variations to check the plan on, besides the "
-                    "model's (default 8)."},
+    text_option("out", "PLAN.json", "The plan file to write."),
+    text_option("variations", "FILE.toml",
+                "The robots the plan must be safe on (default: the shipped "
+                "models/variations/default.toml)."),
+    real_option("margin", "RAD", "rad",
+                "Least distance every joint keeps to its range's ends on every checked robot.",
+                0.0, 0.5, false, identify::PlanDesignOptions{}.margin_rad),
+    integer_option("robots", "N",
+                   "Robots drawn from the variations to check the plan on, besides the model's.",
+                   0, 1000, identify::PlanDesignOptions{}.check_robots),
 };
 
 constexpr CommandSpec kCommand{
@@ -91,13 +92,8 @@ int run_calibration_plan(std::span<const std::string> arguments) {
                                  : default_variations_path();
   const RobotVariations variations = read_variations_file(variations_path);
   identify::PlanDesignOptions options;
-  if (const std::string* margin = parsed.value("margin")) {
-    options.margin_rad = parse_real("margin", *margin);
-    if (!(options.margin_rad >= 0.0 && options.margin_rad <= 0.5)) {
-      throw InputError("--margin must lie from 0 to 0.5 rad");
-    }
-  }
-  options.check_robots = parse_count(parsed, "robots", options.check_robots, 0, 1000);
+  options.margin_rad = parsed.real("margin");
+  options.check_robots = int(parsed.integer("robots"));
   const RobotModel stand = load_design_model(file, file.config, Mount::stand);
   const auto start = std::chrono::steady_clock::now();
   const identify::DesignedPlan designed =

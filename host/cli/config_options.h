@@ -11,6 +11,17 @@
 
 namespace ep::cli {
 
+// Options several commands take, declared once.
+inline constexpr OptionSpec kThreadsOption = integer_option(
+    "threads", "N", "Worker threads for the command's walks; 0 uses every core.", 0, 1024, 0);
+// Read by judging_config below; checked as the setting episode.physics_step_s.
+inline constexpr OptionSpec kJudgingStepOption = with_unit(
+    text_option("physics-step", "DT",
+                "MuJoCo time step of the command's walks (default: the design's own step / 5, "
+                "the step designs are judged at; checked as the setting "
+                "episode.physics_step_s)."),
+    "s");
+
 struct SettingAlias {
   std::string_view option;   // e.g. "hidden"
   std::string_view setting;  // e.g. "controller.hidden"

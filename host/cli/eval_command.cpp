@@ -9,6 +9,7 @@
 
 #include "host/config/command_line.h"
 #include "host/cli/commands.h"
+#include "host/cli/config_options.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
@@ -30,27 +31,32 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"json", "", "Print one JSON object instead of the report."},
-    {"seed", "N", "Seed of the (first) episode's initial joint angles (default 0)."},
-    {"episodes", "N",
-     "Evaluate N episodes, seeds S .. S+N-1, and summarize them: mean and minimum distance, "
-     "success and fall rates, drift, power, RMS torques (docs/design.md 7.3: judge a design on at "
-     "least 10 unseen seeds). Default 1."},
-    {"physics-step", "DT",
-     "MuJoCo time step [s] (the setting episode.physics_step_s); re-evaluate at a 5x finer "
-     "step to catch designs that exploit the integrator."},
-    {"threads", "N", "Worker threads for several episodes; 0 (default) uses every core."},
-    {"variations", "FILE.toml",
-     "Run each episode on its own robot drawn from this variations file (e.g. "
-     "models/variations/default.toml), the robot fixed by the episode's seed; the JSON gives "
-     "each episode's drawn parameters."},
-    {"muscle-law", "quadratic|linear-fit",
-     "quadratic (default): the design's springs, f = kappa max(0, z)^2; linear-fit: each "
-     "replaced by the linear spring with preload nearest it over the design's walks, as the "
-     "export's muscle spec lists them (physical muscles only)."},
-    {"record", "FILE.csv",
-     "Also write every control step (time, angles, velocities, torques, f_a, torso position) as "
-     "CSV; one episode only."},
+    flag_option("json", "Print one JSON object instead of the report."),
+    integer_option("seed", "N", "Seed of the (first) episode's initial joint angles.", 0,
+                   util::kLargestExactInteger, 0),
+    integer_option("episodes", "N",
+                   "Evaluate N episodes, seeds S .. S+N-1, and summarize them: mean and minimum "
+                   "distance, success and fall rates, drift, power, RMS torques (judge a design "
+                   "on at least 10 unseen seeds).",
+                   1, 100000, 1),
+    with_unit(text_option("physics-step", "DT",
+                          "MuJoCo time step (the setting episode.physics_step_s; default the "
+                          "design's own); re-evaluate at a 5x finer step to catch designs that "
+                          "exploit the integrator."),
+              "s"),
+    kThreadsOption,
+    text_option("variations", "FILE.toml",
+                "Run each episode on its own robot drawn from this variations file (e.g. "
+                "models/variations/default.toml), the robot fixed by the episode's seed; the "
+                "JSON gives each episode's drawn parameters."),
+    text_option("muscle-law", "quadratic|linear-fit",
+                "quadratic: the design's springs, f = kappa max(0, z)^2; linear-fit: each "
+                "replaced by the linear spring with preload nearest it over the design's walks, "
+                "as the export's muscle spec lists them (physical muscles only).",
+                "quadratic"),
+    text_option("record", "FILE.csv",
+                "Also write every control step (time, angles, velocities, torques, f_a, torso "
+                "position) as CSV; one episode only."),
 };
 
 constexpr CommandSpec kCommand{
@@ -211,14 +217,9 @@ LegLinearSprings linear_springs_of(const DesignFile& file, const RunConfig& conf
 
 EvalRequest eval_request(const ParsedCommandLine& parsed) {
   EvalRequest request;
-  request.seed = parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
-  request.episode_count =
-      parsed.value("episodes") ? parse_unsigned("episodes", *parsed.value("episodes")) : 1;
-  if (request.episode_count < 1 || request.episode_count > 100000) {
-    throw InputError("option '--episodes' expects a count from 1 to 100000");
-  }
-  request.threads =
-      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
+  request.seed = std::uint64_t(parsed.integer("seed"));
+  request.episode_count = std::uint64_t(parsed.integer("episodes"));
+  request.threads = int(parsed.integer("threads"));
   request.record_path = parsed.value("record");
   if (request.record_path && request.episode_count > 1) {
     throw InputError("option '--record' records one episode; drop --episodes");
@@ -226,12 +227,11 @@ EvalRequest eval_request(const ParsedCommandLine& parsed) {
   request.json = parsed.has_flag("json");
   request.variations_path = parsed.value("variations");
   if (request.variations_path) request.variations = read_variations_file(*request.variations_path);
-  if (const std::string* law = parsed.value("muscle-law")) {
-    if (*law != "quadratic" && *law != "linear-fit") {
-      throw InputError("--muscle-law expects quadratic or linear-fit, got '" + *law + "'");
-    }
-    request.linear_fit = *law == "linear-fit";
+  const std::string law = parsed.text("muscle-law");
+  if (law != "quadratic" && law != "linear-fit") {
+    throw InputError("--muscle-law expects quadratic or linear-fit, got '" + law + "'");
   }
+  request.linear_fit = law == "linear-fit";
   return request;
 }
 

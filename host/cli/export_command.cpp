@@ -23,37 +23,43 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"out", "DIR", "Output folder (created if missing)."},
-    {"mode", "physical|emulated",
-     "physical (default): the robot has the springs and pulleys, the motors give R'^T f_a'; "
-     "emulated: no springs, the motors render the whole body network."},
-    {"max-pulley-radius", "M",
-     "Largest pulley radius [m] (default 0.03): the body is scaled so its largest moment arm "
-     "is this."},
-    {"min-pulley-radius", "M", "Smallest pulley radius [m] that can be made (default 0.001)."},
-    {"max-spring-force", "N", "Largest spring force [N] over the joint ranges (default: none)."},
-    {"max-spring-extension", "M",
-     "Largest spring extension [m] over the joint ranges (default: none)."},
-    {"key", "KEY", "Sign the weights file with this secret key (from ep keygen)."},
-    {"can-ids", "LIST",
-     "CAN ids of the motors of hip_l knee_l ankle_l hip_r knee_r ankle_r (default 1,2,3,4,5,6)."},
-    {"motor-directions", "LIST",
-     "+1 or -1 per joint in the same order: -1 where the motor turns against the joint's "
-     "positive (extension) direction (default all 1)."},
-    {"variations", "FILE.toml",
-     "How the rest of the built robot may differ, for what the tolerances cost on drawn "
-     "robots (default: the shipped models/variations/default.toml)."},
-    {"tolerance-robots", "N",
-     "Robots of the tolerances' joint check and of their cost on drawn robots (default 100); "
-     "0 leaves the tolerances out."},
-    {"tolerance-postures", "N",
-     "Unseen postures each muscle's sweep walks from at every value (default 4)."},
-    {"linear-fit-postures", "N",
-     "Unseen postures the design walks from on the linear springs (default 10)."},
-    {"physics-step", "DT",
-     "Step [s] of the tolerance and linear-spring walks (default: the design's step / 5, "
-     "the step designs are judged at)."},
-    {"threads", "N", "Worker threads for those walks; 0 (default) uses every core."},
+    text_option("out", "DIR", "Output folder (created if missing)."),
+    text_option("mode", "physical|emulated",
+                "physical: the robot has the springs and pulleys, the motors give R'^T f_a'; "
+                "emulated: no springs, the motors render the whole body network.",
+                "physical"),
+    real_option("max-pulley-radius", "M", "m",
+                "Largest pulley radius: the body is scaled so its largest moment arm is this.",
+                0.0, 1.0, true, SpringLimits{}.max_pulley_radius_m),
+    real_option("min-pulley-radius", "M", "m", "Smallest pulley radius that can be made.", 0.0,
+                1.0, true, SpringLimits{}.min_pulley_radius_m),
+    real_option("max-spring-force", "N", "N",
+                "Largest spring force over the joint ranges (default: none).", 0.0, 1e6, true),
+    real_option("max-spring-extension", "M", "m",
+                "Largest spring extension over the joint ranges (default: none).", 0.0, 10.0,
+                true),
+    text_option("key", "KEY", "Sign the weights file with this secret key (from ep keygen)."),
+    text_option("can-ids", "LIST",
+                "CAN ids of the motors of hip_l knee_l ankle_l hip_r knee_r ankle_r.",
+                "1,2,3,4,5,6"),
+    text_option("motor-directions", "LIST",
+                "+1 or -1 per joint in the same order: -1 where the motor turns against the "
+                "joint's positive (extension) direction.",
+                "1,1,1,1,1,1"),
+    text_option("variations", "FILE.toml",
+                "How the rest of the built robot may differ, for what the tolerances cost on "
+                "drawn robots (default: the shipped models/variations/default.toml)."),
+    integer_option("tolerance-robots", "N",
+                   "Robots of the tolerances' joint check and of their cost on drawn robots; 0 "
+                   "leaves the tolerances out.",
+                   0, 100000, experiment::ToleranceOptions{}.robots),
+    integer_option("tolerance-postures", "N",
+                   "Unseen postures each muscle's sweep walks from at every value.", 1, 1000,
+                   experiment::ToleranceOptions{}.postures),
+    integer_option("linear-fit-postures", "N",
+                   "Unseen postures the design walks from on the linear springs.", 1, 10000, 10),
+    kJudgingStepOption,
+    kThreadsOption,
 };
 
 constexpr CommandSpec kCommand{
@@ -156,51 +162,42 @@ int run_export(std::span<const std::string> arguments) {
   const ParsedCommandLine& parsed = *command_line;
   const std::string& out = parsed.required("out", "DIR");
   ExportOptions options;
-  if (const std::string* mode = parsed.value("mode")) {
-    if (*mode == "physical") {
-      options.muscles = MuscleRealization::physical;
-    } else if (*mode == "emulated") {
-      options.muscles = MuscleRealization::emulated;
-    } else {
-      throw InputError("--mode expects physical or emulated, got '" + *mode + "'");
-    }
+  const std::string mode = parsed.text("mode");
+  if (mode == "physical") {
+    options.muscles = MuscleRealization::physical;
+  } else if (mode == "emulated") {
+    options.muscles = MuscleRealization::emulated;
+  } else {
+    throw InputError("--mode expects physical or emulated, got '" + mode + "'");
   }
-  auto positive_real = [&](std::string_view name, double& target) {
-    if (const std::string* text = parsed.value(name)) {
-      target = parse_real(name, *text);
-      if (!(target > 0.0)) throw InputError("--" + std::string(name) + " must be positive");
-    }
-  };
-  positive_real("max-pulley-radius", options.limits.max_pulley_radius_m);
-  positive_real("min-pulley-radius", options.limits.min_pulley_radius_m);
-  positive_real("max-spring-force", options.limits.max_force_n);
-  positive_real("max-spring-extension", options.limits.max_extension_m);
+  options.limits.max_pulley_radius_m = parsed.real("max-pulley-radius");
+  options.limits.min_pulley_radius_m = parsed.real("min-pulley-radius");
+  if (parsed.given("max-spring-force")) options.limits.max_force_n = parsed.real("max-spring-force");
+  if (parsed.given("max-spring-extension")) {
+    options.limits.max_extension_m = parsed.real("max-spring-extension");
+  }
   if (options.limits.min_pulley_radius_m > options.limits.max_pulley_radius_m) {
     throw InputError("--min-pulley-radius is larger than --max-pulley-radius");
   }
-  if (const std::string* text = parsed.value("can-ids")) {
-    const auto values = parse_integer_list("can-ids", *text, robot::kActuatedJointCount);
-    for (std::size_t joint = 0; joint < values.size(); ++joint) {
-      options.actuators.can_id[joint] = int(std::clamp<long long>(values[joint], -1, 1000));
-    }
+  const auto can_ids = parse_integer_list("can-ids", parsed.text("can-ids"), robot::kActuatedJointCount);
+  for (std::size_t joint = 0; joint < can_ids.size(); ++joint) {
+    options.actuators.can_id[joint] = int(std::clamp<long long>(can_ids[joint], -1, 1000));
   }
-  if (const std::string* text = parsed.value("motor-directions")) {
-    const auto values = parse_integer_list("motor-directions", *text, robot::kActuatedJointCount);
-    for (std::size_t joint = 0; joint < values.size(); ++joint) {
-      options.actuators.direction[joint] = int(std::clamp<long long>(values[joint], -2, 2));
-    }
+  const auto directions =
+      parse_integer_list("motor-directions", parsed.text("motor-directions"), robot::kActuatedJointCount);
+  for (std::size_t joint = 0; joint < directions.size(); ++joint) {
+    options.actuators.direction[joint] = int(std::clamp<long long>(directions[joint], -2, 2));
   }
   // Read the key first: a bad key path should not wait for the calibration walks.
   if (const std::string* key = parsed.value("key")) options.secret_key = read_secret_key(*key);
 
   BuiltMuscleCheckOptions checks;
-  const int tolerance_robots = parse_count(parsed, "tolerance-robots", 100, 0, 100000);
+  const int tolerance_robots = int(parsed.integer("tolerance-robots"));
   checks.tolerances = tolerance_robots > 0;
   checks.tolerance.robots = std::max(1, tolerance_robots);
-  checks.tolerance.postures =
-      parse_count(parsed, "tolerance-postures", checks.tolerance.postures, 1, 1000);
-  checks.threads = parse_count(parsed, "threads", 0, 0, 1024);
-  const int linear_fit_postures = parse_count(parsed, "linear-fit-postures", 10, 1, 10000);
+  checks.tolerance.postures = int(parsed.integer("tolerance-postures"));
+  checks.threads = int(parsed.integer("threads"));
+  const int linear_fit_postures = int(parsed.integer("linear-fit-postures"));
   checks.linear_fit_seeds.clear();
   for (int index = 0; index < linear_fit_postures; ++index) {
     checks.linear_fit_seeds.push_back(1000 + std::uint64_t(index));

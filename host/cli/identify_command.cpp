@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
+#include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
@@ -29,24 +30,27 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"design", "DESIGN.json", "The design the robot was built from (its springs and settings)."},
-    {"plan", "PLAN.json", "The calibration plan the robot played (ep calibration-plan)."},
-    {"out", "DIR", "Output folder: robot.toml, identify.json, identify.md, check_angles.svg."},
-    {"loaded", "LOADED.log",
-     "A second recording of the same plan with a known mass hung at each foot: the absolute "
-     "reference of every joint's torque (see --load-kg)."},
-    {"load-kg", "KG", "The mass hung at each foot for --loaded [kg]."},
-    {"leg-mass-kg", "L,R", "Each leg's weighed mass, thigh + shank + foot [kg] (a reference too)."},
-    {"variations", "FILE.toml",
-     "The prior: how the robot may differ from the model (default: the shipped "
-     "models/variations/default.toml)."},
-    {"weights", "FILE.epw",
-     "The weights the firmware ran with: the motors' CAN ids and directions (default: ep "
-     "export's, ids 1..6, directions +1)."},
-    {"actuators", "FILE.json",
-     "The firmware's actuators file: the drivers' ranges, reply id and zero offsets (default: "
-     "the AK80-6-class defaults)."},
-    {"threads", "N", "Worker threads; 0 (default) uses every core."},
+    text_option("design", "DESIGN.json",
+                "The design the robot was built from (its springs and settings)."),
+    text_option("plan", "PLAN.json", "The calibration plan the robot played (ep calibration-plan)."),
+    text_option("out", "DIR", "Output folder: robot.toml, identify.json, identify.md, check_angles.svg."),
+    text_option("loaded", "LOADED.log",
+                "A second recording of the same plan with a known mass hung at each foot: the "
+                "absolute reference of every joint's torque (see --load-kg)."),
+    real_option("load-kg", "KG", "kg", "The mass hung at each foot for --loaded.", 0.0, 20.0, true),
+    with_unit(text_option("leg-mass-kg", "L,R",
+                          "Each leg's weighed mass, thigh + shank + foot (a reference too)."),
+              "kg"),
+    text_option("variations", "FILE.toml",
+                "The prior: how the robot may differ from the model (default: the shipped "
+                "models/variations/default.toml)."),
+    text_option("weights", "FILE.epw",
+                "The weights the firmware ran with: the motors' CAN ids and directions (default: "
+                "ep export's, ids 1..6, directions +1)."),
+    text_option("actuators", "FILE.json",
+                "The firmware's actuators file: the drivers' ranges, reply id and zero offsets "
+                "(default: the AK80-6-class defaults)."),
+    kThreadsOption,
 };
 
 constexpr CommandSpec kCommand{
@@ -129,7 +133,7 @@ int run_identify(std::span<const std::string> arguments) {
                                  : default_variations_path();
   const RobotVariations prior = read_variations_file(variations_path);
   identify::IdentifyOptions options;
-  options.threads = parse_count(parsed, "threads", 0, 0, 1024);
+  options.threads = int(parsed.integer("threads"));
   if (const std::string* masses = parsed.value("leg-mass-kg")) {
     const std::size_t comma = masses->find(',');
     if (comma == std::string::npos) throw InputError("--leg-mass-kg takes L,R: two masses [kg]");
@@ -143,10 +147,10 @@ int run_identify(std::span<const std::string> arguments) {
   std::vector<identify::StandRecording> recordings;
   recordings.push_back({identify::read_stand_log(stand_path, map, plan), 0.0});
   if (const std::string* loaded = parsed.value("loaded")) {
-    const std::string* load = parsed.value("load-kg");
-    if (!load) throw InputError("--loaded needs --load-kg KG: the mass hung at each foot");
-    const double load_kg = parse_real("load-kg", *load);
-    if (!(load_kg > 0 && load_kg <= 20)) throw InputError("--load-kg must lie above 0 and at most 20 kg");
+    if (!parsed.given("load-kg")) {
+      throw InputError("--loaded needs --load-kg KG: the mass hung at each foot");
+    }
+    const double load_kg = parsed.real("load-kg");
     recordings.push_back({identify::read_stand_log(*loaded, map, plan), load_kg});
   } else if (parsed.value("load-kg")) {
     throw InputError("--load-kg goes with --loaded LOADED.log");

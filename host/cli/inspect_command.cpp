@@ -18,9 +18,9 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"key", "KEY",
-     "Require a signature by this key (signing.pub, or the secret key file), as the firmware "
-     "does when it has one."},
+    text_option("key", "KEY",
+                "Require a signature by this key (signing.pub, or the secret key file), as the "
+                "firmware does when it has one."),
 };
 
 constexpr CommandSpec kCommand{

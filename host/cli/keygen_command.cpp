@@ -11,7 +11,8 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"out", "DIR", "Folder for signing.key (secret, mode 0600) and signing.pub (created if missing)."},
+    text_option("out", "DIR",
+                "Folder for signing.key (secret, mode 0600) and signing.pub (created if missing)."),
 };
 
 constexpr CommandSpec kCommand{

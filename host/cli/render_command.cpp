@@ -17,15 +17,22 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"out", "FILE", "Output: .mp4 (H.264), .gif, or .png (one frame at --start)."},
-    {"seed", "N", "Seed of the episode's initial joint angles (default 1000, unseen in training)."},
-    {"width", "PIXELS", "Frame width (default 640)."},
-    {"height", "PIXELS", "Frame height (default 480)."},
-    {"fps", "N", "Frames per second of episode time (default 30)."},
-    {"start", "SECONDS",
-     "Episode time of the first frame (default 0; for .png, default the middle)."},
-    {"duration", "SECONDS", "Length of the clip (default: to the end of the episode)."},
-    {"shadows", "", "Draw shadows and reflections (slower on a software renderer)."},
+    text_option("out", "FILE", "Output: .mp4 (H.264), .gif, or .png (one frame at --start)."),
+    integer_option("seed", "N", "Seed of the episode's initial joint angles (unseen in training).",
+                   0, util::kLargestExactInteger, 1000),
+    integer_option("width", "PIXELS",
+                   "Frame width (at most the model's <visual><global offwidth>).", 16, 8192,
+                   render::RenderOptions{}.width),
+    integer_option("height", "PIXELS",
+                   "Frame height (at most the model's <visual><global offheight>).", 16, 8192,
+                   render::RenderOptions{}.height),
+    real_option("fps", "N", "1/s", "Frames per second of episode time.", 0.0, 240.0, true,
+                render::ClipOptions{}.frames_per_s),
+    real_option("start", "SECONDS", "s",
+                "Episode time of the first frame (default 0; for .png, the middle).", 0.0, 1e6),
+    real_option("duration", "SECONDS", "s",
+                "Length of the clip (default: to the end of the episode).", 0.0, 1e6, true),
+    flag_option("shadows", "Draw shadows and reflections (slower on a software renderer)."),
 };
 
 constexpr CommandSpec kCommand{
@@ -52,23 +59,14 @@ int run_render(std::span<const std::string> arguments) {
   for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
   validate_run_config(config);
   render::ClipOptions options;
-  if (const std::string* text = parsed.value("width")) {
-    options.render.width = int(parse_unsigned("width", *text));
-  }
-  if (const std::string* text = parsed.value("height")) {
-    options.render.height = int(parse_unsigned("height", *text));
-  }
-  if (const std::string* text = parsed.value("fps"))
-    options.frames_per_s = parse_real("fps", *text);
+  options.render.width = int(parsed.integer("width"));
+  options.render.height = int(parsed.integer("height"));
+  options.frames_per_s = parsed.real("fps");
   const double episode_s = config.episode.control_steps * config.episode.control_period_s;
-  options.start_s = snapshot ? episode_s / 2 : 0;
-  if (const std::string* text = parsed.value("start")) options.start_s = parse_real("start", *text);
-  if (const std::string* text = parsed.value("duration")) {
-    options.duration_s = parse_real("duration", *text);
-  }
+  options.start_s = parsed.given("start") ? parsed.real("start") : snapshot ? episode_s / 2 : 0;
+  if (parsed.given("duration")) options.duration_s = parsed.real("duration");
   options.render.shadows = options.render.reflections = parsed.has_flag("shadows");
-  const std::uint64_t seed =
-      parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 1000;
+  const std::uint64_t seed = std::uint64_t(parsed.integer("seed"));
 
   RobotModel robot = load_design_model(file, config);
   const render::ClipStatistics statistics =

@@ -25,7 +25,7 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"no-gif", "", "Do not render the GIF of the best single-neuron design walking."},
+    flag_option("no-gif", "Do not render the GIF of the best single-neuron design walking."),
 };
 
 constexpr CommandSpec kCommand{

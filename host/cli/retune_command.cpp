@@ -24,6 +24,7 @@
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
+#include "host/config/pulley_limits.h"
 #include "host/config/settings.h"
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
@@ -43,21 +44,22 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"measured", "MEASURED.csv",
-     "The built muscles measured by hand: the export's measured_template.csv filled in (pulley "
-     "radii [mm], spring coefficient kappa' [N/m^2], natural length [mm] of every muscle)."},
-    {"out", "DIR", "Output folder: robot.toml, training/, best_design.json, retune.json."},
-    {"iterations", "N", "CMA-ES generations of the controller (default 40)."},
-    {"variations", "FILE.toml",
-     "The robot as built: ep identify's robot.toml, or how it may differ from the model "
-     "(default: the shipped models/variations/default.toml); with --measured its muscles are "
-     "replaced by the measured ones."},
-    {"max-pulley-radius", "M",
-     "The largest pulley radius [m] the spec was exported with (default 0.03)."},
-    {"seed", "N", "Seed of the training run (default 0)."},
-    {"physics-step", "DT",
-     "Step [s] of the before/after walks (default: the design's step / 5, the judging step)."},
-    {"threads", "N", "Worker threads; 0 (default) uses every core."},
+    text_option("measured", "MEASURED.csv",
+                "The built muscles measured by hand: the export's measured_template.csv filled "
+                "in (pulley radii [mm], spring coefficient kappa' [N/m^2], natural length [mm] "
+                "of every muscle)."),
+    text_option("out", "DIR", "Output folder: robot.toml, training/, best_design.json, retune.json."),
+    integer_option("iterations", "N", "CMA-ES generations of the controller.", 1, 1'000'000, 40),
+    text_option("variations", "FILE.toml",
+                "The robot as built: ep identify's robot.toml, or how it may differ from the "
+                "model (default: the shipped models/variations/default.toml); with --measured "
+                "its muscles are replaced by the measured ones."),
+    real_option("max-pulley-radius", "M", "m",
+                "The largest pulley radius the spec was exported with.", 0.0, 1.0, true,
+                kDefaultMaxPulleyRadiusM),
+    integer_option("seed", "N", "Seed of the training run.", 0, util::kLargestExactInteger, 0),
+    kJudgingStepOption,
+    kThreadsOption,
 };
 
 constexpr CommandSpec kCommand{
@@ -152,12 +154,8 @@ int run_retune(std::span<const std::string> arguments) {
         "ep retune re-tunes a design with built springs: an embodied design with "
         "physical muscles");
   }
-  double max_pulley_radius_m = 0.03;
-  if (const std::string* text = parsed.value("max-pulley-radius")) {
-    max_pulley_radius_m = parse_real("max-pulley-radius", *text);
-    if (!(max_pulley_radius_m > 0.0)) throw InputError("--max-pulley-radius must be positive");
-  }
-  const int threads = parse_count(parsed, "threads", 0, 0, 1024);
+  const double max_pulley_radius_m = parsed.real("max-pulley-radius");
+  const int threads = int(parsed.integer("threads"));
 
   // The design's settings with the command line's: every walk below runs with them.
   RunConfig base = file.config;
@@ -210,7 +208,7 @@ int run_retune(std::span<const std::string> arguments) {
   // The training run: the design's settings, the controller alone from the design's, plain
   // CMA-ES (an IPOP restart would return to the start and throw the progress away).
   RunConfig config = base;
-  config.train.iterations = parse_count(parsed, "iterations", 40, 1, 1'000'000);
+  config.train.iterations = int(parsed.integer("iterations"));
   config.train.restarts = 0;
   config.train.stagnation_generations = 0;
   config.train.initial_sigma = 0.1;
@@ -236,7 +234,7 @@ int run_retune(std::span<const std::string> arguments) {
           ? train::TrainingRun::resume(folder, primary)
           : train::TrainingRun::start(
                 folder, config, file.model_path,
-                parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0, primary);
+                std::uint64_t(parsed.integer("seed")), primary);
   train::RunEvaluators evaluators(run.model_path(), run.config(), threads, run.variations());
   train::Trainer trainer = run.make_trainer(evaluators);
   if (!resumed) run.write_run_file(trainer, evaluators.process_count());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/cli/commands.h"
+#include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
@@ -21,18 +22,22 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"variations", "FILE.toml",
-     "How built robots may differ (default: the shipped models/variations/default.toml)."},
-    {"robots", "N",
-     "Monte Carlo robots, everything drawn at once, one episode each (default 100)."},
-    {"seed", "S",
-     "Episode seed of the first Monte Carlo robot (default 2000: unseen in training)."},
-    {"points", "N", "Values per swept quantity, the range's ends included (default 7)."},
-    {"postures", "N", "Initial postures per value, seeds 1000.. (default 10)."},
-    {"physics-step", "DT", "MuJoCo time step [s] (default 0.0005: the 5x finer judging step)."},
-    {"threads", "N", "Worker threads; 0 (default) uses every core."},
-    {"out", "DIR", "Write robustness.json, robustness.md and one SVG per quantity there."},
-    {"json", "", "Print robustness.json instead of the table."},
+    text_option("variations", "FILE.toml",
+                "How built robots may differ (default: the shipped "
+                "models/variations/default.toml)."),
+    integer_option("robots", "N", "Monte Carlo robots, everything drawn at once, one episode each.",
+                   1, 100000, experiment::RobustnessOptions{}.robots),
+    integer_option("seed", "S", "Episode seed of the first Monte Carlo robot (unseen in training).",
+                   0, util::kLargestExactInteger,
+                   double(experiment::RobustnessOptions{}.first_robot_seed)),
+    integer_option("points", "N", "Values per swept quantity, the range's ends included.", 2, 1000,
+                   experiment::RobustnessOptions{}.points),
+    integer_option("postures", "N", "Initial postures per value, seeds 1000 on.", 1, 10000,
+                   experiment::RobustnessOptions{}.postures),
+    kJudgingStepOption,
+    kThreadsOption,
+    text_option("out", "DIR", "Write robustness.json, robustness.md and one SVG per quantity there."),
+    flag_option("json", "Print robustness.json instead of the table."),
 };
 
 constexpr CommandSpec kCommand{
@@ -106,23 +111,19 @@ int run_robustness(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const DesignFile file = load_design_file(parsed.positional[0]);
-  RunConfig config = file.config;
-  apply_setting_text(config, "episode.physics_step_s",
-                     parsed.value("physics-step") ? *parsed.value("physics-step") : "0.0005");
-  for (const auto& [key, text] : parsed.settings) apply_setting_text(config, key, text);
-  validate_run_config(config);
+  RunConfig design_config = file.config;
+  for (const auto& [key, text] : parsed.settings) apply_setting_text(design_config, key, text);
+  const RunConfig config = judging_config(design_config, parsed);
   const std::filesystem::path variations_path =
       parsed.value("variations") ? std::filesystem::path(*parsed.value("variations"))
                                  : default_variations_path();
   const RobotVariations variations = read_variations_file(variations_path);
   experiment::RobustnessOptions options;
-  options.robots = parse_count(parsed, "robots", options.robots, 1, 100000);
-  options.points = parse_count(parsed, "points", options.points, 2, 1000);
-  options.postures = parse_count(parsed, "postures", options.postures, 1, 10000);
-  options.threads = parse_count(parsed, "threads", 0, 0, 1024);
-  if (const std::string* seed = parsed.value("seed")) {
-    options.first_robot_seed = parse_unsigned("seed", *seed);
-  }
+  options.robots = int(parsed.integer("robots"));
+  options.points = int(parsed.integer("points"));
+  options.postures = int(parsed.integer("postures"));
+  options.threads = int(parsed.integer("threads"));
+  options.first_robot_seed = std::uint64_t(parsed.integer("seed"));
   const RobotModel robot = load_design_model(file, config);
   const auto start = std::chrono::steady_clock::now();
   const experiment::RobustnessResult result = experiment::run_robustness(

@@ -19,19 +19,20 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"experiment", "A|C",
-     "A: embodied controllers with one hidden layer of 1..32 neurons; C: conventional "
-     "controllers [n,n], n = 1..32."},
-    {"protocol", "reduced|full",
-     "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 30 iterations."},
-    {"seeds", "S", "Seeds per network size (overrides the protocol's)."},
-    {"iterations", "I", "CMA-ES generations per run (overrides the protocol's)."},
-    {"sizes", "N[,N...]",
-     "Neurons per hidden layer to train, increasing (default 1,2,4,8,16,32, the paper's)."},
-    {"config", "FILE.toml", "Base settings of every run (the controller is set per run)."},
-    {"threads", "N", "Worker threads for the episodes; 0 (default) uses every core."},
-    {"model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."},
-    {"out", "DIR", "Sweep folder; run the same command again to continue a stopped sweep."},
+    text_option("experiment", "A|C",
+                "A: embodied controllers with one hidden layer of 1..32 neurons; C: conventional "
+                "controllers [n,n], n = 1..32."),
+    text_option("protocol", "reduced|full",
+                "full: the paper's 10 seeds x 1000 iterations; reduced: 3 seeds x 30 iterations."),
+    integer_option("seeds", "S", "Seeds per network size (default: the protocol's).", 1, 1000),
+    integer_option("iterations", "I", "CMA-ES generations per run (default: the protocol's).", 1,
+                   1'000'000),
+    text_option("sizes", "N[,N...]", "Neurons per hidden layer to train, increasing (the paper's).",
+                "1,2,4,8,16,32"),
+    text_option("config", "FILE.toml", "Base settings of every run (the controller is set per run)."),
+    kThreadsOption,
+    text_option("model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."),
+    text_option("out", "DIR", "Sweep folder; run the same command again to continue a stopped sweep."),
 };
 
 // The usage text, with the evaluation seeds it names.
@@ -75,17 +76,15 @@ SweepRequest sweep_request(const ParsedCommandLine& parsed) {
   request.kind = experiment::parse_experiment(parsed.required("experiment", "A|C"));
   request.protocol = experiment::parse_protocol(parsed.required("protocol", "reduced|full"));
   request.folder = parsed.required("out", "DIR");
-  request.seeds = parse_count(parsed, "seeds", 0, 1, 1000);
-  request.iterations = parse_count(parsed, "iterations", 0, 1, 1'000'000);
-  if (const std::string* sizes = parsed.value("sizes")) {
-    // make_sweep_plan refuses widths out of range; the clamp only keeps them ints.
-    for (long long width : parse_integer_list("sizes", *sizes, std::nullopt)) {
-      request.widths.push_back(int(std::clamp<long long>(width, std::numeric_limits<int>::min(),
-                                                         std::numeric_limits<int>::max())));
-    }
+  // 0: the protocol's.
+  request.seeds = parsed.given("seeds") ? int(parsed.integer("seeds")) : 0;
+  request.iterations = parsed.given("iterations") ? int(parsed.integer("iterations")) : 0;
+  // make_sweep_plan refuses widths out of range; the clamp only keeps them ints.
+  for (long long width : parse_integer_list("sizes", parsed.text("sizes"), std::nullopt)) {
+    request.widths.push_back(int(std::clamp<long long>(width, std::numeric_limits<int>::min(),
+                                                       std::numeric_limits<int>::max())));
   }
-  request.threads =
-      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
+  request.threads = int(parsed.integer("threads"));
   request.base = run_config_from_options(parsed, {});
   request.model =
       parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();

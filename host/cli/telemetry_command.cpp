@@ -15,19 +15,22 @@
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/telemetry/telemetry_subscriber.h"
+#include "shared/telemetry/telemetry_topics.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"domain", "N", "DDS domain (default 0; the firmware's --dds-domain)."},
-    {"csv", "FILE", "Record every sample to FILE as CSV (written when the command ends)."},
-    {"count", "N", "Stop after N telemetry samples."},
-    {"timeout", "S", "Give up after S seconds (exit status 3 if --count was not reached)."},
-    {"dds-profile", "FILE",
-     "Fast DDS XML profiles; the participant profile \"ep_telemetry\" is used (e.g. DDS "
-     "Security)."},
+    integer_option("domain", "N", "DDS domain (the firmware's --dds-domain).", 0,
+                   telemetry::kLargestDomain, telemetry::kDefaultDomain),
+    text_option("csv", "FILE", "Record every sample to FILE as CSV (written when the command ends)."),
+    integer_option("count", "N", "Stop after N telemetry samples.", 1, util::kLargestExactInteger),
+    real_option("timeout", "S", "s", "Give up after S seconds (exit status 3 if --count was not reached).",
+                0.0, 1e9, true),
+    text_option("dds-profile", "FILE",
+                "Fast DDS XML profiles; the participant profile \"ep_telemetry\" is used (e.g. "
+                "DDS Security)."),
 };
 
 constexpr CommandSpec kCommand{
@@ -131,22 +134,12 @@ int run_telemetry(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   telemetry::SubscriberOptions options;
-  if (const std::string* domain = parsed.value("domain")) {
-    const unsigned long long value = parse_unsigned("domain", *domain);
-    if (value > 232) throw InputError("--domain expects a DDS domain from 0 to 232");
-    options.domain = int(value);
-  }
+  options.domain = int(parsed.integer("domain"));
   if (const std::string* profile = parsed.value("dds-profile")) options.profile_path = *profile;
   std::optional<unsigned long long> count;
-  if (const std::string* text = parsed.value("count")) {
-    count = parse_unsigned("count", *text);
-    if (*count == 0) throw InputError("--count expects at least 1");
-  }
+  if (parsed.given("count")) count = (unsigned long long)parsed.integer("count");
   std::optional<double> timeout_s;
-  if (const std::string* text = parsed.value("timeout")) {
-    timeout_s = parse_real("timeout", *text);
-    if (*timeout_s <= 0) throw InputError("--timeout expects a positive number of seconds");
-  }
+  if (parsed.given("timeout")) timeout_s = parsed.real("timeout");
   std::unique_ptr<AtomicFile> csv;
   if (const std::string* path = parsed.value("csv")) {
     csv = std::make_unique<AtomicFile>(*path);

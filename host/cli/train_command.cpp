@@ -20,15 +20,17 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    {"config", "FILE.toml", "Settings file (TOML; the same keys as the flags below)."},
-    {"controller", "KIND", "embodied or conventional (the setting controller.kind)."},
-    {"hidden", "N[,N...]", "Hidden layer widths, e.g. 1 or 16,16 (controller.hidden)."},
-    {"seed", "N", "Seed of the run: CMA-ES samples and the training episodes' initial angles."},
-    {"iterations", "N", "CMA-ES generations (train.iterations)."},
-    {"threads", "N", "Worker threads for the episodes; 0 (default) uses every core."},
-    {"model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."},
-    {"out", "DIR", "Run folder: best_design.json, log.jsonl, checkpoint.json, run.json."},
-    {"resume", "DIR", "Continue the stopped run in DIR (takes only --threads besides)."},
+    text_option("config", "FILE.toml", "Settings file (TOML; the same keys as the flags below)."),
+    text_option("controller", "KIND", "embodied or conventional (the setting controller.kind)."),
+    text_option("hidden", "N[,N...]", "Hidden layer widths, e.g. 1 or 16,16 (controller.hidden)."),
+    integer_option("seed", "N",
+                   "Seed of the run: CMA-ES samples and the training episodes' initial angles.", 0,
+                   util::kLargestExactInteger, 0),
+    text_option("iterations", "N", "CMA-ES generations (the setting train.iterations)."),
+    kThreadsOption,
+    text_option("model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."),
+    text_option("out", "DIR", "Run folder: best_design.json, log.jsonl, checkpoint.json, run.json."),
+    text_option("resume", "DIR", "Continue the stopped run in DIR (takes only --threads besides)."),
 };
 
 int train(train::TrainingRun run, int threads, bool primary) {
@@ -115,8 +117,7 @@ int run_train(std::span<const std::string> arguments) {
   const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
-  const int threads =
-      parsed.value("threads") ? int(parse_unsigned("threads", *parsed.value("threads"))) : 0;
+  const int threads = int(parsed.integer("threads"));
   const bool primary = train::is_primary_process();
   if (const std::string* folder = parsed.value("resume")) {
     for (const auto& option : parsed.values) {
@@ -135,8 +136,7 @@ int run_train(std::span<const std::string> arguments) {
                                        {"hidden", "controller.hidden"},
                                        {"iterations", "train.iterations"}};
   const RunConfig config = run_config_from_options(parsed, kAliases);
-  const std::uint64_t seed =
-      parsed.value("seed") ? parse_unsigned("seed", *parsed.value("seed")) : 0;
+  const std::uint64_t seed = std::uint64_t(parsed.integer("seed"));
   const std::string& out = parsed.required("out", "DIR (or --resume DIR)");
   const std::filesystem::path model =
       parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "host/common/input_error.h"
 #include "host/config/settings.h"
@@ -15,30 +16,6 @@ bool is_setting(std::string_view name) {
   const auto infos = setting_infos();
   return std::any_of(infos.begin(), infos.end(),
                      [name](const SettingInfo& info) { return info.key == name; });
-}
-
-void append_wrapped(std::string& out, std::string_view text, std::size_t indent) {
-  constexpr std::size_t kWidth = 96;
-  std::size_t column = indent;
-  out.append(indent, ' ');
-  std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find(' ', start);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view word = text.substr(start, end - start);
-    if (column > indent && column + 1 + word.size() > kWidth) {
-      out += '\n';
-      out.append(indent, ' ');
-      column = indent;
-    } else if (column > indent) {
-      out += ' ';
-      ++column;
-    }
-    out += word;
-    column += word.size();
-    start = end + 1;
-  }
-  out += '\n';
 }
 
 ParsedCommandLine parse_command_line(std::string_view command,
@@ -55,6 +32,45 @@ std::string see_help(std::string_view command) {
 
 bool ParsedCommandLine::has_flag(std::string_view name) const {
   return std::find(flags.begin(), flags.end(), name) != flags.end();
+}
+
+const OptionSpec& ParsedCommandLine::spec(std::string_view name) const {
+  const auto found = std::find_if(options.begin(), options.end(),
+                                  [name](const OptionSpec& option) { return option.name == name; });
+  if (found == options.end()) {
+    throw std::logic_error("ep " + command + " reads --" + std::string(name) +
+                           ", which it does not declare");
+  }
+  return *found;
+}
+
+double ParsedCommandLine::number(std::string_view name) const {
+  const OptionSpec& option = spec(name);
+  if (option.kind != util::OptionKind::integer && option.kind != util::OptionKind::real) {
+    throw std::logic_error("--" + std::string(name) + " is not declared as a number");
+  }
+  if (const std::string* text = value(name)) {
+    // Checked against the declaration when parsed.
+    return util::parse_option_value(option, *text).number;
+  }
+  if (!option.has_default) {
+    throw InputError("ep " + command + " needs --" + std::string(name) + " " +
+                     std::string(option.value_name) + see_help(command));
+  }
+  return option.default_number;
+}
+
+long long ParsedCommandLine::integer(std::string_view name) const {
+  return (long long)number(name);
+}
+
+double ParsedCommandLine::real(std::string_view name) const { return number(name); }
+
+std::string ParsedCommandLine::text(std::string_view name) const {
+  const OptionSpec& option = spec(name);
+  if (const std::string* given = value(name)) return *given;
+  if (!option.has_default) return required(name, option.value_name);
+  return std::string(option.default_text);
 }
 
 const std::string* ParsedCommandLine::value(std::string_view name) const {
@@ -104,6 +120,7 @@ ParsedCommandLine parse_command_line(std::string_view command,
                                      bool& help) {
   ParsedCommandLine parsed;
   parsed.command = std::string(command);
+  parsed.options = options;
   const std::string see_help = cli::see_help(command);
   for (std::size_t index = 0; index < arguments.size(); ++index) {
     const std::string& argument = arguments[index];
@@ -123,21 +140,39 @@ ParsedCommandLine parse_command_line(std::string_view command,
       name.resize(equals);
       has_inline_value = true;
     }
+    auto find_option = [&](std::string_view option_name) {
+      return std::find_if(options.begin(), options.end(), [&](const OptionSpec& option) {
+        return option.name == option_name;
+      });
+    };
+    // The next argument, unless there is none or it is another of the command's options
+    // ("--seed --episodes 2": --seed has no value).
     auto take_value = [&]() -> std::string {
       if (has_inline_value) return inline_value;
-      if (index + 1 >= arguments.size()) {
+      const bool next_is_option =
+          index + 1 < arguments.size() && arguments[index + 1].starts_with("--") &&
+          (find_option(std::string_view(arguments[index + 1]).substr(2)) != options.end() ||
+           (accepts_settings && is_setting(std::string_view(arguments[index + 1]).substr(2))));
+      if (index + 1 >= arguments.size() || next_is_option) {
         throw InputError("option '--" + name + "' needs a value" + see_help);
       }
       return arguments[++index];
     };
-    const auto spec = std::find_if(options.begin(), options.end(),
-                                   [&](const OptionSpec& option) { return option.name == name; });
+    const auto spec = find_option(name);
     if (spec != options.end()) {
-      if (spec->value_name.empty()) {
+      if (spec->kind == util::OptionKind::flag) {
         if (has_inline_value) throw InputError("option '--" + name + "' takes no value");
         parsed.flags.push_back(name);
       } else {
-        parsed.values[name] = take_value();
+        std::string text = take_value();
+        const util::OptionValue checked = util::parse_option_value(*spec, text);
+        if (checked.problem != util::OptionProblem::none) {
+          std::string message;
+          util::write_option_problem([&](std::string_view piece) { message += piece; }, *spec,
+                                     checked.problem, text);
+          throw InputError(message + see_help);
+        }
+        parsed.values[name] = std::move(text);
       }
     } else if (accepts_settings && is_setting(name)) {
       parsed.settings.emplace_back(name, take_value());
@@ -151,10 +186,7 @@ ParsedCommandLine parse_command_line(std::string_view command,
 std::string options_help(std::span<const OptionSpec> options, bool accepts_settings) {
   std::string out = "Options:\n";
   for (const OptionSpec& option : options) {
-    std::string head = "  --" + std::string(option.name);
-    if (!option.value_name.empty()) head += " " + std::string(option.value_name);
-    out += head + "\n";
-    append_wrapped(out, option.help, 6);
+    util::write_option_help([&out](std::string_view piece) { out += piece; }, option);
   }
   out += "  -h, --help\n      Show this help.\n";
   if (!accepts_settings) return out;
@@ -166,34 +198,12 @@ std::string options_help(std::span<const OptionSpec> options, bool accepts_setti
     out += "  --" + std::string(info.key) + " VALUE";
     if (!info.unit.empty()) out += "  [" + std::string(info.unit) + "]";
     out += "  default " + info.default_text + ", range " + info.range_text + "\n";
-    append_wrapped(out, info.description, 6);
+    util::write_wrapped([&out](std::string_view piece) { out += piece; }, info.description, 6, 96);
   }
   return out;
 }
 
 }  // namespace
-
-unsigned long long parse_unsigned(std::string_view option, std::string_view text) {
-  unsigned long long value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size()) {
-    throw InputError("option '--" + std::string(option) +
-                     "' expects a non-negative integer, got '" + std::string(text) + "'");
-  }
-  return value;
-}
-
-int parse_count(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
-                int most) {
-  const std::string* text = parsed.value(option);
-  if (!text) return fallback;
-  const unsigned long long value = parse_unsigned(option, *text);
-  if (value < (unsigned long long)least || value > (unsigned long long)most) {
-    throw InputError("option '--" + std::string(option) + "' expects " + std::to_string(least) +
-                     " to " + std::to_string(most));
-  }
-  return int(value);
-}
 
 double parse_real(std::string_view option, std::string_view text) {
   double value = 0;

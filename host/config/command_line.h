@@ -11,13 +11,18 @@
 #include <utility>
 #include <vector>
 
+#include "shared/util/option_spec.h"
+
 namespace ep::cli {
 
-struct OptionSpec {
-  std::string_view name;        // without the leading "--"
-  std::string_view value_name;  // empty for a flag that takes no value
-  std::string_view help;
-};
+// Options are declared with shared/util/option_spec.h's table entries: each states its kind,
+// unit, default and range once, and parsing, the accessors below and --help all read it.
+using util::flag_option;
+using util::integer_option;
+using util::OptionSpec;
+using util::real_option;
+using util::text_option;
+using util::with_unit;
 
 // What a subcommand accepts and what its --help prints.
 struct CommandSpec {
@@ -31,6 +36,7 @@ struct CommandSpec {
 
 struct ParsedCommandLine {
   std::string command;  // the subcommand's name
+  std::span<const OptionSpec> options;  // what the command declares
   std::vector<std::string> positional;
   std::map<std::string, std::string, std::less<>> values;     // options with a value
   std::vector<std::string> flags;                             // options without one
@@ -41,6 +47,18 @@ struct ParsedCommandLine {
   // The value of an option the command cannot do without; throws InputError naming it as
   // "--name value_name" when it is missing.
   const std::string& required(std::string_view name, std::string_view value_name) const;
+
+  // An integer or real option's value, checked against its declaration when parsed, or its
+  // declared default. Throws InputError when it has neither (the command needs it).
+  long long integer(std::string_view name) const;
+  double real(std::string_view name) const;
+  // A text option's value, else its declared default; throws InputError when it has neither.
+  std::string text(std::string_view name) const;
+  bool given(std::string_view name) const { return value(name) != nullptr; }
+
+ private:
+  const OptionSpec& spec(std::string_view name) const;
+  double number(std::string_view name) const;
 };
 
 // Parses a subcommand's `arguments` (after its name). With -h or --help prints the usage and
@@ -50,15 +68,8 @@ struct ParsedCommandLine {
 std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
                                                std::span<const std::string> arguments);
 
-// Parses a non-negative integer option value; throws InputError naming the option.
-unsigned long long parse_unsigned(std::string_view option, std::string_view text);
-
-// The count `option` gives, from `least` to `most`; `fallback` when it is not given. Throws
-// InputError naming the option and the bounds.
-int parse_count(const ParsedCommandLine& parsed, std::string_view option, int fallback, int least,
-                int most);
-
-// Parses a finite decimal number option value; throws InputError naming the option.
+// Parses one finite decimal number of a list-valued option (e.g. "--leg-mass-kg L,R"); throws
+// InputError naming the option.
 double parse_real(std::string_view option, std::string_view text);
 // Parses exactly `count` comma-separated integers, e.g. "1,2,3,4,5,6", or one or more when
 // `count` is empty; throws InputError naming the option otherwise.

@@ -49,6 +49,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "host/config/pulley_limits.h"
 #include "shared/body/leg_topology.h"
 #include "shared/robot/robot_layout.h"
 
@@ -97,7 +98,7 @@ struct RobotVariations {
   ValueSpan latency_periods{0.0, 0.0};  // whole periods, each equally likely
   bool quantize_sensing = false;
   ValueSpan velocity_noise_rad_s{0.0, 0.0};
-  double max_pulley_radius_mm = 30.0;
+  double max_pulley_radius_mm = 1e3 * kDefaultMaxPulleyRadiusM;
   ValueSpan spring_rate_percent{0.0, 0.0};
   ValueSpan natural_length_mm{0.0, 0.0};
   ValueSpan pulley_radius_mm{0.0, 0.0};

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "host/config/pulley_limits.h"
 #include "host/experiment/muscle_tolerances.h"
 #include "host/export/calibration.h"
 #include "host/sim/linear_spring.h"
@@ -23,7 +24,7 @@ namespace ep {
 
 // What the parts may be; a design beyond any of these is refused.
 struct SpringLimits {
-  double max_pulley_radius_m = 0.03;  // the transform scales the largest pulley to this
+  double max_pulley_radius_m = kDefaultMaxPulleyRadiusM;  // the transform scales the largest pulley to this
   double min_pulley_radius_m = 0.001;
   double max_force_n = std::numeric_limits<double>::infinity();      // over the joint ranges
   double max_extension_m = std::numeric_limits<double>::infinity();  // over the joint ranges

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "host/config/pulley_limits.h"
 #include "host/config/variations_file.h"
 #include "host/sim/linear_spring.h"
 #include "host/sim/robot_model.h"
@@ -45,7 +46,7 @@ struct BuiltRobot {
   std::uint64_t noise_seed = 0;
   // The built muscles, per leg and muscle row, in built units: the spring's rate [% off the
   // spec], its natural length [mm off the spec] and each of its pulleys' radius [mm off].
-  double max_pulley_radius_mm = 30.0;
+  double max_pulley_radius_mm = 1e3 * kDefaultMaxPulleyRadiusM;
   std::array<body::MuscleVector<double>, robot::kLegCount> spring_rate_percent{};
   std::array<body::MuscleVector<double>, robot::kLegCount> natural_length_mm{};
   std::array<body::MomentArmMatrix<double>, robot::kLegCount> pulley_radius_mm{};

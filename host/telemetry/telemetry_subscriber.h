@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "shared/telemetry/telemetry_topics.h"
+
 namespace ep::telemetry {
 
 // The frames the firmware did not believe, counted since its start (firmware/core/firmware_core.h,
@@ -58,7 +60,7 @@ struct FirmwareInfoRecord {
 };
 
 struct SubscriberOptions {
-  int domain = 0;
+  int domain = kDefaultDomain;
   // A Fast DDS XML profiles file; its participant profile named `profile_name` configures the
   // participant (e.g. DDS Security). Without it: the default participant.
   std::optional<std::string> profile_path;

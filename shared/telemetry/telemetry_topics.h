@@ -13,6 +13,8 @@ inline constexpr const char* kFirmwareInfoTopic = "rt/ep/firmware_info";
 
 // The DDS domain when none is given (ROS_DOMAIN_ID's default).
 inline constexpr int kDefaultDomain = 0;
+// The largest domain id a participant can take with the default port mapping (RTPS 9.6.1.1).
+inline constexpr int kLargestDomain = 232;
 
 // How many samples a late-joining reader still gets (TRANSIENT_LOCAL, KEEP_LAST), so a
 // subscriber started just after the firmware sees the first ticks, and the writer's history

@@ -45,7 +45,7 @@ TEST_F(EpHilCli, NamesWhatIsMissingOrMalformed) {
   expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --speed 3",
                  "unknown option '--speed'");
   expect_refused("hil --design " + kDesign + " --weights " + weights_ + " --dds-domain 999",
-                 "option '--dds-domain' expects at most 232");
+                 "option '--dds-domain' is out of range: 999 is not in [0, 232]");
   const std::string scenario =
       directory_->write("bad.json", R"({"format": "ep-hil-scenario", "version": 1, "seeds": 3})")
           .string();
@@ -91,8 +91,8 @@ TEST_F(EpHilCli, AMissingBusIsNamed) {
 }
 
 TEST(EpTelemetryCli, RefusesBadOptionsAndReportsATimeout) {
-  expect_refused("telemetry --count 0", "--count expects at least 1");
-  expect_refused("telemetry --domain 300", "--domain expects a DDS domain from 0 to 232");
+  expect_refused("telemetry --count 0", "option '--count' is out of range: 0 is not in [1, 2^53]");
+  expect_refused("telemetry --domain 300", "option '--domain' is out of range: 300 is not in [0, 232]");
   expect_refused("telemetry --timeout -1", "--timeout");
   expect_refused("telemetry extra", "no positional arguments");
   // Nobody publishes on this domain: the wait ends at the timeout, with exit status 3.
