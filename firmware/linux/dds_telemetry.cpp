@@ -15,6 +15,7 @@
 #include "firmware/linux/firmware_error.h"
 #include "firmware/linux/firmware_version.h"
 #include "shared/robot/robot_layout.h"
+#include "shared/telemetry/telemetry_qos.h"
 #include "shared/telemetry/telemetry_topics.h"
 
 namespace ep::firmware {
@@ -43,30 +44,12 @@ struct DdsTelemetry::Participant {
 namespace {
 
 builtin_interfaces::msg::Time stamp_of(std::int64_t wall_time_ns) {
-  builtin_interfaces::msg::Time stamp;
-  stamp.sec(std::int32_t(wall_time_ns / 1000000000));
-  stamp.nanosec(std::uint32_t(wall_time_ns % 1000000000));
-  return stamp;
+  return telemetry::stamp_from_ns<builtin_interfaces::msg::Time>(wall_time_ns);
 }
 
-// Late joiners get the last kHistoryDepth samples; a slow reader loses old ones instead of
-// holding the writer up. Data sharing off: it crashed subscribers under overload
-// (docs/dependencies.md section 2).
-dds::DataWriterQos writer_qos(const dds::Publisher& publisher) {
+dds::DataWriterQos writer_qos(const dds::Publisher& publisher, std::int32_t depth) {
   dds::DataWriterQos qos = publisher.get_default_datawriter_qos();
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = telemetry::kHistoryDepth;
-  qos.data_sharing().off();
-  return qos;
-}
-
-// The firmware's one info message: only the newest is kept, and kept for readers that join
-// later (TRANSIENT_LOCAL), however long the firmware has been running.
-dds::DataWriterQos info_writer_qos(const dds::Publisher& publisher) {
-  dds::DataWriterQos qos = writer_qos(publisher);
-  qos.history().depth = 1;
+  telemetry::apply_telemetry_qos(qos, depth);
   return qos;
 }
 
@@ -146,12 +129,13 @@ DdsTelemetry::DdsTelemetry(const DdsOptions& options) : participant_(new Partici
       participant_->info_topic == nullptr || participant_->publisher == nullptr) {
     throw FirmwareError("DDS refused the telemetry topics (check the permissions file)");
   }
-  const dds::DataWriterQos qos = writer_qos(*participant_->publisher);
+  const dds::DataWriterQos qos = writer_qos(*participant_->publisher, telemetry::kHistoryDepth);
   participant_->joint_writer = participant_->publisher->create_datawriter(participant_->joint_topic, qos);
   participant_->telemetry_writer =
       participant_->publisher->create_datawriter(participant_->telemetry_topic, qos);
   participant_->info_writer = participant_->publisher->create_datawriter(
-      participant_->info_topic, info_writer_qos(*participant_->publisher));
+      participant_->info_topic,
+      writer_qos(*participant_->publisher, telemetry::kFirmwareInfoDepth));
   if (participant_->joint_writer == nullptr || participant_->telemetry_writer == nullptr ||
       participant_->info_writer == nullptr) {
     throw FirmwareError("DDS refused the telemetry writers (check the permissions file)");

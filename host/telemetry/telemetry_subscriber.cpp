@@ -18,6 +18,7 @@
 #include "JointStatePubSubTypes.h"
 #include "TelemetryPubSubTypes.h"
 #include "host/common/input_error.h"
+#include "shared/telemetry/telemetry_qos.h"
 #include "shared/telemetry/telemetry_topics.h"
 
 namespace ep::telemetry {
@@ -28,7 +29,7 @@ namespace {
 
 TelemetryRecord record_of(const ep_msgs::msg::Telemetry& message) {
   TelemetryRecord record;
-  record.stamp_ns = std::int64_t(message.stamp().sec()) * 1000000000 + message.stamp().nanosec();
+  record.stamp_ns = telemetry::ns_from_stamp(message.stamp());
   record.tick = message.tick();
   record.state = message.state();
   record.state_name = message.state_name();
@@ -52,7 +53,7 @@ TelemetryRecord record_of(const ep_msgs::msg::Telemetry& message) {
 
 FirmwareInfoRecord info_record_of(const ep_msgs::msg::FirmwareInfo& message) {
   FirmwareInfoRecord record;
-  record.stamp_ns = std::int64_t(message.stamp().sec()) * 1000000000 + message.stamp().nanosec();
+  record.stamp_ns = telemetry::ns_from_stamp(message.stamp());
   record.package_version = message.package_version();
   record.source_revision = message.source_revision();
   record.weights_format_versions = message.weights_format_versions();
@@ -60,16 +61,11 @@ FirmwareInfoRecord info_record_of(const ep_msgs::msg::FirmwareInfo& message) {
   return record;
 }
 
-// Matches the firmware's writers: reliable, and TRANSIENT_LOCAL so the samples written before
-// this reader was discovered still arrive. Data sharing off: it crashed readers
-// (docs/dependencies.md section 2).
+// The firmware's writers' policy (shared/telemetry/telemetry_qos.h): the samples written before
+// this reader was discovered still arrive.
 dds::DataReaderQos reader_qos(const dds::Subscriber& subscriber) {
   dds::DataReaderQos qos = subscriber.get_default_datareader_qos();
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = kHistoryDepth;
-  qos.data_sharing().off();
+  apply_telemetry_qos(qos);
   return qos;
 }
 

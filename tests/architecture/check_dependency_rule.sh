@@ -73,10 +73,13 @@ for folder in host/*/; do
 done
 check_folders hil "common config control design sim weights telemetry identify" "hil/"
 
-# shared/ and firmware/core must not reach for MuJoCo, Eigen, JSON or OS headers.
+# shared/ and firmware/core must not reach for MuJoCo, Eigen, JSON or OS headers; the two
+# exceptions are the CAN socket (shared/can/) and the telemetry topics' Fast DDS policy
+# (shared/telemetry/telemetry_qos.h, Fast DDS headers only).
 hits=$(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(mujoco|Eigen|nlohmann|fastdds|fastrtps|unistd|pthread|sys/)' \
          shared firmware/core --include='*.h' --include='*.cpp' 2>/dev/null \
-       | grep -v '^shared/can/' || true)
+       | grep -v '^shared/can/' \
+       | grep -vE '^shared/telemetry/telemetry_qos\.h:[0-9]+:[[:space:]]*#[[:space:]]*include[[:space:]]*<fastdds/' || true)
 if [ -n "$hits" ]; then
   echo "dependency rule broken: shared/ and firmware/core use the standard library only"
   echo "$hits"

@@ -46,7 +46,7 @@ head -n 16 "$page" >"$work/cut" && mv "$work/cut" "$page"
 expect 1 "an unclosed block fails" check "not closed"
 good_page
 sed -i 's/  --x N/  --stale/' "$page"
-expect 0 "write mends a stale block" write "wrote docs/commands/tool.md"
+expect 0 "write mends a stale block" write "wrote ${page#"$work/tree/"}"
 expect 0 "and the page then passes" check
 if ! grep -q '^Prose stays.$' "$page" || ! grep -q '^The end.$' "$page"; then
   echo "FAIL: write changed the prose"

@@ -5,6 +5,8 @@
 #include "firmware/linux/dds_telemetry.h"
 
 #include <chrono>
+#include <cstdint>
+#include <random>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -17,6 +19,8 @@
 #include "firmware/linux/firmware_error.h"
 #include "firmware/linux/firmware_version.h"
 #include "host/telemetry/telemetry_subscriber.h"
+#include "shared/telemetry/telemetry_qos.h"
+#include "Time.h"
 #include "tests/support/temporary_directory.h"
 
 namespace ep::firmware {
@@ -66,6 +70,18 @@ void publish_until_joint_state(DdsTelemetry& publisher, telemetry::TelemetrySubs
   while (reader.joint_states_received() == 0 && std::chrono::steady_clock::now() < give_up) {
     publisher.publish(sample, 0, 0);
     reader.next(milliseconds(10));
+  }
+}
+
+TEST(TelemetryStamp, WallTimesRoundTripThroughTheRos2StampExactly) {
+  std::mt19937_64 random(1222);
+  // Up to 2^31 s: the stamp's seconds are an int32 (year 2038).
+  std::uniform_int_distribution<std::int64_t> draw(0, (std::int64_t(1) << 31) * 1'000'000'000 - 1);
+  for (int trial = 0; trial < 5000; ++trial) {
+    const std::int64_t wall_time_ns = draw(random);
+    const auto stamp = telemetry::stamp_from_ns<builtin_interfaces::msg::Time>(wall_time_ns);
+    EXPECT_LT(stamp.nanosec(), 1'000'000'000u);
+    EXPECT_EQ(telemetry::ns_from_stamp(stamp), wall_time_ns);
   }
 }
 
