@@ -12,9 +12,10 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 # One library per folder, each linking what it uses, so that the build enforces the layering
 # (tests/architecture/check_dependency_rule.sh checks the same on the #include lines):
-#   common <- config <- control <- design <- sim <- train <- experiment <- report <- export
-#   common <- optimize <- train;  common <- weights <- export;  sim, report <- render
-#   sim <- identify;  common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
+#   common <- config <- control <- design <- sim <- train <- experiment <- report
+#   common <- optimize <- train;  sim, weights <- export (the exporter);  sim, report <- render
+#   report, export <- export_checks (an export's judging);  sim <- identify
+#   common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
 # ep_host_add(NAME <folder> SOURCES <files...> PUBLIC <targets...> PRIVATE <targets...>)
 function(ep_host_add)
   cmake_parse_arguments(LIBRARY "" "NAME" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
@@ -39,7 +40,7 @@ ep_host_add(NAME design SOURCES design/design_file.cpp design/pulley_scale.cpp
 ep_host_add(NAME sim
   SOURCES sim/design_command_source.cpp sim/design_model.cpp sim/episode_result_json.cpp
           sim/episode_runner.cpp sim/episode_summary.cpp sim/leg_geometry.cpp
-          sim/mujoco_handles.cpp sim/robot_model.cpp sim/built_robot.cpp
+          sim/mujoco_handles.cpp sim/muscle_tolerance.cpp sim/robot_model.cpp sim/built_robot.cpp
   PUBLIC ep::host_design mujoco::mujoco
   PRIVATE tinyxml2::tinyxml2)
 ep_host_add(NAME optimize SOURCES optimize/cma_es.cpp optimize/ipop_cma_es.cpp
@@ -72,13 +73,14 @@ ep_host_add(NAME weights SOURCES weights/actuators_file_io.cpp weights/signing.c
           weights/weights_file_reader.cpp
   PUBLIC ep::host_common PRIVATE PkgConfig::SODIUM)
 ep_host_add(NAME export
-  SOURCES export/built_muscle_checks.cpp export/calibration.cpp export/controller_quantizer.cpp
-          export/design_export.cpp
-          export/fixed_point_command_source.cpp export/linear_spring_fit.cpp
-          export/measured_muscles.cpp export/muscle_spec.cpp
-          export/muscle_spec_files.cpp export/parity_check.cpp export/scaled_design.cpp
-          export/weights_c_header.cpp
-  PUBLIC ep::host_experiment ep::host_weights PRIVATE ep::host_report)
+  SOURCES export/calibration.cpp export/controller_quantizer.cpp export/linear_spring_fit.cpp
+          export/measured_muscles.cpp export/muscle_spec.cpp export/muscle_spec_files.cpp
+          export/scaled_design.cpp export/weights_c_header.cpp
+  PUBLIC ep::host_sim ep::host_weights)
+ep_host_add(NAME export_checks
+  SOURCES export_checks/built_muscle_checks.cpp export_checks/design_export.cpp
+          export_checks/fixed_point_command_source.cpp export_checks/parity_check.cpp
+  PUBLIC ep::host_export ep::host_experiment PRIVATE ep::host_report)
 ep_host_add(NAME render
   SOURCES render/episode_video.cpp render/headless_gl_context.cpp render/scene_renderer.cpp
           render/video_writer.cpp
@@ -134,7 +136,7 @@ if(TARGET ep_host_telemetry)
   target_link_libraries(ep PRIVATE ep::host_telemetry)
 endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(ep PRIVATE ep::host_export ep::host_render ep::host_report ep::host_identify
+target_link_libraries(ep PRIVATE ep::host_export_checks ep::host_render ep::host_report ep::host_identify
                       ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models

@@ -246,12 +246,12 @@ if(EP_BUILD_HOST)
               LABELS integration
               LIBRARIES ep::host_report)
   ep_add_test(NAME host_export_test
-              SOURCES host/export/export_parity_test.cpp
-                      host/export/linear_spring_fit_test.cpp
+              SOURCES host/export/linear_spring_fit_test.cpp
                       host/export/measured_muscles_test.cpp
                       host/export/muscle_spec_test.cpp
+                      host/export_checks/export_parity_test.cpp
               LABELS integration
-              LIBRARIES ep::host_export)
+              LIBRARIES ep::host_export_checks)
   ep_add_test(NAME host_simulation_test
               SOURCES host/sim/robot_model_test.cpp
                       host/sim/model_stability_test.cpp

@@ -17,7 +17,7 @@
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
 #include "host/export/calibration.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/export/linear_spring_fit.h"
 #include "host/sim/built_robot.h"
 #include "host/sim/design_model.h"

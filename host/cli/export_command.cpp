@@ -1,5 +1,5 @@
 // `ep export DESIGN.json --out DIR`: the fixed-point controller weights for the robot and the
-// manufacturing spec of its muscles and pulleys (host/export/design_export.h).
+// manufacturing spec of its muscles and pulleys (host/export_checks/design_export.h).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,11 +10,11 @@
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
-#include "host/export/built_muscle_checks.h"
+#include "host/export_checks/built_muscle_checks.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/design/design_file.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/export/scaled_design.h"
 #include "host/weights/signing.h"
 #include "host/sim/design_model.h"
@@ -129,17 +129,17 @@ void print_built_muscle_checks(const ManufacturingSpec& spec) {
                 (fixed_text(100 * walk.success_rate, 0) + "%").c_str());
   }
   if (!spec.tolerances) return;
-  const experiment::ToleranceResult& tolerances = *spec.tolerances;
+  const ToleranceResult& tolerances = *spec.tolerances;
   std::printf("tolerances (both legs alike, +-): muscle, spring rate %%, natural length mm, "
               "pulley radius mm\n");
   for (int row = 0; row < body::kMusclesPerLeg; ++row) {
-    const experiment::MuscleTolerance& tolerance = tolerances.stated[std::size_t(row)];
+    const MuscleTolerance& tolerance = tolerances.stated[std::size_t(row)];
     std::printf("  %-22s %6s %7s %7s\n", std::string(body::kMuscleNames[std::size_t(row)]).c_str(),
                 fixed_text(tolerance.spring_rate_percent, 2).c_str(),
                 fixed_text(tolerance.natural_length_mm, 3).c_str(),
                 fixed_text(tolerance.pulley_radius_mm, 3).c_str());
   }
-  for (const experiment::ToleranceCheck& check : tolerances.checks) {
+  for (const ToleranceCheck& check : tolerances.checks) {
     std::printf("joint check at %s of the single-muscle tolerances: %s of %d robots as "
                 "modelled walk\n",
                 (fixed_text(100 * check.factor, 0) + "%").c_str(),

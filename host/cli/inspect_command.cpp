@@ -7,7 +7,7 @@
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/weights/signing.h"
 #include "host/weights/weights_file_reader.h"
 #include "shared/fixed/scale_conversion.h"

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "host/config/pulley_limits.h"
-#include "host/experiment/muscle_tolerances.h"
+#include "host/sim/muscle_tolerance.h"
 #include "host/export/calibration.h"
 #include "host/sim/linear_spring.h"
 #include "host/sim/robot_model.h"
@@ -68,7 +68,7 @@ struct MuscleSpec {
   std::optional<LinearSpring> linear_fit;
   // +- within which the design still walks (host/experiment/muscle_tolerances.h), when the
   // export analysed it.
-  std::optional<experiment::MuscleTolerance> tolerance;
+  std::optional<MuscleTolerance> tolerance;
 };
 
 // How the design walks with every spring replaced by its linear fit.
@@ -85,8 +85,8 @@ struct ManufacturingSpec {
   SpringLimits limits;
   std::vector<MuscleSpec> muscles;    // both legs, left first, row order
   std::vector<std::string> problems;  // empty: buildable; else each reason, naming the muscle
-  // Added by the export's analysis of the built muscles (host/export/built_muscle_checks.h).
-  std::optional<experiment::ToleranceResult> tolerances;
+  // Added by the export's analysis of the built muscles (host/export_checks/built_muscle_checks.h).
+  std::optional<ToleranceResult> tolerances;
   std::optional<LinearFitWalk> linear_fit_walk;
 };
 

@@ -41,8 +41,8 @@ double free_length_m(const MuscleSpec& muscle, const LinearSpring& spring) {
 
 // The analysis as host/experiment/muscle_tolerances.h writes it, with the stated tolerances'
 // check in front: robots, success_rate, factor.
-nlohmann::json tolerance_check_json(const experiment::ToleranceResult& result) {
-  nlohmann::json check = experiment::tolerance_result_json(result);
+nlohmann::json tolerance_check_json(const ToleranceResult& result) {
+  nlohmann::json check = tolerance_result_json(result);
   check["success_rate"] = result.checks.back().success_rate;
   check["factor"] = result.checks.back().factor;
   return check;
@@ -50,9 +50,9 @@ nlohmann::json tolerance_check_json(const experiment::ToleranceResult& result) {
 
 // What the sheet says of the tolerances' joint check, in one paragraph: the check on robots as
 // modelled, then what the stated tolerances cost on robots drawn from the variations file.
-std::string tolerance_statement(const experiment::ToleranceResult& result) {
-  const experiment::ToleranceCheck& first = result.checks.front();
-  const experiment::ToleranceCheck& last = result.checks.back();
+std::string tolerance_statement(const ToleranceResult& result) {
+  const ToleranceCheck& first = result.checks.front();
+  const ToleranceCheck& last = result.checks.back();
   const std::string count = std::to_string(result.robots);
   const std::string robots = count + " robots as modelled with every muscle uniformly within its "
                              "tolerances, each from its own posture,";
@@ -245,7 +245,7 @@ std::string muscle_spec_markdown(const ManufacturingSpec& spec, const SpecSource
             "| muscle | spring rate [+-%] | natural length [+-mm] | pulley radius [+-mm] |\n"
             "|---|---:|---:|---:|\n";
     for (int row = 0; row < body::kMusclesPerLeg; ++row) {
-      const experiment::MuscleTolerance& tolerance = spec.tolerances->stated[std::size_t(row)];
+      const MuscleTolerance& tolerance = spec.tolerances->stated[std::size_t(row)];
       text += "| " + std::string(body::kMuscleNames[std::size_t(row)]) + " (both legs) | " +
               fixed_text(tolerance.spring_rate_percent, 2) + " | " +
               fixed_text(tolerance.natural_length_mm, 3) + " | " +

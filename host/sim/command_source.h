@@ -1,5 +1,5 @@
 // What decides the motor commands of an episode in place of the design's own (double) controller:
-// the fixed-point controller the robot will run (host/export/fixed_point_command_source.h), so that
+// the fixed-point controller the robot will run (host/export_checks/fixed_point_command_source.h), so that
 // the same plant can judge it. The design still supplies the body the plant's springs follow.
 #pragma once
 

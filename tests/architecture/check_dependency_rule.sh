@@ -42,11 +42,12 @@ declare -A allowed=(
   [experiment]="common config control design sim optimize train"
   [report]="common config control design sim optimize train experiment identify"
   [weights]="common"
-  [export]="common config control design sim optimize train experiment report weights"
+  [export]="common config control design sim weights"
+  [export_checks]="common config control design sim optimize train experiment report weights export"
   [render]="common config control design sim optimize train experiment report"
   [telemetry]="common"
   [identify]="common config control design sim weights"
-  [cli]="common config control design sim optimize train experiment report weights export render telemetry identify"
+  [cli]="common config control design sim optimize train experiment report weights export export_checks render telemetry identify"
 )
 check_folders() {  # check_folders DIR ALLOWED_FOLDERS WHO
   local dir=$1 permitted=" $2 " who=$3 line file target

@@ -28,10 +28,10 @@ ep_add_benchmark(NAME episode_profile SOURCE episode_profile.cpp
 ep_add_benchmark(NAME render_benchmark SOURCE render_benchmark.cpp
                  LIBRARIES ep::host_render benchmark::benchmark SMOKE --benchmark_min_time=0.05)
 ep_add_benchmark(NAME fixed_controller_benchmark SOURCE fixed_controller_benchmark.cpp
-                 LIBRARIES ep::host_export benchmark::benchmark SMOKE --benchmark_min_time=0.05)
+                 LIBRARIES ep::host_export_checks benchmark::benchmark SMOKE --benchmark_min_time=0.05)
 if(TARGET ep_firmware_linux)
   ep_add_benchmark(NAME firmware_tick_benchmark SOURCE firmware_tick_benchmark.cpp
-                   LIBRARIES ep::host_export ep::firmware_core benchmark::benchmark
+                   LIBRARIES ep::host_export_checks ep::firmware_core benchmark::benchmark
                    SMOKE --benchmark_min_time=0.05)
   ep_add_benchmark(NAME firmware_loop_jitter SOURCE firmware_loop_jitter.cpp
                    LIBRARIES ep_firmware_linux SMOKE 1 200)

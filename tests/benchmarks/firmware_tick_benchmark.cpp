@@ -10,7 +10,7 @@
 
 #include "firmware/core/firmware_core.h"
 #include "host/design/design_file.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/sim/design_model.h"
 #include "shared/motor/mit_protocol.h"
 #include "tests/support/paths.h"

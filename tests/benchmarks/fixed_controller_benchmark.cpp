@@ -7,7 +7,7 @@
 
 #include "host/design/design_file.h"
 #include "host/export/calibration.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/sim/design_command_source.h"
 #include "host/sim/design_model.h"
 #include "shared/fixed/fixed_controller.h"

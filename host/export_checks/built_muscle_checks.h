@@ -10,7 +10,7 @@
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
 #include "host/experiment/muscle_tolerances.h"
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 #include "host/sim/robot_model.h"
 
 namespace ep {

@@ -1,10 +1,10 @@
-#include "host/export/parity_check.h"
+#include "host/export_checks/parity_check.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "host/export/fixed_point_command_source.h"
+#include "host/export_checks/fixed_point_command_source.h"
 #include "host/sim/design_command_source.h"
 #include "host/sim/episode_runner.h"
 #include "shared/motor/torque_speed_envelope.h"

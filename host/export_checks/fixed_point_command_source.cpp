@@ -1,4 +1,4 @@
-#include "host/export/fixed_point_command_source.h"
+#include "host/export_checks/fixed_point_command_source.h"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "host/export/design_export.h"
+#include "host/export_checks/design_export.h"
 
 #include <cstdio>
 

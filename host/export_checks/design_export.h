@@ -17,7 +17,7 @@
 #include "host/design/design_file.h"
 #include "host/export/controller_quantizer.h"
 #include "host/export/muscle_spec.h"
-#include "host/export/parity_check.h"
+#include "host/export_checks/parity_check.h"
 #include "host/weights/signing.h"
 #include "host/sim/robot_model.h"
 

@@ -1,4 +1,4 @@
-#include "host/export/built_muscle_checks.h"
+#include "host/export_checks/built_muscle_checks.h"
 
 #include "host/common/input_error.h"
 #include "host/sim/built_robot.h"
