@@ -1,21 +1,20 @@
 // ep-hil (also `ep hil`): the hardware-in-the-loop harness (docs/design.md 9). Plays the
 // robot on a CAN interface with the simulator behind it, starts the unmodified firmware against
 // it, runs a scenario and judges it; prints a summary or one JSON object.
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unistd.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hil/harness/hil_run.h"
-#include "host/config/command_line.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 
 namespace {
 
@@ -40,37 +39,41 @@ using ep::cli::integer_option;
 using ep::cli::text_option;
 
 constexpr ep::cli::OptionSpec kOptions[] = {
-    text_option("design", "DESIGN.json", "The trained design (its body is the plant's muscle network)."),
+    text_option("design", "DESIGN.json",
+                "The trained design (its body is the plant's muscle network)."),
     text_option("weights", "FILE.epw", "The weights the firmware runs (ep export)."),
     text_option("actuators", "FILE.json",
                 "The drivers fitted to the robot (firmware/linux/deploy/actuators.json's format): "
                 "the plant emulates them and the firmware is given the same (default: AK80-6 "
                 "class)."),
-    text_option("can", "IFACE", "The CAN interface to play the robot on.", ep::hil::kDefaultInterface),
+    text_option("can", "IFACE", "The CAN interface to play the robot on.",
+                ep::hil::kDefaultInterface),
     text_option("scenario", "FILE",
                 "hil/scenarios/*.json (default: a nominal 5000-step walk from seed 1000)."),
     flag_option("lockstep", "The plant sends SYNC and steps one period per tick (the default)."),
     flag_option("realtime", "The firmware ticks on its timer; the plant runs in wall-clock time."),
-    text_option("firmware", "PATH", "The firmware program (default: ep-firmware beside this program)."),
-    flag_option("firmware-elsewhere", "Do not start the firmware: it runs elsewhere on the same bus."),
+    text_option("firmware", "PATH",
+                "The firmware program (default: ep-firmware beside this program)."),
+    flag_option("firmware-elsewhere",
+                "Do not start the firmware: it runs elsewhere on the same bus."),
     text_option("out", "DIR", "Recordings, firmware logs, report.json (default hil-out/SCENARIO)."),
     integer_option("dds-domain", "N", "The firmware's telemetry domain.", 0,
                    ep::telemetry::kLargestDomain, ep::telemetry::kDefaultDomain),
     flag_option("no-dds", "No telemetry check (the firmware runs --no-dds)."),
-    ep::cli::with_unit(integer_option("frame-wait-ms", "N",
-                                      "Lockstep: how long a tick waits for the firmware.", 1,
-                                      60000, ep::hil::kDefaultFrameWaitMs),
-                       "ms"),
+    ep::cli::with_unit(
+        integer_option("frame-wait-ms", "N", "Lockstep: how long a tick waits for the firmware.", 1,
+                       60000, ep::hil::kDefaultFrameWaitMs),
+        "ms"),
     flag_option("json", "Print one JSON object instead of the summary."),
 };
-
 
 constexpr ep::cli::CommandSpec kCommand{"hil", kUsage, kOptions, false, 0};
 
 std::filesystem::path default_firmware(const char* argv0) {
   std::error_code error;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  const std::filesystem::path beside = (error ? std::filesystem::path(argv0) : self).parent_path() / "ep-firmware";
+  const std::filesystem::path beside =
+      (error ? std::filesystem::path(argv0) : self).parent_path() / "ep-firmware";
   return beside;
 }
 
@@ -98,7 +101,8 @@ json seed_json(const ep::hil::SeedOutcome& seed) {
                {"firmware_log", seed.firmware_log_path.string()},
                {"failures", seed.failures}};
   item["detectable_tick"] = seed.detectable_tick ? json(*seed.detectable_tick) : json(nullptr);
-  item["safe_latency_ticks"] = seed.safe_latency_ticks ? json(*seed.safe_latency_ticks) : json(nullptr);
+  item["safe_latency_ticks"] =
+      seed.safe_latency_ticks ? json(*seed.safe_latency_ticks) : json(nullptr);
   if (seed.bit_exact) {
     item["bit_exact"] = {{"ticks_checked", seed.bit_exact->ticks_checked},
                          {"ticks_matching", seed.bit_exact->ticks_matching},
@@ -168,8 +172,8 @@ std::optional<Request> parse_request(int argc, char** argv) {
 #ifndef EP_HAVE_DDS
   setup.dds_domain = -1;
 #endif
-  setup.scenario = scenario_path ? ep::hil::read_scenario_file(*scenario_path)
-                                 : ep::hil::nominal_scenario();
+  setup.scenario =
+      scenario_path ? ep::hil::read_scenario_file(*scenario_path) : ep::hil::nominal_scenario();
   setup.out_dir = out_dir ? *out_dir : std::filesystem::path("hil-out") / setup.scenario.name;
   return request;
 }
@@ -213,15 +217,13 @@ void print_summary(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& ou
               setup.lockstep ? "lockstep" : "realtime", setup.interface.c_str(),
               outcome.seeds.size());
   for (const ep::hil::SeedOutcome& seed : outcome.seeds) {
-    std::printf("  seed %llu: walked %.3f m (host %.3f m) in %d steps, final %s%s%s, %llu "
-                "ticks, %.1fx real time%s\n",
-                (unsigned long long)seed.seed, seed.distance_m, seed.host_distance_m,
-                seed.control_steps, seed.final_state.c_str(),
-                seed.safe_cause.empty() ? "" : " cause ", seed.safe_cause.c_str(),
-                (unsigned long long)seed.ticks,
-                seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
-                seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact")
-                               : "");
+    std::printf(
+        "  seed %llu: walked %.3f m (host %.3f m) in %d steps, final %s%s%s, %llu "
+        "ticks, %.1fx real time%s\n",
+        (unsigned long long)seed.seed, seed.distance_m, seed.host_distance_m, seed.control_steps,
+        seed.final_state.c_str(), seed.safe_cause.empty() ? "" : " cause ", seed.safe_cause.c_str(),
+        (unsigned long long)seed.ticks, seed.wall_s > 0 ? seed.simulated_s / seed.wall_s : 0.0,
+        seed.bit_exact ? (seed.bit_exact->passed() ? ", bit-exact" : ", NOT bit-exact") : "");
     if (!seed.second_node_path.empty()) {
       std::printf("    second node: %llu frames (%llu of them commands to the motors)\n",
                   (unsigned long long)seed.second_node_frames,

@@ -14,7 +14,8 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # (tests/architecture/check_dependency_rule.sh checks the same on the #include lines):
 #   common <- config <- control <- design <- sim <- train <- experiment <- report
 #   common <- optimize <- train;  sim, weights <- export (the exporter);  sim, report <- render
-#   report, export <- export_checks (an export's judging);  sim <- identify
+#   report, export <- export_checks (an export's judging);  train, export <- retune
+#   sim <- identify
 #   common <- telemetry (with Fast DDS);  everything <- cli (the ep program)
 # ep_host_add(NAME <folder> SOURCES <files...> PUBLIC <targets...> PRIVATE <targets...>)
 function(ep_host_add)
@@ -65,7 +66,8 @@ ep_host_add(NAME identify
 ep_host_add(NAME report
   SOURCES report/base64.cpp report/body_matrices.cpp report/chart_axes.cpp
           report/html_report.cpp report/identification_figures.cpp report/leg_drawing.cpp report/markdown_report.cpp
-          report/muscle_color.cpp report/report_tables.cpp report/robustness_figures.cpp
+          report/muscle_color.cpp report/report_folder.cpp report/report_tables.cpp
+          report/robustness_figures.cpp
           report/svg_document.cpp
           report/sweep_figures.cpp
   PUBLIC ep::host_experiment ep::host_identify)
@@ -81,6 +83,9 @@ ep_host_add(NAME export_checks
   SOURCES export_checks/built_muscle_checks.cpp export_checks/design_export.cpp
           export_checks/fixed_point_command_source.cpp export_checks/parity_check.cpp
   PUBLIC ep::host_export ep::host_experiment PRIVATE ep::host_report)
+ep_host_add(NAME retune
+  SOURCES retune/controller_retune.cpp retune/robot_as_built.cpp
+  PUBLIC ep::host_train ep::host_export)
 ep_host_add(NAME render
   SOURCES render/episode_video.cpp render/headless_gl_context.cpp render/scene_renderer.cpp
           render/video_writer.cpp
@@ -136,7 +141,7 @@ if(TARGET ep_host_telemetry)
   target_link_libraries(ep PRIVATE ep::host_telemetry)
 endif()
 target_compile_definitions(ep PRIVATE EP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(ep PRIVATE ep::host_export_checks ep::host_render ep::host_report ep::host_identify
+target_link_libraries(ep PRIVATE ep::host_export_checks ep::host_retune ep::host_render ep::host_report ep::host_identify
                       ep_warnings)
 install(TARGETS ep RUNTIME DESTINATION bin COMPONENT host)
 install(FILES ${PROJECT_SOURCE_DIR}/models/wheel_leg.xml DESTINATION share/embodied-perceptron/models

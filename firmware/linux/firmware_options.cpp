@@ -68,9 +68,9 @@ constexpr OptionSpec kOptions[] = {
                 "Play this calibration plan (ep calibration-plan) in RUN; a plan whose control "
                 "period, torques or joint references the weights do not allow is refused (exit "
                 "2, naming the field)."),
-    util::with_unit(integer_option("status-every", "S", "Time between status lines on stderr.", 1,
-                                   3600, 1),
-                    "s"),
+    util::with_unit(
+        integer_option("status-every", "S", "Time between status lines on stderr.", 1, 3600, 1),
+        "s"),
     flag_option("version",
                 "The package version, source revision and the file formats this program reads "
                 "(also published once on rt/ep/firmware_info)."),
@@ -132,7 +132,8 @@ FirmwareOptions parse_firmware_options(int argc, const char* const* argv) {
       options.help = true;
       return options;
     }
-    const OptionSpec* option = argument.starts_with("--") ? find_option(argument.substr(2)) : nullptr;
+    const OptionSpec* option =
+        argument.starts_with("--") ? find_option(argument.substr(2)) : nullptr;
     if (!option) {
       throw FirmwareError(argument.starts_with("--")
                               ? "unknown option '" + std::string(argument) + "' (see --help)"
@@ -146,9 +147,9 @@ FirmwareOptions parse_firmware_options(int argc, const char* const* argv) {
       if (options.help || options.version) return options;
       continue;
     }
-    const bool next_is_option =
-        index + 1 < argc && std::string_view(argv[index + 1]).starts_with("--") &&
-        find_option(std::string_view(argv[index + 1]).substr(2)) != nullptr;
+    const bool next_is_option = index + 1 < argc &&
+                                std::string_view(argv[index + 1]).starts_with("--") &&
+                                find_option(std::string_view(argv[index + 1]).substr(2)) != nullptr;
     if (index + 1 >= argc || next_is_option) {
       throw FirmwareError("option '" + std::string(argument) + "' needs a value (see --help)");
     }

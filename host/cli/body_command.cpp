@@ -2,10 +2,10 @@
 // Eq. (21), and with --svg the leg drawing of Fig. 6.
 #include <cstdio>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/design/design_file.h"
 #include "host/report/body_matrices.h"
 #include "host/report/leg_drawing.h"
@@ -15,7 +15,8 @@ namespace ep::cli {
 namespace {
 
 constexpr OptionSpec kOptions[] = {
-    text_option("svg", "FILE.svg", "Also draw the leg with its muscles, colored by stiffness (Fig. 6)."),
+    text_option("svg", "FILE.svg",
+                "Also draw the leg with its muscles, colored by stiffness (Fig. 6)."),
     flag_option("latex", "Print R and K as LaTeX instead of a table."),
 };
 
@@ -24,7 +25,10 @@ constexpr CommandSpec kCommand{
     "Usage: ep body DESIGN.json [--svg FILE.svg] [--latex]\n\n"
     "Prints an embodied design's body: the moment-arm matrix R (10 muscles x hip, knee,\n"
     "ankle [m]) and K = diag(k), as the paper's Eq. (21), with each muscle's b.\n",
-    kOptions, false, 1, "one design file"};
+    kOptions,
+    false,
+    1,
+    "one design file"};
 
 }  // namespace
 

@@ -28,11 +28,11 @@ constexpr OptionSpec kOptions[] = {
                 "The robots the plan must be safe on (default: the shipped "
                 "models/variations/default.toml)."),
     real_option("margin", "RAD", "rad",
-                "Least distance every joint keeps to its range's ends on every checked robot.",
-                0.0, 0.5, false, identify::PlanDesignOptions{}.margin_rad),
+                "Least distance every joint keeps to its range's ends on every checked robot.", 0.0,
+                0.5, false, identify::PlanDesignOptions{}.margin_rad),
     integer_option("robots", "N",
-                   "Robots drawn from the variations to check the plan on, besides the model's.",
-                   0, 1000, identify::PlanDesignOptions{}.check_robots),
+                   "Robots drawn from the variations to check the plan on, besides the model's.", 0,
+                   1000, identify::PlanDesignOptions{}.check_robots),
 };
 
 constexpr CommandSpec kCommand{
@@ -58,21 +58,23 @@ void print_plan(const identify::DesignedPlan& designed) {
   std::printf("segment    use    duration [s]\n");
   for (int index = 0; index < plan.segment_count; ++index) {
     const calibration::Segment& segment = plan.segments[std::size_t(index)];
-    std::printf("%-10s %-6s %s\n", segment.name.data(),
-                segment.use == calibration::SegmentUse::check ? "check" : "fit",
-                fixed_text(double(segment.ticks) * 1e-6 * double(plan.control_period_us), 1)
-                    .c_str());
+    std::printf(
+        "%-10s %-6s %s\n", segment.name.data(),
+        segment.use == calibration::SegmentUse::check ? "check" : "fit",
+        fixed_text(double(segment.ticks) * 1e-6 * double(plan.control_period_us), 1).c_str());
   }
-  std::printf("duration %s s at %u us a tick (%llu ticks), excitation at %s of the joints' "
-              "reach\n",
-              fixed_text(plan.duration_s(), 1).c_str(), plan.control_period_us,
-              static_cast<unsigned long long>(plan.total_ticks()),
-              fixed_text(designed.amplitude_scale, 2).c_str());
+  std::printf(
+      "duration %s s at %u us a tick (%llu ticks), excitation at %s of the joints' "
+      "reach\n",
+      fixed_text(plan.duration_s(), 1).c_str(), plan.control_period_us,
+      static_cast<unsigned long long>(plan.total_ticks()),
+      fixed_text(designed.amplitude_scale, 2).c_str());
   const identify::PlanCheck& check = designed.check;
-  std::printf("checked on %zu robots: least margin %s rad to a joint's range end, largest "
-              "torque %s of the envelope\n",
-              check.robots.size(), fixed_text(check.least_margin_rad, 3).c_str(),
-              fixed_text(check.largest_torque_fraction, 2).c_str());
+  std::printf(
+      "checked on %zu robots: least margin %s rad to a joint's range end, largest "
+      "torque %s of the envelope\n",
+      check.robots.size(), fixed_text(check.least_margin_rad, 3).c_str(),
+      fixed_text(check.largest_torque_fraction, 2).c_str());
 }
 
 }  // namespace
@@ -84,8 +86,9 @@ int run_calibration_plan(std::span<const std::string> arguments) {
   const std::filesystem::path out = parsed.required("out", "PLAN.json");
   const DesignFile file = load_design_file(parsed.positional[0]);
   if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
-    throw InputError("ep calibration-plan plans for a design with built springs: an embodied "
-                     "design with physical muscles");
+    throw InputError(
+        "ep calibration-plan plans for a design with built springs: an embodied "
+        "design with physical muscles");
   }
   const std::filesystem::path variations_path =
       parsed.value("variations") ? std::filesystem::path(*parsed.value("variations"))
@@ -100,11 +103,10 @@ int run_calibration_plan(std::span<const std::string> arguments) {
       identify::design_calibration_plan(file.design, stand, file.config, variations, options);
   write_file_atomically(out, identify::plan_file_text(designed.plan));
   print_plan(designed);
-  std::printf("wrote %s (%s s)\n", out.string().c_str(),
-              fixed_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                             .count(),
-                         1)
-                  .c_str());
+  std::printf(
+      "wrote %s (%s s)\n", out.string().c_str(),
+      fixed_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1)
+          .c_str());
   return 0;
 }
 

@@ -7,18 +7,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/common/atomic_file.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
+#include "host/config/command_line.h"
 #include "host/config/settings.h"
 #include "host/config/variations_file.h"
 #include "host/design/design_file.h"
 #include "host/export/calibration.h"
-#include "host/export_checks/design_export.h"
 #include "host/export/linear_spring_fit.h"
+#include "host/export_checks/design_export.h"
 #include "host/sim/built_robot.h"
 #include "host/sim/design_model.h"
 #include "host/sim/episode_result_json.h"
@@ -75,7 +75,10 @@ constexpr CommandSpec kCommand{
     "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
     "episode's own figures (and with --variations its robot). A design that names the hash of\n"
     "its model is refused on any other model.\n",
-    kOptions, true, 1, "one design file"};
+    kOptions,
+    true,
+    1,
+    "one design file"};
 
 void print_report(const DesignFile& file, const RunConfig& config, const EpisodeResult& result,
                   unsigned long long seed, int substeps) {
@@ -195,7 +198,7 @@ struct EvalRequest {
   bool json = false;
   const std::string* variations_path = nullptr;
   std::optional<RobotVariations> variations;  // each episode on a drawn robot
-  bool linear_fit = false;                     // linear springs in place of the quadratic ones
+  bool linear_fit = false;                    // linear springs in place of the quadratic ones
 };
 
 // The seeds of the calibration walks the linear springs are fitted over: the export's.
@@ -207,12 +210,13 @@ const std::vector<std::uint64_t> kFitWalkSeeds = ExportOptions{}.calibration_see
 LegLinearSprings linear_springs_of(const DesignFile& file, const RunConfig& config) {
   if (!file.design.body || config.episode.muscles != MuscleRealization::physical ||
       file.config.episode.muscles != MuscleRealization::physical) {
-    throw InputError("--muscle-law linear-fit replaces built springs: it needs an embodied "
-                     "design with physical muscles");
+    throw InputError(
+        "--muscle-law linear-fit replaces built springs: it needs an embodied "
+        "design with physical muscles");
   }
   const RobotModel robot = load_design_model(file, file.config);
-  return fit_linear_springs(
-      *file.design.body, simulated_observations(robot, file.config, file.design, kFitWalkSeeds));
+  return fit_linear_springs(*file.design.body,
+                            simulated_observations(robot, file.config, file.design, kFitWalkSeeds));
 }
 
 EvalRequest eval_request(const ParsedCommandLine& parsed) {
@@ -291,11 +295,11 @@ nlohmann::json linear_springs_json(const LegLinearSprings& springs) {
   for (std::size_t leg = 0; leg < springs.size(); ++leg) {
     for (std::size_t row = 0; row < springs[leg].size(); ++row) {
       const LinearSpring& spring = springs[leg][row];
-      muscles.push_back({{"name", std::string(body::kMuscleNames[row]) +
-                                      std::string(robot::kLegSuffixes[leg])},
-                         {"rate_n_per_m", spring.rate_n_per_m},
-                         {"preload_n", spring.preload_n},
-                         {"free_extension_m", spring.free_extension_m}});
+      muscles.push_back(
+          {{"name", std::string(body::kMuscleNames[row]) + std::string(robot::kLegSuffixes[leg])},
+           {"rate_n_per_m", spring.rate_n_per_m},
+           {"preload_n", spring.preload_n},
+           {"free_extension_m", spring.free_extension_m}});
     }
   }
   return muscles;
@@ -312,8 +316,8 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                            {"seed", request.seed},
                            {"episode_count", request.episode_count},
                            {"physics_step_s", config.episode.physics_step_s}};
-  output["variations"] = request.variations_path ? nlohmann::json(*request.variations_path)
-                                                 : nlohmann::json(nullptr);
+  output["variations"] =
+      request.variations_path ? nlohmann::json(*request.variations_path) : nlohmann::json(nullptr);
   output["muscle_law"] = springs ? "linear-fit" : "quadratic";
   if (springs) output["linear_springs"] = linear_springs_json(*springs);
   if (results.size() == 1) {
@@ -340,7 +344,8 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
     episode.update(episode_result_json(results[index]));
     if (request.variations) {
       // Drawn again from the seed: the same robot the episode ran on.
-      episode["robot"] = built_robot_json(draw_robot(*request.variations, robot, robot_seed(seed)), robot);
+      episode["robot"] =
+          built_robot_json(draw_robot(*request.variations, robot, robot_seed(seed)), robot);
     }
     episodes.push_back(episode);
   }
@@ -378,10 +383,11 @@ int run_eval(std::span<const std::string> arguments) {
                   request.variations_path->c_str());
     }
     if (springs) {
-      std::printf("springs  linear, each the nearest to the design's quadratic spring over its "
-                  "walks (seeds %llu-%llu)\n",
-                  static_cast<unsigned long long>(kFitWalkSeeds.front()),
-                  static_cast<unsigned long long>(kFitWalkSeeds.back()));
+      std::printf(
+          "springs  linear, each the nearest to the design's quadratic spring over its "
+          "walks (seeds %llu-%llu)\n",
+          static_cast<unsigned long long>(kFitWalkSeeds.front()),
+          static_cast<unsigned long long>(kFitWalkSeeds.back()));
     }
     if (results.size() > 1) print_episode_table(results, request.seed, summary, config);
   }

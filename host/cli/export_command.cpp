@@ -4,20 +4,20 @@
 #include <chrono>
 #include <cstdio>
 
-#include "host/config/command_line.h"
-#include "host/config/settings.h"
-#include "host/config/variations_file.h"
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
-#include "host/export_checks/built_muscle_checks.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
+#include "host/config/command_line.h"
+#include "host/config/settings.h"
+#include "host/config/variations_file.h"
 #include "host/design/design_file.h"
-#include "host/export_checks/design_export.h"
 #include "host/export/scaled_design.h"
-#include "host/weights/signing.h"
+#include "host/export_checks/built_muscle_checks.h"
+#include "host/export_checks/design_export.h"
 #include "host/sim/design_model.h"
+#include "host/weights/signing.h"
 
 namespace ep::cli {
 namespace {
@@ -29,15 +29,14 @@ constexpr OptionSpec kOptions[] = {
                 "emulated: no springs, the motors render the whole body network.",
                 "physical"),
     real_option("max-pulley-radius", "M", "m",
-                "Largest pulley radius: the body is scaled so its largest moment arm is this.",
-                0.0, 1.0, true, SpringLimits{}.max_pulley_radius_m),
-    real_option("min-pulley-radius", "M", "m", "Smallest pulley radius that can be made.", 0.0,
-                1.0, true, SpringLimits{}.min_pulley_radius_m),
+                "Largest pulley radius: the body is scaled so its largest moment arm is this.", 0.0,
+                1.0, true, SpringLimits{}.max_pulley_radius_m),
+    real_option("min-pulley-radius", "M", "m", "Smallest pulley radius that can be made.", 0.0, 1.0,
+                true, SpringLimits{}.min_pulley_radius_m),
     real_option("max-spring-force", "N", "N",
                 "Largest spring force over the joint ranges (default: none).", 0.0, 1e6, true),
     real_option("max-spring-extension", "M", "m",
-                "Largest spring extension over the joint ranges (default: none).", 0.0, 10.0,
-                true),
+                "Largest spring extension over the joint ranges (default: none).", 0.0, 10.0, true),
     text_option("key", "KEY", "Sign the weights file with this secret key (from ep keygen)."),
     text_option("can-ids", "LIST",
                 "CAN ids of the motors of hip_l knee_l ankle_l hip_r knee_r ankle_r.",
@@ -87,7 +86,10 @@ constexpr CommandSpec kCommand{
     "torques within 1% of each actuator's range on held-out walks, and at least 95% of the\n"
     "float distance walked in closed loop. A missed target or a body that cannot be built\n"
     "within the limits refuses the export (exit 2) and writes nothing.\n",
-    kOptions, false, 1, "one design file"};
+    kOptions,
+    false,
+    1,
+    "one design file"};
 
 std::string millimetres(double metres) { return fixed_text(metres * 1e3, 2) + " mm"; }
 
@@ -101,9 +103,10 @@ void print_export(const DesignExport& result, const DesignFile& file) {
                 millimetres(largest_moment_arm_m(*result.robot_design.body)).c_str());
   }
   const TorqueParity& torque = result.torque_parity;
-  std::printf("open loop, %zu held-out observations: largest torque error %s of an actuator's "
-              "range (target <= 1%%)\n  per joint [N m]:",
-              torque.observations, (fixed_text(100 * torque.worst_error_of_range, 3) + "%").c_str());
+  std::printf(
+      "open loop, %zu held-out observations: largest torque error %s of an actuator's "
+      "range (target <= 1%%)\n  per joint [N m]:",
+      torque.observations, (fixed_text(100 * torque.worst_error_of_range, 3) + "%").c_str());
   for (std::size_t joint = 0; joint < torque.largest_error_nm.size(); ++joint) {
     std::printf(" %s %s", std::string(robot::kActuatedJointNames[joint]).c_str(),
                 fixed_text(torque.largest_error_nm[joint], 4).c_str());
@@ -121,17 +124,18 @@ void print_export(const DesignExport& result, const DesignFile& file) {
 void print_built_muscle_checks(const ManufacturingSpec& spec) {
   if (spec.linear_fit_walk) {
     const LinearFitWalk& walk = *spec.linear_fit_walk;
-    std::printf("linear springs in place of the quadratic ones: %d postures at %s ms, mean %s m, "
-                "min %s m, %s walk past the success distance\n",
-                walk.episodes, fixed_text(walk.physics_step_s * 1e3, 2).c_str(),
-                fixed_text(walk.mean_distance_m, 2).c_str(),
-                fixed_text(walk.min_distance_m, 2).c_str(),
-                (fixed_text(100 * walk.success_rate, 0) + "%").c_str());
+    std::printf(
+        "linear springs in place of the quadratic ones: %d postures at %s ms, mean %s m, "
+        "min %s m, %s walk past the success distance\n",
+        walk.episodes, fixed_text(walk.physics_step_s * 1e3, 2).c_str(),
+        fixed_text(walk.mean_distance_m, 2).c_str(), fixed_text(walk.min_distance_m, 2).c_str(),
+        (fixed_text(100 * walk.success_rate, 0) + "%").c_str());
   }
   if (!spec.tolerances) return;
   const ToleranceResult& tolerances = *spec.tolerances;
-  std::printf("tolerances (both legs alike, +-): muscle, spring rate %%, natural length mm, "
-              "pulley radius mm\n");
+  std::printf(
+      "tolerances (both legs alike, +-): muscle, spring rate %%, natural length mm, "
+      "pulley radius mm\n");
   for (int row = 0; row < body::kMusclesPerLeg; ++row) {
     const MuscleTolerance& tolerance = tolerances.stated[std::size_t(row)];
     std::printf("  %-22s %6s %7s %7s\n", std::string(body::kMuscleNames[std::size_t(row)]).c_str(),
@@ -140,18 +144,20 @@ void print_built_muscle_checks(const ManufacturingSpec& spec) {
                 fixed_text(tolerance.pulley_radius_mm, 3).c_str());
   }
   for (const ToleranceCheck& check : tolerances.checks) {
-    std::printf("joint check at %s of the single-muscle tolerances: %s of %d robots as "
-                "modelled walk\n",
-                (fixed_text(100 * check.factor, 0) + "%").c_str(),
-                (fixed_text(100 * check.success_rate, 0) + "%").c_str(), tolerances.robots);
+    std::printf(
+        "joint check at %s of the single-muscle tolerances: %s of %d robots as "
+        "modelled walk\n",
+        (fixed_text(100 * check.factor, 0) + "%").c_str(),
+        (fixed_text(100 * check.success_rate, 0) + "%").c_str(), tolerances.robots);
   }
   std::printf("tolerances %s (required %s)\n", tolerances.met ? "met" : "NOT met",
               (fixed_text(100 * tolerances.required_success_rate, 0) + "%").c_str());
-  std::printf("on %d robots drawn from the variations file: %s walk with exact muscles, %s "
-              "within the stated tolerances\n",
-              tolerances.robots,
-              (fixed_text(100 * tolerances.drawn_exact_muscles.success_rate, 0) + "%").c_str(),
-              (fixed_text(100 * tolerances.drawn_stated_tolerances.success_rate, 0) + "%").c_str());
+  std::printf(
+      "on %d robots drawn from the variations file: %s walk with exact muscles, %s "
+      "within the stated tolerances\n",
+      tolerances.robots,
+      (fixed_text(100 * tolerances.drawn_exact_muscles.success_rate, 0) + "%").c_str(),
+      (fixed_text(100 * tolerances.drawn_stated_tolerances.success_rate, 0) + "%").c_str());
 }
 
 }  // namespace
@@ -172,19 +178,21 @@ int run_export(std::span<const std::string> arguments) {
   }
   options.limits.max_pulley_radius_m = parsed.real("max-pulley-radius");
   options.limits.min_pulley_radius_m = parsed.real("min-pulley-radius");
-  if (parsed.given("max-spring-force")) options.limits.max_force_n = parsed.real("max-spring-force");
+  if (parsed.given("max-spring-force"))
+    options.limits.max_force_n = parsed.real("max-spring-force");
   if (parsed.given("max-spring-extension")) {
     options.limits.max_extension_m = parsed.real("max-spring-extension");
   }
   if (options.limits.min_pulley_radius_m > options.limits.max_pulley_radius_m) {
     throw InputError("--min-pulley-radius is larger than --max-pulley-radius");
   }
-  const auto can_ids = parse_integer_list("can-ids", parsed.text("can-ids"), robot::kActuatedJointCount);
+  const auto can_ids =
+      parse_integer_list("can-ids", parsed.text("can-ids"), robot::kActuatedJointCount);
   for (std::size_t joint = 0; joint < can_ids.size(); ++joint) {
     options.actuators.can_id[joint] = int(std::clamp<long long>(can_ids[joint], -1, 1000));
   }
-  const auto directions =
-      parse_integer_list("motor-directions", parsed.text("motor-directions"), robot::kActuatedJointCount);
+  const auto directions = parse_integer_list("motor-directions", parsed.text("motor-directions"),
+                                             robot::kActuatedJointCount);
   for (std::size_t joint = 0; joint < directions.size(); ++joint) {
     options.actuators.direction[joint] = int(std::clamp<long long>(directions[joint], -2, 2));
   }
@@ -214,14 +222,13 @@ int run_export(std::span<const std::string> arguments) {
     const RunConfig judging = judging_config(result.config, parsed);
     const RobotModel judging_robot = load_design_model(file, judging);
     const auto start = std::chrono::steady_clock::now();
-    check_built_muscles(result, file, judging_robot, judging, checks,
-                        [&](const std::string& what, long episodes) {
-                          const double elapsed_s = std::chrono::duration<double>(
-                                                       std::chrono::steady_clock::now() - start)
-                                                       .count();
-                          std::fprintf(stderr, "ep export: %s done, %ld episodes, %.0f s\n",
-                                       what.c_str(), episodes, elapsed_s);
-                        });
+    check_built_muscles(
+        result, file, judging_robot, judging, checks, [&](const std::string& what, long episodes) {
+          const double elapsed_s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::fprintf(stderr, "ep export: %s done, %ld episodes, %.0f s\n", what.c_str(), episodes,
+                       elapsed_s);
+        });
     print_built_muscle_checks(*result.spec);
   }
   const ExportFiles files = write_design_export(result, file, robot, out);

@@ -32,8 +32,10 @@ namespace {
 constexpr OptionSpec kOptions[] = {
     text_option("design", "DESIGN.json",
                 "The design the robot was built from (its springs and settings)."),
-    text_option("plan", "PLAN.json", "The calibration plan the robot played (ep calibration-plan)."),
-    text_option("out", "DIR", "Output folder: robot.toml, identify.json, identify.md, check_angles.svg."),
+    text_option("plan", "PLAN.json",
+                "The calibration plan the robot played (ep calibration-plan)."),
+    text_option("out", "DIR",
+                "Output folder: robot.toml, identify.json, identify.md, check_angles.svg."),
     text_option("loaded", "LOADED.log",
                 "A second recording of the same plan with a known mass hung at each foot: the "
                 "absolute reference of every joint's torque (see --load-kg)."),
@@ -123,8 +125,9 @@ int run_identify(std::span<const std::string> arguments) {
   }
   const DesignFile file = load_design_file(parsed.required("design", "DESIGN.json"));
   if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
-    throw InputError("ep identify identifies a robot with built springs: an embodied design "
-                     "with physical muscles");
+    throw InputError(
+        "ep identify identifies a robot with built springs: an embodied design "
+        "with physical muscles");
   }
   const std::filesystem::path plan_path = parsed.required("plan", "PLAN.json");
   const calibration::CalibrationPlan plan = identify::read_plan_file(plan_path);
@@ -163,8 +166,8 @@ int run_identify(std::span<const std::string> arguments) {
   };
   // A line an iteration on stderr (each takes seconds).
   options.progress = [&](const std::string& stage, int iteration, double cost) {
-    std::fprintf(stderr, "ep identify: %s, iteration %d, cost %s, %s s\n", stage.c_str(),
-                 iteration, fixed_text(cost, 1).c_str(), fixed_text(elapsed_s(), 0).c_str());
+    std::fprintf(stderr, "ep identify: %s, iteration %d, cost %s, %s s\n", stage.c_str(), iteration,
+                 fixed_text(cost, 1).c_str(), fixed_text(elapsed_s(), 0).c_str());
   };
   const identify::Identification result =
       identify::identify_robot(recordings, plan, file.design, stand, file.config, prior, options);
@@ -181,7 +184,8 @@ int run_identify(std::span<const std::string> arguments) {
   nlohmann::json recorded = nlohmann::json::array();
   recorded.push_back({{"path", stand_path.string()}, {"foot_load_kg", 0.0}});
   if (recordings.size() > 1) {
-    recorded.push_back({{"path", *parsed.value("loaded")}, {"foot_load_kg", recordings[1].foot_load_kg}});
+    recorded.push_back(
+        {{"path", *parsed.value("loaded")}, {"foot_load_kg", recordings[1].foot_load_kg}});
   }
   const nlohmann::json report = {
       {"command", command},
@@ -204,9 +208,8 @@ int run_identify(std::span<const std::string> arguments) {
       {"lumped_stiffness", lumped},
       {"wall_s", elapsed_s()}};
   std::filesystem::create_directories(out);
-  write_file_atomically(out / "robot.toml",
-                        "# The robot identified by " + command + "\n" +
-                            variations_toml(result.variations));
+  write_file_atomically(out / "robot.toml", "# The robot identified by " + command + "\n" +
+                                                variations_toml(result.variations));
   write_file_atomically(out / "identify.json", report.dump(2) + "\n");
   write_file_atomically(out / "identify.md", report::identification_markdown(result, command));
   write_file_atomically(out / "check_angles.svg", report::check_angles_svg(result.check));
@@ -219,10 +222,11 @@ int run_identify(std::span<const std::string> arguments) {
   std::printf("%s in %d iterations; latency %d periods; %d of %d quantities identified\n",
               result.converged ? "converged" : "NOT CONVERGED: the estimates are not identified",
               result.iterations, result.latency_periods, identified, fitted);
-  std::printf("check segment (not fitted): joint angles predicted to %s rad RMS by the model, "
-              "%s rad by the identified robot\n",
-              fixed_text(result.check.nominal_rms_rad, 4).c_str(),
-              fixed_text(result.check.identified_rms_rad, 4).c_str());
+  std::printf(
+      "check segment (not fitted): joint angles predicted to %s rad RMS by the model, "
+      "%s rad by the identified robot\n",
+      fixed_text(result.check.nominal_rms_rad, 4).c_str(),
+      fixed_text(result.check.identified_rms_rad, 4).c_str());
   std::printf("absolute scale: %s\n", result.scale_reference.c_str());
   std::printf("wrote %s, identify.json, identify.md, check_angles.svg (%s s)\n",
               (out / "robot.toml").string().c_str(), fixed_text(elapsed_s(), 0).c_str());

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/weights/signing.h"
 
 namespace ep::cli {
@@ -22,7 +22,10 @@ constexpr CommandSpec kCommand{
     "DIR/signing.pub goes to the robot, whose firmware then refuses unsigned or\n"
     "differently signed weights (ep inspect --key checks a file the same way). Existing\n"
     "keys are never overwritten.\n",
-    kOptions, false, 0, ""};
+    kOptions,
+    false,
+    0,
+    ""};
 
 }  // namespace
 

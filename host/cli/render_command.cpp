@@ -4,14 +4,14 @@
 #include <cstdio>
 #include <string>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/config/settings.h"
 #include "host/design/design_file.h"
-#include "host/sim/design_model.h"
 #include "host/render/episode_video.h"
 #include "host/render/video_writer.h"
+#include "host/sim/design_model.h"
 
 namespace ep::cli {
 namespace {
@@ -43,7 +43,10 @@ constexpr CommandSpec kCommand{
     "Simulates one episode of the design and draws it with MuJoCo's renderer offscreen (EGL\n"
     "on Mesa, no display), following the robot from the side; muscles are drawn between\n"
     "their sites, orange by stiffness (darker = stiffer). Prints the rendering rate.\n",
-    kOptions, true, 1, "one design file"};
+    kOptions,
+    true,
+    1,
+    "one design file"};
 
 }  // namespace
 

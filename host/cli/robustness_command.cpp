@@ -36,7 +36,8 @@ constexpr OptionSpec kOptions[] = {
                    experiment::RobustnessOptions{}.postures),
     kJudgingStepOption,
     kThreadsOption,
-    text_option("out", "DIR", "Write robustness.json, robustness.md and one SVG per quantity there."),
+    text_option("out", "DIR",
+                "Write robustness.json, robustness.md and one SVG per quantity there."),
     flag_option("json", "Print robustness.json instead of the table."),
 };
 

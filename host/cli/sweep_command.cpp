@@ -5,13 +5,13 @@
 #include <cstdio>
 #include <limits>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/cli/progress.h"
 #include "host/cli/stop_signal.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/experiment/sweep_runner.h"
 #include "host/train/process_evaluator.h"
 
@@ -29,10 +29,12 @@ constexpr OptionSpec kOptions[] = {
                    1'000'000),
     text_option("sizes", "N[,N...]", "Neurons per hidden layer to train, increasing (the paper's).",
                 "1,2,4,8,16,32"),
-    text_option("config", "FILE.toml", "Base settings of every run (the controller is set per run)."),
+    text_option("config", "FILE.toml",
+                "Base settings of every run (the controller is set per run)."),
     kThreadsOption,
     text_option("model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."),
-    text_option("out", "DIR", "Sweep folder; run the same command again to continue a stopped sweep."),
+    text_option("out", "DIR",
+                "Sweep folder; run the same command again to continue a stopped sweep."),
 };
 
 // The usage text, with the evaluation seeds it names.

@@ -15,8 +15,8 @@
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/telemetry/telemetry_subscriber.h"
-#include "shared/telemetry/telemetry_topics.h"
 #include "shared/robot/robot_layout.h"
+#include "shared/telemetry/telemetry_topics.h"
 
 namespace ep::cli {
 namespace {
@@ -24,10 +24,12 @@ namespace {
 constexpr OptionSpec kOptions[] = {
     integer_option("domain", "N", "DDS domain (the firmware's --dds-domain).", 0,
                    telemetry::kLargestDomain, telemetry::kDefaultDomain),
-    text_option("csv", "FILE", "Record every sample to FILE as CSV (written when the command ends)."),
+    text_option("csv", "FILE",
+                "Record every sample to FILE as CSV (written when the command ends)."),
     integer_option("count", "N", "Stop after N telemetry samples.", 1, util::kLargestExactInteger),
-    real_option("timeout", "S", "s", "Give up after S seconds (exit status 3 if --count was not reached).",
-                0.0, 1e9, true),
+    real_option("timeout", "S", "s",
+                "Give up after S seconds (exit status 3 if --count was not reached).", 0.0, 1e9,
+                true),
     text_option("dds-profile", "FILE",
                 "Fast DDS XML profiles; the participant profile \"ep_telemetry\" is used (e.g. "
                 "DDS Security)."),
@@ -65,8 +67,8 @@ std::string csv_header() {
       "stamp_ns,tick,state,safe_cause,mode,overruns,jitter_ns,neuron_activation,saturated_joints,"
       "telemetry_dropped,ignored_frames,implausible_replies,duplicate_replies,bad_sync_frames,"
       "early_syncs,foreign_commands";
-  for (const char* quantity : {"angle_rad", "velocity_rad_s", "measured_torque_nm",
-                               "commanded_torque_nm"}) {
+  for (const char* quantity :
+       {"angle_rad", "velocity_rad_s", "measured_torque_nm", "commanded_torque_nm"}) {
     for (const std::string_view joint : robot::kActuatedJointNames) {
       header += "," + std::string(quantity) + "_" + std::string(joint);
     }
@@ -78,9 +80,8 @@ std::string csv_row(const telemetry::TelemetryRecord& record) {
   char text[240];
   std::snprintf(text, sizeof text, "%lld,%llu,%s,%s,%s,%u,%d,%.6g,%u,%llu,%u,%u,%u,%u,%u,%u",
                 (long long)record.stamp_ns, (unsigned long long)record.tick,
-                record.state_name.c_str(), record.safe_cause_name.c_str(),
-                record.mode_name.c_str(), record.overruns,
-                record.jitter_ns, double(record.neuron_activation),
+                record.state_name.c_str(), record.safe_cause_name.c_str(), record.mode_name.c_str(),
+                record.overruns, record.jitter_ns, double(record.neuron_activation),
                 unsigned(record.saturated_joints), (unsigned long long)record.telemetry_dropped,
                 record.not_believed.ignored_frames, record.not_believed.implausible_replies,
                 record.not_believed.duplicate_replies, record.not_believed.bad_sync_frames,
@@ -116,8 +117,8 @@ std::string bus_faults(const telemetry::TelemetryRecord& record) {
 
 void print_record(const telemetry::TelemetryRecord& record) {
   std::printf("tick %llu %s (%s) cause %s overruns %u jitter %.1f us neuron %.3f torque [N m]",
-              (unsigned long long)record.tick, record.state_name.c_str(),
-              record.mode_name.c_str(), record.safe_cause_name.c_str(), record.overruns, record.jitter_ns / 1000.0,
+              (unsigned long long)record.tick, record.state_name.c_str(), record.mode_name.c_str(),
+              record.safe_cause_name.c_str(), record.overruns, record.jitter_ns / 1000.0,
               double(record.neuron_activation));
   for (const float torque : record.commanded_torque_nm) std::printf(" %.2f", double(torque));
   if (const std::string faults = bus_faults(record); !faults.empty()) {

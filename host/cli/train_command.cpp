@@ -4,14 +4,14 @@
 #include <atomic>
 #include <cstdio>
 
-#include "host/config/command_line.h"
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/cli/progress.h"
-#include "host/cli/training_progress.h"
 #include "host/cli/stop_signal.h"
+#include "host/cli/training_progress.h"
 #include "host/common/input_error.h"
+#include "host/config/command_line.h"
 #include "host/design/design.h"
 #include "host/train/process_evaluator.h"
 #include "host/train/training_run.h"
@@ -29,7 +29,8 @@ constexpr OptionSpec kOptions[] = {
     text_option("iterations", "N", "CMA-ES generations (the setting train.iterations)."),
     kThreadsOption,
     text_option("model", "FILE.xml", "Robot model (default: the shipped models/wheel_leg.xml)."),
-    text_option("out", "DIR", "Run folder: best_design.json, log.jsonl, checkpoint.json, run.json."),
+    text_option("out", "DIR",
+                "Run folder: best_design.json, log.jsonl, checkpoint.json, run.json."),
     text_option("resume", "DIR", "Continue the stopped run in DIR (takes only --threads besides)."),
 };
 
@@ -50,30 +51,29 @@ int train(train::TrainingRun run, int threads, bool primary) {
         trainer.optimizer().current().population_size(), iterations, evaluator.process_count(),
         evaluator.thread_count(), static_cast<unsigned long long>(run.seed()),
         run.folder().string().c_str());
-    const std::string robots =
-        run.variations() ? "drawn per episode from " + run.config().train.variations
-                         : std::string("the model itself (train.variations none)");
+    const std::string robots = run.variations()
+                                   ? "drawn per episode from " + run.config().train.variations
+                                   : std::string("the model itself (train.variations none)");
     std::printf("robots: %s\n", robots.c_str());
   }
   const std::atomic<bool>& stop_requested = install_stop_handlers();
   Progress progress(stdout);
   TrainingProgress lines(trainer, run.config().train.episodes_per_candidate, run.wall_before_s());
   int restarts = trainer.optimizer().restarts();
-  const bool finished =
-      run.train(trainer, evaluator.training(), stop_requested,
-                [&](const train::GenerationSummary& summary, double wall_s) {
-                  progress.update(lines.line(summary, wall_s, iterations));
-                  if (summary.restarts > restarts) {
-                    restarts = summary.restarts;
-                    progress.note(
-                        "IPOP restart " + std::to_string(restarts) + " of " +
+  const bool finished = run.train(
+      trainer, evaluator.training(), stop_requested,
+      [&](const train::GenerationSummary& summary, double wall_s) {
+        progress.update(lines.line(summary, wall_s, iterations));
+        if (summary.restarts > restarts) {
+          restarts = summary.restarts;
+          progress.note("IPOP restart " + std::to_string(restarts) + " of " +
                         std::to_string(run.config().train.restarts) + " after iteration " +
                         std::to_string(summary.iteration) + ": population " +
                         std::to_string(trainer.optimizer().current().population_size()) +
                         ", best design still iteration " +
                         std::to_string(summary.best_ever_iteration) + "'s");
-                  }
-                });
+        }
+      });
   progress.finish();
   if (!primary) return finished ? 0 : 130;
   if (!finished) {

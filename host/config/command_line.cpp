@@ -91,8 +91,8 @@ const std::string& ParsedCommandLine::required(std::string_view name,
 std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
                                                std::span<const std::string> arguments) {
   bool help = false;
-  ParsedCommandLine parsed = parse_command_line(command.name, arguments, command.options,
-                                                command.accepts_settings, help);
+  ParsedCommandLine parsed =
+      parse_command_line(command.name, arguments, command.options, command.accepts_settings, help);
   if (help) {
     std::fputs(std::string(command.usage).c_str(), stdout);
     std::fputs("\n", stdout);
@@ -141,9 +141,8 @@ ParsedCommandLine parse_command_line(std::string_view command,
       has_inline_value = true;
     }
     auto find_option = [&](std::string_view option_name) {
-      return std::find_if(options.begin(), options.end(), [&](const OptionSpec& option) {
-        return option.name == option_name;
-      });
+      return std::find_if(options.begin(), options.end(),
+                          [&](const OptionSpec& option) { return option.name == option_name; });
     };
     // The next argument, unless there is none or it is another of the command's options
     // ("--seed --episodes 2": --seed has no value).

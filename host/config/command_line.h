@@ -29,13 +29,13 @@ struct CommandSpec {
   std::string_view name;   // "eval": messages name "ep eval" and point at 'ep eval --help'
   std::string_view usage;  // the usage lines and description; --help follows it with options
   std::span<const OptionSpec> options;
-  bool accepts_settings = false;  // one flag per setting of the settings table
-  int positional_count = 0;       // exactly this many positional arguments
+  bool accepts_settings = false;          // one flag per setting of the settings table
+  int positional_count = 0;               // exactly this many positional arguments
   std::string_view positional_what = "";  // for the error, e.g. "one design file"
 };
 
 struct ParsedCommandLine {
-  std::string command;  // the subcommand's name
+  std::string command;                  // the subcommand's name
   std::span<const OptionSpec> options;  // what the command declares
   std::vector<std::string> positional;
   std::map<std::string, std::string, std::less<>> values;     // options with a value

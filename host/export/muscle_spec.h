@@ -85,7 +85,8 @@ struct ManufacturingSpec {
   SpringLimits limits;
   std::vector<MuscleSpec> muscles;    // both legs, left first, row order
   std::vector<std::string> problems;  // empty: buildable; else each reason, naming the muscle
-  // Added by the export's analysis of the built muscles (host/export_checks/built_muscle_checks.h).
+  // Added by the export's analysis of the built muscles
+  // (host/export_checks/built_muscle_checks.h).
   std::optional<ToleranceResult> tolerances;
   std::optional<LinearFitWalk> linear_fit_walk;
 };

@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 
 #include "shared/telemetry/telemetry_topics.h"

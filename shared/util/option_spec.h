@@ -165,7 +165,8 @@ void write_range(Sink& sink, const OptionSpec& spec) {
 template <typename Sink>
 void write_wrapped(Sink&& sink, std::string_view text, std::size_t indent, std::size_t width) {
   constexpr std::string_view kSpaces = "                ";
-  const std::string_view margin = kSpaces.substr(0, indent < kSpaces.size() ? indent : kSpaces.size());
+  const std::string_view margin =
+      kSpaces.substr(0, indent < kSpaces.size() ? indent : kSpaces.size());
   std::size_t column = 0;
   std::size_t start = 0;
   while (start < text.size()) {
@@ -246,7 +247,8 @@ void write_option_problem(Sink&& sink, const OptionSpec& spec, OptionProblem pro
     sink(text);
     sink(" is not in ");
   } else {
-    sink(problem == OptionProblem::not_an_integer ? "expects an integer in " : "expects a number in ");
+    sink(problem == OptionProblem::not_an_integer ? "expects an integer in "
+                                                  : "expects a number in ");
   }
   option_detail::write_range(sink, spec);
   if (!spec.unit.empty()) {

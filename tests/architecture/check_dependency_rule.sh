@@ -44,10 +44,11 @@ declare -A allowed=(
   [weights]="common"
   [export]="common config control design sim weights"
   [export_checks]="common config control design sim optimize train experiment report weights export"
+  [retune]="common config control design sim optimize train weights export"
   [render]="common config control design sim optimize train experiment report"
   [telemetry]="common"
   [identify]="common config control design sim weights"
-  [cli]="common config control design sim optimize train experiment report weights export export_checks render telemetry identify"
+  [cli]="common config control design sim optimize train experiment report weights export export_checks retune render telemetry identify"
 )
 check_folders() {  # check_folders DIR ALLOWED_FOLDERS WHO
   local dir=$1 permitted=" $2 " who=$3 line file target

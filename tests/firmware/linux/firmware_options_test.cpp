@@ -38,9 +38,9 @@ TEST(FirmwareOptions, DefaultsAreTheDeclaredOnes) {
 }
 
 TEST(FirmwareOptions, GivenValuesAreTaken) {
-  const FirmwareOptions options =
-      parse({"--weights", "w.epw", "--can", "vcan0", "--tick", "sync", "--priority", "0", "--cpu",
-             "1", "--max-ticks", "400", "--status-every", "5", "--no-dds", "--calibrate", "p.json"});
+  const FirmwareOptions options = parse(
+      {"--weights", "w.epw", "--can", "vcan0", "--tick", "sync", "--priority", "0", "--cpu", "1",
+       "--max-ticks", "400", "--status-every", "5", "--no-dds", "--calibrate", "p.json"});
   EXPECT_EQ(options.tick, TickSource::sync);
   EXPECT_EQ(options.realtime.priority, 0);
   EXPECT_EQ(options.realtime.cpu, 1);
@@ -57,8 +57,7 @@ TEST(FirmwareOptions, BadValuesAreRefusedNamingTheOptionAndItsRange) {
             "option '--priority' is out of range: 100 is not in [0, 99]");
   EXPECT_EQ(refusal({"--weights", "w", "--can", "c", "--status-every", "x"}),
             "option '--status-every' expects an integer in [1, 3600] s, got 'x'");
-  EXPECT_EQ(refusal({"--weights", "--can", "c"}),
-            "option '--weights' needs a value (see --help)");
+  EXPECT_EQ(refusal({"--weights", "--can", "c"}), "option '--weights' needs a value (see --help)");
   EXPECT_EQ(refusal({"--weights", "w", "--can", "c", "--tick", "fast"}),
             "--tick expects timer or sync, got 'fast'");
   EXPECT_EQ(refusal({"--weights", "w", "--can", "c", "--speed", "1"}),
@@ -82,9 +81,9 @@ TEST(FirmwareOptions, UsageListsEveryOptionWithItsDeclaredDefault) {
   EXPECT_NE(usage.find("  --dds-domain N  default " + std::to_string(telemetry::kDefaultDomain) +
                        ", range [0, " + std::to_string(telemetry::kLargestDomain) + "]\n"),
             std::string::npos);
-  for (const char* option : {"--weights", "--can", "--tick", "--actuators", "--dds-profile",
-                             "--no-dds", "--key", "--cpu", "--max-ticks", "--calibrate",
-                             "--status-every", "--version", "--help"}) {
+  for (const char* option :
+       {"--weights", "--can", "--tick", "--actuators", "--dds-profile", "--no-dds", "--key",
+        "--cpu", "--max-ticks", "--calibrate", "--status-every", "--version", "--help"}) {
     const std::size_t at = usage.find(std::string("\n  ") + option);
     ASSERT_NE(at, std::string::npos) << option;
     const char after = usage[at + 3 + std::string(option).size()];

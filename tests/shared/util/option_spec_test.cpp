@@ -75,7 +75,8 @@ TEST(OptionSpec, RandomIntegersAreAcceptedExactlyWhenTheyLieInTheRange) {
     const long long value = draw(random);
     const OptionValue parsed = parse_option_value(spec, std::to_string(value));
     const bool inside = value >= low && value <= high;
-    EXPECT_EQ(parsed.problem == OptionProblem::none, inside) << value << " in " << low << ".." << high;
+    EXPECT_EQ(parsed.problem == OptionProblem::none, inside)
+        << value << " in " << low << ".." << high;
     if (inside) {
       EXPECT_EQ(parsed.number, double(value));
     }
