@@ -11,8 +11,8 @@
 #                 build tree. EP_SOURCE_DIR and EP_BINARY_DIR, when set, are shared as well.
 #                 The host's /usr and /etc are always there (read-only), so host-built programs
 #                 and their shared libraries run unchanged.
-#   --vcan N      number of vcan interfaces [2]
-#   --timeout S, --memory MiB, --cpus N   passed to hil/vm/run (VM only) [1200 s, 1024 MiB, 1]
+#   --vcan N      number of vcan interfaces (default: hil/vm/defaults.sh)
+#   --timeout S, --memory MiB, --cpus N   passed to hil/vm/run (VM only; defaults there)
 #
 # Which environment (stderr says which one was used):
 #   native  vcan0..vcan{N-1} exist and are up, or this host can make them (root: modprobe vcan,
@@ -35,11 +35,13 @@ set -euo pipefail
 readonly SKIP=77
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 vm_run=$here/vm/run
+# shellcheck source=SCRIPTDIR/vm/defaults.sh
+. "$here/vm/defaults.sh"
 say() { echo "can_environment: $*" >&2; }
 
 shares=()
 vm_options=()
-vcan=2
+vcan=$vm_default_vcan
 while [ $# -gt 0 ]; do
   case $1 in
     --share) shares+=("${2:?--share needs a directory}"); shift 2 ;;

@@ -198,6 +198,11 @@ add_test(NAME architecture.document_references_catches_dangling
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.document_references_catches_dangling PROPERTIES LABELS unit
                      SKIP_RETURN_CODE 77)
+# Every shell script passes shellcheck's warnings (skipped, 77, without shellcheck).
+add_test(NAME architecture.shell_scripts
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_shell_scripts.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.shell_scripts PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 # The command reference pages hold exactly what ep, ep-firmware and ep-hil print for --help
 # (docs/commands/; tests/docs/command_pages.sh write BUILD_DIR SOURCE_DIR rewrites them).
 if(TARGET ep AND TARGET ep-firmware AND TARGET ep-hil)

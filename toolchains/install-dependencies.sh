@@ -42,6 +42,8 @@ packages=(
   # the ep-firmware Debian package: its Depends (dpkg-shlibdeps), manual page (help2man), the
   # package check (lintian), and the deployment test's fresh Debian tree (debootstrap)
   dpkg-dev help2man lintian debootstrap
+  # the shell scripts' lint (ctest architecture.shell_scripts)
+  shellcheck
 )
 
 missing=()

@@ -98,8 +98,8 @@ find "$partial" -type l -lname '/*' | while read -r link; do
 done
 # Debian's CMake package files name their libraries by absolute /usr paths: make those
 # relative to the sysroot the toolchain sets (CMAKE_SYSROOT), wherever it is.
-find "$partial/usr/lib/$triple/cmake" "$partial/usr/share" -name '*.cmake' -type f 2>/dev/null |
-  xargs -r grep -l '"/usr/' | xargs -r sed -i 's#"/usr/#"${CMAKE_SYSROOT}/usr/#g'
+find "$partial/usr/lib/$triple/cmake" "$partial/usr/share" -name '*.cmake' -type f -print0 2>/dev/null |
+  xargs -0 -r grep -lZ '"/usr/' | xargs -0 -r sed -i 's#"/usr/#"${CMAKE_SYSROOT}/usr/#g'
 # Debian 12 is merged-/usr: /lib and /bin are links into usr.
 for top in lib bin sbin; do
   [ -e "$partial/$top" ] || ln -s "usr/$top" "$partial/$top"

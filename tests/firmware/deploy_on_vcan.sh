@@ -15,7 +15,7 @@ bin=$1 src=$2 tree=$3 iface=$4 domain=$5
 work=$(mktemp -d)
 mounted=()
 cleanup() {
-  kill $(jobs -p) 2>/dev/null || true
+  jobs -p | xargs -r kill 2>/dev/null || true
   for ((index = ${#mounted[@]} - 1; index >= 0; index--)); do umount "${mounted[index]}" || true; done
   rm -rf "$work"
 }
