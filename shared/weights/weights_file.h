@@ -40,8 +40,7 @@
 
 namespace ep::weights {
 
-inline constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'E', 'P', 'W', '\r', '\n', 0x1A,
-                                                       '\n'};
+inline constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'E', 'P', 'W', '\r', '\n', 0x1A, '\n'};
 // 2: the actuators carry the no-load speed (format 1 files are refused: re-export them).
 inline constexpr std::uint16_t kFormatVersion = 2;
 inline constexpr std::uint16_t kFlagSigned = 1;
@@ -50,9 +49,8 @@ inline constexpr std::size_t kCrcSize = 4;
 inline constexpr std::size_t kActuatorSize = 12;
 inline constexpr std::size_t kHeaderSize = 104 + robot::kActuatedJointCount * kActuatorSize;
 inline constexpr std::size_t kLayerHeaderSize = 32;
-inline constexpr std::size_t kBodySize = 5 * 8 + 2 * body::kMomentArmCount +
-                                         2 * body::kMusclesPerLeg + 4 * body::kMusclesPerLeg +
-                                         4 * 8;
+inline constexpr std::size_t kBodySize =
+    5 * 8 + 2 * body::kMomentArmCount + 2 * body::kMusclesPerLeg + 4 * body::kMusclesPerLeg + 4 * 8;
 inline constexpr std::size_t kMaxFileSize =
     kHeaderSize +
     fixed::kMaxLayers * (kLayerHeaderSize + 2 * fixed::kMaxLayerWidth * fixed::kMaxLayerWidth +
@@ -74,43 +72,60 @@ enum class ReadError : std::uint8_t {
   unsigned_file,        // a key is required and the file carries no signature
   bad_signature,        // the signature does not verify with the required key
   bad_mode,
-  bad_shape,            // layer count, widths, chaining, input or joint count
+  bad_shape,  // layer count, widths, chaining, input or joint count
   bad_activation,
-  bad_scale,            // a tensor scale outside its normalized range
+  bad_scale,  // a tensor scale outside its normalized range
   bad_requantizer,
-  bad_actuator,         // CAN id, direction, torque limit, joint range or no-load speed
+  bad_actuator,  // CAN id, direction, torque limit, joint range or no-load speed
   bad_control_period,
-  bad_layout,           // reserved bytes set, or the fields do not end at the CRC
+  bad_layout,  // reserved bytes set, or the fields do not end at the CRC
 };
 
 constexpr const char* read_error_message(ReadError error) {
   switch (error) {
-    case ReadError::none: return "valid";
-    case ReadError::too_short: return "too short to be a weights file";
-    case ReadError::bad_magic: return "not a weights file (bad magic)";
-    case ReadError::unsupported_version: return "unsupported format version";
-    case ReadError::unknown_flags: return "unknown flag bits";
-    case ReadError::truncated: return "truncated: fewer bytes than the header declares";
-    case ReadError::trailing_bytes: return "more bytes than the header declares";
-    case ReadError::bad_crc: return "CRC mismatch: the file is corrupted";
-    case ReadError::unsigned_file: return "not signed, and a signing key is required";
-    case ReadError::bad_signature: return "signature does not verify with the given key";
-    case ReadError::bad_mode: return "unknown controller mode";
-    case ReadError::bad_shape: return "controller shape out of range or layers do not chain";
-    case ReadError::bad_activation: return "unknown activation";
-    case ReadError::bad_scale: return "tensor scale out of range";
-    case ReadError::bad_requantizer: return "requantizer out of range";
+    case ReadError::none:
+      return "valid";
+    case ReadError::too_short:
+      return "too short to be a weights file";
+    case ReadError::bad_magic:
+      return "not a weights file (bad magic)";
+    case ReadError::unsupported_version:
+      return "unsupported format version";
+    case ReadError::unknown_flags:
+      return "unknown flag bits";
+    case ReadError::truncated:
+      return "truncated: fewer bytes than the header declares";
+    case ReadError::trailing_bytes:
+      return "more bytes than the header declares";
+    case ReadError::bad_crc:
+      return "CRC mismatch: the file is corrupted";
+    case ReadError::unsigned_file:
+      return "not signed, and a signing key is required";
+    case ReadError::bad_signature:
+      return "signature does not verify with the given key";
+    case ReadError::bad_mode:
+      return "unknown controller mode";
+    case ReadError::bad_shape:
+      return "controller shape out of range or layers do not chain";
+    case ReadError::bad_activation:
+      return "unknown activation";
+    case ReadError::bad_scale:
+      return "tensor scale out of range";
+    case ReadError::bad_requantizer:
+      return "requantizer out of range";
     case ReadError::bad_actuator:
       return "bad actuator map (CAN id, direction, torque limit, range or no-load speed)";
-    case ReadError::bad_control_period: return "control period out of range";
-    case ReadError::bad_layout: return "fields do not match the layout";
+    case ReadError::bad_control_period:
+      return "control period out of range";
+    case ReadError::bad_layout:
+      return "fields do not match the layout";
   }
   return "unknown error";
 }
 
 struct ReadResult {
   ReadError error = ReadError::none;
-  std::uint32_t offset = 0;  // byte where the problem was found
+  std::uint32_t offset = 0;   // byte where the problem was found
   std::uint16_t version = 0;  // the file's format version, once the magic matched
   bool signature_present = false;
   bool signature_verified = false;
@@ -187,6 +202,67 @@ constexpr std::size_t encoded_size(const fixed::ControllerWeights& weights, bool
   return size + kCrcSize + (is_signed ? kSignatureSize : 0);
 }
 
+namespace detail {
+
+// The file in the order it is laid out (the header comment above); read_weights reads it back
+// in the same stages.
+inline void put_header(util::LittleEndianWriter& writer, const fixed::ControllerWeights& weights,
+                       bool is_signed, std::size_t size) {
+  writer.put_bytes(kMagic);
+  writer.put(kFormatVersion);
+  writer.put(std::uint16_t(is_signed ? kFlagSigned : 0));
+  writer.put(std::uint32_t(size));
+  writer.put(mode_byte(weights));
+  writer.put(weights.layer_count);
+  writer.put(weights.input_count);
+  writer.put(std::uint8_t(robot::kActuatedJointCount));
+  writer.put(weights.control_period_us);
+  writer.put_bytes(weights.model_sha256);
+  writer.put_bytes(weights.config_sha256);
+  put_scale(writer, weights.input_scale);
+  put_scale(writer, weights.torque_scale);
+}
+
+inline void put_actuator(util::LittleEndianWriter& writer, const fixed::JointActuator& actuator) {
+  writer.put(actuator.can_id);
+  writer.put(actuator.direction);
+  writer.put(actuator.torque_limit);
+  writer.put(actuator.position_min);
+  writer.put(actuator.position_max);
+  writer.put(std::bit_cast<std::uint32_t>(actuator.no_load_speed_rad_s));
+}
+
+inline void put_layer(util::LittleEndianWriter& writer, const fixed::QuantizedLayer& layer) {
+  writer.put(layer.inputs);
+  writer.put(layer.outputs);
+  writer.put(std::uint8_t(layer.activation));
+  for (int pad = 0; pad < 3; ++pad) writer.put(std::uint8_t(0));
+  put_scale(writer, layer.weight_scale);
+  put_scale(writer, layer.output_scale);
+  put_requantizer(writer, layer.requantizer);
+  for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
+    writer.put(layer.weights[item]);
+  }
+  for (std::size_t item = 0; item < layer.outputs; ++item) writer.put(layer.bias[item]);
+}
+
+inline void put_body(util::LittleEndianWriter& writer, const fixed::QuantizedBody& body) {
+  for (const fixed::TensorScale& scale :
+       {body.moment_arm_scale, body.stiffness_scale, body.extension_scale, body.stretch_scale,
+        body.force_scale}) {
+    put_scale(writer, scale);
+  }
+  for (const std::int16_t value : body.moment_arm) writer.put(value);
+  for (const std::int16_t value : body.stiffness) writer.put(value);
+  for (const std::int32_t value : body.bias) writer.put(value);
+  for (const fixed::Requantizer& requantizer :
+       {body.extension, body.stretch, body.tension, body.torque}) {
+    put_requantizer(writer, requantizer);
+  }
+}
+
+}  // namespace detail
+
 // Writes the file into `out`: header to CRC, and with `is_signed` the signed flag and room for
 // the signature, which the caller fills: the last kSignatureSize bytes, an Ed25519 signature of
 // every byte before them. Returns the file size, or 0 when `out` is too small.
@@ -195,235 +271,249 @@ inline std::size_t write_weights(const fixed::ControllerWeights& weights, bool i
   const std::size_t size = encoded_size(weights, is_signed);
   if (out.size() < size) return 0;
   util::LittleEndianWriter writer(out.first(size));
-  writer.put_bytes(kMagic);
-  writer.put(kFormatVersion);
-  writer.put(std::uint16_t(is_signed ? kFlagSigned : 0));
-  writer.put(std::uint32_t(size));
-  writer.put(detail::mode_byte(weights));
-  writer.put(weights.layer_count);
-  writer.put(weights.input_count);
-  writer.put(std::uint8_t(robot::kActuatedJointCount));
-  writer.put(weights.control_period_us);
-  writer.put_bytes(weights.model_sha256);
-  writer.put_bytes(weights.config_sha256);
-  detail::put_scale(writer, weights.input_scale);
-  detail::put_scale(writer, weights.torque_scale);
-  for (const fixed::JointActuator& actuator : weights.actuators) {
-    writer.put(actuator.can_id);
-    writer.put(actuator.direction);
-    writer.put(actuator.torque_limit);
-    writer.put(actuator.position_min);
-    writer.put(actuator.position_max);
-    writer.put(std::bit_cast<std::uint32_t>(actuator.no_load_speed_rad_s));
-  }
+  detail::put_header(writer, weights, is_signed, size);
+  for (const fixed::JointActuator& actuator : weights.actuators)
+    detail::put_actuator(writer, actuator);
   for (int index = 0; index < weights.layer_count; ++index) {
-    const fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
-    writer.put(layer.inputs);
-    writer.put(layer.outputs);
-    writer.put(std::uint8_t(layer.activation));
-    for (int pad = 0; pad < 3; ++pad) writer.put(std::uint8_t(0));
-    detail::put_scale(writer, layer.weight_scale);
-    detail::put_scale(writer, layer.output_scale);
-    detail::put_requantizer(writer, layer.requantizer);
-    for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
-      writer.put(layer.weights[item]);
-    }
-    for (std::size_t item = 0; item < layer.outputs; ++item) writer.put(layer.bias[item]);
+    detail::put_layer(writer, weights.layers[std::size_t(index)]);
   }
-  if (weights.has_body()) {
-    const fixed::QuantizedBody& body = weights.body;
-    for (const fixed::TensorScale& scale : {body.moment_arm_scale, body.stiffness_scale,
-                                            body.extension_scale, body.stretch_scale,
-                                            body.force_scale}) {
-      detail::put_scale(writer, scale);
-    }
-    for (const std::int16_t value : body.moment_arm) writer.put(value);
-    for (const std::int16_t value : body.stiffness) writer.put(value);
-    for (const std::int32_t value : body.bias) writer.put(value);
-    for (const fixed::Requantizer& requantizer :
-         {body.extension, body.stretch, body.tension, body.torque}) {
-      detail::put_requantizer(writer, requantizer);
-    }
-  }
+  if (weights.has_body()) detail::put_body(writer, weights.body);
   const std::size_t crc_offset = writer.position();
   writer.put(util::crc32(out.first(crc_offset)));
   return writer.overflowed() ? 0 : size;
 }
 
-// Reads and checks a whole file. `verifier`: when given, the file must carry a signature that
-// it accepts. On any error `out` holds no usable controller.
-inline ReadResult read_weights(std::span<const std::uint8_t> file,
-                               const SignatureVerifier* verifier,
-                               fixed::ControllerWeights& out) {
-  out = fixed::ControllerWeights{};
-  ReadResult result;
-  auto fail = [&](ReadError error, std::size_t offset) {
-    out = fixed::ControllerWeights{};
-    result.error = error;
-    result.offset = std::uint32_t(offset);
-    return result;
-  };
+namespace detail {
+
+// What a reading stage found wrong, and where; error none: the stage passed.
+struct ReadProblem {
+  ReadError error = ReadError::none;
+  std::size_t offset = 0;
+  constexpr explicit operator bool() const { return error != ReadError::none; }
+};
+
+// The envelope: magic, size, CRC, version, flags and signature, in the order that names a
+// problem best. The CRC is checked before the version, so a flipped bit in the version field is
+// corruption, not another format (every version has this envelope). Fills result's version and
+// signature fields and `crc_offset`.
+inline ReadProblem read_envelope(std::span<const std::uint8_t> file,
+                                 const SignatureVerifier* verifier, ReadResult& result,
+                                 std::size_t& crc_offset) {
   if (file.size() < kHeaderSize) {
     if (file.size() >= kMagic.size() && !std::equal(kMagic.begin(), kMagic.end(), file.begin())) {
-      return fail(ReadError::bad_magic, 0);
+      return {ReadError::bad_magic, 0};
     }
-    return fail(ReadError::too_short, file.size());
+    return {ReadError::too_short, file.size()};
   }
   util::LittleEndianReader header(file);
   std::array<std::uint8_t, 8> magic{};
   header.get_bytes(magic);
-  if (magic != kMagic) return fail(ReadError::bad_magic, 0);
+  if (magic != kMagic) return {ReadError::bad_magic, 0};
   const auto version = header.get<std::uint16_t>();
-  result.version = version;
-  if (version != kFormatVersion) return fail(ReadError::unsupported_version, 8);
   const auto flags = header.get<std::uint16_t>();
-  if ((flags & ~kFlagSigned) != 0) return fail(ReadError::unknown_flags, 10);
   const bool is_signed = (flags & kFlagSigned) != 0;
   const auto declared_size = header.get<std::uint32_t>();
-  if (file.size() < declared_size) return fail(ReadError::truncated, file.size());
-  if (file.size() > declared_size) return fail(ReadError::trailing_bytes, declared_size);
+  if (file.size() < declared_size) return {ReadError::truncated, file.size()};
+  if (file.size() > declared_size) return {ReadError::trailing_bytes, declared_size};
   const std::size_t trailer = kCrcSize + (is_signed ? kSignatureSize : 0);
-  if (declared_size < kHeaderSize + trailer) return fail(ReadError::bad_layout, 12);
-  const std::size_t crc_offset = declared_size - trailer;
+  if (declared_size < kHeaderSize + trailer) return {ReadError::bad_layout, 12};
+  crc_offset = declared_size - trailer;
   util::LittleEndianReader crc_reader(file.subspan(crc_offset, kCrcSize));
   if (crc_reader.get<std::uint32_t>() != util::crc32(file.first(crc_offset))) {
-    return fail(ReadError::bad_crc, crc_offset);
+    return {ReadError::bad_crc, crc_offset};
   }
+  result.version = version;
+  if (version != kFormatVersion) return {ReadError::unsupported_version, 8};
+  if ((flags & ~kFlagSigned) != 0) return {ReadError::unknown_flags, 10};
   result.signature_present = is_signed;
-  if (verifier != nullptr) {
-    if (!is_signed) return fail(ReadError::unsigned_file, 10);
-    const std::size_t signed_size = crc_offset + kCrcSize;
-    if (verifier->verify == nullptr ||
-        !verifier->verify(verifier->context, file.first(signed_size),
-                          file.subspan(signed_size).first<kSignatureSize>())) {
-      result.signature_present = true;
-      return fail(ReadError::bad_signature, signed_size);
-    }
-    result.signature_verified = true;
+  if (verifier == nullptr) return {};
+  if (!is_signed) return {ReadError::unsigned_file, 10};
+  const std::size_t signed_size = crc_offset + kCrcSize;
+  if (verifier->verify == nullptr ||
+      !verifier->verify(verifier->context, file.first(signed_size),
+                        file.subspan(signed_size).first<kSignatureSize>())) {
+    return {ReadError::bad_signature, signed_size};
   }
+  result.signature_verified = true;
+  return {};
+}
 
-  // Fields, read only from the checked region before the CRC.
-  util::LittleEndianReader reader(file.first(crc_offset));
-  fixed::ControllerWeights& weights = out;  // parsed in place: the firmware's stack is small
-  reader.skip(16);                          // magic, version, flags, size: checked above
-  weights.format_version = version;
+// From the mode byte (offset 16) to the torque scale.
+inline ReadProblem read_header(util::LittleEndianReader& reader,
+                               fixed::ControllerWeights& weights) {
+  reader.skip(16);  // magic, version, flags, size: the envelope's
   const auto mode = reader.get<std::uint8_t>();
-  if (mode > detail::kModeDirect) return fail(ReadError::bad_mode, 16);
-  weights.output = mode == detail::kModeDirect ? fixed::ControllerOutput::joint_torques
-                                               : fixed::ControllerOutput::muscle_forces;
+  if (mode > kModeDirect) return {ReadError::bad_mode, 16};
+  weights.output = mode == kModeDirect ? fixed::ControllerOutput::joint_torques
+                                       : fixed::ControllerOutput::muscle_forces;
   if (weights.has_body()) weights.muscles = body::MuscleRealization(mode);
   weights.layer_count = reader.get<std::uint8_t>();
   weights.input_count = reader.get<std::uint8_t>();
   const auto joint_count = reader.get<std::uint8_t>();
   if (weights.layer_count < 1 || weights.layer_count > fixed::kMaxLayers) {
-    return fail(ReadError::bad_shape, 17);
+    return {ReadError::bad_shape, 17};
   }
   if (weights.input_count < 2 * robot::kActuatedJointCount ||
       weights.input_count > fixed::kMaxInputs) {
-    return fail(ReadError::bad_shape, 18);
+    return {ReadError::bad_shape, 18};
   }
-  if (joint_count != robot::kActuatedJointCount) return fail(ReadError::bad_shape, 19);
+  if (joint_count != robot::kActuatedJointCount) return {ReadError::bad_shape, 19};
   weights.control_period_us = reader.get<std::uint32_t>();
   if (weights.control_period_us < kMinControlPeriodUs ||
       weights.control_period_us > kMaxControlPeriodUs) {
-    return fail(ReadError::bad_control_period, 20);
+    return {ReadError::bad_control_period, 20};
   }
   reader.get_bytes(weights.model_sha256);
   reader.get_bytes(weights.config_sha256);
-  weights.input_scale = detail::get_scale(reader);
-  if (!fixed::valid_scale(weights.input_scale)) return fail(ReadError::bad_scale, 88);
-  weights.torque_scale = detail::get_scale(reader);
-  if (!fixed::valid_scale(weights.torque_scale)) return fail(ReadError::bad_scale, 96);
-  for (std::size_t joint = 0; joint < weights.actuators.size(); ++joint) {
-    const std::size_t offset = reader.position();
-    fixed::JointActuator& actuator = weights.actuators[joint];
-    actuator.can_id = reader.get<std::uint8_t>();
-    actuator.direction = reader.get<std::int8_t>();
-    actuator.torque_limit = reader.get<std::int16_t>();
-    actuator.position_min = reader.get<std::int16_t>();
-    actuator.position_max = reader.get<std::int16_t>();
-    actuator.no_load_speed_rad_s = std::bit_cast<float>(reader.get<std::uint32_t>());
-    bool duplicate = false;
-    for (std::size_t other = 0; other < joint; ++other) {
-      duplicate = duplicate || weights.actuators[other].can_id == actuator.can_id;
+  weights.input_scale = get_scale(reader);
+  if (!fixed::valid_scale(weights.input_scale)) return {ReadError::bad_scale, 88};
+  weights.torque_scale = get_scale(reader);
+  if (!fixed::valid_scale(weights.torque_scale)) return {ReadError::bad_scale, 96};
+  return {};
+}
+
+// Joint `joint`'s actuator; its CAN id must differ from the joints' before it.
+inline ReadProblem read_actuator(util::LittleEndianReader& reader,
+                                 fixed::ControllerWeights& weights, std::size_t joint) {
+  const std::size_t offset = reader.position();
+  fixed::JointActuator& actuator = weights.actuators[joint];
+  actuator.can_id = reader.get<std::uint8_t>();
+  actuator.direction = reader.get<std::int8_t>();
+  actuator.torque_limit = reader.get<std::int16_t>();
+  actuator.position_min = reader.get<std::int16_t>();
+  actuator.position_max = reader.get<std::int16_t>();
+  actuator.no_load_speed_rad_s = std::bit_cast<float>(reader.get<std::uint32_t>());
+  bool duplicate = false;
+  for (std::size_t other = 0; other < joint; ++other) {
+    duplicate = duplicate || weights.actuators[other].can_id == actuator.can_id;
+  }
+  if (actuator.can_id < 1 || actuator.can_id > 127 || duplicate ||
+      (actuator.direction != 1 && actuator.direction != -1) || actuator.torque_limit <= 0 ||
+      actuator.position_min >= actuator.position_max ||
+      !(actuator.no_load_speed_rad_s > 0.0f && actuator.no_load_speed_rad_s < 1e6f)) {
+    return {ReadError::bad_actuator, offset};
+  }
+  return {};
+}
+
+// Layer `index`, whose inputs must be `previous_outputs`; the last one gives the controller's
+// outputs.
+inline ReadProblem read_layer(util::LittleEndianReader& reader, fixed::ControllerWeights& weights,
+                              int index, int previous_outputs) {
+  const std::size_t offset = reader.position();
+  fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
+  layer.inputs = reader.get<std::uint16_t>();
+  layer.outputs = reader.get<std::uint16_t>();
+  const bool last = index + 1 == weights.layer_count;
+  if (reader.exhausted()) return {ReadError::bad_layout, offset};
+  if (layer.inputs != previous_outputs || layer.outputs < 1 ||
+      layer.outputs > fixed::kMaxLayerWidth || (last && layer.outputs != weights.output_count())) {
+    return {ReadError::bad_shape, offset};
+  }
+  const auto activation = reader.get<std::uint8_t>();
+  if (activation > std::uint8_t(fixed::LayerActivation::tanh)) {
+    return {ReadError::bad_activation, offset + 4};
+  }
+  layer.activation = fixed::LayerActivation(activation);
+  for (int pad = 0; pad < 3; ++pad) {
+    if (reader.get<std::uint8_t>() != 0) return {ReadError::bad_layout, offset + 5};
+  }
+  layer.weight_scale = get_scale(reader);
+  layer.output_scale = get_scale(reader);
+  if (!fixed::valid_scale(layer.weight_scale) || !fixed::valid_scale(layer.output_scale)) {
+    return {ReadError::bad_scale, offset + 8};
+  }
+  layer.requantizer = get_requantizer(reader);
+  if (!fixed::valid_requantizer(layer.requantizer)) {
+    return {ReadError::bad_requantizer, offset + 24};
+  }
+  for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
+    layer.weights[item] = reader.get<std::int16_t>();
+  }
+  for (std::size_t item = 0; item < layer.outputs; ++item) {
+    layer.bias[item] = reader.get<std::int32_t>();
+  }
+  if (reader.exhausted()) return {ReadError::bad_layout, reader.position()};
+  return {};
+}
+
+inline ReadProblem read_body(util::LittleEndianReader& reader, fixed::QuantizedBody& body) {
+  const std::size_t offset = reader.position();
+  for (fixed::TensorScale* scale :
+       {&body.moment_arm_scale, &body.stiffness_scale, &body.extension_scale, &body.stretch_scale,
+        &body.force_scale}) {
+    *scale = get_scale(reader);
+    if (!reader.exhausted() && !fixed::valid_scale(*scale)) {
+      return {ReadError::bad_scale, reader.position() - 8};
     }
-    if (actuator.can_id < 1 || actuator.can_id > 127 || duplicate ||
-        (actuator.direction != 1 && actuator.direction != -1) || actuator.torque_limit <= 0 ||
-        actuator.position_min >= actuator.position_max ||
-        !(actuator.no_load_speed_rad_s > 0.0f && actuator.no_load_speed_rad_s < 1e6f)) {
-      return fail(ReadError::bad_actuator, offset);
+  }
+  for (std::int16_t& value : body.moment_arm) value = reader.get<std::int16_t>();
+  for (std::int16_t& value : body.stiffness) value = reader.get<std::int16_t>();
+  for (std::int32_t& value : body.bias) value = reader.get<std::int32_t>();
+  for (fixed::Requantizer* requantizer :
+       {&body.extension, &body.stretch, &body.tension, &body.torque}) {
+    *requantizer = get_requantizer(reader);
+    if (!reader.exhausted() && !fixed::valid_requantizer(*requantizer)) {
+      return {ReadError::bad_requantizer, reader.position() - 8};
+    }
+  }
+  if (reader.exhausted()) return {ReadError::bad_layout, offset};
+  return {};
+}
+
+}  // namespace detail
+
+// Reads and checks a whole file, in the writer's stages: the envelope (magic, size, CRC,
+// version, flags, signature), then, only from the checked region before the CRC, the header,
+// the actuators, each layer and the body, and that the fields end at the CRC. `verifier`: when
+// given, the file must carry a signature that it accepts. On any error `out` holds no usable
+// controller.
+inline ReadResult read_weights(std::span<const std::uint8_t> file,
+                               const SignatureVerifier* verifier, fixed::ControllerWeights& out) {
+  out = fixed::ControllerWeights{};  // parsed in place: the firmware's stack is small
+  ReadResult result;
+  const auto fail = [&](const detail::ReadProblem& problem) {
+    out = fixed::ControllerWeights{};
+    result.error = problem.error;
+    result.offset = std::uint32_t(problem.offset);
+    return result;
+  };
+  std::size_t crc_offset = 0;
+  if (const detail::ReadProblem problem =
+          detail::read_envelope(file, verifier, result, crc_offset)) {
+    return fail(problem);
+  }
+  fixed::ControllerWeights& weights = out;
+  weights.format_version = result.version;
+  util::LittleEndianReader reader(file.first(crc_offset));
+  if (const detail::ReadProblem problem = detail::read_header(reader, weights))
+    return fail(problem);
+  for (std::size_t joint = 0; joint < weights.actuators.size(); ++joint) {
+    if (const detail::ReadProblem problem = detail::read_actuator(reader, weights, joint)) {
+      return fail(problem);
     }
   }
   int previous_outputs = weights.input_count;
   for (int index = 0; index < weights.layer_count; ++index) {
-    const std::size_t offset = reader.position();
-    fixed::QuantizedLayer& layer = weights.layers[std::size_t(index)];
-    layer.inputs = reader.get<std::uint16_t>();
-    layer.outputs = reader.get<std::uint16_t>();
-    const bool last = index + 1 == weights.layer_count;
-    if (reader.exhausted()) return fail(ReadError::bad_layout, offset);
-    if (layer.inputs != previous_outputs || layer.outputs < 1 ||
-        layer.outputs > fixed::kMaxLayerWidth ||
-        (last && layer.outputs != weights.output_count())) {
-      return fail(ReadError::bad_shape, offset);
+    if (const detail::ReadProblem problem =
+            detail::read_layer(reader, weights, index, previous_outputs)) {
+      return fail(problem);
     }
-    previous_outputs = layer.outputs;
-    const auto activation = reader.get<std::uint8_t>();
-    if (activation > std::uint8_t(fixed::LayerActivation::tanh)) {
-      return fail(ReadError::bad_activation, offset + 4);
-    }
-    layer.activation = fixed::LayerActivation(activation);
-    for (int pad = 0; pad < 3; ++pad) {
-      if (reader.get<std::uint8_t>() != 0) return fail(ReadError::bad_layout, offset + 5);
-    }
-    layer.weight_scale = detail::get_scale(reader);
-    layer.output_scale = detail::get_scale(reader);
-    if (!fixed::valid_scale(layer.weight_scale) || !fixed::valid_scale(layer.output_scale)) {
-      return fail(ReadError::bad_scale, offset + 8);
-    }
-    layer.requantizer = detail::get_requantizer(reader);
-    if (!fixed::valid_requantizer(layer.requantizer)) {
-      return fail(ReadError::bad_requantizer, offset + 24);
-    }
-    for (std::size_t item = 0; item < std::size_t(layer.outputs) * layer.inputs; ++item) {
-      layer.weights[item] = reader.get<std::int16_t>();
-    }
-    for (std::size_t item = 0; item < layer.outputs; ++item) {
-      layer.bias[item] = reader.get<std::int32_t>();
-    }
-    if (reader.exhausted()) return fail(ReadError::bad_layout, reader.position());
+    previous_outputs = weights.layers[std::size_t(index)].outputs;
   }
   if (weights.has_body()) {
-    const std::size_t offset = reader.position();
-    fixed::QuantizedBody& body = weights.body;
-    for (fixed::TensorScale* scale : {&body.moment_arm_scale, &body.stiffness_scale,
-                                      &body.extension_scale, &body.stretch_scale,
-                                      &body.force_scale}) {
-      *scale = detail::get_scale(reader);
-      if (!reader.exhausted() && !fixed::valid_scale(*scale)) {
-        return fail(ReadError::bad_scale, reader.position() - 8);
-      }
+    if (const detail::ReadProblem problem = detail::read_body(reader, weights.body)) {
+      return fail(problem);
     }
-    for (std::int16_t& value : body.moment_arm) value = reader.get<std::int16_t>();
-    for (std::int16_t& value : body.stiffness) value = reader.get<std::int16_t>();
-    for (std::int32_t& value : body.bias) value = reader.get<std::int32_t>();
-    for (fixed::Requantizer* requantizer :
-         {&body.extension, &body.stretch, &body.tension, &body.torque}) {
-      *requantizer = detail::get_requantizer(reader);
-      if (!reader.exhausted() && !fixed::valid_requantizer(*requantizer)) {
-        return fail(ReadError::bad_requantizer, reader.position() - 8);
-      }
-    }
-    if (reader.exhausted()) return fail(ReadError::bad_layout, offset);
   }
   if (reader.exhausted() || reader.position() != crc_offset) {
-    return fail(ReadError::bad_layout, reader.position());
+    return fail({ReadError::bad_layout, reader.position()});
   }
   // The network's output feeds the torque stage directly (direct) or as muscle force.
   const fixed::TensorScale& output_scale =
       weights.layers[std::size_t(weights.layer_count - 1)].output_scale;
   if (output_scale != (weights.has_body() ? weights.body.force_scale : weights.torque_scale)) {
-    return fail(ReadError::bad_scale, kHeaderSize);
+    return fail({ReadError::bad_scale, kHeaderSize});
   }
   return result;
 }

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <random>
+#include <span>
+#include <vector>
 
 #include "shared/fixed/controller_weights.h"
+#include "shared/util/crc32.h"
 #include "shared/weights/weights_file.h"
 
 namespace ep::test {
@@ -108,6 +111,16 @@ inline std::vector<std::uint8_t> encode(const fixed::ControllerWeights& weights,
   std::vector<std::uint8_t> bytes(weights::encoded_size(weights, is_signed));
   if (weights::write_weights(weights, is_signed, bytes) != bytes.size()) bytes.clear();
   return bytes;
+}
+
+// Writes the CRC of an unsigned file's bytes again after a test edited them, so that the edit,
+// not the checksum, is what the reader finds.
+inline void reseal(std::vector<std::uint8_t>& bytes) {
+  const std::size_t crc_offset = bytes.size() - weights::kCrcSize;
+  const std::uint32_t crc = util::crc32(std::span(bytes).first(crc_offset));
+  for (std::size_t byte = 0; byte < weights::kCrcSize; ++byte) {
+    bytes[crc_offset + byte] = std::uint8_t(crc >> (8 * byte));
+  }
 }
 
 }  // namespace ep::test

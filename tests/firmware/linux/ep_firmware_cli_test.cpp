@@ -10,6 +10,7 @@
 
 #include "shared/weights/weights_file.h"
 #include "tests/support/constant_torque_weights.h"
+#include "tests/support/random_weights.h"
 #include "tests/support/run_ep.h"
 #include "tests/support/temporary_directory.h"
 
@@ -79,7 +80,8 @@ TEST_F(EpFirmwareCli, RefusesAVersionOneActuatorsFileAndSaysWhy) {
 
 TEST_F(EpFirmwareCli, RefusesAFormatOneWeightsFileNamingTheVersion) {
   std::vector<std::uint8_t> old = weights_bytes_;
-  old[8] = 1;  // the version field; the CRC then fails too, but the version is checked first
+  old[8] = 1;  // the version field, and the CRC of a file written as version 1
+  test::reseal(old);
   weights_path_ = write_weights(old);
   const test::ProgramRun result = run(std::string(kHeader) + "}");
   EXPECT_EQ(result.exit_code, 2) << result.error;

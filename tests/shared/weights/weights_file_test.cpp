@@ -23,12 +23,6 @@ ReadResult read(const std::vector<std::uint8_t>& bytes, const SignatureVerifier*
 }
 
 // Recomputes the CRC of an unsigned file after a test edited its fields.
-void reseal(std::vector<std::uint8_t>& bytes) {
-  const std::size_t crc_offset = bytes.size() - kCrcSize;
-  const std::uint32_t crc = util::crc32(std::span(bytes).first(crc_offset));
-  for (std::size_t byte = 0; byte < 4; ++byte) bytes[crc_offset + byte] = std::uint8_t(crc >> (8 * byte));
-}
-
 void expect_same(const ControllerWeights& a, const ControllerWeights& b) {
   EXPECT_EQ(test::encode(a), test::encode(b));
 }
@@ -90,26 +84,44 @@ TEST(WeightsFile, NamesTheProblemOfABadHeader) {
     return read(bytes, nullptr, weights).error;
   };
   EXPECT_EQ(error_after([](auto& b) { b[1] = 'X'; }), ReadError::bad_magic);
-  EXPECT_EQ(error_after([](auto& b) { b[8] = 3; reseal(b); }), ReadError::unsupported_version);
-  EXPECT_EQ(error_after([](auto& b) { b[10] = 0x04; reseal(b); }), ReadError::unknown_flags);
+  EXPECT_EQ(error_after([](auto& b) { b[8] = 3; test::reseal(b); }), ReadError::unsupported_version);
+  EXPECT_EQ(error_after([](auto& b) { b[10] = 0x04; test::reseal(b); }), ReadError::unknown_flags);
   EXPECT_EQ(error_after([](auto& b) { b.push_back(0); }), ReadError::trailing_bytes);
   EXPECT_EQ(error_after([](auto& b) { b[200] ^= 0xFF; }), ReadError::bad_crc);
-  EXPECT_EQ(error_after([](auto& b) { b[16] = 7; reseal(b); }), ReadError::bad_mode);
-  EXPECT_EQ(error_after([](auto& b) { b[17] = 5; reseal(b); }), ReadError::bad_shape);
-  EXPECT_EQ(error_after([](auto& b) { b[18] = 11; reseal(b); }), ReadError::bad_shape);
-  EXPECT_EQ(error_after([](auto& b) { b[19] = 4; reseal(b); }), ReadError::bad_shape);
-  EXPECT_EQ(error_after([](auto& b) { b[20] = 1; b[21] = 0; b[22] = 0; b[23] = 0; reseal(b); }),
+  EXPECT_EQ(error_after([](auto& b) { b[16] = 7; test::reseal(b); }), ReadError::bad_mode);
+  EXPECT_EQ(error_after([](auto& b) { b[17] = 5; test::reseal(b); }), ReadError::bad_shape);
+  EXPECT_EQ(error_after([](auto& b) { b[18] = 11; test::reseal(b); }), ReadError::bad_shape);
+  EXPECT_EQ(error_after([](auto& b) { b[19] = 4; test::reseal(b); }), ReadError::bad_shape);
+  EXPECT_EQ(error_after([](auto& b) { b[20] = 1; b[21] = 0; b[22] = 0; b[23] = 0; test::reseal(b); }),
             ReadError::bad_control_period);
-  EXPECT_EQ(error_after([](auto& b) { b[88] = 0; b[89] = 0; reseal(b); }), ReadError::bad_scale);
-  EXPECT_EQ(error_after([](auto& b) { b[104 + kActuatorSize] = b[104]; reseal(b); }),
+  EXPECT_EQ(error_after([](auto& b) { b[88] = 0; b[89] = 0; test::reseal(b); }), ReadError::bad_scale);
+  EXPECT_EQ(error_after([](auto& b) { b[104 + kActuatorSize] = b[104]; test::reseal(b); }),
             ReadError::bad_actuator);  // duplicate CAN id
-  EXPECT_EQ(error_after([](auto& b) { b[105] = 0; reseal(b); }), ReadError::bad_actuator);
+  EXPECT_EQ(error_after([](auto& b) { b[105] = 0; test::reseal(b); }), ReadError::bad_actuator);
   // The no-load speed (f32 at byte 8 of an actuator): zero, negative or NaN is refused.
-  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0); reseal(b); }),
+  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0); test::reseal(b); }),
             ReadError::bad_actuator);
-  EXPECT_EQ(error_after([](auto& b) { b[115] |= 0x80; reseal(b); }), ReadError::bad_actuator);
-  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0xFF); reseal(b); }),
+  EXPECT_EQ(error_after([](auto& b) { b[115] |= 0x80; test::reseal(b); }), ReadError::bad_actuator);
+  EXPECT_EQ(error_after([](auto& b) { std::fill_n(b.begin() + 112, 4, 0xFF); test::reseal(b); }),
             ReadError::bad_actuator);
+}
+
+TEST(WeightsFile, AFlippedBitInTheVersionIsCorruptionNotAnotherFormat) {
+  std::mt19937_64 random(6);
+  std::vector<std::uint8_t> bytes =
+      test::encode(test::random_weights(random, test::kPhysical, {1}));
+  for (const std::size_t position : {std::size_t(8), std::size_t(9)}) {
+    for (int bit = 0; bit < 8; ++bit) {
+      std::vector<std::uint8_t> flipped = bytes;
+      flipped[position] ^= std::uint8_t(1u << bit);
+      ControllerWeights weights;
+      const ReadResult result = read(flipped, nullptr, weights);
+      EXPECT_EQ(result.error, ReadError::bad_crc) << "byte " << position << " bit " << bit;
+      std::array<char, 160> text{};
+      describe_read_result(result, text);
+      EXPECT_NE(std::string(text.data()).find("corrupted"), std::string::npos) << text.data();
+    }
+  }
 }
 
 TEST(WeightsFile, AFormatOneFileIsRefusedWithItsVersionNamed) {
@@ -117,7 +129,7 @@ TEST(WeightsFile, AFormatOneFileIsRefusedWithItsVersionNamed) {
   std::vector<std::uint8_t> bytes =
       test::encode(test::random_weights(random, test::kPhysical, {1}));
   bytes[8] = 1;
-  reseal(bytes);
+  test::reseal(bytes);
   ControllerWeights weights;
   const ReadResult result = read(bytes, nullptr, weights);
   EXPECT_EQ(result.error, ReadError::unsupported_version);
@@ -136,7 +148,7 @@ TEST(WeightsFile, NamesTheProblemOfABadLayer) {
   auto error_after = [&](std::size_t offset, std::uint8_t value) {
     std::vector<std::uint8_t> bytes = good;
     bytes[offset] = value;
-    reseal(bytes);
+    test::reseal(bytes);
     return read(bytes, nullptr, weights).error;
   };
   const std::size_t layer = kHeaderSize;
@@ -202,7 +214,7 @@ TEST(WeightsFile, FailedReadsLeaveNoUsableController) {
   std::vector<std::uint8_t> bytes =
       test::encode(test::random_weights(random, test::kPhysical, {4}));
   bytes[kHeaderSize + 4] = 9;
-  reseal(bytes);
+  test::reseal(bytes);
   ControllerWeights weights = test::random_weights(random, test::kDirect, {2});
   EXPECT_FALSE(read(bytes, nullptr, weights).ok());
   EXPECT_EQ(weights.layer_count, 0);
