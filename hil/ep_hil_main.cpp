@@ -13,6 +13,7 @@
 
 #include "hil/harness/hil_run.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 
@@ -162,7 +163,10 @@ std::optional<Request> parse_request(int argc, char** argv) {
   setup.firmware_path = default_firmware(argv[0]);
   if (const std::string* value = parsed.value("firmware")) setup.firmware_path = *value;
   if (parsed.has_flag("firmware-elsewhere")) setup.firmware_path.clear();
-  if (const std::string* value = parsed.value("out")) out_dir = *value;
+  if (const std::string* value = parsed.value("out")) {
+    ep::require_output_folder("--out", *value);
+    out_dir = *value;
+  }
   setup.dds_domain = int(parsed.integer("dds-domain"));
   if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
   setup.frame_wait_ms = int(parsed.integer("frame-wait-ms"));

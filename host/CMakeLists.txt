@@ -29,7 +29,7 @@ endfunction()
 
 ep_host_add(NAME common
   SOURCES common/atomic_file.cpp common/candump_file.cpp common/candump_log.cpp
-          common/file_hash.cpp common/json_file.cpp common/number_text.cpp
+          common/file_hash.cpp common/file_paths.cpp common/json_file.cpp common/number_text.cpp
   PUBLIC nlohmann_json::nlohmann_json)
 ep_host_add(NAME config
   SOURCES config/command_line.cpp config/settings.cpp config/toml_config.cpp

@@ -4,6 +4,7 @@
 
 #include "host/cli/commands.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/design/design_file.h"
@@ -36,6 +37,7 @@ int run_body(std::span<const std::string> arguments) {
   const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
+  if (parsed.given("svg")) require_output_file("--svg", parsed.text("svg"));
   const DesignFile file = load_design_file(parsed.positional[0]);
   if (!file.design.body) {
     throw InputError("'" + file.path.string() + "' is a " +

@@ -9,6 +9,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/default_model.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -84,6 +85,7 @@ int run_calibration_plan(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::filesystem::path out = parsed.required("out", "PLAN.json");
+  require_output_file("--out", out);
   const DesignFile file = load_design_file(parsed.positional[0]);
   if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
     throw InputError(

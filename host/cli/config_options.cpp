@@ -35,7 +35,7 @@ RunConfig run_config_from_options(const ParsedCommandLine& parsed,
                                   std::span<const SettingAlias> aliases) {
   RunConfig config = default_run_config();
   if (const std::string* path = parsed.value("config")) {
-    apply_config_json(config, read_toml_config(*path), "config '" + *path + "'");
+    apply_config_json(config, read_toml_config(*path, "config file"), "config '" + *path + "'");
     resolve_files(config, std::filesystem::path(*path).parent_path());
   }
   for (const SettingAlias& alias : aliases) {

@@ -10,6 +10,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -225,6 +226,7 @@ EvalRequest eval_request(const ParsedCommandLine& parsed) {
   request.episode_count = std::uint64_t(parsed.integer("episodes"));
   request.threads = int(parsed.integer("threads"));
   request.record_path = parsed.value("record");
+  if (request.record_path) require_output_file("--record", *request.record_path);
   if (request.record_path && request.episode_count > 1) {
     throw InputError("option '--record' records one episode; drop --episodes");
   }

@@ -7,6 +7,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -167,6 +168,7 @@ int run_export(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::string& out = parsed.required("out", "DIR");
+  require_output_folder("--out", out);
   ExportOptions options;
   const std::string mode = parsed.text("mode");
   if (mode == "physical") {

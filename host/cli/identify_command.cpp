@@ -13,6 +13,7 @@
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -119,10 +120,7 @@ int run_identify(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::filesystem::path out = parsed.required("out", "DIR");
-  std::error_code error_code;
-  if (std::filesystem::exists(out, error_code) && !std::filesystem::is_directory(out, error_code)) {
-    throw InputError("--out '" + out.string() + "' is a file, not a folder");
-  }
+  require_output_folder("--out", out);
   const DesignFile file = load_design_file(parsed.required("design", "DESIGN.json"));
   if (!file.design.body || file.config.episode.muscles != MuscleRealization::physical) {
     throw InputError(
@@ -207,7 +205,7 @@ int run_identify(std::span<const std::string> arguments) {
       {"quantities", quantities},
       {"lumped_stiffness", lumped},
       {"wall_s", elapsed_s()}};
-  std::filesystem::create_directories(out);
+  make_output_folder("--out", out);
   write_file_atomically(out / "robot.toml", "# The robot identified by " + command + "\n" +
                                                 variations_toml(result.variations));
   write_file_atomically(out / "identify.json", report.dump(2) + "\n");

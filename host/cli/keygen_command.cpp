@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "host/cli/commands.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/weights/signing.h"
@@ -34,9 +35,7 @@ int run_keygen(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::string& out = parsed.required("out", "DIR");
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error) throw InputError("cannot create '" + out + "': " + error.message());
+  make_output_folder("--out", out);
   const KeyPairFiles files = generate_key_pair(out);
   std::printf("secret key: %s (keep it private)\npublic key: %s\nfingerprint: %s\n",
               files.secret_key.string().c_str(), files.public_key.string().c_str(),

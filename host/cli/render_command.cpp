@@ -5,6 +5,7 @@
 #include <string>
 
 #include "host/cli/commands.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/config/settings.h"
@@ -55,6 +56,7 @@ int run_render(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::string& out = parsed.required("out", "FILE.gif, FILE.mp4 or FILE.png");
+  require_output_file("--out", out);
   const bool snapshot = render::video_format_for(out) == render::VideoFormat::png;
 
   DesignFile file = load_design_file(parsed.positional[0]);

@@ -18,6 +18,7 @@
 #include "host/cli/stop_signal.h"
 #include "host/cli/training_progress.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -93,6 +94,7 @@ int run_retune(std::span<const std::string> arguments) {
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
   const std::filesystem::path out = parsed.required("out", "DIR");
+  require_output_folder("--out", out);
   retune::RobotAsBuiltSource source;
   if (parsed.given("variations")) source.variations = parsed.text("variations");
   if (parsed.given("measured")) source.measured = parsed.text("measured");
@@ -114,7 +116,7 @@ int run_retune(std::span<const std::string> arguments) {
 
   const RunConfig judging = judging_config(base, parsed);
   const RobotModel judging_robot = load_design_model(file, judging);
-  std::filesystem::create_directories(out);
+  make_output_folder("--out", out);
   const std::filesystem::path robot_file = std::filesystem::absolute(out / "robot.toml");
   const RunConfig config = retune::retune_training_config(
       base, file, robot_file, int(parsed.integer("iterations")), parsed.settings);

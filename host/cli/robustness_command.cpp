@@ -9,6 +9,7 @@
 #include "host/cli/config_options.h"
 #include "host/cli/default_model.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
 #include "host/config/command_line.h"
@@ -93,7 +94,7 @@ std::string command_text(std::span<const std::string> arguments) {
 void write_outputs(const std::filesystem::path& folder, const nlohmann::json& document,
                    const experiment::RobustnessResult& result, const DesignFile& file,
                    const std::string& command) {
-  std::filesystem::create_directories(folder);
+  make_output_folder("--out", folder);
   for (const experiment::ParameterSweep& sweep : result.parameters) {
     write_file_atomically(folder / report::parameter_sweep_file_name(sweep),
                           report::parameter_sweep_svg(sweep, result.success_distance_m));
@@ -111,6 +112,7 @@ int run_robustness(std::span<const std::string> arguments) {
   const std::optional<ParsedCommandLine> command_line = parse_command(kCommand, arguments);
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;
+  if (parsed.given("out")) require_output_folder("--out", parsed.text("out"));
   const DesignFile file = load_design_file(parsed.positional[0]);
   RunConfig design_config = file.config;
   for (const auto& [key, text] : parsed.settings) apply_setting_text(design_config, key, text);

@@ -10,6 +10,7 @@
 #include "host/cli/default_model.h"
 #include "host/cli/progress.h"
 #include "host/cli/stop_signal.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/experiment/sweep_runner.h"
@@ -78,6 +79,7 @@ SweepRequest sweep_request(const ParsedCommandLine& parsed) {
   request.kind = experiment::parse_experiment(parsed.required("experiment", "A|C"));
   request.protocol = experiment::parse_protocol(parsed.required("protocol", "reduced|full"));
   request.folder = parsed.required("out", "DIR");
+  require_output_folder("--out", request.folder);
   // 0: the protocol's.
   request.seeds = parsed.given("seeds") ? int(parsed.integer("seeds")) : 0;
   request.iterations = parsed.given("iterations") ? int(parsed.integer("iterations")) : 0;

@@ -12,6 +12,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/stop_signal.h"
 #include "host/common/atomic_file.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/telemetry/telemetry_subscriber.h"
@@ -143,6 +144,7 @@ int run_telemetry(std::span<const std::string> arguments) {
   if (parsed.given("timeout")) timeout_s = parsed.real("timeout");
   std::unique_ptr<AtomicFile> csv;
   if (const std::string* path = parsed.value("csv")) {
+    require_output_file("--csv", *path);
     csv = std::make_unique<AtomicFile>(*path);
     csv->append(csv_header());
   }

@@ -10,6 +10,7 @@
 #include "host/cli/progress.h"
 #include "host/cli/stop_signal.h"
 #include "host/cli/training_progress.h"
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
 #include "host/design/design.h"
@@ -138,6 +139,7 @@ int run_train(std::span<const std::string> arguments) {
   const RunConfig config = run_config_from_options(parsed, kAliases);
   const std::uint64_t seed = std::uint64_t(parsed.integer("seed"));
   const std::string& out = parsed.required("out", "DIR (or --resume DIR)");
+  require_output_folder("--out", out);
   const std::filesystem::path model =
       parsed.value("model") ? std::filesystem::path(*parsed.value("model")) : default_model_path();
   return train(train::TrainingRun::start(out, config, model, seed, primary), threads, primary);

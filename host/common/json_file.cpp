@@ -2,11 +2,13 @@
 
 #include <fstream>
 
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 
 namespace ep {
 
 nlohmann::json read_json_file(const std::filesystem::path& path) {
+  require_input_file("JSON file", path);
   std::ifstream stream(path);
   if (!stream) throw InputError("cannot read '" + path.string() + "'");
   try {

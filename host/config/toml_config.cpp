@@ -1,3 +1,4 @@
+#include "host/common/file_paths.h"
 #include "host/config/toml_config.h"
 
 #include <sstream>
@@ -30,17 +31,15 @@ nlohmann::json to_json(const toml::node& node, const std::string& where) {
 
 }  // namespace
 
-nlohmann::json read_toml_config(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError("config '" + path.string() + "' does not exist or is not a file");
-  }
+nlohmann::json read_toml_config(const std::filesystem::path& path, std::string_view what) {
+  require_input_file(what, path);
   // Debian builds toml++ with exceptions: a syntax error arrives as toml::parse_error.
   try {
     const toml::table table = toml::parse_file(path.string());
     return to_json(table, "");
   } catch (const toml::parse_error& error) {
     std::ostringstream message;
-    message << "config '" << path.string() << "' is not valid TOML (line "
+    message << what << " '" << path.string() << "' is not valid TOML (line "
             << error.source().begin.line << ", column " << error.source().begin.column
             << "): " << error.description();
     throw InputError(message.str());

@@ -10,12 +10,14 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
 namespace ep {
 
-// Parses the TOML file; throws InputError with the file, line and column of a syntax error.
-nlohmann::json read_toml_config(const std::filesystem::path& path);
+// Parses the TOML file; throws InputError naming it as `what` ("config file", "variations
+// file") when it is missing, and with its line and column for a syntax error.
+nlohmann::json read_toml_config(const std::filesystem::path& path, std::string_view what);
 
 }  // namespace ep

@@ -190,7 +190,7 @@ MeasuredMuscles read_measured(const json& value, std::string_view path) {
 }  // namespace
 
 RobotVariations read_variations_file(const std::filesystem::path& path) {
-  return read_variations_document(read_toml_config(path), path.string());
+  return read_variations_document(read_toml_config(path, "variations file"), path.string());
 }
 
 RobotVariations read_variations_document(const json& document, std::string_view path) {

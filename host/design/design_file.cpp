@@ -1,3 +1,4 @@
+#include "host/common/file_paths.h"
 #include "host/design/design_file.h"
 
 #include <cmath>
@@ -111,6 +112,7 @@ class Reader {
 };
 
 json parse_json_file(const std::filesystem::path& path) {
+  require_input_file("design file", path);
   std::ifstream stream(path);
   if (!stream) throw InputError("design '" + path.string() + "' cannot be opened");
   json document = json::parse(stream, nullptr, /*allow_exceptions=*/false);

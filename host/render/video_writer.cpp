@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 
 namespace ep::render {
@@ -38,12 +39,7 @@ VideoFormat video_format_for(const std::filesystem::path& path) {
 
 void check_video_output(const std::filesystem::path& path) {
   video_format_for(path);
-  const std::filesystem::path folder =
-      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(folder)) {
-    throw InputError("cannot write '" + path.string() + "': folder '" + folder.string() +
-                     "' does not exist");
-  }
+  require_output_file("the clip", path);
   if (!ffmpeg_available()) {
     throw InputError(
         "ep render needs ffmpeg (Debian package ffmpeg; "

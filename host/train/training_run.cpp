@@ -90,7 +90,7 @@ TrainingRun TrainingRun::start(const std::filesystem::path& folder, const RunCon
   }
   if (variations != "none") {
     variations = std::filesystem::absolute(variations).lexically_normal().string();
-    run.variations_document_ = read_toml_config(variations);
+    run.variations_document_ = read_toml_config(variations, "variations file");
     run.variations_ = read_variations_document(run.variations_document_, variations);
   }
   std::string& start = run.config_.train.initial_design;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 
 namespace ep {
@@ -13,6 +14,7 @@ namespace {
 // The file's bytes, at most one more than the largest weights file (which tells a larger file):
 // nothing larger is ever read into memory.
 std::vector<std::uint8_t> read_bounded(const std::filesystem::path& path) {
+  require_input_file("weights file", path);
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError("cannot read weights file '" + path.string() + "'");
   std::vector<std::uint8_t> bytes(weights::kMaxFileSize + 1);

@@ -1,5 +1,9 @@
 // The `ep` program as users and scripts call it: output, JSON fields, exit codes, --help.
 
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +126,48 @@ TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
         << item.arguments << " printed: " << run.error;
     EXPECT_EQ(run.error.rfind("ep: error: ", 0), 0u) << run.error;
   }
+}
+
+// Every command checks the files it names before any work (host/common/file_paths.h): a file
+// where a folder must be, a path whose folders do not exist, a folder where a file must be.
+TEST(EpCli, OutputsAndInputsAreCheckedBeforeAnyWork) {
+  test::TemporaryDirectory directory;
+  const std::string file = directory.write("afile", "not a folder").string();
+  const std::string folder = directory.path().string();
+  const std::string missing = (directory.path() / "no" / "such" / "x").string();
+  const std::string trained = test::trained_design_path().string();
+  struct Case {
+    std::string arguments;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"robustness " + trained + " --robots 1 --points 2 --postures 1 --out " + file,
+       "--out '" + file + "' is a file, not a folder"},
+      {"robustness " + trained + " --robots 1 --points 2 --postures 1 --out " + missing,
+       "does not exist (only the last folder of the path is created)"},
+      {"retune " + trained + " --variations " +
+           (test::source_dir() / "models/variations/default.toml").string() + " --out " + file,
+       "--out '" + file + "' is a file, not a folder"},
+      {"export " + trained + " --out " + file, "--out '" + file + "' is a file, not a folder"},
+      {"train --out " + missing + " --iterations 1", "its folder"},
+      {"render " + trained + " --out " + file + "/x.png", "'" + file + "' is a file, not a folder"},
+      {"eval " + trained + " --record " + folder, "is a folder, not a file"},
+      {"eval " + trained + " --variations nope.toml", "variations file 'nope.toml' does not exist"},
+      {"eval " + folder, "is a folder, not a design file"},
+      {"inspect " + folder, "is a folder, not a weights file"},
+      {"eval " + trained + " --seed --episodes 2", "option '--seed' needs a value"},
+      {"eval " + trained + " --seed 99999999999999999999",
+       "option '--seed' is out of range: 99999999999999999999 is not in [0, 2^53]"},
+  };
+  for (const Case& item : cases) {
+    const ProgramRun run = run_ep(item.arguments);
+    EXPECT_EQ(run.exit_code, 2) << item.arguments;
+    EXPECT_NE(run.error.find(item.expected), std::string::npos)
+        << item.arguments << " printed: " << run.error;
+    // Refused before any walk: no progress line, nothing written.
+    EXPECT_EQ(run.error.find("done"), std::string::npos) << item.arguments << ": " << run.error;
+  }
+  EXPECT_FALSE(std::filesystem::exists(directory.path() / "no"));
 }
 
 TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile) {

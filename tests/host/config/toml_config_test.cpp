@@ -16,7 +16,9 @@ TEST(TomlConfig, ShippedPaperConfigRestoresThePapersReward) {
   RunConfig config = default_run_config();
   EXPECT_GT(config.reward.torque_weight, 0.0);  // the default adds the thermal term
   apply_config_json(
-      config, read_toml_config(test::source_dir() / "models" / "configs" / "paper_reward.toml"),
+      config,
+      read_toml_config(test::source_dir() / "models" / "configs" / "paper_reward.toml",
+                       "config file"),
       "paper_reward.toml");
   EXPECT_EQ(config.reward.torque_weight, 0.0);
   EXPECT_EQ(config.search.active_force_weight_n, 200.0);
@@ -31,7 +33,7 @@ TEST(TomlConfig, TablesArraysAndScalarsBecomeSettings) {
                                     "initial_angle_max_rad = [0.1, 0.1, 0.1, 0.2, 0.2, 0.2]\n"
                                     "[controller]\nhidden = [4, 4]\n[reward]\nalpha = 0.5\n");
   RunConfig config = default_run_config();
-  apply_config_json(config, read_toml_config(path), "run.toml");
+  apply_config_json(config, read_toml_config(path, "config file"), "run.toml");
   EXPECT_EQ(config.episode.control_steps, 77);
   EXPECT_EQ(config.episode.muscles, MuscleRealization::emulated);
   EXPECT_EQ(config.episode.initial_angle_max_rad[4], 0.2);
@@ -43,7 +45,7 @@ TEST(TomlConfig, SyntaxErrorNamesFileAndLine) {
   test::TemporaryDirectory directory;
   const auto path = directory.write("broken.toml", "[reward]\nalpha = = 3\n");
   try {
-    read_toml_config(path);
+    read_toml_config(path, "config file");
     FAIL();
   } catch (const InputError& error) {
     const std::string message = error.what();
@@ -52,8 +54,19 @@ TEST(TomlConfig, SyntaxErrorNamesFileAndLine) {
   }
 }
 
-TEST(TomlConfig, MissingFileIsAnInputError) {
-  EXPECT_THROW(read_toml_config("/nonexistent/config.toml"), InputError);
+TEST(TomlConfig, AMissingFileOrAFolderIsNamedForWhatItShouldHaveBeen) {
+  test::TemporaryDirectory directory;
+  for (const auto& [path, expected] :
+       {std::pair<std::string, std::string>{
+            "/nonexistent/nope.toml", "variations file '/nonexistent/nope.toml' does not exist"},
+        {directory.path().string(), "' is a folder, not a variations file"}}) {
+    try {
+      read_toml_config(path, "variations file");
+      ADD_FAILURE() << path;
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+    }
+  }
 }
 
 }  // namespace
