@@ -68,7 +68,7 @@ constexpr ep::cli::OptionSpec kOptions[] = {
     flag_option("json", "Print one JSON object instead of the summary."),
 };
 
-constexpr ep::cli::CommandSpec kCommand{"hil", kUsage, kOptions, false, 0};
+constexpr ep::cli::CommandSpec kCommand{"hil", kUsage, kOptions, {}, 0};
 
 std::filesystem::path default_firmware(const char* argv0) {
   std::error_code error;

@@ -27,7 +27,7 @@ constexpr CommandSpec kCommand{
     "Prints an embodied design's body: the moment-arm matrix R (10 muscles x hip, knee,\n"
     "ankle [m]) and K = diag(k), as the paper's Eq. (21), with each muscle's b.\n",
     kOptions,
-    false,
+    {},
     1,
     "one design file"};
 

@@ -50,7 +50,7 @@ constexpr CommandSpec kCommand{
     "check. Play it with ep-firmware --calibrate PLAN.json, record the bus with candump -L, and\n"
     "fit the model with ep identify.\n",
     kOptions,
-    false,
+    {},
     1,
     "one design file"};
 

@@ -77,7 +77,7 @@ constexpr CommandSpec kCommand{
     "episode's own figures (and with --variations its robot). A design that names the hash of\n"
     "its model is refused on any other model.\n",
     kOptions,
-    true,
+    kJudgingSettingGroups,
     1,
     "one design file"};
 

@@ -88,7 +88,7 @@ constexpr CommandSpec kCommand{
     "float distance walked in closed loop. A missed target or a body that cannot be built\n"
     "within the limits refuses the export (exit 2) and writes nothing.\n",
     kOptions,
-    false,
+    {},
     1,
     "one design file"};
 

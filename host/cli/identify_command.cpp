@@ -76,7 +76,7 @@ constexpr CommandSpec kCommand{
     "anything is written. Without --loaded (or --leg-mass-kg) the absolute scale of each\n"
     "joint comes from the prior alone; identify.json says so.\n",
     kOptions,
-    false,
+    {},
     1,
     "one stand recording"};
 

@@ -30,7 +30,7 @@ constexpr CommandSpec kCommand{
     "shape, and with --key the Ed25519 signature) and prints what it holds. Exit 0 when it\n"
     "verifies, 2 when it does not (the message names the problem and the byte).\n",
     kOptions,
-    false,
+    {},
     1,
     "one weights file"};
 

@@ -24,7 +24,7 @@ constexpr CommandSpec kCommand{
     "differently signed weights (ep inspect --key checks a file the same way). Existing\n"
     "keys are never overwritten.\n",
     kOptions,
-    false,
+    {},
     0,
     ""};
 

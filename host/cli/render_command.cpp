@@ -45,7 +45,7 @@ constexpr CommandSpec kCommand{
     "on Mesa, no display), following the robot from the side; muscles are drawn between\n"
     "their sites, orange by stiffness (darker = stiffer). Prints the rendering rate.\n",
     kOptions,
-    true,
+    kJudgingSettingGroups,
     1,
     "one design file"};
 

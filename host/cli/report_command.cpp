@@ -34,7 +34,7 @@ constexpr CommandSpec kCommand{
     "sweeps, a folder of such folders (one per condition: sweeps of one experiment are then\n"
     "labelled by their paths and drawn side by side), or a robustness folder.\n",
     kOptions,
-    false,
+    {},
     1,
     "one folder"};
 

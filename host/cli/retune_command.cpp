@@ -74,7 +74,7 @@ constexpr CommandSpec kCommand{
     "value that is not a positive number, or a robot so far from the spec that it cannot stand\n"
     "are refused (exit 2) before anything is written.\n",
     kOptions,
-    true,
+    kRetrainingSettingGroups,
     1,
     "one design file"};
 

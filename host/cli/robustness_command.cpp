@@ -53,7 +53,7 @@ constexpr CommandSpec kCommand{
     "distance; (b) a Monte Carlo of robots with everything drawn at once. Prints the table\n"
     "and a progress line on stderr.\n",
     kOptions,
-    true,
+    kJudgingSettingGroups,
     1,
     "one design file"};
 

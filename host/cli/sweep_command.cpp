@@ -146,7 +146,7 @@ experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Prog
 
 int run_sweep(std::span<const std::string> arguments) {
   const std::string usage_text = usage();
-  const CommandSpec command{"sweep", usage_text, kOptions, true, 0};
+  const CommandSpec command{"sweep", usage_text, kOptions, kSweepSettingGroups, 0};
   const std::optional<ParsedCommandLine> command_line = parse_command(command, arguments);
   if (!command_line) return 0;
   const ParsedCommandLine& parsed = *command_line;

@@ -48,7 +48,7 @@ constexpr CommandSpec kCommand{
     "Ctrl-C.\n"
     "Exit status: 0 done, 2 bad input, 3 timed out before --count samples.\n",
     kOptions,
-    false,
+    {},
     0,
     ""};
 

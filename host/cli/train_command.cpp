@@ -110,7 +110,7 @@ constexpr CommandSpec kCommand{
     "--config it trains the shipped default: the single-neuron embodied controller. Each\n"
     "episode runs on a robot drawn from train.variations (default: the shipped\n"
     "models/variations/default.toml, a robot as it may be built; none: the model itself).\n",
-    kOptions, true, 0};
+    kOptions, kTrainingSettingGroups, 0};
 
 }  // namespace
 

@@ -12,6 +12,23 @@
 namespace ep::cli {
 namespace {
 
+// The group of a setting's key: "episode" of "episode.control_steps".
+std::string_view setting_group(std::string_view key) { return key.substr(0, key.find('.')); }
+
+bool in_groups(std::span<const std::string_view> groups, std::string_view key) {
+  return std::find(groups.begin(), groups.end(), setting_group(key)) != groups.end();
+}
+
+// "episode, reward and actuator".
+std::string groups_text(std::span<const std::string_view> groups) {
+  std::string text;
+  for (std::size_t index = 0; index < groups.size(); ++index) {
+    if (index > 0) text += index + 1 == groups.size() ? " and " : ", ";
+    text += groups[index];
+  }
+  return text;
+}
+
 bool is_setting(std::string_view name) {
   const auto infos = setting_infos();
   return std::any_of(infos.begin(), infos.end(),
@@ -20,9 +37,10 @@ bool is_setting(std::string_view name) {
 
 ParsedCommandLine parse_command_line(std::string_view command,
                                      std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options, bool accepts_settings,
-                                     bool& help);
-std::string options_help(std::span<const OptionSpec> options, bool accepts_settings);
+                                     std::span<const OptionSpec> options,
+                                     std::span<const std::string_view> setting_groups, bool& help);
+std::string options_help(std::span<const OptionSpec> options,
+                         std::span<const std::string_view> setting_groups);
 
 std::string see_help(std::string_view command) {
   return " (see 'ep " + std::string(command) + " --help')";
@@ -92,11 +110,11 @@ std::optional<ParsedCommandLine> parse_command(const CommandSpec& command,
                                                std::span<const std::string> arguments) {
   bool help = false;
   ParsedCommandLine parsed =
-      parse_command_line(command.name, arguments, command.options, command.accepts_settings, help);
+      parse_command_line(command.name, arguments, command.options, command.setting_groups, help);
   if (help) {
     std::fputs(std::string(command.usage).c_str(), stdout);
     std::fputs("\n", stdout);
-    std::fputs(options_help(command.options, command.accepts_settings).c_str(), stdout);
+    std::fputs(options_help(command.options, command.setting_groups).c_str(), stdout);
     return std::nullopt;
   }
   const int count = int(parsed.positional.size());
@@ -116,8 +134,8 @@ namespace {
 
 ParsedCommandLine parse_command_line(std::string_view command,
                                      std::span<const std::string> arguments,
-                                     std::span<const OptionSpec> options, bool accepts_settings,
-                                     bool& help) {
+                                     std::span<const OptionSpec> options,
+                                     std::span<const std::string_view> setting_groups, bool& help) {
   ParsedCommandLine parsed;
   parsed.command = std::string(command);
   parsed.options = options;
@@ -151,7 +169,7 @@ ParsedCommandLine parse_command_line(std::string_view command,
       const bool next_is_option =
           index + 1 < arguments.size() && arguments[index + 1].starts_with("--") &&
           (find_option(std::string_view(arguments[index + 1]).substr(2)) != options.end() ||
-           (accepts_settings && is_setting(std::string_view(arguments[index + 1]).substr(2))));
+           is_setting(std::string_view(arguments[index + 1]).substr(2)));
       if (index + 1 >= arguments.size() || next_is_option) {
         throw InputError("option '--" + name + "' needs a value" + see_help);
       }
@@ -173,7 +191,14 @@ ParsedCommandLine parse_command_line(std::string_view command,
         }
         parsed.values[name] = std::move(text);
       }
-    } else if (accepts_settings && is_setting(name)) {
+    } else if (is_setting(name)) {
+      if (!in_groups(setting_groups, name)) {
+        throw InputError("setting '--" + name + "' does not act on ep " + std::string(command) +
+                         (setting_groups.empty()
+                              ? " (it takes no settings)"
+                              : " (it takes the " + groups_text(setting_groups) + " settings)") +
+                         see_help);
+      }
       parsed.settings.emplace_back(name, take_value());
     } else {
       throw InputError("unknown option '--" + name + "'" + see_help);
@@ -182,18 +207,23 @@ ParsedCommandLine parse_command_line(std::string_view command,
   return parsed;
 }
 
-std::string options_help(std::span<const OptionSpec> options, bool accepts_settings) {
+std::string options_help(std::span<const OptionSpec> options,
+                         std::span<const std::string_view> setting_groups) {
   std::string out = "Options:\n";
   for (const OptionSpec& option : options) {
     util::write_option_help([&out](std::string_view piece) { out += piece; }, option);
   }
   out += "  -h, --help\n      Show this help.\n";
-  if (!accepts_settings) return out;
-  out +=
-      "\nSettings (override the design's config; per-joint settings take one number or a\n"
-      "list of 6 in the order hip_l knee_l ankle_l hip_r knee_r ankle_r, e.g. "
-      "\"[1,2,3,4,5,6]\"):\n";
+  if (setting_groups.empty()) return out;
+  out += "\n";
+  util::write_wrapped([&out](std::string_view piece) { out += piece; },
+                      "Settings (" + groups_text(setting_groups) +
+                          "; they override the design's or the config file's; per-joint settings "
+                          "take one number or a list of 6 in the order hip_l knee_l ankle_l hip_r "
+                          "knee_r ankle_r, e.g. \"[1,2,3,4,5,6]\"):",
+                      0, 96);
   for (const SettingInfo& info : setting_infos()) {
+    if (!in_groups(setting_groups, info.key)) continue;
     out += "  --" + std::string(info.key) + " VALUE";
     if (!info.unit.empty()) out += "  [" + std::string(info.unit) + "]";
     out += "  default " + info.default_text + ", range " + info.range_text + "\n";

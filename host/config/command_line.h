@@ -24,12 +24,28 @@ using util::real_option;
 using util::text_option;
 using util::with_unit;
 
+// The settings a command takes, by the group their key starts with (episode.control_steps is in
+// "episode"): only those that act on what the command runs. A setting of another group is
+// refused, naming the command; --help lists the command's groups alone.
+// Judging a design: its controller, its observation and how it was trained are the design's.
+inline constexpr std::string_view kJudgingSettingGroups[] = {"episode", "reward", "actuator"};
+// Training the controller of a given design again (ep retune): its shape and start are given.
+inline constexpr std::string_view kRetrainingSettingGroups[] = {"episode", "reward", "actuator",
+                                                                "train"};
+// Sweeping network sizes (ep sweep): the controller is set per run.
+inline constexpr std::string_view kSweepSettingGroups[] = {"episode",     "reward", "actuator",
+                                                           "observation", "search", "train"};
+// Training from nothing (ep train): every setting acts.
+inline constexpr std::string_view kTrainingSettingGroups[] = {
+    "episode", "reward", "actuator", "observation", "controller", "search", "train"};
+
 // What a subcommand accepts and what its --help prints.
 struct CommandSpec {
   std::string_view name;   // "eval": messages name "ep eval" and point at 'ep eval --help'
   std::string_view usage;  // the usage lines and description; --help follows it with options
   std::span<const OptionSpec> options;
-  bool accepts_settings = false;          // one flag per setting of the settings table
+  // The setting groups it takes (--SETTING VALUE for each setting in them); none: no settings.
+  std::span<const std::string_view> setting_groups = {};
   int positional_count = 0;               // exactly this many positional arguments
   std::string_view positional_what = "";  // for the error, e.g. "one design file"
 };

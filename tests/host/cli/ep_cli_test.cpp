@@ -181,9 +181,9 @@ TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile)
   EXPECT_EQ(drawn["variations"], variations);
   ASSERT_EQ(drawn["episodes"].size(), 3u);
   for (const auto& episode : drawn["episodes"]) {
-    for (const char* key : {"ground_friction", "link_mass_scale", "torso_payload_kg",
-                            "joint_damping_scale", "motor_torque_scale", "latency_periods",
-                            "muscles"}) {
+    for (const char* key :
+         {"ground_friction", "link_mass_scale", "torso_payload_kg", "joint_damping_scale",
+          "motor_torque_scale", "latency_periods", "muscles"}) {
       EXPECT_TRUE(episode["robot"].contains(key)) << key;
     }
   }
@@ -193,19 +193,19 @@ TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile)
   EXPECT_EQ(single["episodes"][0]["robot"], drawn["episodes"][0]["robot"]);
   EXPECT_EQ(single["distance_m"], drawn["episodes"][0]["distance_m"]);
   // And the nominal file is today's episode.
-  const auto nominal = nlohmann::json::parse(
-      run_ep("eval " + test::trained_design_path().string() +
-             " --json --episode.control_steps 200 --seed 10 --variations " +
-             (test::source_dir() / "models/variations/nominal.toml").string())
-          .out);
-  const auto today = nlohmann::json::parse(
-      run_ep("eval " + test::trained_design_path().string() +
-             " --json --episode.control_steps 200 --seed 10")
-          .out);
+  const auto nominal =
+      nlohmann::json::parse(run_ep("eval " + test::trained_design_path().string() +
+                                   " --json --episode.control_steps 200 --seed 10 --variations " +
+                                   (test::source_dir() / "models/variations/nominal.toml").string())
+                                .out);
+  const auto today = nlohmann::json::parse(run_ep("eval " + test::trained_design_path().string() +
+                                                  " --json --episode.control_steps 200 --seed 10")
+                                               .out);
   EXPECT_EQ(nominal["distance_m"], today["distance_m"]);
   test::TemporaryDirectory directory;
-  const auto bad = directory.write("bad.toml", "format = \"ep-variations\"\nversion = 1\n"
-                                               "[ground]\nfriction = [1.5, 0.5]\n");
+  const auto bad = directory.write("bad.toml",
+                                   "format = \"ep-variations\"\nversion = 1\n"
+                                   "[ground]\nfriction = [1.5, 0.5]\n");
   const ProgramRun refused = run_ep(base + " --variations " + bad.string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.error.find("ground.friction"), std::string::npos) << refused.error;
@@ -247,7 +247,8 @@ TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
   const ProgramRun run =
       run_ep("robustness " + test::trained_design_path().string() +
              " --robots 2 --points 2 --postures 1 --episode.control_steps 100 --physics-step "
-             "0.0025 --out " + out);
+             "0.0025 --out " +
+             out);
   ASSERT_EQ(run.exit_code, 0) << run.error;
   EXPECT_NE(run.out.find("ground.friction"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("monte carlo: 2 robots"), std::string::npos) << run.out;
@@ -255,8 +256,8 @@ TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
   const nlohmann::json study = nlohmann::json::parse(test::read_file(out + "/robustness.json"));
   EXPECT_EQ(study["monte_carlo"]["robots"], 2);
   EXPECT_EQ(study["parameters"].size(), 12u);
-  for (const char* key : {"name", "unit", "values", "mean_distance_m", "min_distance_m",
-                          "passing_range"}) {
+  for (const char* key :
+       {"name", "unit", "values", "mean_distance_m", "min_distance_m", "passing_range"}) {
     EXPECT_TRUE(study["parameters"][0].contains(key)) << key;
   }
   EXPECT_TRUE(std::filesystem::exists(out + "/robustness.md"));
@@ -271,13 +272,34 @@ TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
   EXPECT_NE(refused.error.find("--points"), std::string::npos) << refused.error;
 }
 
-TEST(EpCli, EvalHelpListsEverySetting) {
-  const ProgramRun run = run_ep("eval --help");
-  ASSERT_EQ(run.exit_code, 0);
+// Each command's help lists the settings that act on what it runs and no other, and a setting
+// that does not act is refused instead of being accepted and ignored.
+TEST(EpCli, HelpListsExactlyTheSettingsThatActOnTheCommand) {
+  const ProgramRun train = run_ep("train --help");
+  ASSERT_EQ(train.exit_code, 0);
   for (const SettingInfo& info : setting_infos()) {
-    EXPECT_NE(run.out.find("--" + std::string(info.key)), std::string::npos) << info.key;
+    EXPECT_NE(train.out.find("  --" + std::string(info.key) + " "), std::string::npos) << info.key;
   }
-  EXPECT_NE(run.out.find("--json"), std::string::npos);
+  for (const char* command : {"eval", "render", "robustness"}) {
+    const ProgramRun run = run_ep(std::string(command) + " --help");
+    ASSERT_EQ(run.exit_code, 0) << command;
+    for (const SettingInfo& info : setting_infos()) {
+      const std::string key(info.key);
+      const bool acts =
+          key.starts_with("episode.") || key.starts_with("reward.") || key.starts_with("actuator.");
+      EXPECT_EQ(run.out.find("  --" + key + " ") != std::string::npos, acts)
+          << command << " " << key;
+    }
+  }
+  const ProgramRun ignored =
+      run_ep("eval " + design_argument() + " --train.iterations 5 --episode.control_steps 20");
+  EXPECT_EQ(ignored.exit_code, 2);
+  EXPECT_NE(ignored.error.find("setting '--train.iterations' does not act on ep eval"),
+            std::string::npos)
+      << ignored.error;
+  EXPECT_EQ(run_ep("eval " + design_argument() + " --search.stiffness 1").exit_code, 2);
+  EXPECT_EQ(
+      run_ep("export " + design_argument() + " --out /tmp --episode.control_steps 5").exit_code, 2);
 }
 
 TEST(EpCli, TopLevelHelpListsCommands) {

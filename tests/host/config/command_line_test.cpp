@@ -19,7 +19,8 @@ constexpr OptionSpec kOptions[] = {
     text_option("out", "DIR", "Output."),
     flag_option("json", "JSON."),
 };
-constexpr CommandSpec kCommand{"try", "Usage: ep try [options]\n", kOptions, true, 0};
+constexpr CommandSpec kCommand{"try", "Usage: ep try [options]\n", kOptions, kJudgingSettingGroups,
+                               0};
 
 ParsedCommandLine parse(std::vector<std::string> arguments) {
   return *parse_command(kCommand, arguments);
