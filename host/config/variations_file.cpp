@@ -199,6 +199,14 @@ RobotVariations read_variations_document(const json& document, std::string_view 
   if (document.value("format", "") != "ep-variations" || document.value("version", 0) != 1) {
     refuse(path, "must have format = \"ep-variations\" and version = 1");
   }
+  // A file of the header alone says nothing of the robot: it would read as the model itself,
+  // silently (a file cut short, or the wrong file). models/variations/nominal.toml states that
+  // robot explicitly, every range at its nominal value.
+  if (document.size() <= 2) {
+    refuse(path, "names no quantity (only format and version): a robot drawn from it would be "
+                 "the model itself; say so with every range at its nominal value, as "
+                 "models/variations/nominal.toml does, or leave --variations out");
+  }
   for (const auto& [section, value] : document.items()) {
     if (section == "format" || section == "version") continue;
     const auto found = span_keys().find(section);

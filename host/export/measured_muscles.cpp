@@ -1,5 +1,6 @@
 #include "host/export/measured_muscles.h"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <map>
@@ -7,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 
 namespace ep {
@@ -42,6 +44,7 @@ std::string measured_template_csv(const ManufacturingSpec& spec) {
 
 MeasuredMuscles read_measured_muscles_csv(const std::filesystem::path& path,
                                           const ManufacturingSpec& spec) {
+  require_input_file("measured muscles file", path);
   std::ifstream stream(path);
   if (!stream) throw InputError("cannot read measured muscles '" + path.string() + "'");
   const std::string where = "measured muscles '" + path.string() + "'";
@@ -49,7 +52,26 @@ MeasuredMuscles read_measured_muscles_csv(const std::filesystem::path& path,
   if (!std::getline(stream, line)) throw InputError(where + " is empty");
   const std::vector<std::string> header = split(line);
   std::map<std::string, std::size_t> column;
-  for (std::size_t index = 0; index < header.size(); ++index) column[header[index]] = index;
+  // "notes": the builder's own words on a part, free text the reader skips.
+  const auto known = [](const std::string& name) {
+    return name == "name" || name == "notes" || name == kRateColumn || name == kLengthColumn ||
+           std::find(std::begin(kRadiusColumns), std::end(kRadiusColumns), name) !=
+               std::end(kRadiusColumns);
+  };
+  for (std::size_t index = 0; index < header.size(); ++index) {
+    // A column the reader does not know would be measured and then ignored: a typo in a
+    // header ("natural_lenght_mm") would otherwise leave the real column missing, or worse.
+    if (!known(header[index])) {
+      throw InputError(where + ": unknown column '" + header[index] +
+                       "' (the columns of measured_template.csv: name, hip_radius_mm, "
+                       "knee_radius_mm, ankle_radius_mm, spring_coefficient_n_per_m2, "
+                       "natural_length_mm; and notes, free text)");
+    }
+    if (column.count(header[index])) {
+      throw InputError(where + ": column '" + header[index] + "' is given twice");
+    }
+    column[header[index]] = index;
+  }
   for (const char* required : {"name", kRateColumn, kLengthColumn, kRadiusColumns[0],
                                kRadiusColumns[1], kRadiusColumns[2]}) {
     if (!column.count(required)) {

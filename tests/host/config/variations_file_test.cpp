@@ -73,6 +73,8 @@ void expect_refused(const std::string& body, const std::string& named) {
 
 TEST(VariationsFile, RefusesBadFilesNamingTheFileAndTheKey) {
   expect_refused("version = 1\n", "format");
+  // The header alone would be the model itself, silently.
+  expect_refused(kHeader, "names no quantity");
   expect_refused(kHeader + "[ground]\nfriction = [1.2, 0.5]\n", "ground.friction has min");
   expect_refused(kHeader + "[ground]\nfriction = [-0.1, 0.5]\n", "ground.friction must lie");
   expect_refused(kHeader + "[mass]\nlink_scale = [-1.0, 1.0]\n", "mass.link_scale");

@@ -98,6 +98,11 @@ TEST_F(MeasuredMusclesTest, RefusesAMalformedCsvNamingTheMuscleAndTheColumn) {
   refused(csv(1.0, 0.0, 0.0) + "tail_l,,,,1,1\n", "unknown muscle 'tail_l'");
   refused(csv(1.0, 0.0, 0.0) + "hip_flexor_l,30,,,1,1\n", "hip_flexor_l is given twice");
   refused("name,spring_coefficient_n_per_m2\n", "no column 'natural_length_mm'");
+  // A column the reader does not know, as a typo or an extra measurement, is refused.
+  std::string extra_column = csv(1.0, 0.0, 0.0);
+  extra_column.insert(extra_column.find('\n'), ",mass_g");
+  refused(extra_column, "unknown column 'mass_g'");
+  refused("name,name,hip_radius_mm\n", "column 'name' is given twice");
   std::string extra_pulley = csv(1.0, 0.0, 0.0);
   const std::size_t row = extra_pulley.find("\nknee_extensor_l,");
   extra_pulley.insert(row + 17, "5.0");  // a hip radius for a muscle that spans the knee alone
