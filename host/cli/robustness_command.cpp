@@ -31,8 +31,10 @@ constexpr OptionSpec kOptions[] = {
     integer_option("seed", "S", "Episode seed of the first Monte Carlo robot (unseen in training).",
                    0, util::kLargestExactInteger,
                    double(experiment::RobustnessOptions{}.first_robot_seed)),
-    integer_option("points", "N", "Values per swept quantity, the range's ends included.", 2, 1000,
-                   experiment::RobustnessOptions{}.points),
+    integer_option("points", "N",
+                   "Evenly spaced values per swept quantity, the range's ends included; the "
+                   "model's own value is swept too, as one more when it is not among them.",
+                   2, 1000, experiment::RobustnessOptions{}.points),
     integer_option("postures", "N", "Initial postures per value, seeds 1000 on.", 1, 10000,
                    experiment::RobustnessOptions{}.postures),
     kJudgingStepOption,

@@ -23,7 +23,9 @@
 namespace ep::experiment {
 
 struct RobustnessOptions {
-  int points = 7;                           // values per swept quantity, ends included
+  // Evenly spaced values per swept quantity, ends included, and the nominal value besides when
+  // it is not one of them (a quantity's sweep then has points + 1 values).
+  int points = 7;
   int postures = 10;                        // initial postures per value
   std::uint64_t first_posture_seed = 1000;  // unseen in training
   int robots = 100;                         // Monte Carlo robots, one episode each

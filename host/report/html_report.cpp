@@ -54,9 +54,7 @@ std::string report_html(const ReportInput& input) {
       "figure { margin: 1em 0; }\n"
       "</style>\n</head>\n<body>\n<h1>" +
       xml_escape(input.title) + "</h1>\n<p>Regenerate with <code>" + xml_escape(input.command) +
-      "</code>. Distances are q<sub>T</sub> over 5000 control steps; success means walking past " +
-      fixed_text(input.success_distance_m, 0) + " m without falling. Training time of all runs: " +
-      fixed_text(total_training_wall_s(input), 0) + " s.</p>\n";
+      "</code>. " + report_scope_sentence(input, "q<sub>T</sub>", false) + "</p>\n";
   if (!input.experiments.empty()) {
     html += "<h2>The paper's claims and this report</h2>\n" +
             html_table(claims_table_header(), claims_table_rows(input));

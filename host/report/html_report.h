@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "host/experiment/robustness.h"
@@ -50,6 +51,9 @@ struct ReportInput {
   std::optional<RobustnessSection> robustness;
   std::string command;  // how to regenerate the page
   double success_distance_m = 15;
+  // The episode lengths the sweeps' distances were measured over, distinct, in increasing order
+  // (empty: no sweep, e.g. a robustness study alone).
+  std::vector<int> control_steps;
 };
 
 // The file name of a section's training curves in the figures folder: "training_curves_A.svg",

@@ -20,12 +20,8 @@ std::string markdown_table(const std::vector<std::string>& header, const TableRo
 }
 
 std::string report_markdown(const ReportInput& input, const std::string& figures) {
-  const double total_s = total_training_wall_s(input);
-  std::string text = "# " + input.title + "\n\nRegenerate with `" + input.command +
-                     "`. Distances are q_T over 5000 control steps; success means walking past " +
-                     fixed_text(input.success_distance_m, 0) +
-                     " m without falling. Training time of all runs: " + fixed_text(total_s, 0) +
-                     " s (" + fixed_text(total_s / 3600.0, 2) + " h).\n\n";
+  std::string text = "# " + input.title + "\n\nRegenerate with `" + input.command + "`. " +
+                     report_scope_sentence(input, "q_T", true) + "\n\n";
   if (!input.experiments.empty()) {
     text += "## The paper's claims and this report\n\n" +
             markdown_table(claims_table_header(), claims_table_rows(input)) + "\n";

@@ -155,14 +155,44 @@ std::optional<RobustnessSection> robustness_section(const std::filesystem::path&
   return section;
 }
 
+// "Embodied Perceptron: experiments A and C", "...: experiment C and a robustness study": what
+// the page holds (A: embodied sizes, B: the single-neuron body, C: conventional sizes).
+std::string report_title(const ReportInput& input) {
+  const auto holds = [&input](experiment::Experiment kind) {
+    return std::any_of(input.experiments.begin(), input.experiments.end(),
+                       [kind](const ExperimentSection& section) {
+                         return section.results.setup.plan.experiment == kind;
+                       });
+  };
+  std::vector<std::string> letters;
+  if (holds(experiment::Experiment::embodied_sizes)) letters.push_back("A");
+  if (input.body) letters.push_back("B");
+  if (holds(experiment::Experiment::conventional_sizes)) letters.push_back("C");
+  std::string parts;
+  if (!letters.empty()) {
+    parts = letters.size() == 1 ? "experiment " : "experiments ";
+    for (std::size_t index = 0; index < letters.size(); ++index) {
+      if (index > 0) parts += index + 1 == letters.size() ? " and " : ", ";
+      parts += letters[index];
+    }
+  }
+  if (input.robustness) parts += parts.empty() ? "a robustness study" : " and a robustness study";
+  return "Embodied Perceptron: " + parts;
+}
+
 }  // namespace
 
 ReportFolder read_report_folder(const std::filesystem::path& folder) {
   ReportFolder contents;
   ReportInput& input = contents.input;
-  input.title = "Embodied Perceptron: experiments A, B and C";
   input.command = "ep report " + folder.string();
   input.experiments = experiment_sections(folder, input.success_distance_m);
+  for (const ExperimentSection& section : input.experiments) {
+    input.control_steps.push_back(section.results.setup.base_config.episode.control_steps);
+  }
+  std::sort(input.control_steps.begin(), input.control_steps.end());
+  input.control_steps.erase(std::unique(input.control_steps.begin(), input.control_steps.end()),
+                            input.control_steps.end());
   std::vector<NamedStatistics> named;
   for (const ExperimentSection& section : input.experiments) {
     const bool embodied =
@@ -178,6 +208,10 @@ ReportFolder read_report_folder(const std::filesystem::path& folder) {
   }
   input.body = body_section(input.experiments, folder, contents.body_design_path);
   input.robustness = robustness_section(folder);
+  if (input.robustness && input.experiments.empty()) {
+    input.success_distance_m = input.robustness->result.success_distance_m;
+  }
+  input.title = report_title(input);
   return contents;
 }
 

@@ -142,4 +142,26 @@ double total_training_wall_s(const ReportInput& input) {
   return total;
 }
 
+std::string report_scope_sentence(const ReportInput& input, std::string_view q_t, bool hours) {
+  std::string text;
+  if (!input.control_steps.empty()) {
+    text = "Distances are " + std::string(q_t) + " over ";
+    for (std::size_t index = 0; index < input.control_steps.size(); ++index) {
+      if (index > 0) text += index + 1 == input.control_steps.size() ? " and " : ", ";
+      text += std::to_string(input.control_steps[index]);
+    }
+    text += " control steps; success";
+  } else {
+    text = "Success";
+  }
+  text += " means walking past " + fixed_text(input.success_distance_m, 0) + " m without falling.";
+  if (!input.experiments.empty()) {
+    const double total_s = total_training_wall_s(input);
+    text += " Training time of all runs: " + fixed_text(total_s, 0) + " s";
+    if (hours) text += " (" + fixed_text(total_s / 3600.0, 2) + " h)";
+    text += ".";
+  }
+  return text;
+}
+
 }  // namespace ep::report

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "host/report/html_report.h"
@@ -33,5 +34,11 @@ TableRows claims_table_rows(const ReportInput& input);
 
 // Training time summed over every evaluated run of every sweep [s].
 double total_training_wall_s(const ReportInput& input);
+
+// What the page's figures are, from the runs it reports: "Distances are q_T over 200 control
+// steps; success means walking past 15 m without falling. Training time of all runs: 12 s (0.00
+// h)." No clause on an episode length or a training time the page has none of. `q_t`: how the
+// page writes q_T ("q_T", "q<sub>T</sub>"); `hours`: add the time in hours.
+std::string report_scope_sentence(const ReportInput& input, std::string_view q_t, bool hours);
 
 }  // namespace ep::report

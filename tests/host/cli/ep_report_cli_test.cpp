@@ -26,8 +26,10 @@ std::string design_argument() { return test::hand_made_design_path().string(); }
 // experiment A (or C), 4 iterations; only the first two sizes have finished, and A's [1] runs
 // have a best design (the hand-made one).
 void write_synthetic_sweep(const std::filesystem::path& folder,
-                           experiment::Experiment kind = experiment::Experiment::embodied_sizes) {
-  const RunConfig config = default_run_config();
+                           experiment::Experiment kind = experiment::Experiment::embodied_sizes,
+                           int control_steps = 5000) {
+  RunConfig config = default_run_config();
+  config.episode.control_steps = control_steps;
   const experiment::SweepPlan plan =
       experiment::make_sweep_plan(kind, experiment::Protocol::reduced, 2, 4);
   experiment::open_sweep(folder, plan, config, test::model_path(), true);
@@ -98,6 +100,23 @@ TEST(EpReport, WritesAPageAndFiguresThatParseFromASyntheticSweep) {
   EXPECT_NE(test::read_file(directory.path() / "figures" / "training_curves_A.svg")
                 .find("stroke-dasharray=\"2,2\""),
             std::string::npos);
+}
+
+// The page says what its runs were: the episode length they were judged over and the
+// experiments it holds, from the sweeps, never a fixed sentence.
+TEST(EpReport, TitleAndEpisodeLengthComeFromTheRunsItReports) {
+  test::TemporaryDirectory directory;
+  write_synthetic_sweep(directory.path(), experiment::Experiment::conventional_sizes, 200);
+  const ProgramRun run = run_ep("report " + directory.path().string() + " --no-gif");
+  ASSERT_EQ(run.exit_code, 0) << run.error;
+  const std::string summary = test::read_file(directory.path() / "summary.md");
+  EXPECT_NE(summary.find("# Embodied Perceptron: experiment C\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("Distances are q_T over 200 control steps"), std::string::npos)
+      << summary;
+  EXPECT_EQ(summary.find("5000"), std::string::npos) << summary;
+  const std::string page = test::read_file(directory.path() / "report.html");
+  EXPECT_NE(page.find("<h1>Embodied Perceptron: experiment C</h1>"), std::string::npos);
+  EXPECT_NE(page.find("over 200 control steps"), std::string::npos);
 }
 
 TEST(EpReport, LabelsSweepsOfOneExperimentByTheirConditionFolders) {
