@@ -29,16 +29,18 @@ void Progress::update(const ProgressLine& line) {
     std::string bar(std::size_t(std::clamp(filled, 0, kWidth)), '#');
     bar.resize(kWidth, '.');
     std::fprintf(
-        stream_, "\r[%s] %d/%d  best %.2f m  mean %.2f m  sigma %.3f  %.1f eval/s  ETA %s   ",
+        stream_, "\r[%s] %d/%d  best %.2f m  mean %.2f m  sigma %.3f  %.1f episodes/s  ETA %s   ",
         bar.c_str(), line.iteration, line.iterations, line.best_distance_m, line.mean_distance_m,
-        line.sigma, line.evaluations_per_s, format_duration(line.eta_s).c_str());
+        line.sigma, line.episodes_per_s, format_duration(line.eta_s).c_str());
     drawn_ = true;
   } else {
     std::fprintf(stream_,
-                 "iteration %d/%d best_distance_m %.3f mean_distance_m %.3f best_ever_reward %.3f "
-                 "sigma %.4f evaluations_per_s %.1f eta %s\n",
+                 "iteration %d/%d best_distance_m %.3f mean_distance_m %.3f %s %.3f "
+                 "sigma %.4f episodes_per_s %.1f eta %s\n",
                  line.iteration, line.iterations, line.best_distance_m, line.mean_distance_m,
-                 line.best_ever_reward, line.sigma, line.evaluations_per_s,
+                 line.best_ever_validated ? "best_ever_validation_reward"
+                                          : "best_ever_training_reward",
+                 line.best_ever_reward, line.sigma, line.episodes_per_s,
                  format_duration(line.eta_s).c_str());
   }
   std::fflush(stream_);

@@ -13,8 +13,9 @@ struct ProgressLine {
   double best_distance_m;
   double mean_distance_m;
   double best_ever_reward;
+  bool best_ever_validated;  // that reward is on validation postures, not training episodes
   double sigma;
-  double evaluations_per_s;  // candidate episodes per second, this generation
+  double episodes_per_s;  // training episodes per second, this generation
   double eta_s;
 };
 

@@ -120,7 +120,8 @@ experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Prog
       const bool known = last_episodes >= 0 && summary.episodes > last_episodes && elapsed_s > 0;
       const double rate = known ? double(summary.episodes - last_episodes) / elapsed_s : 0.0;
       progress.update({summary.iteration, plan.iterations, summary.best_distance_m,
-                       summary.mean_distance_m, summary.best_ever_reward, summary.sigma, rate,
+                       summary.mean_distance_m, summary.best_ever_reward,
+                       summary.best_ever_validated, summary.sigma, rate,
                        known ? elapsed_s * (plan.iterations - summary.iteration) : -1.0});
       last_episodes = summary.episodes;
       last_wall_s = wall_s;

@@ -84,10 +84,11 @@ int train(train::TrainingRun run, int threads, bool primary) {
   }
   const std::string best = (run.folder() / train::kBestDesignFileName).string();
   std::printf(
-      "done: %d iterations (%d processes x %d threads) in %s; best reward %.3f found at "
-      "iteration %d\n",
+      "done: %d iterations (%d processes x %d threads) in %s; kept design's %s reward %.3f, "
+      "found at iteration %d\n",
       trainer.iteration(), evaluator.process_count(), evaluator.thread_count(),
-      format_duration(run.wall_s()).c_str(), trainer.best_reward(), trainer.best_iteration());
+      format_duration(run.wall_s()).c_str(), trainer.validates() ? "validation" : "training",
+      trainer.best_reward(), trainer.best_iteration());
   std::printf("best design: %s\n", best.c_str());
   std::printf(
       "judge it on unseen seeds at a 5x finer step: ep eval %s --episodes 10 --seed 1000 "

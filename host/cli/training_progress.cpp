@@ -27,6 +27,7 @@ ProgressLine TrainingProgress::line(const train::GenerationSummary& summary, dou
           summary.best_distance_m,
           summary.mean_distance_m,
           summary.best_ever_reward,
+          summary.best_ever_validated,
           summary.sigma,
           double(generation_episodes) / std::max(1e-9, summary.evaluation_seconds),
           per_episode_s * double(episodes_left)};

@@ -216,6 +216,7 @@ void Trainer::summarize(const Generation& generation, bool best_meets_target,
   summary.episodes = episodes_;
   summary.restarts = optimizer_.restarts();
   summary.best_ever_reward = best_reward_;
+  summary.best_ever_validated = validates();
   summary.best_ever_iteration = best_iteration_;
   summary.best_ever_meets_target = best_meets_target;
   summary.optimizer_seconds = generation.optimizer_seconds;

@@ -53,7 +53,10 @@ struct GenerationSummary {
   long evaluations = 0;  // candidates evaluated so far (each on episodes_per_candidate seeds)
   long episodes = 0;     // episodes run so far
   int restarts = 0;
+  // The run's kept design's reward: on its validation postures and confirmations at the
+  // judging step when the run validates (best_ever_validated), else on its training episodes.
   double best_ever_reward = 0;
+  bool best_ever_validated = false;
   int best_ever_iteration = 0;
   // Whether the run's best design meets the walking target on its validation episodes (then
   // a stall no longer restarts CMA-ES).
@@ -108,6 +111,9 @@ class Trainer {
   Design best_design() const { return layout_.decode(best_x_); }
   const std::vector<double>& best_x() const { return best_x_; }
   double best_reward() const { return best_reward_; }
+  // Whether best_reward() and best_results() come from validation postures and confirmations
+  // at the judging step (train.validation_episodes > 0), not from training episodes.
+  bool validates() const { return validator_ && config_.train.validation_episodes > 0; }
   int best_iteration() const { return best_iteration_; }
   const std::vector<EpisodeResult>& best_results() const { return best_results_; }
   // True when the run validates and its best design meets the walking target on every

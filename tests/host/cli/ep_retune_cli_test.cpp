@@ -73,9 +73,9 @@ TEST_F(EpRetuneCli, RetrainsTheControllerForTheMeasuredMusclesAndKeepsTheSpecsBo
   EXPECT_NE(run.out.find("after: the re-tuned design on the robot as built: mean"),
             std::string::npos);
   // Each generation's progress line gives the episodes it ran per second, not a placeholder.
-  const std::size_t rate = run.out.find("evaluations_per_s ");
+  const std::size_t rate = run.out.find("episodes_per_s ");
   ASSERT_NE(rate, std::string::npos) << run.out;
-  EXPECT_GT(std::stod(run.out.substr(rate + std::string("evaluations_per_s ").size())), 0.0);
+  EXPECT_GT(std::stod(run.out.substr(rate + std::string("episodes_per_s ").size())), 0.0);
   const nlohmann::json design = read_json_file(out / "best_design.json");
   const nlohmann::json original = read_json_file(test::trained_design_path());
   EXPECT_EQ(design["body"], original["body"]);

@@ -70,6 +70,39 @@ TEST(EpTrainCli, WritesBestDesignLogAndCheckpoint) {
   EXPECT_EQ(design["training"]["seed"], 3);
 }
 
+// Each figure is named by what it was measured on: the kept design's reward is a validation
+// reward when the run validates and a training reward when it does not, in the console, the
+// log and best_design.json alike, and the rate counts training episodes.
+TEST(EpTrainCli, FiguresAreNamedByWhatTheyWereMeasuredOn) {
+  test::TemporaryDirectory directory;
+  for (const bool validated : {true, false}) {
+    const auto out = directory.path() / (validated ? "validated" : "plain");
+    const ProgramRun run = run_ep("train --seed 3 --out " + out.string() + kSmallRun +
+                                  (validated ? "" : " --train.validation_episodes 0"));
+    ASSERT_EQ(run.exit_code, 0) << run.error << run.out;
+    const std::string kept = validated ? "validation" : "training";
+    const std::string other = validated ? "training" : "validation";
+    EXPECT_NE(run.out.find("best_ever_" + kept + "_reward "), std::string::npos) << run.out;
+    EXPECT_EQ(run.out.find("best_ever_" + other + "_reward "), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("kept design's " + kept + " reward"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find(" episodes_per_s "), std::string::npos) << run.out;
+    EXPECT_EQ(run.out.find("evaluations_per_s"), std::string::npos) << run.out;
+    const std::vector<nlohmann::json> log = read_log(out / "log.jsonl");
+    ASSERT_FALSE(log.empty());
+    const nlohmann::json training =
+        nlohmann::json::parse(test::read_file(out / "best_design.json"))["training"];
+    ASSERT_TRUE(training.contains(kept + "_reward")) << training.dump();
+    EXPECT_FALSE(training.contains(other + "_reward")) << training.dump();
+    EXPECT_EQ(training[kept + "_reward"], log.back()["best_ever_" + kept + "_reward"]);
+    if (validated) {
+      // The kept iteration's validation, as its log line recorded it.
+      const nlohmann::json& found = log[training["found_at_iteration"].get<std::size_t>() - 1];
+      EXPECT_EQ(training["validation_reward"], found["validation_reward"]);
+      EXPECT_EQ(training["validation_distance_m"], found["validation_distance_m"]);
+    }
+  }
+}
+
 // A restart changes the population, and so the cost of every generation after it: the
 // progress output says when it happened, as the log records.
 TEST(EpTrainCli, AnnouncesAnIpopRestartWhenTheLogRecordsIt) {
