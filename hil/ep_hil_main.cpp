@@ -16,6 +16,7 @@
 #include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/config/command_line.h"
+#include "shared/util/exit_status.h"
 
 namespace {
 
@@ -33,7 +34,8 @@ constexpr const char* kUsage =
     "faults, and checks: SAFE cause and latency, command limits, the firmware's commands\n"
     "against the fixed-point reference bit for bit (lockstep), its DDS telemetry against the\n"
     "bus, and the distance walked against the host's run of the same design and seeds.\n"
-    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device.\n";
+    "Exit status: 0 passed, 1 the scenario failed, 2 bad input or missing device, 70 internal\n"
+    "error.\n";
 
 using ep::cli::flag_option;
 using ep::cli::integer_option;
@@ -247,7 +249,7 @@ void print_summary(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& ou
 int main(int argc, char** argv) {
   try {
     const std::optional<Request> request = parse_request(argc, argv);
-    if (!request) return 0;
+    if (!request) return ep::util::kExitDone;
     const ep::hil::HilSetup& setup = request->setup;
     const ep::hil::HilOutcome outcome = ep::hil::run_hil(setup);
     const json report = report_json(setup, outcome);
@@ -257,9 +259,12 @@ int main(int argc, char** argv) {
     } else {
       print_summary(setup, outcome);
     }
-    return outcome.passed ? 0 : 1;
+    return outcome.passed ? ep::util::kExitDone : ep::util::kExitFailed;
   } catch (const InputError& error) {
     std::fprintf(stderr, "ep hil: error: %s\n", error.what());
-    return 2;
+    return ep::util::kExitBadInput;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "ep hil: internal error: %s\n", error.what());
+    return ep::util::kExitInternalError;
   }
 }

@@ -32,6 +32,7 @@
 #include "firmware/linux/weights_loader.h"
 #include "shared/calibration/plan_fit.h"
 #include "shared/fixed/actuators_fit.h"
+#include "shared/util/exit_status.h"
 
 namespace {
 
@@ -285,12 +286,12 @@ int main(int argc, char** argv) {
     inputs = read_inputs(argc, argv);
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());
-    return 2;
+    return ep::util::kExitBadInput;
   }
   if (g_core.start(&g_weights[0], inputs.actuators, inputs.options.plan ? &g_plan : nullptr) ==
       State::safe) {
     log_line("error: " + refusal(inputs.actuators));
-    return 2;
+    return ep::util::kExitBadInput;
   }
   std::optional<CanBuses> buses;
   std::optional<TelemetryOutput> telemetry_output;
@@ -299,7 +300,7 @@ int main(int argc, char** argv) {
     telemetry_output.emplace(inputs.options);
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());
-    return 2;
+    return ep::util::kExitBadInput;
   }
 
   std::atomic<bool> done{false};
@@ -312,5 +313,5 @@ int main(int argc, char** argv) {
   telemetry_thread.join();
   print_final_report();
   const bool requested = is_orderly_stop(g_core.cause()) || g_core.cause() == SafeCause::none;
-  return requested ? 0 : 3;
+  return requested ? ep::util::kExitDone : ep::util::kExitStopped;
 }

@@ -7,6 +7,7 @@
 #include "host/cli/commands.h"
 #include "host/common/input_error.h"
 #include "host/train/mpi_session.h"
+#include "shared/util/exit_status.h"
 
 namespace {
 
@@ -51,8 +52,9 @@ void print_usage() {
                 std::string(command.summary).c_str());
   }
   std::printf(
-      "\nExit codes: 0 done, 2 bad input (the message names the problem), 1 internal "
-      "error.\n");
+      "\nExit status: 0 done, 2 bad input (the message names the problem; nothing was done), 3 "
+      "stopped early (ep telemetry: a timeout before --count),\n130 stopped by Ctrl-C (the same "
+      "command continues), 70 internal error; ep hil: 1 the scenario failed.\n");
 }
 
 }  // namespace
@@ -63,8 +65,20 @@ int main(int argc, char** argv) {
   const std::vector<std::string> arguments(argv + 1, argv + argc);
   if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h" ||
       arguments[0] == "help") {
+    // ep help COMMAND: that command's help.
+    if (arguments.size() >= 2 && arguments[0] == "help") {
+      for (const ep::cli::Command& command : kCommands) {
+        if (arguments[1] == command.name) {
+          const std::vector<std::string> help = {"--help"};
+          return command.run(help);
+        }
+      }
+      std::fprintf(stderr, "ep: error: unknown command '%s' (see 'ep --help')\n",
+                   arguments[1].c_str());
+      return ep::util::kExitBadInput;
+    }
     print_usage();
-    return arguments.empty() ? 2 : 0;
+    return arguments.empty() ? ep::util::kExitBadInput : ep::util::kExitDone;
   }
   try {
     for (const ep::cli::Command& command : kCommands) {
@@ -76,10 +90,10 @@ int main(int argc, char** argv) {
   } catch (const ep::InputError& error) {
     std::fflush(stdout);
     std::fprintf(stderr, "ep: error: %s\n", error.what());
-    return 2;
+    return ep::util::kExitBadInput;
   } catch (const std::exception& error) {
     std::fflush(stdout);
     std::fprintf(stderr, "ep: internal error: %s\n", error.what());
-    return 1;
+    return ep::util::kExitInternalError;
   }
 }

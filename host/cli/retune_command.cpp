@@ -31,6 +31,7 @@
 #include "host/sim/design_model.h"
 #include "host/train/process_evaluator.h"
 #include "host/train/training_run.h"
+#include "shared/util/exit_status.h"
 
 namespace ep::cli {
 namespace {
@@ -150,7 +151,7 @@ int run_retune(std::span<const std::string> arguments) {
   progress.finish();
   if (!finished) {
     std::printf("stopped; continue with the same command\n");
-    return 130;
+    return util::kExitInterrupted;
   }
 
   const DesignFile best = load_design_file(folder / train::kBestDesignFileName);

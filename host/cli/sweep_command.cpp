@@ -15,6 +15,7 @@
 #include "host/config/command_line.h"
 #include "host/experiment/sweep_runner.h"
 #include "host/train/process_evaluator.h"
+#include "shared/util/exit_status.h"
 
 namespace ep::cli {
 namespace {
@@ -177,7 +178,7 @@ int run_sweep(std::span<const std::string> arguments) {
   if (!result.finished) {
     std::printf("stopped during run %zu (%s); run the same command to continue\n", current + 1,
                 plan.runs[current].name.c_str());
-    return 130;
+    return util::kExitInterrupted;
   }
   std::printf("sweep done: %zu runs (%d done before); make the report with: ep report %s\n",
               plan.runs.size(), result.runs_skipped, folder.string().c_str());

@@ -18,6 +18,7 @@
 #include "host/telemetry/telemetry_subscriber.h"
 #include "shared/robot/robot_layout.h"
 #include "shared/telemetry/telemetry_topics.h"
+#include "shared/util/exit_status.h"
 
 namespace ep::cli {
 namespace {
@@ -194,7 +195,8 @@ int run_telemetry(std::span<const std::string> arguments) {
     std::fprintf(stderr, "ep telemetry: no samples on domain %d (%d writers matched)\n",
                  options.domain, subscriber.matched_writers());
   }
-  if (count && received < *count) return 3;
+  // A timeout before --count, or with no --count before any sample: stopped early.
+  if ((count && received < *count) || (!count && received == 0)) return util::kExitStopped;
   return 0;
 }
 

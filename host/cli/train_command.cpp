@@ -16,6 +16,7 @@
 #include "host/design/design.h"
 #include "host/train/process_evaluator.h"
 #include "host/train/training_run.h"
+#include "shared/util/exit_status.h"
 
 namespace ep::cli {
 namespace {
@@ -80,7 +81,7 @@ int train(train::TrainingRun run, int threads, bool primary) {
   if (!finished) {
     std::printf("stopped after iteration %d; continue with: ep train --resume %s\n",
                 trainer.iteration(), run.folder().string().c_str());
-    return 130;
+    return util::kExitInterrupted;
   }
   const std::string best = (run.folder() / train::kBestDesignFileName).string();
   std::printf(

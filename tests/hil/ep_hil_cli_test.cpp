@@ -97,6 +97,8 @@ TEST(EpTelemetryCli, RefusesBadOptionsAndReportsATimeout) {
   expect_refused("telemetry extra", "no positional arguments");
   // Nobody publishes on this domain: the wait ends at the timeout, with exit status 3.
   expect_refused("telemetry --domain 231 --count 1 --timeout 0.5", "no samples on domain 231", 3);
+  // Without --count too: a wait that heard nothing is no success.
+  expect_refused("telemetry --domain 231 --timeout 0.5", "no samples on domain 231", 3);
 }
 
 }  // namespace

@@ -302,6 +302,16 @@ TEST(EpCli, HelpListsExactlyTheSettingsThatActOnTheCommand) {
       run_ep("export " + design_argument() + " --out /tmp --episode.control_steps 5").exit_code, 2);
 }
 
+TEST(EpCli, HelpCommandPrintsThatCommandsHelp) {
+  const ProgramRun help = run_ep("help train");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_EQ(help.out, run_ep("train --help").out);
+  EXPECT_NE(help.out.find("Usage: ep train"), std::string::npos) << help.out;
+  const ProgramRun unknown = run_ep("help frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.error.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
 TEST(EpCli, TopLevelHelpListsCommands) {
   const ProgramRun run = run_ep("--help");
   EXPECT_EQ(run.exit_code, 0);
