@@ -72,8 +72,9 @@ constexpr CommandSpec kCommand{
     "reward, energy_penalty, negative_penalty, l1_penalty, torque_penalty,\n"
     "pulley_ratio_penalty, steps, fell, success (over several\n"
     "episodes: the means, fell if any fell, success if all succeeded), the summary\n"
-    "(mean_distance_m, min_distance_m, success_rate, lateral_drift_m, mean_power_w,\n"
-    "peak_power_w, rms_torque_nm per joint, ...), distances_m, and \"episodes\" with each\n"
+    "(mean_distance_m, min_distance_m, success_rate, mean_abs_lateral_drift_m,\n"
+    "mean_motor_power_w, peak_motor_power_w, rms_motor_torque_nm per joint, ...), distances_m,\n"
+    "and \"episodes\" with each\n"
     "episode's own figures (and with --variations its robot). A design that names the hash of\n"
     "its model is refused on any other model.\n",
     kOptions,

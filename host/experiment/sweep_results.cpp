@@ -42,6 +42,11 @@ RunCurve read_curve(const std::filesystem::path& path) {
   return curve;
 }
 
+// `key`, or in an evaluation written before the summary's figures were renamed, `old_key`.
+const nlohmann::json& key_or_old(const nlohmann::json& json, const char* key, const char* old_key) {
+  return json.contains(key) ? json.at(key) : json.at(old_key);
+}
+
 std::optional<RunEvaluation> read_evaluation(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) return std::nullopt;
   const nlohmann::json json = read_json_file(path);
@@ -50,15 +55,15 @@ std::optional<RunEvaluation> read_evaluation(const std::filesystem::path& path) 
                              json.at("min_distance_m").get<double>(),
                              json.at("success_rate").get<double>(),
                              json.at("fall_rate").get<double>(),
-                             json.at("mean_power_w").get<double>(),
+                             key_or_old(json, "mean_motor_power_w", "mean_power_w").get<double>(),
                              json.at("training_wall_s").get<double>(),
                              json.at("iterations_run").get<int>(),
                              json.at("parameters").get<int>(),
                              std::nullopt,
                              std::nullopt};
-    if (json.contains("rms_torque_nm")) {
+    if (json.contains("rms_motor_torque_nm") || json.contains("rms_torque_nm")) {
       double largest = 0;
-      for (const nlohmann::json& torque : json.at("rms_torque_nm")) {
+      for (const nlohmann::json& torque : key_or_old(json, "rms_motor_torque_nm", "rms_torque_nm")) {
         largest = std::max(largest, torque.get<double>());
       }
       evaluation.max_rms_torque_nm = largest;

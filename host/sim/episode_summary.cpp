@@ -57,11 +57,13 @@ nlohmann::json episode_summary_json(const EpisodeSummary& summary) {
           {"mean_reward", summary.mean_reward},
           {"success_rate", summary.success_rate},
           {"fall_rate", summary.fall_rate},
-          {"lateral_drift_m", summary.mean_lateral_drift_m},
-          {"max_lateral_drift_m", summary.max_lateral_drift_m},
-          {"mean_power_w", summary.mean_power_w},
-          {"peak_power_w", summary.peak_power_w},
-          {"rms_torque_nm", joint_values_json(summary.rms_torque_nm)},
+          // The names of an episode's figures (episode_result_json) where they are the same
+          // quantity; the drift is a signed displacement per episode, its size over several.
+          {"mean_abs_lateral_drift_m", summary.mean_lateral_drift_m},
+          {"max_abs_lateral_drift_m", summary.max_lateral_drift_m},
+          {"mean_motor_power_w", summary.mean_power_w},
+          {"peak_motor_power_w", summary.peak_power_w},
+          {"rms_motor_torque_nm", joint_values_json(summary.rms_torque_nm)},
           {"within_rated_torque", summary.within_rated_torque}};
 }
 

@@ -71,11 +71,25 @@ TEST(EpCli, EpisodesSummarizeOneEpisodePerSeed) {
   }
   EXPECT_NEAR(summary["mean_distance_m"].get<double>(), mean, 1e-12);
   EXPECT_EQ(summary["min_distance_m"].get<double>(), minimum);
-  for (const char* key : {"success_rate", "lateral_drift_m", "mean_power_w", "peak_power_w",
-                          "distance_m", "reward", "energy_penalty", "steps", "fell", "success"}) {
+  for (const char* key : {"success_rate", "mean_abs_lateral_drift_m", "max_abs_lateral_drift_m",
+                          "mean_motor_power_w", "peak_motor_power_w", "distance_m", "reward",
+                          "energy_penalty", "steps", "fell", "success"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
-  EXPECT_EQ(summary["rms_torque_nm"].size(), 6u);
+  EXPECT_EQ(summary["rms_motor_torque_nm"].size(), 6u);
+  // One name, one meaning: a summary's figure of a quantity an episode also has carries the
+  // episode's name with what was done to it (mean_abs_, max_abs_), never the same name for a
+  // different figure (the drift is signed per episode; its size is what a summary averages).
+  for (const nlohmann::json& episode : summary["episodes"]) {
+    EXPECT_TRUE(episode.contains("lateral_drift_m"));
+    EXPECT_TRUE(episode.contains("rms_motor_torque_nm"));
+    EXPECT_TRUE(episode.contains("peak_motor_power_w"));
+  }
+  for (const char* old_name : {"rms_torque_nm", "mean_power_w", "peak_power_w"}) {
+    EXPECT_FALSE(summary.contains(old_name)) << old_name;
+  }
+  const double signed_drift = summary["episodes"][0]["lateral_drift_m"].get<double>();
+  EXPECT_GE(summary["max_abs_lateral_drift_m"].get<double>(), std::abs(signed_drift));
 }
 
 TEST(EpCli, PhysicsStepOptionChangesTheIntegrationStep) {

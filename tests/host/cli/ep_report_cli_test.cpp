@@ -51,8 +51,8 @@ void write_synthetic_sweep(const std::filesystem::path& folder,
         {"min_distance_m", 15.5},
         {"success_rate", 1.0},
         {"fall_rate", 0.0},
-        {"mean_power_w", 40.0},
-        {"rms_torque_nm", {{"hip_l", 4.0 + double(run.seed)}, {"knee_l", 5.5}}},
+        {"mean_motor_power_w", 40.0},
+        {"rms_motor_torque_nm", {{"hip_l", 4.0 + double(run.seed)}, {"knee_l", 5.5}}},
         {"physics_step_s", 0.0005},
         {"training_wall_s", 40.0},
         {"iterations_run", 4},
@@ -303,10 +303,10 @@ TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
                                  judged.at("physics_step_s").dump() + " --json");
   ASSERT_EQ(eval.exit_code, 0) << eval.error;
   const nlohmann::json evaluated = nlohmann::json::parse(eval.out);
-  for (const char* key : {"mean_distance_m", "min_distance_m", "mean_power_w"}) {
+  for (const char* key : {"mean_distance_m", "min_distance_m", "mean_motor_power_w"}) {
     EXPECT_DOUBLE_EQ(judged.at(key).get<double>(), evaluated.at(key).get<double>()) << key;
   }
-  EXPECT_EQ(judged.at("rms_torque_nm"), evaluated.at("rms_torque_nm"));
+  EXPECT_EQ(judged.at("rms_motor_torque_nm"), evaluated.at("rms_motor_torque_nm"));
 
   // An evaluation as an older ep wrote it (at the training step) is judged again, without
   // training further.
