@@ -25,7 +25,7 @@ for design in "$run"/history/best_design_iteration_*.json; do
   pass=$(jq -r '(.min_distance_m > 15 and .success_rate == 1 and .within_rated_torque) | tostring' <<< "$result")
   jq -r --arg it "$iteration" --arg wall "$wall" --arg pass "$pass" \
     '[$it, ($wall | tonumber | floor), .mean_distance_m, .min_distance_m, .success_rate,
-      .lateral_drift_m, .mean_power_w, ([.rms_torque_nm[]] | max), $pass]
+      .mean_abs_lateral_drift_m, .mean_motor_power_w, ([.rms_motor_torque_nm[]] | max), $pass]
      | "\(.[0]|tostring|.[0:9]) \(.[1]) \(.[2]*100|round/100) \(.[3]*100|round/100) \(.[4]) \(.[5]*100|round/100) \(.[6]|round) \(.[7]*100|round/100) \(.[8])"' \
     <<< "$result" | awk '{ printf "%9s %8s %8s %7s %8s %8s %9s %6s %6s\n", $1, $2, $3, $4, $5, $6, $7, $8, $9 }'
   if [ -z "$first" ] && [ "$pass" = true ]; then first="$iteration (wall ${wall%.*} s)"; fi
