@@ -1,6 +1,10 @@
 // `ep eval DESIGN.json`: one episode of a design on the model it names.
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <span>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -57,7 +61,8 @@ constexpr OptionSpec kOptions[] = {
                 "quadratic"),
     text_option("record", "FILE.csv",
                 "Also write every control step (time, angles, velocities, torques, f_a, torso "
-                "position) as CSV; one episode only."),
+                "position) as CSV; - writes it to standard output in place of the report. One "
+                "episode only."),
 };
 
 constexpr CommandSpec kCommand{
@@ -227,11 +232,18 @@ EvalRequest eval_request(const ParsedCommandLine& parsed) {
   request.episode_count = std::uint64_t(parsed.integer("episodes"));
   request.threads = int(parsed.integer("threads"));
   request.record_path = parsed.value("record");
-  if (request.record_path) require_output_file("--record", *request.record_path);
+  // "-": the CSV on standard output, which then holds nothing else.
+  const bool record_to_stdout = request.record_path && *request.record_path == "-";
+  if (request.record_path && !record_to_stdout) {
+    require_output_file("--record", *request.record_path);
+  }
   if (request.record_path && request.episode_count > 1) {
     throw InputError("option '--record' records one episode; drop --episodes");
   }
   request.json = parsed.has_flag("json");
+  if (record_to_stdout && request.json) {
+    throw InputError("--record - and --json would both write to standard output: record to a file");
+  }
   request.variations_path = parsed.value("variations");
   if (request.variations_path) request.variations = read_variations_file(*request.variations_path);
   const std::string law = parsed.text("muscle-law");
@@ -285,12 +297,35 @@ std::vector<EpisodeResult> run_episodes(const EvalRequest& request, const Design
     }
   }
   const int hardware_threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  train::PopulationEvaluator evaluator(
-      robot, config,
-      std::min<int>(request.threads > 0 ? request.threads : hardware_threads,
-                    int(request.episode_count)));
-  if (!robots.empty()) return evaluator.evaluate_each_robot(file.design, robots, seeds);
-  return evaluator.evaluate(std::span<const Design>(&file.design, 1), seeds);
+  const int threads = std::min<int>(request.threads > 0 ? request.threads : hardware_threads,
+                                    int(request.episode_count));
+  train::PopulationEvaluator evaluator(robot, config, threads);
+  // In slices of a few episodes per thread, so that a terminal sees how far it is (20 episodes
+  // at the judging step take many seconds); each episode depends on its seed alone, so the
+  // slices give the same results as one pass.
+  const std::size_t slice = std::size_t(4 * threads);
+  const bool terminal = isatty(fileno(stderr)) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<EpisodeResult> results;
+  for (std::size_t first = 0; first < seeds.size(); first += slice) {
+    const std::size_t count = std::min(slice, seeds.size() - first);
+    const std::span<const std::uint64_t> some_seeds = std::span(seeds).subspan(first, count);
+    const std::vector<EpisodeResult> some =
+        robots.empty()
+            ? evaluator.evaluate(std::span<const Design>(&file.design, 1), some_seeds)
+            : evaluator.evaluate_each_robot(
+                  file.design, std::span<const BuiltRobot>(robots).subspan(first, count),
+                  some_seeds);
+    results.insert(results.end(), some.begin(), some.end());
+    if (terminal) {
+      const double elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "\rep eval: %zu of %zu episodes, %.0f s", results.size(),
+                   seeds.size(), elapsed_s);
+    }
+  }
+  if (terminal) std::fprintf(stderr, "\n");
+  return results;
 }
 
 nlohmann::json linear_springs_json(const LegLinearSprings& springs) {
@@ -372,8 +407,12 @@ int run_eval(std::span<const std::string> arguments) {
   EpisodeRecording recording;
   const std::vector<EpisodeResult> results =
       run_episodes(request, file, robot, config, springs, recording);
-  if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
   const EpisodeSummary summary = summarize_episodes(results, config.actuator);
+  if (request.record_path && *request.record_path == "-") {
+    std::fputs(recording_csv(recording).c_str(), stdout);
+    return 0;
+  }
+  if (request.record_path) write_file_atomically(*request.record_path, recording_csv(recording));
   if (request.json) {
     const nlohmann::json output =
         eval_json(request, file, robot, config, springs, results, summary);

@@ -110,6 +110,13 @@ TEST(EpCli, RecordWritesOneCsvRowPerControlStep) {
   const std::string content = test::read_file(csv);
   EXPECT_EQ(std::count(content.begin(), content.end(), '\n'), 251);
   EXPECT_EQ(content.rfind("step,time_s,angle_rad.hip_l", 0), 0u);
+  // "-" is standard output, which then holds the CSV alone (no file named "-").
+  const ProgramRun piped =
+      run_ep("eval " + design_argument() + " --episode.control_steps 250 --record -");
+  ASSERT_EQ(piped.exit_code, 0) << piped.error;
+  EXPECT_EQ(piped.out, content);
+  EXPECT_FALSE(std::filesystem::exists("-"));
+  EXPECT_EQ(run_ep("eval " + design_argument() + " --record - --json").exit_code, 2);
 }
 
 TEST(EpCli, BadInputExitsWithTwoAndNamesTheProblem) {
