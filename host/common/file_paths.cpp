@@ -18,6 +18,23 @@ std::filesystem::path folder_of(const std::filesystem::path& path) {
   return parent.empty() ? std::filesystem::path(".") : parent;
 }
 
+// The folder `path` lies in must exist and be a folder; `missing_note` follows the message when
+// it does not exist.
+void require_enclosing_folder(const std::string& name, const std::filesystem::path& path,
+                              std::string_view missing_note) {
+  const std::filesystem::path folder = folder_of(path);
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(folder, error);
+  if (!std::filesystem::exists(status)) {
+    throw InputError(name + " " + quoted(path) + ": its folder " + quoted(folder) +
+                     " does not exist" + std::string(missing_note));
+  }
+  if (!std::filesystem::is_directory(status)) {
+    throw InputError(name + " " + quoted(path) + ": " + quoted(folder) +
+                     " is a file, not a folder");
+  }
+}
+
 }  // namespace
 
 void require_input_file(std::string_view what, const std::filesystem::path& path) {
@@ -45,16 +62,7 @@ void require_output_folder(std::string_view option, const std::filesystem::path&
     }
     return;
   }
-  const std::filesystem::path parent = folder_of(path);
-  const std::filesystem::file_status parent_status = std::filesystem::status(parent, error);
-  if (!std::filesystem::exists(parent_status)) {
-    throw InputError(name + " " + quoted(path) + ": its folder " + quoted(parent) +
-                     " does not exist (only the last folder of the path is created)");
-  }
-  if (!std::filesystem::is_directory(parent_status)) {
-    throw InputError(name + " " + quoted(path) + ": " + quoted(parent) +
-                     " is a file, not a folder");
-  }
+  require_enclosing_folder(name, path, " (only the last folder of the path is created)");
 }
 
 void require_output_file(std::string_view option, const std::filesystem::path& path) {
@@ -64,16 +72,7 @@ void require_output_file(std::string_view option, const std::filesystem::path& p
   if (std::filesystem::is_directory(path, error)) {
     throw InputError(name + " " + quoted(path) + " is a folder, not a file");
   }
-  const std::filesystem::path folder = folder_of(path);
-  const std::filesystem::file_status status = std::filesystem::status(folder, error);
-  if (!std::filesystem::exists(status)) {
-    throw InputError(name + " " + quoted(path) + ": its folder " + quoted(folder) +
-                     " does not exist");
-  }
-  if (!std::filesystem::is_directory(status)) {
-    throw InputError(name + " " + quoted(path) + ": " + quoted(folder) +
-                     " is a file, not a folder");
-  }
+  require_enclosing_folder(name, path, "");
 }
 
 void make_output_folder(std::string_view option, const std::filesystem::path& path) {
