@@ -106,6 +106,9 @@ endif()
 if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   set(_ep_can_environment ${PROJECT_SOURCE_DIR}/hil/can_environment.sh
       --share ${PROJECT_SOURCE_DIR} --share ${PROJECT_BINARY_DIR} --vcan 20)
+  # The runs' folder: every --out below is one folder inside it (a command creates only the last
+  # folder of its --out path).
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/hil-runs)
   set(_ep_hil_weights ${PROJECT_BINARY_DIR}/hil-runs/weights/controller.epw)
   add_test(NAME hil.export_weights
            COMMAND $<TARGET_FILE:ep> export
