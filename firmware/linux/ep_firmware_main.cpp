@@ -7,10 +7,11 @@
 
 #include <array>
 #include <atomic>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <exception>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -287,6 +288,11 @@ int main(int argc, char** argv) {
   } catch (const FirmwareError& error) {
     log_line(std::string("error: ") + error.what());
     return ep::util::kExitBadInput;
+  } catch (const std::exception& error) {
+    // Before any device is open: say so and exit as every program does on a bug, rather than
+    // end in std::terminate.
+    log_line(std::string("internal error: ") + error.what());
+    return ep::util::kExitInternalError;
   }
   if (g_core.start(&g_weights[0], inputs.actuators, inputs.options.plan ? &g_plan : nullptr) ==
       State::safe) {
