@@ -189,7 +189,7 @@ json report_json(const ep::hil::HilSetup& setup, const ep::hil::HilOutcome& outc
   json report = {{"scenario", setup.scenario.name},
                  {"mode", setup.lockstep ? "lockstep" : "realtime"},
                  {"design", setup.design_path.string()},
-                 {"weights", setup.weights_path.string()},
+                 {"weights_file", setup.weights_path.string()},
                  {"interface", setup.interface},
                  {"distance_m", outcome.distance_m},
                  {"host_distance_m", outcome.host_distance_m},

@@ -349,7 +349,7 @@ nlohmann::json eval_json(const EvalRequest& request, const DesignFile& file,
                          const std::vector<EpisodeResult>& results, const EpisodeSummary& summary) {
   nlohmann::json output = {{"design", file.path.string()},
                            {"model", file.model_path.string()},
-                           {"controller", controller_kind_name(file.design.kind)},
+                           {"controller_kind", controller_kind_name(file.design.kind)},
                            {"hidden_sizes", file.design.controller.hidden_sizes()},
                            {"seed", request.seed},
                            {"episode_count", request.episode_count},

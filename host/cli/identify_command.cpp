@@ -188,8 +188,8 @@ int run_identify(std::span<const std::string> arguments) {
   const nlohmann::json report = {
       {"command", command},
       {"design", file.path.string()},
-      {"plan", plan_path.string()},
-      {"prior", variations_path.string()},
+      {"plan_file", plan_path.string()},
+      {"variations", variations_path.string()},
       {"recordings", recorded},
       {"scale_reference", result.scale_reference},
       {"converged", result.converged},

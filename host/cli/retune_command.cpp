@@ -166,10 +166,10 @@ int run_retune(std::span<const std::string> arguments) {
   print_judgement("after: the re-tuned design on the robot as built:", after);
   const nlohmann::json report = {
       {"design", file.path.string()},
-      {"measured", source.measured ? nlohmann::json(source.measured->string()) : nlohmann::json()},
+      {"measured_file", source.measured ? nlohmann::json(source.measured->string()) : nlohmann::json()},
       {"variations",
        source.variations ? nlohmann::json(source.variations->string()) : nlohmann::json()},
-      {"robot", robot_file.string()},
+      {"robot_file", robot_file.string()},
       {"physics_step_s", judging.episode.physics_step_s},
       {"first_seed", retune::kFirstJudgingSeed},
       {"before", retune::judgement_json(before)},

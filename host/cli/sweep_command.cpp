@@ -134,7 +134,7 @@ experiment::SweepObserver sweep_observer(const experiment::SweepPlan& plan, Prog
         "  done in %s; judged on %d unseen postures at %g ms: mean %.2f m, min %.2f m, success "
         "%.0f%%, fell %.0f%%\n",
         format_duration(evaluation.at("training_wall_s").get<double>()).c_str(),
-        evaluation.at("episodes").get<int>(), 1000 * evaluation.at("physics_step_s").get<double>(),
+        evaluation.at("episode_count").get<int>(), 1000 * evaluation.at("physics_step_s").get<double>(),
         evaluation.at("mean_distance_m").get<double>(),
         evaluation.at("min_distance_m").get<double>(),
         100.0 * evaluation.at("success_rate").get<double>(),

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/common/input_error.h"
+#include "host/config/muscle_names.h"
 #include "host/config/toml_config.h"
 
 namespace ep {
@@ -77,10 +78,6 @@ ValueSpan read_span(const json& value, const SpanKey& key, std::string_view path
   return span;
 }
 
-std::string measured_muscle_name(std::size_t leg, std::size_t row) {
-  return std::string(body::kMuscleNames[row]) + std::string(robot::kLegSuffixes[leg]);
-}
-
 double measured_number(const json& entry, const char* key, std::string_view path,
                        const std::string& muscle) {
   if (!entry.contains(key) || !entry.at(key).is_number() ||
@@ -144,7 +141,7 @@ MeasuredMuscles read_measured(const json& value, std::string_view path) {
     bool found = false;
     for (std::size_t leg = 0; leg < robot::kLegCount && !found; ++leg) {
       for (std::size_t row = 0; row < body::kMusclesPerLeg && !found; ++row) {
-        if (measured_muscle_name(leg, row) != name) continue;
+        if (muscle_name(leg, row) != name) continue;
         found = true;
         if (seen[leg][row]) refuse(path, "muscles.measured: " + name + " is given twice");
         seen[leg][row] = true;
@@ -180,7 +177,7 @@ MeasuredMuscles read_measured(const json& value, std::string_view path) {
   for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
     for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
       if (!seen[leg][row]) {
-        refuse(path, "muscles.measured: " + measured_muscle_name(leg, row) + " is missing");
+        refuse(path, "muscles.measured: " + muscle_name(leg, row) + " is missing");
       }
     }
   }
@@ -280,7 +277,7 @@ std::string variations_toml(const RobotVariations& variations) {
           }
           return text.str();
         };
-        out << "  {muscle = \"" << measured_muscle_name(leg, row) << "\", spring_rate_percent = "
+        out << "  {muscle = \"" << muscle_name(leg, row) << "\", spring_rate_percent = "
             << value(muscle.spring_rate_percent, muscle.spring_rate_spread_percent)
             << ", natural_length_mm = "
             << value(muscle.natural_length_mm, muscle.natural_length_spread_mm)

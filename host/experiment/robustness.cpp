@@ -285,7 +285,7 @@ nlohmann::json robustness_json(const RobustnessResult& result) {
             {"mean_distance_m", monte_carlo.mean_distance_m},
             {"min_distance_m", monte_carlo.min_distance_m},
             {"factors", factors}}},
-          {"parameters", parameters}};
+          {"quantities", parameters}};
 }
 
 RobustnessResult robustness_from_json(const nlohmann::json& document) {
@@ -309,7 +309,10 @@ RobustnessResult robustness_from_json(const nlohmann::json& document) {
            mean_from(item.at("walking_mean")), mean_from(item.at("failing_mean")),
            item.at("distance_correlation").get<double>()});
     }
-    for (const nlohmann::json& item : document.at("parameters")) {
+    // Studies written before the swept quantities had their name kept them as "parameters".
+    const nlohmann::json& swept =
+        document.contains("quantities") ? document.at("quantities") : document.at("parameters");
+    for (const nlohmann::json& item : swept) {
       ParameterSweep sweep;
       sweep.name = item.at("name").get<std::string>();
       sweep.unit = item.at("unit").get<std::string>();

@@ -86,7 +86,7 @@ RobustnessResult run_robustness(const Design& design, const RobotModel& robot,
 
 // robustness.json: {"monte_carlo": {robots, first_seed, success_rate, mean_distance_m,
 // min_distance_m, factors: [{name, unit, walking_mean, failing_mean, distance_correlation}]},
-// "parameters": [{name, unit, range, nominal, values, mean_distance_m,
+// "quantities": [{name, unit, range, nominal, values, mean_distance_m,
 // min_distance_m, passing, passing_range}], "success_distance_m"}
 nlohmann::json robustness_json(const RobustnessResult& result);
 

@@ -102,7 +102,7 @@ nlohmann::json sweep_plan_json(const SweepPlan& plan) {
   nlohmann::json groups = nlohmann::json::array();
   for (const SweepGroup& group : plan.groups) {
     groups.push_back({{"label", group.label},
-                      {"controller", controller_kind_name(group.kind)},
+                      {"controller_kind", controller_kind_name(group.kind)},
                       {"hidden_sizes", group.hidden_sizes}});
   }
   nlohmann::json runs = nlohmann::json::array();
@@ -111,7 +111,7 @@ nlohmann::json sweep_plan_json(const SweepPlan& plan) {
   }
   return {{"experiment", experiment_letter(plan.experiment)},
           {"protocol", protocol_name(plan.protocol)},
-          {"seeds", plan.seeds},
+          {"seed_count", plan.seeds},
           {"iterations", plan.iterations},
           {"groups", groups},
           {"runs", runs}};
@@ -121,12 +121,15 @@ SweepPlan sweep_plan_from_json(const nlohmann::json& json, const std::string& wh
   try {
     SweepPlan plan{parse_experiment(json.at("experiment").get<std::string>()),
                    parse_protocol(json.at("protocol").get<std::string>()),
-                   json.at("seeds").get<int>(),
+                   // Sweeps written before the keys said what they hold: "seeds", "controller".
+                   json.value("seed_count", json.value("seeds", 0)),
                    json.at("iterations").get<int>(),
                    {},
                    {}};
     for (const nlohmann::json& group : json.at("groups")) {
-      const std::string kind = group.at("controller").get<std::string>();
+      const std::string kind = group.contains("controller_kind")
+                                   ? group.at("controller_kind").get<std::string>()
+                                   : group.at("controller").get<std::string>();
       if (kind != "embodied" && kind != "conventional") {
         throw InputError(where + ": unknown controller '" + kind + "'");
       }

@@ -69,7 +69,7 @@ SweepPlan make_sweep_plan(Experiment experiment, Protocol protocol, int seeds, i
 // The run's config: `base` with the group's controller and the plan's iteration count.
 RunConfig planned_run_config(const SweepPlan& plan, const PlannedRun& run, const RunConfig& base);
 
-// {"experiment", "protocol", "seeds", "iterations", "groups": [{"label", "controller",
+// {"experiment", "protocol", "seed_count", "iterations", "groups": [{"label", "controller_kind",
 // "hidden_sizes"}], "runs": [{"name", "group", "seed"}]}, and the inverse (InputError naming
 // `where` for anything malformed).
 nlohmann::json sweep_plan_json(const SweepPlan& plan);

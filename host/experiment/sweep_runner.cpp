@@ -43,8 +43,8 @@ nlohmann::json judge_run(const PlannedRun& planned, const train::Trainer& traine
                                {"group", planned.group},
                                {"seed", planned.seed},
                                {"first_evaluation_seed", kFirstEvaluationSeed},
-                               {"episodes", kEvaluationEpisodes},
-                               {"robot", "model"},
+                               {"episode_count", kEvaluationEpisodes},
+                               {"judged_on", "model"},
                                {"physics_step_s", judging.episode.physics_step_s},
                                {"iterations_run", trainer.iteration()},
                                {"best_found_at_iteration", trainer.best_iteration()},
@@ -62,7 +62,8 @@ bool judged(const std::filesystem::path& run_folder, const RunConfig& run_config
   const std::filesystem::path path = run_folder / kEvaluationFileName;
   if (!std::filesystem::exists(path)) return false;
   const nlohmann::json evaluation = read_json_file(path);
-  return evaluation.value("robot", "") == "model" &&
+  // Evaluations written before "judged_on" named it "robot".
+  return evaluation.value("judged_on", evaluation.value("robot", "")) == "model" &&
          evaluation.value("physics_step_s", 0.0) ==
              judging_step_config(run_config).episode.physics_step_s;
 }

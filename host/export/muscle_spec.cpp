@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "host/common/number_text.h"
+#include "host/config/muscle_names.h"
 #include "host/export/linear_spring_fit.h"
 
 namespace ep {
@@ -28,8 +29,7 @@ MuscleSpec muscle_spec(const body::BodyDesign<double>& scaled_body,
                        int row, const double* walking_extension_m) {
   const std::size_t index = std::size_t(row);
   MuscleSpec muscle;
-  muscle.name =
-      std::string(body::kMuscleNames[index]) + std::string(robot::kLegSuffixes[std::size_t(leg)]);
+  muscle.name = muscle_name(std::size_t(leg), index);
   muscle.leg = leg;
   muscle.row = row;
   muscle.biarticular = body::spanned_joint_count(row) == 2;

@@ -154,7 +154,7 @@ nlohmann::json muscle_spec_json(const ManufacturingSpec& spec, const SpecSource&
                                               : nlohmann::json(nullptr)},
           {"linear_fit_walk",
            spec.linear_fit_walk
-               ? nlohmann::json{{"episodes", spec.linear_fit_walk->episodes},
+               ? nlohmann::json{{"episode_count", spec.linear_fit_walk->episodes},
                                 {"physics_step_s", spec.linear_fit_walk->physics_step_s},
                                 {"success_rate", spec.linear_fit_walk->success_rate},
                                 {"mean_distance_m", spec.linear_fit_walk->mean_distance_m},

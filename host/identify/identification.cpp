@@ -11,6 +11,7 @@
 
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
+#include "host/config/muscle_names.h"
 #include "host/design/pulley_scale.h"
 #include "host/identify/stand_simulator.h"
 #include "shared/body/two_legs.h"
@@ -101,7 +102,7 @@ std::vector<Parameter> stand_parameters(const RobotModel& stand, const RobotVari
       add(Quantity::mass, leg, id, link, "mass.links." + body, "x", prior.link_mass_scale_of(body));
     }
     for (int row = 0; row < body::kMusclesPerLeg; ++row) {
-      const std::string muscle = std::string(body::kMuscleNames[std::size_t(row)]) + suffix;
+      const std::string muscle = muscle_name(std::size_t(leg), std::size_t(row));
       ValueSpan rate = prior.spring_rate_percent, length = prior.natural_length_mm;
       if (prior.measured_muscles) {
         const MeasuredMuscle& measured = (*prior.measured_muscles)[std::size_t(leg)][std::size_t(row)];

@@ -5,6 +5,7 @@
 
 #include "host/common/input_error.h"
 #include "host/common/random.h"
+#include "host/config/muscle_names.h"
 #include "host/design/pulley_scale.h"
 #include "host/sim/episode_result_json.h"
 
@@ -53,8 +54,8 @@ BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot
   built.ground_friction = draw(random, variations.ground_friction);
   for (const auto& [name, span] : variations.link_mass_scale_of_body) {
     if (mj_name2id(&robot.model(), mjOBJ_BODY, name.c_str()) <= 0) {
-      throw InputError("variations: mass.links names body '" + name +
-                       "', which model '" + robot.path().string() + "' does not have");
+      throw InputError("variations: mass.links names body '" + name + "', which model '" +
+                       robot.path().string() + "' does not have");
     }
   }
   for (std::size_t body = 1; body < built.link_mass_scale.size(); ++body) {
@@ -79,16 +80,17 @@ BuiltRobot draw_robot(const RobotVariations& variations, const RobotModel& robot
   // Muscles as measured take the place of the ranges' draws, but are drawn all the same (a
   // measured value with a spread takes the same draw within its own range), so that the rest of
   // the stream, and with it the rest of a robot, does not depend on whether they are given.
-  for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+  for (std::size_t leg = 0; leg < std::size_t(robot::kLegCount); ++leg) {
     for (std::size_t row = 0; row < body::kMusclesPerLeg; ++row) {
       const MeasuredMuscle* measured =
           variations.measured_muscles ? &(*variations.measured_muscles)[leg][row] : nullptr;
       auto about = [](double value, double spread) -> ValueSpan {
         return {value - spread, value + spread};
       };
-      built.spring_rate_percent[leg][row] = draw(
-          random, measured ? about(measured->spring_rate_percent, measured->spring_rate_spread_percent)
-                           : variations.spring_rate_percent);
+      built.spring_rate_percent[leg][row] =
+          draw(random,
+               measured ? about(measured->spring_rate_percent, measured->spring_rate_spread_percent)
+                        : variations.spring_rate_percent);
       built.natural_length_mm[leg][row] = draw(
           random, measured ? about(measured->natural_length_mm, measured->natural_length_spread_mm)
                            : variations.natural_length_mm);
@@ -106,7 +108,7 @@ void set_built_muscles(BuiltRobot& built, BuiltMuscleQuantity quantity, std::siz
                        double value) {
   const std::size_t first = row == kAllMuscleRows ? 0 : row;
   const std::size_t end = row == kAllMuscleRows ? body::kMusclesPerLeg : row + 1;
-  for (std::size_t leg = 0; leg < robot::kLegCount; ++leg) {
+  for (std::size_t leg = 0; leg < std::size_t(robot::kLegCount); ++leg) {
     for (std::size_t muscle = first; muscle < end; ++muscle) {
       switch (quantity) {
         case BuiltMuscleQuantity::spring_rate_percent:
@@ -183,34 +185,38 @@ void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& m
 }
 
 nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot) {
-  nlohmann::json masses = nlohmann::json::object();
+  nlohmann::json links = nlohmann::json::object();
   for (int body = 1; body < robot.model().nbody; ++body) {
     const char* name = mj_id2name(&robot.model(), mjOBJ_BODY, body);
-    masses[name ? name : "body" + std::to_string(body)] = built.link_mass_scale[std::size_t(body)];
+    links[name ? name : "body" + std::to_string(body)] = built.link_mass_scale[std::size_t(body)];
   }
-  nlohmann::json muscles = nlohmann::json::array();
-  for (int leg = 0; leg < robot::kLegCount; ++leg) {
-    for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
-      muscles.push_back(
-          {{"leg", leg},
-           {"row", muscle},
-           {"spring_rate_percent",
-            built.spring_rate_percent[std::size_t(leg)][std::size_t(muscle)]},
-           {"natural_length_mm", built.natural_length_mm[std::size_t(leg)][std::size_t(muscle)]},
-           {"pulley_radius_mm", built.pulley_radius_mm[std::size_t(leg)][std::size_t(muscle)]}});
+  nlohmann::json joints = nlohmann::json::object();
+  nlohmann::json motors = {{"latency_periods", built.latency_periods}};
+  for (std::size_t joint = 0; joint < std::size_t(robot::kActuatedJointCount); ++joint) {
+    const std::string name(robot::kActuatedJointNames[joint]);
+    joints[name] = {{"damping_scale", built.joint_damping_scale[joint]},
+                    {"coulomb_friction_nm", built.joint_coulomb_friction_nm[joint]},
+                    {"armature_scale", built.rotor_armature_scale[joint]}};
+    motors[name] = {{"torque_scale", built.motor_torque_scale[joint]}};
+  }
+  nlohmann::json measured = nlohmann::json::array();
+  for (std::size_t leg = 0; leg < std::size_t(robot::kLegCount); ++leg) {
+    for (std::size_t muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
+      const auto& radius_mm = built.pulley_radius_mm[leg][muscle];
+      measured.push_back({{"muscle", muscle_name(leg, muscle)},
+                          {"spring_rate_percent", built.spring_rate_percent[leg][muscle]},
+                          {"natural_length_mm", built.natural_length_mm[leg][muscle]},
+                          {"pulley_radius_mm", {radius_mm[0], radius_mm[1], radius_mm[2]}}});
     }
   }
-  return {{"ground_friction", built.ground_friction},
-          {"link_mass_scale", masses},
-          {"torso_payload_kg", built.torso_payload_kg},
-          {"joint_damping_scale", joint_values_json(built.joint_damping_scale)},
-          {"joint_coulomb_friction_nm", joint_values_json(built.joint_coulomb_friction_nm)},
-          {"rotor_armature_scale", joint_values_json(built.rotor_armature_scale)},
-          {"motor_torque_scale", joint_values_json(built.motor_torque_scale)},
-          {"latency_periods", built.latency_periods},
-          {"quantize_sensing", built.quantize_sensing},
-          {"velocity_noise_rad_s", built.velocity_noise_rad_s},
-          {"muscles", muscles}};
+  return {{"ground", {{"friction", built.ground_friction}}},
+          {"mass", {{"links", links}, {"torso_payload_kg", built.torso_payload_kg}}},
+          {"joints", joints},
+          {"motors", motors},
+          {"sensing",
+           {{"quantize", built.quantize_sensing},
+            {"velocity_noise_rad_s", built.velocity_noise_rad_s}}},
+          {"muscles", {{"measured", measured}}}};
 }
 
 }  // namespace ep

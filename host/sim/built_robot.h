@@ -87,7 +87,8 @@ void set_built_muscles(BuiltRobot& built, BuiltMuscleQuantity quantity, std::siz
 // mass or an armature changed. `data` is scratch for it.
 void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& model, mjData& data);
 
-// The drawn values, for a report: names and units in the keys.
+// The drawn values, for a report: a variations document in the file's sections and names
+// (docs/output-keys.md), each range a single value.
 nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot);
 
 }  // namespace ep

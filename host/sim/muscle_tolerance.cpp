@@ -39,7 +39,7 @@ nlohmann::json tolerance_result_json(const ToleranceResult& result) {
           {"first_robot_seed", result.first_robot_seed},
           {"required_success_rate", result.required_success_rate},
           {"met", result.met},
-          {"episodes", result.episodes}};
+          {"episode_count", result.episodes}};
 }
 
 }  // namespace ep

@@ -9,6 +9,7 @@
 #include <tinyxml2.h>
 
 #include "host/common/input_error.h"
+#include "host/config/muscle_names.h"
 
 namespace ep {
 namespace {
@@ -20,10 +21,6 @@ constexpr int kTendonUserValues = 4;  // row, sign_hip, sign_knee, sign_ankle
 
 std::string joint_name(int leg, int joint_in_leg) {
   return std::string(robot::kLegJointNames[joint_in_leg]) + std::string(robot::kLegSuffixes[leg]);
-}
-
-std::string muscle_name(int leg, int muscle) {
-  return std::string(body::kMuscleNames[muscle]) + std::string(robot::kLegSuffixes[leg]);
 }
 
 std::string describe(double value) {
@@ -246,7 +243,7 @@ int bind_muscle_route(const mjModel& m, const Binder& binder, const std::string&
 void check_muscle_topology(const mjModel& m, const mjData& data, const Binder& binder,
                            const std::array<JointBinding, robot::kActuatedJointCount>& joints,
                            int leg, int muscle, int tendon) {
-  const std::string name = muscle_name(leg, muscle);
+  const std::string name = muscle_name(std::size_t(leg), std::size_t(muscle));
   const mjtNum* user = m.tendon_user + tendon * m.nuser_tendon;
   if (int(user[0]) != muscle || user[0] != std::floor(user[0])) {
     binder.fail("muscle tendon '" + name + "' says it is row " + describe(user[0]) +
@@ -319,7 +316,7 @@ RobotModel RobotModel::load(const std::filesystem::path& path, const RunConfig& 
   mj_fwdPosition(&m, data.get());
   for (int leg = 0; leg < robot::kLegCount; ++leg) {
     for (int muscle = 0; muscle < body::kMusclesPerLeg; ++muscle) {
-      const int tendon = bind_muscle_route(m, binder, muscle_name(leg, muscle));
+      const int tendon = bind_muscle_route(m, binder, muscle_name(std::size_t(leg), std::size_t(muscle)));
       check_muscle_topology(m, *data, binder, robot.joints_, leg, muscle, tendon);
       robot.muscle_tendons_[leg][muscle] = tendon;
       robot.route_length_m_[leg][muscle] = data->ten_length[tendon];

@@ -34,7 +34,7 @@ nlohmann::json training_metadata(std::uint64_t seed, const Trainer& trainer,
            trainer.best_results().size()},
           {"evaluations", trainer.optimizer().evaluations()},
           {"parameters", trainer.layout().size()},
-          {"variations", variations},
+          {"variations_document", variations},
           {"started_from", start}};
 }
 
@@ -55,7 +55,7 @@ nlohmann::json generation_log_json(const GenerationSummary& summary, double wall
           {"best_success_rate", summary.best_success_rate},
           {"sigma", summary.sigma},
           {"evaluations", summary.evaluations},
-          {"episodes", summary.episodes},
+          {"episode_count", summary.episodes},
           {"restarts", summary.restarts},
           {summary.best_ever_validated ? "best_ever_validation_reward"
                                        : "best_ever_training_reward",
@@ -177,7 +177,7 @@ void TrainingRun::write_run_file(const Trainer& trainer, int processes) const {
                      {"population", trainer.optimizer().current().population_size()},
                      {"processes", processes},
                      {"config", run_config_to_json(config_)},
-                     {"variations", variations_document_},
+                     {"variations_document", variations_document_},
                      {"start_design", config_.train.initial_design}}
               .dump(2) +
           "\n");

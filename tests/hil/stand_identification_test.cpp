@@ -29,7 +29,7 @@ TEST(HilStandIdentification, TheFirmwaresStandRecordingsIdentifyThePlantsRobot) 
   const nlohmann::json truth = read_json_file(kRuns / "stand" / "report.json").at("robot");
   const nlohmann::json identified = read_json_file(out / "identify.json");
   EXPECT_TRUE(identified.at("converged").get<bool>());
-  EXPECT_EQ(identified.at("latency_periods"), truth.at("latency_periods"));
+  EXPECT_EQ(identified.at("latency_periods"), truth.at("motors").at("latency_periods"));
   const nlohmann::json& check = identified.at("check");
   EXPECT_LE(check.at("identified_rms_rad").get<double>(),
             0.5 * check.at("nominal_rms_rad").get<double>());
@@ -40,19 +40,19 @@ TEST(HilStandIdentification, TheFirmwaresStandRecordingsIdentifyThePlantsRobot) 
     const double estimate = quantity.at("estimate");
     for (const std::string joint : {"hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"}) {
       if (name == "motors." + joint + ".torque_scale") {
-        const double value = truth.at("motor_torque_scale").at(joint);
+        const double value = truth.at("motors").at(joint).at("torque_scale");
         EXPECT_NEAR(estimate, value, 0.03 * value) << name;
         ++checked;
       } else if (name == "joints." + joint + ".damping_scale") {
-        const double value = truth.at("joint_damping_scale").at(joint);
+        const double value = truth.at("joints").at(joint).at("damping_scale");
         EXPECT_NEAR(estimate, value, 0.15 * value) << name;
         ++checked;
       } else if (name == "joints." + joint + ".armature_scale") {
-        const double value = truth.at("rotor_armature_scale").at(joint);
+        const double value = truth.at("joints").at(joint).at("armature_scale");
         EXPECT_NEAR(estimate, value, 0.15 * value) << name;
         ++checked;
       } else if (name == "joints." + joint + ".coulomb_friction_nm") {
-        EXPECT_NEAR(estimate, truth.at("joint_coulomb_friction_nm").at(joint).get<double>(), 0.01)
+        EXPECT_NEAR(estimate, truth.at("joints").at(joint).at("coulomb_friction_nm").get<double>(), 0.01)
             << name;
         ++checked;
       }

@@ -202,11 +202,15 @@ TEST(EpCli, EvalOnDrawnRobotsGivesEachEpisodesRobotAndRefusesABadVariationsFile)
   EXPECT_EQ(drawn["variations"], variations);
   ASSERT_EQ(drawn["episodes"].size(), 3u);
   for (const auto& episode : drawn["episodes"]) {
-    for (const char* key :
-         {"ground_friction", "link_mass_scale", "torso_payload_kg", "joint_damping_scale",
-          "motor_torque_scale", "latency_periods", "muscles"}) {
-      EXPECT_TRUE(episode["robot"].contains(key)) << key;
-    }
+    // The robot in the variations file's sections and names.
+    const nlohmann::json& robot = episode["robot"];
+    EXPECT_TRUE(robot["ground"]["friction"].is_number());
+    EXPECT_TRUE(robot["mass"]["links"]["thigh_l"].is_number());
+    EXPECT_TRUE(robot["mass"]["torso_payload_kg"].is_number());
+    EXPECT_TRUE(robot["joints"]["knee_r"]["damping_scale"].is_number());
+    EXPECT_TRUE(robot["motors"]["hip_l"]["torque_scale"].is_number());
+    EXPECT_TRUE(robot["motors"]["latency_periods"].is_number_integer());
+    EXPECT_EQ(robot["muscles"]["measured"].size(), 20u);
   }
   EXPECT_NE(drawn["episodes"][0]["robot"], drawn["episodes"][1]["robot"]);
   // One episode alone runs on the same robot as in the batch: the seed names it.
@@ -276,10 +280,10 @@ TEST(EpCli, RobustnessWritesItsTableFiguresAndJsonAndReportIncludesThem) {
   EXPECT_NE(run.error.find("ep robustness: monte carlo done"), std::string::npos) << run.error;
   const nlohmann::json study = nlohmann::json::parse(test::read_file(out + "/robustness.json"));
   EXPECT_EQ(study["monte_carlo"]["robots"], 2);
-  EXPECT_EQ(study["parameters"].size(), 12u);
+  EXPECT_EQ(study["quantities"].size(), 12u);
   for (const char* key :
        {"name", "unit", "values", "mean_distance_m", "min_distance_m", "passing_range"}) {
-    EXPECT_TRUE(study["parameters"][0].contains(key)) << key;
+    EXPECT_TRUE(study["quantities"][0].contains(key)) << key;
   }
   EXPECT_TRUE(std::filesystem::exists(out + "/robustness.md"));
   EXPECT_TRUE(std::filesystem::exists(out + "/robustness-ground-friction.svg"));

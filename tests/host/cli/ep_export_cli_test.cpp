@@ -54,7 +54,7 @@ TEST(EpExport, WritesWeightsHeaderAndSpecThatReadBack) {
   EXPECT_EQ(spec["muscles"].size(), 20u);
   EXPECT_GT(spec["scale_a"].get<double>(), 0.0);
   EXPECT_TRUE(spec["tolerance_check"].is_null());
-  EXPECT_EQ(spec["linear_fit_walk"]["episodes"], 1);
+  EXPECT_EQ(spec["linear_fit_walk"]["episode_count"], 1);
   for (const nlohmann::json& muscle : spec["muscles"]) {
     // The table runs from slack to the worst-case extension, force growing as z^2.
     const nlohmann::json& table = muscle["force_extension"];

@@ -294,9 +294,9 @@ TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
   const std::filesystem::path folder = directory.path() / "runs" / "embodied_1_seed1";
   const nlohmann::json judged = nlohmann::json::parse(test::read_file(folder / "evaluation.json"));
   const double training_step_s = default_run_config().episode.physics_step_s;
-  EXPECT_EQ(judged.at("robot"), "model");
+  EXPECT_EQ(judged.at("judged_on"), "model");
   EXPECT_DOUBLE_EQ(judged.at("physics_step_s").get<double>(), training_step_s / 5);
-  EXPECT_EQ(judged.at("episodes"), 10);
+  EXPECT_EQ(judged.at("episode_count"), 10);
   // The same figures as `ep eval` of the run's best design on the same seeds and step.
   const ProgramRun eval = run_ep("eval " + (folder / "best_design.json").string() +
                                  " --episodes 10 --seed 1000 --physics-step " +
@@ -311,7 +311,7 @@ TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
   // An evaluation as an older ep wrote it (at the training step) is judged again, without
   // training further.
   nlohmann::json older = judged;
-  older.erase("robot");
+  older.erase("judged_on");
   older["physics_step_s"] = training_step_s;
   older["mean_distance_m"] = -1.0;
   std::ofstream(folder / "evaluation.json") << older.dump(2);
@@ -321,7 +321,7 @@ TEST(EpSweep, JudgesEachFinalDesignAsEpEvalDoesAndJudgesOlderEvaluationsAgain) {
   EXPECT_NE(run.out.find("embodied_1_seed1 (trained; judged again"), std::string::npos) << run.out;
   EXPECT_EQ(test::read_file(folder / "log.jsonl"), log_before);
   const nlohmann::json again = nlohmann::json::parse(test::read_file(folder / "evaluation.json"));
-  EXPECT_EQ(again.at("robot"), "model");
+  EXPECT_EQ(again.at("judged_on"), "model");
   EXPECT_EQ(again.at("distances_m"), judged.at("distances_m"));
   EXPECT_DOUBLE_EQ(again.at("mean_distance_m").get<double>(),
                    judged.at("mean_distance_m").get<double>());

@@ -190,12 +190,12 @@ TEST(EpTrainCli, TrainsOnRobotsDrawnFromTheShippedVariationsUnlessToldNone) {
   const nlohmann::json run = nlohmann::json::parse(test::read_file(drawn / "run.json"));
   EXPECT_EQ(std::filesystem::path(run["config"]["train"]["variations"].get<std::string>()),
             std::filesystem::absolute(test::default_variations_path()).lexically_normal());
-  EXPECT_EQ(run["variations"]["ground"]["friction"], nlohmann::json({0.5, 1.25}));
+  EXPECT_EQ(run["variations_document"]["ground"]["friction"], nlohmann::json({0.5, 1.25}));
   const nlohmann::json design = nlohmann::json::parse(test::read_file(drawn / "best_design.json"));
-  EXPECT_EQ(design["training"]["variations"], run["variations"]);
+  EXPECT_EQ(design["training"]["variations_document"], run["variations_document"]);
 
   const nlohmann::json nominal_file = nlohmann::json::parse(test::read_file(nominal / "run.json"));
-  EXPECT_TRUE(nominal_file["variations"].is_null());
+  EXPECT_TRUE(nominal_file["variations_document"].is_null());
   EXPECT_EQ(nominal_file["config"]["train"]["variations"], "none");
   // The same seeds on other robots: other episodes from the first generation on.
   EXPECT_NE(read_log(drawn / "log.jsonl")[0]["mean_distance_m"],
@@ -216,7 +216,7 @@ TEST(EpTrainCli, ConfigNamesItsVariationsFileRelativeToItself) {
                                 " --episode.control_steps 60 --iterations 1");
   ASSERT_EQ(run.exit_code, 0) << run.error;
   const nlohmann::json run_file = nlohmann::json::parse(test::read_file(out / "run.json"));
-  EXPECT_EQ(run_file["variations"]["ground"]["friction"], nlohmann::json({0.5, 0.5}));
+  EXPECT_EQ(run_file["variations_document"]["ground"]["friction"], nlohmann::json({0.5, 0.5}));
   EXPECT_EQ(run_file["config"]["train"]["variations"],
             (directory.path() / "configs" / "smooth_floor.toml").lexically_normal().string());
 }

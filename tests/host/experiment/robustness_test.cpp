@@ -116,7 +116,7 @@ TEST_F(RobustnessTest, TheSameStudyGivesTheSameFiguresAndReadsBackFromItsJson) {
   EXPECT_EQ(first.parameters.size(), 12u);
   EXPECT_EQ(robustness_json(robustness_from_json(robustness_json(first))), robustness_json(first));
   nlohmann::json broken = robustness_json(first);
-  broken["parameters"][0]["values"].push_back(3.0);
+  broken["quantities"][0]["values"].push_back(3.0);
   EXPECT_THROW(robustness_from_json(broken), InputError);
   // Its page and figures name every quantity.
   const std::string page = report::robustness_markdown(first, "the design", "ep robustness x", 1);
