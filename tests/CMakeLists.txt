@@ -121,9 +121,10 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(hil.vcan_smoke PROPERTIES LABELS hil SKIP_RETURN_CODE 77 TIMEOUT 600)
   set(_ep_interface 2)
   # vcan9 and DDS domain 49 are firmware.on_vcan's.
-  foreach(_ep_scenario nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
-                       bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
-                       flood bus_noise built_robot stand stand_loaded)
+  set(_ep_hil_scenarios nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
+                         bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
+                         flood bus_noise built_robot stand stand_loaded)
+  foreach(_ep_scenario ${_ep_hil_scenarios})
     if(_ep_interface EQUAL 9)
       set(_ep_interface 10)
     endif()
@@ -137,10 +138,11 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
                      --out ${PROJECT_BINARY_DIR}/hil-runs/${_ep_scenario})
     set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES
                          LABELS hil FIXTURES_REQUIRED hil_weights SKIP_RETURN_CODE 77
-                         TIMEOUT 1500)
+                         TIMEOUT 1500 FIXTURES_SETUP hil_reports)
     if(_ep_scenario MATCHES "^stand")
       # The stand's recordings are what hil.stand_identification identifies.
-      set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES FIXTURES_SETUP hil_stand)
+      set_tests_properties(hil.scenario.${_ep_scenario} PROPERTIES
+                           FIXTURES_SETUP "hil_reports;hil_stand")
     endif()
     math(EXPR _ep_interface "${_ep_interface} + 1")
   endforeach()
@@ -157,6 +159,19 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME hil.stand_identification COMMAND hil_stand_identification_test)
   set_tests_properties(hil.stand_identification PROPERTIES
                        LABELS hil FIXTURES_REQUIRED "hil_stand;hil_weights" TIMEOUT 600)
+  # The scenarios' report.json and actuators.json against docs/output-keys.md.
+  add_executable(hil_report_keys_test hil/report_keys_test.cpp support/output_keys.cpp)
+  target_link_libraries(hil_report_keys_test PRIVATE ep::host_common GTest::gtest_main ep_warnings)
+  target_include_directories(hil_report_keys_test PRIVATE ${PROJECT_SOURCE_DIR})
+  string(JOIN "," _ep_hil_scenario_list ${_ep_hil_scenarios})
+  target_compile_definitions(hil_report_keys_test PRIVATE
+                             EP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             EP_HIL_RUNS_DIR="${PROJECT_BINARY_DIR}/hil-runs"
+                             EP_HIL_SCENARIOS="${_ep_hil_scenario_list}")
+  add_test(NAME hil.report_keys COMMAND hil_report_keys_test)
+  set_tests_properties(hil.report_keys PROPERTIES
+                       LABELS hil FIXTURES_REQUIRED hil_reports
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   # The board's workflow on fresh Debian 12 trees: the amd64 and arm64 packages installed with
   # apt, the installed program run; on amd64 the unit verified, conffiles kept on upgrade, and
   # the installed program started as the unit against the HIL plant. Its VM has two CPUs (the
@@ -289,6 +304,11 @@ if(EP_BUILD_HOST)
   ep_add_cli_test(ep_retune_cli_test host/cli/ep_retune_cli_test.cpp)
   ep_add_cli_test(ep_identify_cli_test host/cli/ep_identify_cli_test.cpp)
   target_link_libraries(ep_identify_cli_test PRIVATE ep::host_identify ep_hil ep::firmware_core)
+  # docs/output-keys.md against every JSON file the commands write (the stand's recordings as
+  # the identify CLI test makes them).
+  ep_add_cli_test(output_keys_test docs/output_keys_test.cpp)
+  target_sources(output_keys_test PRIVATE support/output_keys.cpp)
+  target_link_libraries(output_keys_test PRIVATE ep::host_identify ep_hil ep::firmware_core)
   if(TARGET ep_telemetry_types)
     ep_add_cli_test(ep_hil_cli_test hil/ep_hil_cli_test.cpp)
     add_dependencies(ep_hil_cli_test ep-hil)

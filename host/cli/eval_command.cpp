@@ -14,6 +14,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/config_options.h"
 #include "host/common/atomic_file.h"
+#include "host/config/muscle_names.h"
 #include "host/common/file_paths.h"
 #include "host/common/input_error.h"
 #include "host/common/number_text.h"
@@ -334,7 +335,7 @@ nlohmann::json linear_springs_json(const LegLinearSprings& springs) {
     for (std::size_t row = 0; row < springs[leg].size(); ++row) {
       const LinearSpring& spring = springs[leg][row];
       muscles.push_back(
-          {{"name", std::string(body::kMuscleNames[row]) + std::string(robot::kLegSuffixes[leg])},
+          {{"name", muscle_name(leg, row)},
            {"rate_n_per_m", spring.rate_n_per_m},
            {"preload_n", spring.preload_n},
            {"free_extension_m", spring.free_extension_m}});

@@ -184,6 +184,39 @@ void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& m
   if (constants_changed) mj_setConst(&model, &data);
 }
 
+RobotVariations exact_variations(const BuiltRobot& built, const RobotModel& robot) {
+  auto at = [](double value) { return ValueSpan{value, value}; };
+  RobotVariations variations;
+  variations.ground_friction = at(built.ground_friction);
+  variations.torso_payload_kg = at(built.torso_payload_kg);
+  for (int body = 1; body < robot.model().nbody; ++body) {
+    const char* name = mj_id2name(&robot.model(), mjOBJ_BODY, body);
+    if (name) {
+      variations.link_mass_scale_of_body[name] = at(built.link_mass_scale[std::size_t(body)]);
+    }
+  }
+  for (std::size_t joint = 0; joint < std::size_t(robot::kActuatedJointCount); ++joint) {
+    JointRanges& ranges = variations.joint_ranges[joint];
+    ranges.damping_scale = at(built.joint_damping_scale[joint]);
+    ranges.coulomb_friction_nm = at(built.joint_coulomb_friction_nm[joint]);
+    ranges.armature_scale = at(built.rotor_armature_scale[joint]);
+    ranges.torque_scale = at(built.motor_torque_scale[joint]);
+  }
+  variations.latency_periods = at(double(built.latency_periods));
+  variations.quantize_sensing = built.quantize_sensing;
+  variations.velocity_noise_rad_s = at(built.velocity_noise_rad_s);
+  variations.max_pulley_radius_mm = built.max_pulley_radius_mm;
+  MeasuredMuscles muscles{};
+  for (std::size_t leg = 0; leg < std::size_t(robot::kLegCount); ++leg) {
+    for (std::size_t row = 0; row < std::size_t(body::kMusclesPerLeg); ++row) {
+      muscles[leg][row] = {built.spring_rate_percent[leg][row], built.natural_length_mm[leg][row],
+                           built.pulley_radius_mm[leg][row], 0.0, 0.0};
+    }
+  }
+  variations.measured_muscles = muscles;
+  return variations;
+}
+
 nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot) {
   nlohmann::json links = nlohmann::json::object();
   for (int body = 1; body < robot.model().nbody; ++body) {

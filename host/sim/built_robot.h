@@ -87,6 +87,10 @@ void set_built_muscles(BuiltRobot& built, BuiltMuscleQuantity quantity, std::siz
 // mass or an armature changed. `data` is scratch for it.
 void apply_to_model(const BuiltRobot& built, const RobotModel& robot, mjModel& model, mjData& data);
 
+// A variations file whose every robot is `built`: each range a single value, per joint, per
+// link and per muscle (variations_toml writes it).
+RobotVariations exact_variations(const BuiltRobot& built, const RobotModel& robot);
+
 // The drawn values, for a report: a variations document in the file's sections and names
 // (docs/output-keys.md), each range a single value.
 nlohmann::json built_robot_json(const BuiltRobot& built, const RobotModel& robot);

@@ -50,38 +50,6 @@ struct Options {
 constexpr double kFootLoadKg = 0.5;
 constexpr double kSuccessM = 15.0;
 
-// Every quantity of `built` fixed: a variations file whose every robot is this one.
-RobotVariations fixed_variations(const BuiltRobot& built, const RobotModel& robot) {
-  auto at = [](double value) { return ValueSpan{value, value}; };
-  RobotVariations variations;
-  variations.ground_friction = at(built.ground_friction);
-  variations.torso_payload_kg = at(built.torso_payload_kg);
-  for (int body = 1; body < robot.model().nbody; ++body) {
-    const char* name = mj_id2name(&robot.model(), mjOBJ_BODY, body);
-    if (name) variations.link_mass_scale_of_body[name] = at(built.link_mass_scale[std::size_t(body)]);
-  }
-  for (std::size_t joint = 0; joint < 6; ++joint) {
-    JointRanges& ranges = variations.joint_ranges[joint];
-    ranges.damping_scale = at(built.joint_damping_scale[joint]);
-    ranges.coulomb_friction_nm = at(built.joint_coulomb_friction_nm[joint]);
-    ranges.armature_scale = at(built.rotor_armature_scale[joint]);
-    ranges.torque_scale = at(built.motor_torque_scale[joint]);
-  }
-  variations.latency_periods = at(double(built.latency_periods));
-  variations.quantize_sensing = built.quantize_sensing;
-  variations.velocity_noise_rad_s = at(built.velocity_noise_rad_s);
-  variations.max_pulley_radius_mm = built.max_pulley_radius_mm;
-  MeasuredMuscles muscles{};
-  for (std::size_t leg = 0; leg < 2; ++leg) {
-    for (std::size_t row = 0; row < std::size_t(body::kMusclesPerLeg); ++row) {
-      muscles[leg][row] = {built.spring_rate_percent[leg][row], built.natural_length_mm[leg][row],
-                           built.pulley_radius_mm[leg][row], 0.0, 0.0};
-    }
-  }
-  variations.measured_muscles = muscles;
-  return variations;
-}
-
 // Runs `command` with its output into `log` (or its stdout into `output` and its stderr into
 // `log`); its exit status.
 int run(const std::string& command, const std::filesystem::path& log,
@@ -130,7 +98,7 @@ json run_robot(const Options& options, int index, const DesignFile& file, const 
   const std::filesystem::path folder = options.out / ("robot-" + std::to_string(index));
   std::filesystem::create_directories(folder);
   const BuiltRobot truth = draw_robot(prior, floor, robot_seed(seed));
-  write_file_atomically(folder / "truth.toml", variations_toml(fixed_variations(truth, floor)));
+  write_file_atomically(folder / "truth.toml", variations_toml(exact_variations(truth, floor)));
 
   // The stand: the plan, and the plan with a known mass at each foot.
   if (!std::filesystem::exists(folder / "loaded.log")) {
