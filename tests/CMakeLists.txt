@@ -245,6 +245,7 @@ if(EP_BUILD_HOST)
                       host/sim/reward_test.cpp
                       host/common/atomic_file_test.cpp
                       host/common/candump_file_test.cpp
+                      host/common/list_text_test.cpp
                       host/report/figures_test.cpp
                       host/report/report_tables_test.cpp
               LABELS unit

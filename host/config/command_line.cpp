@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "host/common/input_error.h"
+#include "host/common/list_text.h"
 #include "host/config/settings.h"
 
 namespace ep::cli {
@@ -21,12 +22,8 @@ bool in_groups(std::span<const std::string_view> groups, std::string_view key) {
 
 // "episode, reward and actuator".
 std::string groups_text(std::span<const std::string_view> groups) {
-  std::string text;
-  for (std::size_t index = 0; index < groups.size(); ++index) {
-    if (index > 0) text += index + 1 == groups.size() ? " and " : ", ";
-    text += groups[index];
-  }
-  return text;
+  const std::vector<std::string> names(groups.begin(), groups.end());
+  return list_text(names);
 }
 
 bool is_setting(std::string_view name) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "host/common/atomic_file.h"
+#include "host/common/list_text.h"
 #include "host/common/input_error.h"
 #include "host/common/json_file.h"
 #include "host/design/design_file.h"
@@ -170,11 +171,7 @@ std::string report_title(const ReportInput& input) {
   if (holds(experiment::Experiment::conventional_sizes)) letters.push_back("C");
   std::string parts;
   if (!letters.empty()) {
-    parts = letters.size() == 1 ? "experiment " : "experiments ";
-    for (std::size_t index = 0; index < letters.size(); ++index) {
-      if (index > 0) parts += index + 1 == letters.size() ? " and " : ", ";
-      parts += letters[index];
-    }
+    parts = (letters.size() == 1 ? "experiment " : "experiments ") + list_text(letters);
   }
   if (input.robustness) parts += parts.empty() ? "a robustness study" : " and a robustness study";
   return "Embodied Perceptron: " + parts;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "host/common/list_text.h"
 #include "host/common/number_text.h"
 
 namespace ep::report {
@@ -145,12 +146,10 @@ double total_training_wall_s(const ReportInput& input) {
 std::string report_scope_sentence(const ReportInput& input, std::string_view q_t, bool hours) {
   std::string text;
   if (!input.control_steps.empty()) {
-    text = "Distances are " + std::string(q_t) + " over ";
-    for (std::size_t index = 0; index < input.control_steps.size(); ++index) {
-      if (index > 0) text += index + 1 == input.control_steps.size() ? " and " : ", ";
-      text += std::to_string(input.control_steps[index]);
-    }
-    text += " control steps; success";
+    std::vector<std::string> lengths;
+    for (const auto steps : input.control_steps) lengths.push_back(std::to_string(steps));
+    text = "Distances are " + std::string(q_t) + " over " + list_text(lengths) +
+           " control steps; success";
   } else {
     text = "Success";
   }
