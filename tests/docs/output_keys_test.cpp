@@ -26,18 +26,6 @@ namespace {
 using test::ProgramRun;
 using test::run_ep;
 
-// The fit of a few seconds of the identify CLI test: damping, torque and latency open.
-const std::string kNarrowPrior = R"(format = "ep-variations"
-version = 1
-[joints]
-damping_scale = [0.5, 2.0]
-[motors]
-torque_scale = [0.8, 1.2]
-latency_periods = [0, 1]
-[sensing]
-quantize = true
-)";
-
 test::OutputKeyList key_list() {
   test::OutputKeyList list =
       test::read_output_key_list(test::source_dir() / "docs" / "output-keys.md");
@@ -86,7 +74,7 @@ class OutputKeys : public ::testing::Test {
     // The stand: the firmware's core against emulated drivers, with and without foot loads.
     const DesignFile file = load_design_file(test::trained_design_path());
     const RobotModel stand = RobotModel::load(file.model_path, file.config, Mount::stand);
-    directory_->write("prior.toml", kNarrowPrior);
+    directory_->write("prior.toml", test::kQuickFitPrior);
     BuiltRobot robot = draw_robot(read_variations_file(path("prior.toml")), stand, robot_seed(77));
     const calibration::CalibrationPlan plan = identify::read_plan_file(path("plan.json"));
     test::record_stand_run(file.design, file.config, stand, robot, plan, path("stand.log"));

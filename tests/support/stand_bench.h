@@ -24,6 +24,19 @@
 
 namespace ep::test {
 
+// A prior for `ep identify` that leaves the joints' damping, the motors' torque and the latency
+// open and fixes the rest: a fit of a few seconds.
+inline constexpr const char* kQuickFitPrior = R"(format = "ep-variations"
+version = 1
+[joints]
+damping_scale = [0.5, 2.0]
+[motors]
+torque_scale = [0.8, 1.2]
+latency_periods = [0, 1]
+[sensing]
+quantize = true
+)";
+
 inline constexpr int kStandJoints = robot::kActuatedJointCount;
 
 // Weights that carry what calibrate mode reads of them (the control period, each joint's CAN

@@ -22,19 +22,6 @@ namespace {
 using test::ProgramRun;
 using test::run_ep;
 
-// A prior that leaves the joints' damping and the motors' torque open and fixes the rest: a
-// fit of a few seconds.
-const std::string kNarrowPrior = R"(format = "ep-variations"
-version = 1
-[joints]
-damping_scale = [0.5, 2.0]
-[motors]
-torque_scale = [0.8, 1.2]
-latency_periods = [0, 1]
-[sensing]
-quantize = true
-)";
-
 class EpIdentifyCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -45,7 +32,7 @@ class EpIdentifyCli : public ::testing::Test {
     plan_output_ = new std::string(plan.out);
     const DesignFile file = load_design_file(test::trained_design_path());
     const RobotModel stand = RobotModel::load(file.model_path, file.config, Mount::stand);
-    directory_->write("prior.toml", kNarrowPrior);
+    directory_->write("prior.toml", test::kQuickFitPrior);
     const RobotVariations prior = read_variations_file(path("prior.toml"));
     BuiltRobot robot = draw_robot(prior, stand, robot_seed(77));
     const calibration::CalibrationPlan read = identify::read_plan_file(path("plan.json"));
