@@ -6,15 +6,19 @@ add_library(ep_hil STATIC
   check/release_check.cpp
   harness/bench_drivers.cpp
   harness/firmware_process.cpp
+  harness/guest_firmware.cpp
   harness/hil_judgement.cpp
   harness/hil_run.cpp
   plant/bus_plant.cpp
   plant/emulated_motor.cpp
   rogue/rogue_node.cpp
   scenario/scenario.cpp
+  tunnel/tunnel_bus.cpp
+  tunnel/tunnel_link.cpp
+  tunnel/tunnel_protocol.cpp
 )
 if(TARGET ep_telemetry_types)
-  target_sources(ep_hil PRIVATE check/telemetry_check.cpp)
+  target_sources(ep_hil PRIVATE check/telemetry_check.cpp tunnel/tunnel_telemetry.cpp)
 endif()
 # The host's simulation, configuration and weights-file reader, the stand's plan and recording
 # reader; its telemetry reader with DDS.
@@ -26,3 +30,8 @@ endif()
 
 add_executable(ep-hil ep_hil_main.cpp)
 target_link_libraries(ep-hil PRIVATE ep_hil ep_warnings)
+
+# The tunnel's agent in the VM (hil/tunnel/guest_agent.cpp): relays the guest's vcan, runs the
+# firmware and forwards its telemetry.
+add_executable(ep-hil-guest tunnel/guest_agent.cpp)
+target_link_libraries(ep-hil-guest PRIVATE ep_hil ep_warnings)

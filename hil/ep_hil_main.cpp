@@ -2,6 +2,7 @@
 // robot on a CAN interface with the simulator behind it, starts the unmodified firmware against
 // it, runs a scenario and judges it; prints a summary or one JSON object.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -67,6 +68,10 @@ constexpr ep::cli::OptionSpec kOptions[] = {
         integer_option("frame-wait-ms", "N", "Lockstep: how long a tick waits for the firmware.", 1,
                        60000, ep::hil::kDefaultFrameWaitMs),
         "ms"),
+    text_option("tunnel", "SOCKET",
+                "Reach IFACE in a VM through its tunnel (qemu's chardev socket; the firmware "
+                "runs there, started by its agent ep-hil-guest). Default: $EP_HIL_TUNNEL, which "
+                "hil/can_environment.sh --tunnel sets; none: IFACE is this host's."),
     flag_option("json", "Print one JSON object instead of the summary."),
 };
 
@@ -172,6 +177,11 @@ std::optional<Request> parse_request(int argc, char** argv) {
   setup.dds_domain = int(parsed.integer("dds-domain"));
   if (parsed.has_flag("no-dds")) setup.dds_domain = -1;
   setup.frame_wait_ms = int(parsed.integer("frame-wait-ms"));
+  if (const std::string* value = parsed.value("tunnel")) {
+    setup.tunnel_socket = *value;
+  } else if (const char* socket = std::getenv("EP_HIL_TUNNEL"); socket && *socket) {
+    setup.tunnel_socket = socket;
+  }
   request.print_json = parsed.has_flag("json");
   if (setup.design_path.empty()) throw InputError("--design DESIGN.json is required");
   if (setup.weights_path.empty()) throw InputError("--weights FILE.epw is required");

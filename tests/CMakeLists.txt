@@ -95,6 +95,7 @@ if(EP_BUILD_HOST)
                       hil/check/bit_exact_check_test.cpp
                       hil/check/release_check_test.cpp hil/dbc/dbc_file_test.cpp
                       hil/harness/hil_judgement_test.cpp hil/harness/bench_drivers_test.cpp
+                      hil/tunnel/tunnel_test.cpp
               LABELS unit
               LIBRARIES ep_hil)
 endif()

@@ -10,8 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include "hil/bus/socketcan_bus.h"
 #include "hil/harness/bench_drivers.h"
 #include "hil/harness/firmware_process.h"
+#include "hil/harness/guest_firmware.h"
 #include "hil/harness/hil_judgement.h"
 #include "hil/plant/bus_plant.h"
 #include "host/common/candump_log.h"
@@ -29,7 +31,9 @@
 #include "host/sim/episode_runner.h"
 #include "shared/fixed/actuators_fit.h"
 #include "shared/fixed/scale_conversion.h"
+#include "hil/tunnel/tunnel_bus.h"
 #ifdef EP_HAVE_DDS
+#include "hil/tunnel/tunnel_telemetry.h"
 #include "host/telemetry/telemetry_subscriber.h"
 #endif
 
@@ -107,9 +111,11 @@ PlantOptions plant_options(const HilSetup& setup, double period_s,
   return options;
 }
 
-// The firmware under test, started against the bench; null when it runs elsewhere.
-std::unique_ptr<FirmwareProcess> start_firmware(const HilSetup& setup, const Bench& bench,
-                                                const std::filesystem::path& log_path) {
+// The firmware under test, started against the bench (here, or in the VM behind the tunnel);
+// null when it runs elsewhere.
+std::unique_ptr<FirmwareUnderTest> start_firmware(const HilSetup& setup, const Bench& bench,
+                                                  tunnel::TunnelBus* tunnel,
+                                                  const std::filesystem::path& log_path) {
   if (setup.firmware_path.empty()) return nullptr;
   std::vector<std::string> arguments = {
       "--weights", setup.weights_path.string(),       "--can",       setup.interface,
@@ -120,15 +126,22 @@ std::unique_ptr<FirmwareProcess> start_firmware(const HilSetup& setup, const Ben
     arguments.push_back("--no-dds");
   }
   if (bench.plan_path) arguments.insert(arguments.end(), {"--calibrate", bench.plan_path->string()});
+  if (tunnel) {
+    return std::make_unique<GuestFirmware>(*tunnel, setup.firmware_path, arguments, log_path,
+                                           setup.dds_domain);
+  }
   return std::make_unique<FirmwareProcess>(setup.firmware_path, arguments, log_path);
 }
 
 // One seed's telemetry subscription: none in a build without DDS or with dds_domain < 0.
 class SeedTelemetry {
  public:
-  explicit SeedTelemetry([[maybe_unused]] int dds_domain) {
+  // Behind the tunnel the reader is the agent's, in the VM beside the firmware.
+  SeedTelemetry([[maybe_unused]] int dds_domain, tunnel::TunnelBus* tunnel) : tunnel_(tunnel) {
 #ifdef EP_HAVE_DDS
-    if (dds_domain >= 0) {
+    if (dds_domain >= 0 && tunnel) {
+      through_tunnel_ = true;
+    } else if (dds_domain >= 0) {
       telemetry::SubscriberOptions options;
       options.domain = dds_domain;
       subscriber_ = std::make_unique<telemetry::TelemetrySubscriber>(options);
@@ -139,6 +152,7 @@ class SeedTelemetry {
   // Whether the firmware's writer has been discovered (always, without a subscription).
   bool discovered() const {
 #ifdef EP_HAVE_DDS
+    if (through_tunnel_) return tunnel_->matched_writers() > 0;
     return subscriber_ ? subscriber_->matched_writers() > 0 : true;
 #else
     return true;
@@ -153,12 +167,19 @@ class SeedTelemetry {
       [[maybe_unused]] bool lockstep, [[maybe_unused]] bool firmware_started,
       [[maybe_unused]] std::optional<std::uint64_t> ticks_diverge_at) {
 #ifdef EP_HAVE_DDS
-    if (!subscriber_) return std::nullopt;
+    if (!subscriber_ && !through_tunnel_) return std::nullopt;
     std::vector<telemetry::TelemetryRecord> records;
     // The firmware waits for acknowledgments before exiting; what is left arrives quickly.
-    while (std::optional<telemetry::TelemetryRecord> record =
-               subscriber_->next(std::chrono::milliseconds(firmware_started ? 300 : 1000))) {
-      records.push_back(std::move(*record));
+    const int wait_ms = firmware_started ? 300 : 1000;
+    if (through_tunnel_) {
+      while (std::optional<std::string> sample = tunnel_->next_telemetry(wait_ms)) {
+        records.push_back(tunnel::telemetry_from_json(*sample));
+      }
+    } else {
+      while (std::optional<telemetry::TelemetryRecord> record =
+                 subscriber_->next(std::chrono::milliseconds(wait_ms))) {
+        records.push_back(std::move(*record));
+      }
     }
     return check_telemetry(records, plant, motors, lockstep, ticks_diverge_at);
 #else
@@ -167,13 +188,15 @@ class SeedTelemetry {
   }
 
  private:
+  tunnel::TunnelBus* tunnel_;
 #ifdef EP_HAVE_DDS
+  bool through_tunnel_ = false;
   std::unique_ptr<telemetry::TelemetrySubscriber> subscriber_;
 #endif
 };
 
 // Gives the firmware time to open its bus and, with DDS, to be discovered.
-void wait_until_ready(FirmwareProcess* firmware, const SeedTelemetry& telemetry,
+void wait_until_ready(FirmwareUnderTest* firmware, const SeedTelemetry& telemetry,
                       const std::filesystem::path& firmware_log_path) {
   const Clock::time_point ready_by = Clock::now() + std::chrono::seconds(20);
   bool ready = false;
@@ -282,17 +305,16 @@ void check_release_of_motors(SeedOutcome& result, const Bench& bench,
 // own recording beside the plant's.
 class SecondNode {
  public:
-  SecondNode(const HilSetup& setup, const Bench& bench, const std::string& stem) {
+  SecondNode(const HilSetup& setup, Bus& bus, const Bench& bench, const std::string& stem) {
     const bool needed = std::any_of(setup.scenario.faults.begin(), setup.scenario.faults.end(),
                                     [](const Fault& fault) { return is_rogue_fault(fault.type); });
     if (!needed) return;
     can::SocketOptions options;
     options.receive_nothing = true;
-    std::string error;
-    if (!socket_.open(setup.interface, options, error)) throw InputError(error);
+    port_ = bus.open_port(options);
     path_ = setup.out_dir / (stem + "-second-node.log");
-    log_ = std::make_unique<CandumpLog>(path_, setup.interface);
-    rogue_ = std::make_unique<RogueNode>(socket_, setup.scenario, bench.motors,
+    log_ = std::make_unique<CandumpLog>(path_, bus.interface());
+    rogue_ = std::make_unique<RogueNode>(*port_, setup.scenario, bench.motors,
                                          bench.options.actuators.reply_can_id, log_.get());
   }
 
@@ -311,7 +333,7 @@ class SecondNode {
   }
 
  private:
-  can::CanSocket socket_;
+  std::unique_ptr<BusPort> port_;
   std::filesystem::path path_;
   std::unique_ptr<CandumpLog> log_;
   std::unique_ptr<RogueNode> rogue_;
@@ -319,8 +341,9 @@ class SecondNode {
 
 // One seed: the plant on the bus, the firmware started against it, the episode walked, the
 // firmware stopped, its telemetry and the recording checked, and the host's own run beside it.
-SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& bench,
-                     const Design& design, EpisodeRunner& runner) {
+SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, Bus& bus,
+                     tunnel::TunnelBus* tunnel, const Bench& bench, const Design& design,
+                     EpisodeRunner& runner) {
   SeedOutcome result;
   result.seed = seed;
   const std::string stem = "seed-" + std::to_string(seed);
@@ -336,19 +359,17 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   can::SocketOptions socket_options;
   socket_options.filters = command_ids;
   socket_options.receive_buffer_bytes = 8 << 20;
-  can::CanSocket socket;
-  std::string error;
-  if (!socket.open(setup.interface, socket_options, error)) throw InputError(error);
-  SeedTelemetry telemetry(setup.dds_domain);
-  std::unique_ptr<FirmwareProcess> firmware =
-      start_firmware(setup, bench, result.firmware_log_path);
+  const std::unique_ptr<BusPort> port = bus.open_port(socket_options);
+  SeedTelemetry telemetry(setup.dds_domain, tunnel);
+  std::unique_ptr<FirmwareUnderTest> firmware =
+      start_firmware(setup, bench, tunnel, result.firmware_log_path);
   wait_until_ready(firmware.get(), telemetry, result.firmware_log_path);
 
-  CandumpLog log(result.candump_path, setup.interface);
-  SecondNode second_node(setup, bench, stem);
+  CandumpLog log(result.candump_path, bus.interface());
+  SecondNode second_node(setup, bus, bench, stem);
   PlantOptions options = bench.options;
   options.random_seed = seed * 0x9E3779B97F4A7C15ull + 1;
-  BusPlant plant(socket, bench.motors, setup.scenario, options, &log, second_node.rogue());
+  BusPlant plant(*port, bench.motors, setup.scenario, options, &log, second_node.rogue());
   const Clock::time_point start = Clock::now();
   const BuiltRobot* built = bench.built ? &*bench.built : nullptr;
   const EpisodeResult episode = runner.run(design, seed, nullptr, &plant, built);
@@ -359,6 +380,10 @@ SeedOutcome run_seed(std::uint64_t seed, const HilSetup& setup, const Bench& ben
   result.simulated_s = double(episode.steps) * bench.period_s;
   result.ticks = plant.tick_count();
   result.counters = plant.counters();
+  if (!plant.bus_failure().empty()) {
+    // The bus itself, not the firmware: the recording so far is kept.
+    result.failures.push_back(seed_failure(result, "the bus failed: " + plant.bus_failure()));
+  }
   result.detectable_tick = plant.detectable_tick();
   if (bench.plan && plant.first_run_tick()) {
     // The plan's end is what the firmware must act on: the tick after its last.
@@ -454,8 +479,22 @@ HilOutcome run_hil(const HilSetup& setup) {
   // The robot the plant was, for scoring what is identified from its recordings.
   if (bench.built) outcome.robot = built_robot_json(*bench.built, robot);
   EpisodeRunner runner(robot, config);
+  // The bus: this host's interface, or the VM's through the tunnel (its boot: up to 120 s).
+  std::unique_ptr<tunnel::TunnelBus> tunnel;
+  std::unique_ptr<Bus> bus;
+  if (setup.tunnel_socket) {
+    tunnel = std::make_unique<tunnel::TunnelBus>(*setup.tunnel_socket, setup.interface, 120.0);
+    if (setup.firmware_path.empty()) {
+      throw InputError("through the tunnel the harness starts the firmware in the VM: "
+                       "--firmware-elsewhere does not apply");
+    }
+  } else {
+    bus = std::make_unique<SocketCanBus>(setup.interface);
+  }
+  Bus& used = tunnel ? static_cast<Bus&>(*tunnel) : *bus;
   for (const std::uint64_t seed : scenario.seeds) {
-    outcome.seeds.push_back(run_seed(seed, setup, bench, design_file.design, runner));
+    outcome.seeds.push_back(
+        run_seed(seed, setup, used, tunnel.get(), bench, design_file.design, runner));
   }
   judge_run(outcome, scenario.expect, motor::value_step(bench.motors[0].ranges.torque_nm, 12));
   return outcome;

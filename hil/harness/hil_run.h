@@ -40,6 +40,9 @@ struct HilSetup {
   // Telemetry; -1: do not subscribe (and start the firmware --no-dds).
   int dds_domain = telemetry::kDefaultDomain;
   std::filesystem::path out_dir;  // per-seed recordings, logs and the actuators file
+  // The tunnel to a VM whose agent runs the firmware on its vcan (qemu's chardev socket); none:
+  // the interface is this host's.
+  std::optional<std::filesystem::path> tunnel_socket;
   // The drivers fitted to the robot (an actuators file); none: the AK80-6-class defaults.
   std::optional<std::filesystem::path> actuators_path;
   Scenario scenario;

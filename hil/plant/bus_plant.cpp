@@ -27,10 +27,10 @@ double monotonic_s() {
 
 }  // namespace
 
-BusPlant::BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCount>& motors,
+BusPlant::BusPlant(BusPort& port, const std::array<MotorSetup, kMotorCount>& motors,
                    const Scenario& scenario, const PlantOptions& options, CandumpLog* log,
                    RogueNode* rogue)
-    : socket_(socket),
+    : port_(port),
       motors_(make_motors(motors)),
       scenario_(scenario),
       options_(options),
@@ -57,7 +57,7 @@ bool BusPlant::lose_frame() {
 
 void BusPlant::send(std::uint32_t id, std::span<const std::uint8_t> data) {
   log_frame(id, data);
-  if (socket_.send(can::make_frame(id, data))) ++counters_.frames_sent;
+  if (port_.send(can::make_frame(id, data))) ++counters_.frames_sent;
 }
 
 void BusPlant::apply_faults() {
@@ -237,8 +237,13 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
                         : realtime_start_s_ + double(tick_) * options_.control_period_s;
   can::Frame frame;
   for (;;) {
-    while (socket_.receive(frame) == can::ReceiveStatus::frame) {
+    can::ReceiveStatus status;
+    while ((status = port_.receive(frame)) == can::ReceiveStatus::frame) {
       receive_frame(frame, record, heard, exit_seen, motion_seen, angle, velocity);
+    }
+    if (status == can::ReceiveStatus::error) {
+      bus_failure_ = port_.failure();
+      break;
     }
     const bool all_heard = std::all_of(heard.begin(), heard.end(), [](bool value) { return value; });
     if (options_.lockstep && all_heard) break;
@@ -247,7 +252,7 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
       if (options_.lockstep) ++counters_.wait_timeouts;
       break;
     }
-    socket_.wait_readable(int(std::ceil(std::min(left_s, 0.01) * 1e3)));
+    port_.wait_readable(int(std::ceil(std::min(left_s, 0.01) * 1e3)));
   }
 
   bool all_motion = true;
@@ -284,7 +289,8 @@ void BusPlant::command(std::span<const double> observation, JointArray& commande
     run_tick(angle, velocity);
   } else {
     // Arming: the robot waits at its initial posture until every motor runs.
-    while (!physics_started_ && tick_ < options_.arming_tick_limit && !safe_tick_) {
+    while (!physics_started_ && tick_ < options_.arming_tick_limit && !safe_tick_ &&
+           bus_failure_.empty()) {
       run_tick(angle, velocity);
     }
   }
@@ -300,17 +306,20 @@ void BusPlant::record_until_stopped(const std::function<bool()>& stopped, double
   const double give_up_s = monotonic_s() + timeout_s;
   double last_frame_s = monotonic_s();
   can::Frame frame;
-  while (monotonic_s() < give_up_s) {
-    while (socket_.receive(frame) == can::ReceiveStatus::frame) {
+  while (monotonic_s() < give_up_s && bus_failure_.empty()) {
+    can::ReceiveStatus status;
+    while ((status = port_.receive(frame)) == can::ReceiveStatus::frame) {
       log_frame(frame.id, frame.bytes());
       last_frame_s = monotonic_s();
     }
+    if (status == can::ReceiveStatus::error) bus_failure_ = port_.failure();
     if (stopped() && monotonic_s() - last_frame_s >= quiet_s) break;
-    socket_.wait_readable(5);
+    port_.wait_readable(5);
   }
 }
 
 bool BusPlant::finished() const {
+  if (!bus_failure_.empty()) return true;
   if (!physics_started_ && (tick_ >= options_.arming_tick_limit || safe_tick_)) return true;
   return safe_tick_ && tick_ >= *safe_tick_ + scenario_.after_safe_ticks;
 }

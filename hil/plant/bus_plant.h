@@ -23,14 +23,15 @@
 #include <functional>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "hil/bus/bus_port.h"
 #include "host/common/candump_log.h"
 #include "hil/plant/emulated_motor.h"
 #include "hil/rogue/rogue_node.h"
 #include "hil/scenario/scenario.h"
 #include "host/sim/command_source.h"
-#include "shared/can/can_socket.h"
 #include "shared/motor/actuators_config.h"
 #include "shared/robot/robot_layout.h"
 
@@ -87,9 +88,9 @@ struct PlantCounters {
 
 class BusPlant final : public CommandSource {
  public:
-  // `socket`, `scenario`, `log` and `rogue` (both optional) must outlive this. The socket
+  // `port`, `scenario`, `log` and `rogue` (both optional) must outlive this. The port
   // should receive only the motors' command ids.
-  BusPlant(can::CanSocket& socket, const std::array<MotorSetup, kMotorCount>& motors,
+  BusPlant(BusPort& port, const std::array<MotorSetup, kMotorCount>& motors,
            const Scenario& scenario, const PlantOptions& options, CandumpLog* log,
            RogueNode* rogue = nullptr);
 
@@ -113,6 +114,8 @@ class BusPlant final : public CommandSource {
   std::optional<std::uint64_t> detectable_tick() const { return detectable_tick_; }
   std::optional<std::uint64_t> first_run_tick() const { return first_run_tick_; }
   bool armed() const { return physics_started_; }
+  // What failed on the bus, which ended the episode ("" while it works).
+  const std::string& bus_failure() const { return bus_failure_; }
   std::uint64_t tick_count() const { return tick_; }
 
  private:
@@ -137,7 +140,7 @@ class BusPlant final : public CommandSource {
   void log_frame(std::uint32_t id, std::span<const std::uint8_t> data);
   double now_s() const;
 
-  can::CanSocket& socket_;
+  BusPort& port_;
   std::array<EmulatedMotor, kMotorCount> motors_;
   const Scenario& scenario_;
   PlantOptions options_;
@@ -165,6 +168,7 @@ class BusPlant final : public CommandSource {
   double first_command_s_ = 0;
   int frames_this_tick_ = 0;
   DeliveredReplies delivered_{};  // the replies put on the bus this tick
+  std::string bus_failure_;
 };
 
 }  // namespace ep::hil

@@ -21,10 +21,10 @@ bool same_frame(const can::Frame& a, const can::Frame& b) {
 
 }  // namespace
 
-RogueNode::RogueNode(can::CanSocket& socket, const Scenario& scenario,
+RogueNode::RogueNode(BusPort& port, const Scenario& scenario,
                      const std::array<MotorSetup, robot::kActuatedJointCount>& motors,
                      std::uint32_t reply_can_id, CandumpLog* log)
-    : socket_(socket),
+    : port_(port),
       scenario_(scenario),
       motors_(motors),
       reply_can_id_(reply_can_id),
@@ -51,7 +51,7 @@ void RogueNode::send(std::uint32_t id, std::span<const std::uint8_t> data, doubl
                                    [&](const MotorSetup& motor) { return motor.can_id == id; });
   // Listed before it is written: the plant may read it as soon as it is on the bus.
   if (command) unclaimed_.push_back(frame);
-  if (!socket_.send(frame)) {
+  if (!port_.send(frame)) {
     ++counters_.send_failures;
     if (command) unclaimed_.pop_back();
     return;

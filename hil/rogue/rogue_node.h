@@ -1,6 +1,6 @@
 // A second node on the HIL bus, inside the harness: it sends what a faulty or hostile node would
 // (the scenario's rogue faults, hil/scenario/scenario.h), so a scenario can show that the
-// firmware believes only what a healthy bus can say. It has its own socket, as a separate node
+// firmware believes only what a healthy bus can say. It has its own port, as a separate node
 // has, and receives nothing. The plant drives it at fixed points of each tick, so a lockstep run
 // stays deterministic: before_sync after the drivers' replies went out, after_sync after the
 // plant's SYNC. What it sends goes into its own recording, apart from the plant's, and the plant
@@ -14,10 +14,10 @@
 #include <optional>
 #include <span>
 
+#include "hil/bus/bus_port.h"
 #include "host/common/candump_log.h"
 #include "hil/plant/emulated_motor.h"
 #include "hil/scenario/scenario.h"
-#include "shared/can/can_socket.h"
 #include "shared/robot/robot_layout.h"
 
 namespace ep::hil {
@@ -32,13 +32,13 @@ using DeliveredReplies = std::array<std::optional<DeliveredReply>, robot::kActua
 
 struct RogueCounters {
   std::uint64_t frames_sent = 0;
-  std::uint64_t send_failures = 0;  // frames the socket refused (a full queue)
+  std::uint64_t send_failures = 0;  // frames the bus refused (a full queue)
 };
 
 class RogueNode {
  public:
-  // `socket` (opened to send only), `scenario`, `motors` and `log` (optional) must outlive this.
-  RogueNode(can::CanSocket& socket, const Scenario& scenario,
+  // `port` (opened to send only), `scenario`, `motors` and `log` (optional) must outlive this.
+  RogueNode(BusPort& port, const Scenario& scenario,
             const std::array<MotorSetup, robot::kActuatedJointCount>& motors,
             std::uint32_t reply_can_id, CandumpLog* log);
 
@@ -66,7 +66,7 @@ class RogueNode {
   void send(std::uint32_t id, std::span<const std::uint8_t> data, double time_s, bool offending,
             std::uint64_t tick);
 
-  can::CanSocket& socket_;
+  BusPort& port_;
   const Scenario& scenario_;
   const std::array<MotorSetup, robot::kActuatedJointCount>& motors_;
   std::uint32_t reply_can_id_;

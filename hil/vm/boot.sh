@@ -39,7 +39,7 @@ boot() {  # $1 = kvm|tcg; sets qemu_rc, boot_hung, t_start, t_end
     -append "console=ttyS0 quiet loglevel=3 panic=-1 mitigations=off pci=noacpi ${EP_VM_APPEND:-}" \
     -device virtio-rng-pci \
     -fsdev "local,id=epctl,path=$CTL,security_model=none" -device virtio-9p-pci,fsdev=epctl,mount_tag=epctl \
-    "${qshare[@]}" < /dev/null > "$W/qemu.log" 2>&1 &
+    "${qshare[@]}" ${qport[@]+"${qport[@]}"} < /dev/null > "$W/qemu.log" 2>&1 &
   qemu_pid=$!
   # watchdog: a kernel that hangs early (e.g. under a nested KVM that cannot run it) is stopped
   # after the boot limit instead of the whole --timeout, and a VM that does not power off within

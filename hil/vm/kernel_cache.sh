@@ -70,6 +70,7 @@ PY
     fi
   fi
   echo "$root" > "$tmp/source"
+  echo "$MODULES" > "$tmp/modules.wanted"
   rm -rf "$kdir"; mv "$tmp" "$kdir"
 }
 
@@ -132,7 +133,9 @@ prepare() {
     if [ -n "$want" ]; then echo "$want" > "$CACHE/kernel-choice"; fi
   fi
   KVER=
-  if [ -n "$want" ] && [ -s "$CACHE/$want/modules.list" ]; then KVER=$want
+  # A kernel cached for another module list is cached again (fetched once more).
+  if [ -n "$want" ] && [ -s "$CACHE/$want/modules.list" ] &&
+     [ "$(cat "$CACHE/$want/modules.wanted" 2>/dev/null)" = "$MODULES" ]; then KVER=$want
   elif [ -n "$want" ] && command -v apt-get > /dev/null && command -v dpkg-deb > /dev/null \
        && { root=$(fetch_debian_kernel "$want") ||
             { [ -z "${EP_VM_KVER:-}" ] && refresh_apt_lists && want=$(resolve_debian_kernel) &&
