@@ -13,6 +13,8 @@ add_library(ep_hil STATIC
   plant/emulated_motor.cpp
   rogue/rogue_node.cpp
   scenario/scenario.cpp
+  tunnel/fd_channel.cpp
+  tunnel/shared_memory_channel.cpp
   tunnel/tunnel_bus.cpp
   tunnel/tunnel_link.cpp
   tunnel/tunnel_protocol.cpp

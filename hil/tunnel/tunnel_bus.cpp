@@ -4,6 +4,8 @@
 #include <chrono>
 #include <linux/can.h>
 
+#include "hil/tunnel/fd_channel.h"
+#include "hil/tunnel/shared_memory_channel.h"
 #include "host/common/input_error.h"
 
 namespace ep::hil::tunnel {
@@ -23,9 +25,18 @@ TunnelBus::TunnelBus(const std::filesystem::path& socket_path, std::string inter
                      double timeout_s)
     : interface_(std::move(interface)) {
   std::string error;
-  const int fd = connect_unix_socket(socket_path.string(), timeout_s, error);
-  if (fd < 0) throw InputError("the tunnel to the VM: " + error);
-  link_ = std::make_unique<TunnelLink>(fd);
+  std::error_code status_error;
+  if (std::filesystem::is_regular_file(socket_path, status_error)) {
+    // The memory qemu's ivshmem device shares with the guest.
+    memory_ = map_shared_memory_file(socket_path.string(), error);
+    if (!memory_) throw InputError("the tunnel to the VM: " + error);
+    link_ =
+        std::make_unique<TunnelLink>(std::make_unique<SharedMemoryChannel>(memory_, Side::host));
+  } else {
+    const int fd = connect_unix_socket(socket_path.string(), timeout_s, error);
+    if (fd < 0) throw InputError("the tunnel to the VM: " + error);
+    link_ = std::make_unique<TunnelLink>(std::make_unique<FdChannel>(fd));
+  }
   // The agent says it is ready once the guest has booted and its bus is open.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   bool ready = false;
@@ -48,6 +59,8 @@ TunnelBus::TunnelBus(const std::filesystem::path& socket_path, std::string inter
 
 TunnelBus::~TunnelBus() {
   if (link_ && !link_->failed()) link_->send({MessageType::quit, ""});
+  link_.reset();
+  unmap_shared_memory(memory_);
 }
 
 std::unique_ptr<BusPort> TunnelBus::open_port(const can::SocketOptions& options) {

@@ -22,8 +22,9 @@ class TunnelPort;
 
 class TunnelBus final : public Bus {
  public:
-  // Connects to the agent's port (qemu's chardev socket at `socket_path`) and waits until the
-  // agent says it is ready, up to `timeout_s` (the VM's boot). `interface`: the vcan the
+  // Connects to the agent at `socket_path`: the file of the memory qemu's ivshmem device shares
+  // with the guest, or the Unix socket of its virtio-serial port's chardev; then waits until
+  // the agent says it is ready, up to `timeout_s` (the VM's boot). `interface`: the vcan the
   // firmware uses in the guest. Throws InputError naming what failed.
   TunnelBus(const std::filesystem::path& socket_path, std::string interface, double timeout_s);
   ~TunnelBus() override;
@@ -56,6 +57,7 @@ class TunnelBus final : public Bus {
  private:
   void fail(const std::string& why);
 
+  void* memory_ = nullptr;  // the shared memory, when the tunnel is one
   std::unique_ptr<TunnelLink> link_;
   std::string interface_;
   std::vector<TunnelPort*> ports_;

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hil/tunnel/fd_channel.h"
+#include "hil/tunnel/shared_memory_channel.h"
 #include "hil/tunnel/tunnel_bus.h"
 #include "hil/tunnel/tunnel_link.h"
 #include "hil/tunnel/tunnel_protocol.h"
@@ -99,7 +101,7 @@ class FakeAgent {
     ::listen(listener_, 1);
     thread_ = std::thread([this, script] {
       const int fd = ::accept(listener_, nullptr, nullptr);
-      TunnelLink link(fd);
+      TunnelLink link(std::make_unique<FdChannel>(fd));
       link.send({MessageType::ready, ""});
       script(link);
     });
@@ -219,6 +221,48 @@ TEST(TunnelBus, ATunnelThatClosesEndsEveryPortWithItsCause) {
             std::string::npos)
       << plant->failure();
   EXPECT_FALSE(plant->send(frame_on(1, 1)));
+}
+
+// Both sides of the shared memory in one process, on one file: bytes cross both ways in order,
+// more than a ring holds included, and a side that leaves is seen.
+TEST(SharedMemoryChannel, CarriesBytesBothWaysAndSeesTheOtherSideLeave) {
+  test::TemporaryDirectory directory;
+  const std::filesystem::path file = directory.path() / "shared";
+  std::filesystem::resize_file(directory.write("shared", ""), kSharedMemoryBytes);
+  std::string error;
+  void* host_memory = map_shared_memory_file(file.string(), error);
+  void* guest_memory = map_shared_memory_file(file.string(), error);
+  ASSERT_TRUE(host_memory && guest_memory) << error;
+  auto host = std::make_unique<SharedMemoryChannel>(host_memory, Side::host);
+  auto guest = std::make_unique<SharedMemoryChannel>(guest_memory, Side::guest);
+  EXPECT_TRUE(host->peer_present());
+  std::mt19937 random(3);
+  std::string sent(3 * kSharedMemoryBytes / 4, '\0');  // more than one ring: the reader drains
+  for (char& byte : sent) byte = char(random());
+  std::string received;
+  std::thread reader([&] {
+    char buffer[4096];
+    while (received.size() < sent.size()) {
+      const long count = guest->read_some(buffer, sizeof buffer);
+      if (count < 0) return;
+      received.append(buffer, std::size_t(count));
+      guest->beat();
+    }
+  });
+  ASSERT_TRUE(host->write_all(sent));
+  reader.join();
+  EXPECT_EQ(received, sent);
+  ASSERT_TRUE(guest->write_all("reply"));
+  host->wait_readable(1000);
+  char buffer[16];
+  EXPECT_EQ(host->read_some(buffer, sizeof buffer), 5);
+  EXPECT_EQ(std::string(buffer, 5), "reply");
+  guest.reset();  // the guest leaves
+  EXPECT_EQ(host->read_some(buffer, sizeof buffer), -1);
+  EXPECT_EQ(host->error(), "closed by the other end");
+  host.reset();
+  unmap_shared_memory(host_memory);
+  unmap_shared_memory(guest_memory);
 }
 
 TEST(TunnelBus, NoAgentIsNamedWithinItsTimeout) {
