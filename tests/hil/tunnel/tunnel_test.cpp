@@ -15,6 +15,9 @@
 #include "hil/tunnel/tunnel_bus.h"
 #include "hil/tunnel/tunnel_link.h"
 #include "hil/tunnel/tunnel_protocol.h"
+#ifdef EP_HAVE_DDS
+#include "hil/tunnel/tunnel_telemetry.h"
+#endif
 #include "host/common/input_error.h"
 #include "tests/support/temporary_directory.h"
 
@@ -264,6 +267,50 @@ TEST(SharedMemoryChannel, CarriesBytesBothWaysAndSeesTheOtherSideLeave) {
   unmap_shared_memory(host_memory);
   unmap_shared_memory(guest_memory);
 }
+
+#ifdef EP_HAVE_DDS
+// A telemetry sample crosses as JSON and comes back field for field, every float exactly.
+TEST(TunnelTelemetry, ASampleComesBackExactlyAndABadOneIsNamed) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> value(-100.0f, 100.0f);
+  for (int round = 0; round < 500; ++round) {
+    telemetry::TelemetryRecord record;
+    record.stamp_ns = std::int64_t(random()) << 20;
+    record.tick = random();
+    record.state = std::uint8_t(random() % 4);
+    record.state_name = "RUN";
+    record.safe_cause = std::uint8_t(random() % 9);
+    record.safe_cause_name = "none";
+    record.mode_name = round % 2 ? "control" : "calibrate";
+    record.overruns = random();
+    record.jitter_ns = std::int32_t(random() % 100000) - 50000;
+    record.neuron_activation = value(random);
+    record.saturated_joints = std::uint8_t(random() % 64);
+    record.telemetry_dropped = random();
+    record.not_believed = {std::uint32_t(random() % 9), 2, 3, 4, 5, std::uint32_t(round)};
+    for (std::size_t joint = 0; joint < 6; ++joint) {
+      record.angle_rad[joint] = value(random);
+      record.velocity_rad_s[joint] = value(random);
+      record.measured_torque_nm[joint] = value(random);
+      record.commanded_torque_nm[joint] = value(random);
+    }
+    const telemetry::TelemetryRecord back = telemetry_from_json(telemetry_json(record));
+    ASSERT_EQ(back.stamp_ns, record.stamp_ns);
+    ASSERT_EQ(back.tick, record.tick);
+    ASSERT_EQ(back.state_name, record.state_name);
+    ASSERT_EQ(back.mode_name, record.mode_name);
+    ASSERT_EQ(back.jitter_ns, record.jitter_ns);
+    ASSERT_EQ(back.neuron_activation, record.neuron_activation);
+    ASSERT_EQ(back.not_believed.foreign_commands, record.not_believed.foreign_commands);
+    ASSERT_EQ(back.angle_rad, record.angle_rad);
+    ASSERT_EQ(back.velocity_rad_s, record.velocity_rad_s);
+    ASSERT_EQ(back.measured_torque_nm, record.measured_torque_nm);
+    ASSERT_EQ(back.commanded_torque_nm, record.commanded_torque_nm);
+  }
+  EXPECT_THROW(telemetry_from_json("{\"tick\": 1}"), InputError);
+  EXPECT_THROW(telemetry_from_json("not json"), InputError);
+}
+#endif
 
 TEST(TunnelBus, NoAgentIsNamedWithinItsTimeout) {
   test::TemporaryDirectory directory;
