@@ -8,7 +8,8 @@
 namespace ep::hil {
 namespace {
 
-std::array<EmulatedMotor, kMotorCount> make_motors(const std::array<MotorSetup, kMotorCount>& setups) {
+std::array<EmulatedMotor, kMotorCount> make_motors(
+    const std::array<MotorSetup, kMotorCount>& setups) {
   return {EmulatedMotor(setups[0]), EmulatedMotor(setups[1]), EmulatedMotor(setups[2]),
           EmulatedMotor(setups[3]), EmulatedMotor(setups[4]), EmulatedMotor(setups[5])};
 }
@@ -68,8 +69,12 @@ void BusPlant::apply_faults() {
   for (const Fault& fault : scenario_.faults) {
     if (!active(fault)) continue;
     switch (fault.type) {
-      case FaultType::frame_loss: loss_rate_ = std::max(loss_rate_, fault.rate); break;
-      case FaultType::delay: delay_ticks_ = std::max(delay_ticks_, fault.delay_ticks); break;
+      case FaultType::frame_loss:
+        loss_rate_ = std::max(loss_rate_, fault.rate);
+        break;
+      case FaultType::delay:
+        delay_ticks_ = std::max(delay_ticks_, fault.delay_ticks);
+        break;
       case FaultType::silent_motor:
         if (!motors_[std::size_t(fault.joint)].faults().silent && !detectable_tick_) {
           // Its last reply reached the firmware at last_delivery_tick_; the watchdog fires once
@@ -85,8 +90,11 @@ void BusPlant::apply_faults() {
       case FaultType::stuck_encoder:
         motors_[std::size_t(fault.joint)].faults().encoder_stuck = true;
         break;
-      case FaultType::bus_silence: silent_now = true; break;
-      default: break;  // the second node's faults (is_rogue_fault), sent by hil/rogue/
+      case FaultType::bus_silence:
+        silent_now = true;
+        break;
+      default:
+        break;  // the second node's faults (is_rogue_fault), sent by hil/rogue/
     }
   }
   if (silent_now && !bus_silent_ && !detectable_tick_) {
@@ -101,9 +109,11 @@ void BusPlant::note_delivery(int motor, const FrameBytes& data, std::uint8_t siz
   last_delivery_tick_[index] = tick_;
   motor::MotorReply reply;
   motor::decode_reply(std::span(data).first(size), motors_[index].setup().ranges, reply);
-  const bool moving = std::abs(reply.velocity_rad_s) >= options_.actuators.encoder_stuck_velocity_rad_s;
-  stuck_deliveries_[index] =
-      moving && last_delivered_position_[index] == reply.position_rad ? stuck_deliveries_[index] + 1 : 0;
+  const bool moving =
+      std::abs(reply.velocity_rad_s) >= options_.actuators.encoder_stuck_velocity_rad_s;
+  stuck_deliveries_[index] = moving && last_delivered_position_[index] == reply.position_rad
+                                 ? stuck_deliveries_[index] + 1
+                                 : 0;
   last_delivered_position_[index] = reply.position_rad;
   if (detectable_tick_ || episode_step_ < 0) return;
   for (const Fault& fault : scenario_.faults) {
@@ -123,7 +133,8 @@ void BusPlant::make_replies(const std::array<float, kMotorCount>& angle,
     if (!motor.reply_due()) continue;
     PendingReply reply{tick_ + std::uint64_t(delay_ticks_), index, {}, 0};
     std::array<std::uint8_t, motor::kReplyWithStatusSize> data{};
-    reply.size = std::uint8_t(motor.take_reply(angle[std::size_t(index)], velocity[std::size_t(index)], data));
+    reply.size = std::uint8_t(
+        motor.take_reply(angle[std::size_t(index)], velocity[std::size_t(index)], data));
     std::copy(data.begin(), data.end(), reply.data.begin());
     pending_.push_back(reply);
   }
@@ -182,7 +193,8 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
   if (kind == motor::CommandKind::motion &&
       motor::decode_command(frame.bytes(), motors_[index].setup().ranges, decoded)) {
     motion_seen = true;
-    counters_.max_command_nm = std::max(counters_.max_command_nm, double(std::abs(decoded.torque_nm)));
+    counters_.max_command_nm =
+        std::max(counters_.max_command_nm, double(std::abs(decoded.torque_nm)));
     if (index == 0) {
       const double now = monotonic_s();
       if (counters_.first_motor_commands++ == 0) first_command_s_ = now;
@@ -229,12 +241,13 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
   std::array<bool, kMotorCount> heard{};
   bool exit_seen = false;
   bool motion_seen = false;
-  const double wait_s = options_.lockstep
-                            ? (safe_tick_ ? 0.02 : 1e-3 * options_.frame_wait_ms)
-                            : 0.0;
-  const double give_up_s =
-      options_.lockstep ? monotonic_s() + wait_s
-                        : realtime_start_s_ + double(tick_) * options_.control_period_s;
+  const int frame_wait_ms = counters_.frames_received == 0
+                                ? std::max(options_.frame_wait_ms, options_.first_frame_wait_ms)
+                                : options_.frame_wait_ms;
+  const double wait_s = options_.lockstep ? (safe_tick_ ? 0.02 : 1e-3 * frame_wait_ms) : 0.0;
+  const double give_up_s = options_.lockstep
+                               ? monotonic_s() + wait_s
+                               : realtime_start_s_ + double(tick_) * options_.control_period_s;
   can::Frame frame;
   for (;;) {
     can::ReceiveStatus status;
@@ -245,7 +258,8 @@ void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
       bus_failure_ = port_.failure();
       break;
     }
-    const bool all_heard = std::all_of(heard.begin(), heard.end(), [](bool value) { return value; });
+    const bool all_heard =
+        std::all_of(heard.begin(), heard.end(), [](bool value) { return value; });
     if (options_.lockstep && all_heard) break;
     const double left_s = give_up_s - monotonic_s();
     if (left_s <= 0) {
@@ -296,7 +310,8 @@ void BusPlant::command(std::span<const double> observation, JointArray& commande
   }
   const TickRecord& last = ticks_.back();
   for (int index = 0; index < kMotorCount; ++index) {
-    commanded_torque_nm[std::size_t(index)] = physics_started_ ? double(last.torque_nm[std::size_t(index)]) : 0.0;
+    commanded_torque_nm[std::size_t(index)] =
+        physics_started_ ? double(last.torque_nm[std::size_t(index)]) : 0.0;
   }
   active_force_n = {};
 }

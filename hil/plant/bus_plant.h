@@ -27,10 +27,10 @@
 #include <vector>
 
 #include "hil/bus/bus_port.h"
-#include "host/common/candump_log.h"
 #include "hil/plant/emulated_motor.h"
 #include "hil/rogue/rogue_node.h"
 #include "hil/scenario/scenario.h"
+#include "host/common/candump_log.h"
 #include "host/sim/command_source.h"
 #include "shared/motor/actuators_config.h"
 #include "shared/robot/robot_layout.h"
@@ -44,6 +44,10 @@ struct PlantOptions {
   double control_period_s = 0.005;
   // Lockstep: how long a tick waits for the firmware's frames before it goes on without them.
   int frame_wait_ms = 500;
+  // ... until the firmware's first frame: a firmware that has just been discovered may still be
+  // locking its memory and setting up its loop (seconds in a TCG guest), and a second SYNC it
+  // has not answered yet reads to it as a second SYNC producer.
+  int first_frame_wait_ms = 10000;
   // Ticks the firmware may take to arm before the plant gives up on it.
   std::uint64_t arming_tick_limit = 2000;
   // The actuators file the firmware runs with: the id the drivers answer on, and the watchdog
@@ -101,8 +105,7 @@ class BusPlant final : public CommandSource {
   // After the episode: records what is still sent on the bus (the firmware's stop sequence:
   // zero torque, then exit motor mode) until `stopped()` holds and the bus has been quiet for
   // `quiet_s`, or `timeout_s` passed. The drivers no longer act on it.
-  void record_until_stopped(const std::function<bool()>& stopped, double quiet_s,
-                            double timeout_s);
+  void record_until_stopped(const std::function<bool()>& stopped, double quiet_s, double timeout_s);
 
   const std::vector<TickRecord>& ticks() const { return ticks_; }
   const PlantCounters& counters() const { return counters_; }
@@ -126,16 +129,19 @@ class BusPlant final : public CommandSource {
     std::uint8_t size;
   };
 
-  void run_tick(const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+  void run_tick(const std::array<float, kMotorCount>& angle,
+                const std::array<float, kMotorCount>& velocity);
   void apply_faults();
   bool active(const Fault& fault) const { return episode_step_ >= fault.start_step; }
   bool lose_frame();
   void send(std::uint32_t id, std::span<const std::uint8_t> data);
-  void make_replies(const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+  void make_replies(const std::array<float, kMotorCount>& angle,
+                    const std::array<float, kMotorCount>& velocity);
   void deliver_replies();
   void receive_frame(const can::Frame& frame, TickRecord& record,
                      std::array<bool, kMotorCount>& heard, bool& exit_seen, bool& motion_seen,
-                     const std::array<float, kMotorCount>& angle, const std::array<float, kMotorCount>& velocity);
+                     const std::array<float, kMotorCount>& angle,
+                     const std::array<float, kMotorCount>& velocity);
   void note_delivery(int motor, const FrameBytes& data, std::uint8_t size);
   void log_frame(std::uint32_t id, std::span<const std::uint8_t> data);
   double now_s() const;
