@@ -191,7 +191,7 @@ class Agent {
         frame.id = wire->can_id;
         frame.size = wire->size;
         frame.data = wire->data;
-        if (!bus_.send(frame)) ++send_failures_;
+        bus_.send(frame);
         if (frame.id == ep::motor::kSyncCanId) ++syncs_;
         return true;
       }
@@ -307,7 +307,6 @@ class Agent {
   std::deque<Message> held_;   // the harness's messages not yet handed out
   std::uint64_t syncs_ = 0;    // SYNCs put on the vcan since the firmware started
   std::uint64_t samples_ = 0;  // its telemetry samples read since
-  std::uint64_t send_failures_ = 0;
 #ifdef EP_HAVE_DDS
   std::unique_ptr<ep::telemetry::TelemetrySubscriber> subscriber_;
   int matched_ = -1;

@@ -29,8 +29,6 @@ class TunnelLink {
   bool failed() const { return !failure_.empty(); }
   // What ended the link: "closed by the other end", a read or write error, a bad message.
   const std::string& failure() const { return failure_; }
-  // Forgets an end of stream seen before the other end ever connected.
-  void forget_failure() { failure_.clear(); }
   ByteChannel& channel() { return *channel_; }
 
  private:
