@@ -91,7 +91,8 @@ endif()
 if(EP_BUILD_HOST)
   # The HIL harness's parts that need no CAN bus: drivers, scenarios, recordings, checks.
   ep_add_test(NAME hil_unit_test
-              SOURCES hil/plant/emulated_motor_test.cpp hil/scenario/scenario_test.cpp
+              SOURCES hil/plant/emulated_motor_test.cpp hil/plant/bus_plant_test.cpp
+                      hil/scenario/scenario_test.cpp
                       hil/check/bit_exact_check_test.cpp
                       hil/check/release_check_test.cpp hil/dbc/dbc_file_test.cpp
                       hil/harness/hil_judgement_test.cpp hil/harness/bench_drivers_test.cpp

@@ -215,8 +215,31 @@ void BusPlant::receive_frame(const can::Frame& frame, TickRecord& record,
   }
 }
 
+// The drivers power up with the plant: a frame the firmware sent before its first SYNC is no
+// answer to it. A firmware that started first forces a tick each sync timeout (1 s by default)
+// and asks every motor to enter motor mode; taken as the answer to the first SYNC, those frames
+// would have the plant send its second SYNC while the firmware is still on its first, which
+// reads to the firmware as a second SYNC producer (bad_sync). So they are dropped, and the first
+// SYNC waits until the bus has been quiet for start_quiet_ms: well before the firmware's next
+// forced tick. A failed bus is left for the tick to find.
+void BusPlant::drop_frames_before_start() {
+  std::optional<double> quiet_from_s;
+  can::Frame frame;
+  for (;;) {
+    can::ReceiveStatus status;
+    while ((status = port_.receive(frame)) == can::ReceiveStatus::frame) {
+      quiet_from_s = monotonic_s();
+    }
+    if (!quiet_from_s || status == can::ReceiveStatus::error) return;
+    const double left_s = *quiet_from_s + 1e-3 * options_.start_quiet_ms - monotonic_s();
+    if (left_s <= 0) return;
+    port_.wait_readable(int(std::ceil(left_s * 1e3)));
+  }
+}
+
 void BusPlant::run_tick(const std::array<float, kMotorCount>& angle,
                         const std::array<float, kMotorCount>& velocity) {
+  if (options_.lockstep && tick_ == 0) drop_frames_before_start();
   ++tick_;
   frames_this_tick_ = 0;
   TickRecord record;

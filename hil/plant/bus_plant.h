@@ -48,6 +48,9 @@ struct PlantOptions {
   // locking its memory and setting up its loop (seconds in a TCG guest), and a second SYNC it
   // has not answered yet reads to it as a second SYNC producer.
   int first_frame_wait_ms = 10000;
+  // Lockstep, before the first SYNC: how long the bus must have been quiet of frames the
+  // firmware sent before the plant started (they are dropped, see BusPlant::run_tick).
+  int start_quiet_ms = 200;
   // Ticks the firmware may take to arm before the plant gives up on it.
   std::uint64_t arming_tick_limit = 2000;
   // The actuators file the firmware runs with: the id the drivers answer on, and the watchdog
@@ -131,6 +134,7 @@ class BusPlant final : public CommandSource {
 
   void run_tick(const std::array<float, kMotorCount>& angle,
                 const std::array<float, kMotorCount>& velocity);
+  void drop_frames_before_start();
   void apply_faults();
   bool active(const Fault& fault) const { return episode_step_ >= fault.start_step; }
   bool lose_frame();
