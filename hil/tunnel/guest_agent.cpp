@@ -7,6 +7,7 @@
 //
 //   ep-hil-guest [--port DEVICE]
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -63,6 +64,10 @@ constexpr int kBurstPriority = 90;
 constexpr int kRelayPriority = 70;
 // How far the firmware's telemetry may lag the plant's SYNCs, in ticks: a quarter of its queue.
 constexpr std::uint64_t kTelemetryLagTicks = 64;
+// How long a SYNC may wait for it: half the firmware's default sync timeout (1 s). Longer, and
+// the firmware would force a tick and go SAFE sync_lost for a pause of the harness's own; a
+// queue that overflows instead shows in the telemetry check as the samples it lost.
+constexpr std::chrono::milliseconds kLongestSyncHold{500};
 
 // SCHED_FIFO at `priority`, or the normal scheduler for 0; nothing when not allowed.
 void set_priority(int priority) {
@@ -103,14 +108,17 @@ class Agent {
   // SCHED_FIFO priority meanwhile, or each frame would wake the firmware and the agent wait for
   // it (in a one-CPU TCG guest, 0.17 ms a frame). A SYNC waits while the firmware's telemetry is
   // more than kTelemetryLagTicks behind: a TCG guest's DDS publishes slower than the plant can
-  // tick, and the firmware's queue (256 samples) would overflow. False when the agent is done.
+  // tick, and the firmware's queue (256 samples) would overflow; but not for longer than
+  // kLongestSyncHold. False when the agent is done.
   bool put_on_bus() {
     bool raised = false;
     while (!held_.empty()) {
       const Message& message = held_.front();
       if (message.type == MessageType::frame) {
         const std::optional<WireFrame> wire = read_frame(message.payload);
-        if (wire && wire->can_id == ep::motor::kSyncCanId && telemetry_behind()) break;
+        const bool sync = wire && wire->can_id == ep::motor::kSyncCanId;
+        if (sync && telemetry_behind() && !hold_over()) break;
+        if (sync) sync_held_since_.reset();
         if (!raised) set_priority(kBurstPriority);
         raised = true;
       }
@@ -123,6 +131,13 @@ class Agent {
       set_priority(busy() && !telemetry_behind() ? kRelayPriority : 0);
     }
     return true;
+  }
+
+  // Whether the SYNC at the front has waited kLongestSyncHold; its wait starts now if not yet.
+  bool hold_over() {
+    const auto now = std::chrono::steady_clock::now();
+    if (!sync_held_since_) sync_held_since_ = now;
+    return now - *sync_held_since_ >= kLongestSyncHold;
   }
 
   bool telemetry_behind() const {
@@ -305,6 +320,7 @@ class Agent {
   std::unique_ptr<ep::hil::FirmwareProcess> firmware_;
   bool exit_reported_ = false;
   std::deque<Message> held_;   // the harness's messages not yet handed out
+  std::optional<std::chrono::steady_clock::time_point> sync_held_since_;
   std::uint64_t syncs_ = 0;    // SYNCs put on the vcan since the firmware started
   std::uint64_t samples_ = 0;  // its telemetry samples read since
 #ifdef EP_HAVE_DDS
