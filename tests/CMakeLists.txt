@@ -132,7 +132,8 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
     endif()
     math(EXPR _ep_domain "40 + ${_ep_interface}")
     add_test(NAME hil.scenario.${_ep_scenario}
-             COMMAND ${_ep_can_environment} -- $<TARGET_FILE:ep-hil>
+             COMMAND ${_ep_can_environment} --tunnel $<TARGET_FILE:ep-hil-guest> --
+                     $<TARGET_FILE:ep-hil>
                      --design ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
                      --weights ${_ep_hil_weights} --can vcan${_ep_interface}
                      --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${_ep_scenario}.json
@@ -166,10 +167,8 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME hil.tunnel_matches_vm
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil/tunnel_matches_vm.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})
-  # Alone: beside other tests a TCG guest may discover the firmware's DDS writer only after the
-  # firmware's 1 s SYNC timeout (docs/hil.md, "The tunnel").
   set_tests_properties(hil.tunnel_matches_vm PROPERTIES
-                       LABELS hil FIXTURES_REQUIRED hil_weights TIMEOUT 900 RUN_SERIAL TRUE)
+                       LABELS hil FIXTURES_REQUIRED hil_weights TIMEOUT 900)
   # The scenarios' report.json and actuators.json against docs/output-keys.md.
   add_executable(hil_report_keys_test hil/report_keys_test.cpp support/output_keys.cpp)
   target_link_libraries(hil_report_keys_test PRIVATE ep::host_common GTest::gtest_main ep_warnings)
