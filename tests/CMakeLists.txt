@@ -122,6 +122,10 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
            COMMAND ${_ep_can_environment} -- ${CMAKE_CURRENT_SOURCE_DIR}/hil/vcan_smoke.sh)
   set_tests_properties(hil.vcan_smoke PROPERTIES LABELS hil SKIP_RETURN_CODE 77 TIMEOUT 600)
   set(_ep_interface 2)
+  # The scenarios run whole in a one-CPU VM where the kernel has no vcan, not through the tunnel:
+  # two at a time on two cores, a lockstep that hands each tick between the plant here and two
+  # guest CPUs waits for the scheduler (ctest -j2 -L hil: 419 s that way, 296 s this way;
+  # docs/benchmarks.md, "HIL through the tunnel").
   # vcan9 and DDS domain 49 are firmware.on_vcan's.
   set(_ep_hil_scenarios nominal frame_loss delay silent_motor motor_error stuck_encoder bus_silence
                          bad_sync second_sync spoofed_feedback duplicate_feedback foreign_master
@@ -132,8 +136,7 @@ if(EP_BUILD_HOST AND TARGET ep-firmware AND NOT CMAKE_CROSSCOMPILING)
     endif()
     math(EXPR _ep_domain "40 + ${_ep_interface}")
     add_test(NAME hil.scenario.${_ep_scenario}
-             COMMAND ${_ep_can_environment} --tunnel $<TARGET_FILE:ep-hil-guest> --
-                     $<TARGET_FILE:ep-hil>
+             COMMAND ${_ep_can_environment} --cpus 1 -- $<TARGET_FILE:ep-hil>
                      --design ${PROJECT_SOURCE_DIR}/models/designs/trained_single_neuron.json
                      --weights ${_ep_hil_weights} --can vcan${_ep_interface}
                      --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${_ep_scenario}.json
