@@ -5,7 +5,8 @@
 // fits it from those recordings alone, `ep retune` re-tunes the shipped design to the identified
 // robot, and the re-tuned design is judged on the robot's true parameters (10 unseen postures
 // at 0.5 ms). Beside it: the shipped design without re-tune, and the re-tune on the true
-// parameters (the best any identification can do). Prints a line per robot and the summary;
+// parameters (the best any identification can do), and whether the truth lies within the
+// identification's reported uncertainty. Prints a line per robot and the summary;
 // writes DIR/robot-N/result.json and DIR/summary.json. Resumable: a robot whose result exists is
 // read back, and each step's outputs are kept.
 //
@@ -91,6 +92,53 @@ json judge(const Options& options, const std::filesystem::path& design,
   return {{"walked", walked}, {"distances_m", distances}};
 }
 
+// The per-joint and per-motor quantities of an identification against the robot it fitted:
+// the worst errors (the targets' measures), and how many identified quantities hold the truth
+// within the estimate +- 3 reported standard deviations, the range robot.toml gives them (clipped
+// to the prior, which holds the truth): whether the reported uncertainty means what it says.
+json score_identification(const json& identify, const BuiltRobot& truth) {
+  double worst_torque = 0, worst_damping = 0, worst_armature = 0, worst_friction_nm = 0;
+  double worst_error_sigmas = 0;
+  int identified = 0, within_3_sigma = 0;
+  for (const json& quantity : identify.at("quantities")) {
+    if (!quantity.contains("estimate")) continue;
+    const std::string name = quantity.at("name");
+    const double estimate = quantity.at("estimate");
+    for (std::size_t joint = 0; joint < 6; ++joint) {
+      const std::string joint_name(robot::kActuatedJointNames[joint]);
+      double true_value = 0;
+      if (name == "motors." + joint_name + ".torque_scale") {
+        true_value = truth.motor_torque_scale[joint];
+        worst_torque = std::max(worst_torque, std::abs(estimate / true_value - 1.0));
+      } else if (name == "joints." + joint_name + ".damping_scale") {
+        true_value = truth.joint_damping_scale[joint];
+        worst_damping = std::max(worst_damping, std::abs(estimate / true_value - 1.0));
+      } else if (name == "joints." + joint_name + ".armature_scale") {
+        true_value = truth.rotor_armature_scale[joint];
+        worst_armature = std::max(worst_armature, std::abs(estimate / true_value - 1.0));
+      } else if (name == "joints." + joint_name + ".coulomb_friction_nm") {
+        true_value = truth.joint_coulomb_friction_nm[joint];
+        worst_friction_nm = std::max(worst_friction_nm, std::abs(estimate - true_value));
+      } else {
+        continue;
+      }
+      if (!quantity.at("identified").get<bool>()) continue;
+      const double uncertainty = std::max(quantity.at("uncertainty").get<double>(), 1e-300);
+      const double error_sigmas = std::abs(estimate - true_value) / uncertainty;
+      ++identified;
+      within_3_sigma += error_sigmas <= 3.0;
+      worst_error_sigmas = std::max(worst_error_sigmas, error_sigmas);
+    }
+  }
+  return {{"worst_torque_error", worst_torque},
+          {"worst_damping_error", worst_damping},
+          {"worst_armature_error", worst_armature},
+          {"worst_coulomb_error_nm", worst_friction_nm},
+          {"identified_joint_quantities", identified},
+          {"truth_within_3_sigma", within_3_sigma},
+          {"worst_error_sigmas", worst_error_sigmas}};
+}
+
 json run_robot(const Options& options, int index, const DesignFile& file, const RobotModel& stand,
                const RobotModel& floor, const RobotVariations& prior,
                const calibration::CalibrationPlan& plan, const std::filesystem::path& plan_path) {
@@ -164,28 +212,6 @@ json run_robot(const Options& options, int index, const DesignFile& file, const 
   const json best = judge(options, folder / "retuned_on_truth" / "best_design.json",
                           folder / "truth.toml", folder, "judge_retuned_on_truth");
 
-  // The identification against the truth.
-  json errors = json::object();
-  double worst_torque = 0, worst_damping = 0, worst_armature = 0, worst_friction_nm = 0;
-  for (const json& quantity : identify.at("quantities")) {
-    if (!quantity.contains("estimate")) continue;
-    const std::string name = quantity.at("name");
-    const double estimate = quantity.at("estimate");
-    for (std::size_t joint = 0; joint < 6; ++joint) {
-      const std::string joint_name(robot::kActuatedJointNames[joint]);
-      auto relative = [&](double truth_value) { return std::abs(estimate / truth_value - 1.0); };
-      if (name == "motors." + joint_name + ".torque_scale") {
-        worst_torque = std::max(worst_torque, relative(truth.motor_torque_scale[joint]));
-      } else if (name == "joints." + joint_name + ".damping_scale") {
-        worst_damping = std::max(worst_damping, relative(truth.joint_damping_scale[joint]));
-      } else if (name == "joints." + joint_name + ".armature_scale") {
-        worst_armature = std::max(worst_armature, relative(truth.rotor_armature_scale[joint]));
-      } else if (name == "joints." + joint_name + ".coulomb_friction_nm") {
-        worst_friction_nm = std::max(worst_friction_nm,
-                                     std::abs(estimate - truth.joint_coulomb_friction_nm[joint]));
-      }
-    }
-  }
   JointArray centre{};
   for (std::size_t joint = 0; joint < 6; ++joint) centre[joint] = double(plan.centre_rad[joint]);
   const JointArray true_stiffness = identify::lumped_joint_stiffness(*file.design.body, truth, centre);
@@ -205,10 +231,6 @@ json run_robot(const Options& options, int index, const DesignFile& file, const 
       {"latency_true", truth.latency_periods},
       {"latency_identified", identify.at("latency_periods")},
       {"converged", identify.at("converged")},
-      {"worst_torque_error", worst_torque},
-      {"worst_damping_error", worst_damping},
-      {"worst_armature_error", worst_armature},
-      {"worst_coulomb_error_nm", worst_friction_nm},
       {"worst_stiffness_error", worst_stiffness},
       {"check_rms_ratio", check.at("identified_rms_rad").get<double>() /
                               std::max(check.at("nominal_rms_rad").get<double>(), 1e-12)},
@@ -217,6 +239,7 @@ json run_robot(const Options& options, int index, const DesignFile& file, const 
       {"shipped", shipped},
       {"retuned", retuned},
       {"retuned_on_truth", best}};
+  result.update(score_identification(identify, truth));
   write_file_atomically(folder / "result.json", result.dump(2) + "\n");
   return result;
 }
@@ -285,15 +308,32 @@ int main(int argc, char** argv) {
     int torque_ok = 0, damping_ok = 0, armature_ok = 0, friction_ok = 0, stiffness_ok = 0,
         check_ok = 0;
     double worst_identify_s = 0, worst_total_s = 0;
+    int robots_scored = 0, quantities_identified = 0, quantities_within_3_sigma = 0;
+    double worst_error_sigmas = 0;
     std::printf("robot seed      latency  torque  damping armature friction stiffness check  "
                 "identify retune | all postures past 15 m: shipped retuned on-truth\n");
     for (int index = 0; index < options.robots; ++index) {
-      const std::filesystem::path saved =
-          options.out / ("robot-" + std::to_string(index)) / "result.json";
-      const json result = std::filesystem::exists(saved)
-                              ? read_json_file(saved)
-                              : run_robot(options, index, file, stand, floor, drawn_from, plan,
-                                          plan_path);
+      const std::filesystem::path folder = options.out / ("robot-" + std::to_string(index));
+      const std::filesystem::path saved = folder / "result.json";
+      json result = std::filesystem::exists(saved)
+                        ? read_json_file(saved)
+                        : run_robot(options, index, file, stand, floor, drawn_from, plan,
+                                    plan_path);
+      // A result from before the uncertainty check: scored from the identification kept beside it.
+      const std::filesystem::path identify_path = folder / "identified" / "identify.json";
+      if (!result.contains("truth_within_3_sigma") && std::filesystem::exists(identify_path)) {
+        const BuiltRobot truth =
+            draw_robot(drawn_from, floor, robot_seed(result.at("seed").get<std::uint64_t>()));
+        result.update(score_identification(read_json_file(identify_path), truth));
+        write_file_atomically(saved, result.dump(2) + "\n");
+      }
+      if (result.contains("truth_within_3_sigma")) {
+        ++robots_scored;
+        quantities_identified += result["identified_joint_quantities"].get<int>();
+        quantities_within_3_sigma += result["truth_within_3_sigma"].get<int>();
+        worst_error_sigmas =
+            std::max(worst_error_sigmas, result["worst_error_sigmas"].get<double>());
+      }
       results.push_back(result);
       const bool shipped = result["shipped"]["walked"] == 10;
       const bool retuned = result["retuned"]["walked"] == 10;
@@ -340,6 +380,10 @@ int main(int argc, char** argv) {
         {"check_error_at_most_half_the_models", check_ok},
         {"longest_identify_s", worst_identify_s},
         {"longest_identify_and_retune_s", worst_total_s},
+        {"uncertainty", {{"robots", robots_scored},
+                         {"identified_joint_quantities", quantities_identified},
+                         {"truth_within_3_sigma", quantities_within_3_sigma},
+                         {"worst_error_sigmas", worst_error_sigmas}}},
         {"results", results}};
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
     std::printf("of %d robots: walk on all 10 postures: shipped %d, identified + re-tuned %d, "
@@ -352,6 +396,10 @@ int main(int argc, char** argv) {
                 check_ok);
     std::printf("longest ep identify %.0f s, longest identify + re-tune %.0f s\n",
                 worst_identify_s, worst_total_s);
+    std::printf("identified joint and motor quantities with the truth within 3 reported sigmas "
+                "(robot.toml's range): %d of %d on %d robots; worst error %.1f sigmas\n",
+                quantities_within_3_sigma, quantities_identified, robots_scored,
+                worst_error_sigmas);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "identification_benchmark: ERROR OCCURRED: %s\n", error.what());
