@@ -92,6 +92,12 @@ json judge(const Options& options, const std::filesystem::path& design,
   return {{"walked", walked}, {"distances_m", distances}};
 }
 
+// The hidden robot of benchmark seed `seed`: drawn from `drawn_from` on the floor model.
+BuiltRobot hidden_robot(const RobotVariations& drawn_from, const RobotModel& floor,
+                        std::uint64_t seed) {
+  return draw_robot(drawn_from, floor, robot_seed(seed));
+}
+
 // The per-joint and per-motor quantities of an identification against the robot it fitted:
 // the worst errors (the targets' measures), and how many identified quantities hold the truth
 // within the estimate +- 3 reported standard deviations, the range robot.toml gives them (clipped
@@ -145,7 +151,7 @@ json run_robot(const Options& options, int index, const DesignFile& file, const 
   const std::uint64_t seed = options.first_seed + std::uint64_t(index);
   const std::filesystem::path folder = options.out / ("robot-" + std::to_string(index));
   std::filesystem::create_directories(folder);
-  const BuiltRobot truth = draw_robot(prior, floor, robot_seed(seed));
+  const BuiltRobot truth = hidden_robot(prior, floor, seed);
   write_file_atomically(folder / "truth.toml", variations_toml(exact_variations(truth, floor)));
 
   // The stand: the plan, and the plan with a known mass at each foot.
@@ -323,7 +329,7 @@ int main(int argc, char** argv) {
       const std::filesystem::path identify_path = folder / "identified" / "identify.json";
       if (!result.contains("truth_within_3_sigma") && std::filesystem::exists(identify_path)) {
         const BuiltRobot truth =
-            draw_robot(drawn_from, floor, robot_seed(result.at("seed").get<std::uint64_t>()));
+            hidden_robot(drawn_from, floor, result.at("seed").get<std::uint64_t>());
         result.update(score_identification(read_json_file(identify_path), truth));
         write_file_atomically(saved, result.dump(2) + "\n");
       }
