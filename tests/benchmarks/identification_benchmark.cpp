@@ -100,8 +100,9 @@ BuiltRobot hidden_robot(const RobotVariations& drawn_from, const RobotModel& flo
 
 // The per-joint and per-motor quantities of an identification against the robot it fitted:
 // the worst errors (the targets' measures), and how many identified quantities hold the truth
-// within the estimate +- 3 reported standard deviations, the range robot.toml gives them (clipped
-// to the prior, which holds the truth): whether the reported uncertainty means what it says.
+// within the estimate +- 3 reported standard deviations, the range robot.toml gives them
+// (robot.toml clips it to the prior, which always holds the truth, so the clip changes no
+// count): whether the reported uncertainty means what it says.
 json score_identification(const json& identify, const BuiltRobot& truth) {
   double worst_torque = 0, worst_damping = 0, worst_armature = 0, worst_friction_nm = 0;
   double worst_error_sigmas = 0;
